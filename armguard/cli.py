@@ -38,7 +38,7 @@ def _cmd_urdf(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from armguard.runtime.bench import run_bench
+    from armguard.runtime.bench.run import run_bench
 
     return run_bench(args.what, args.out, quick=args.quick, dask=args.dask, workers=args.workers)
 

@@ -1,6 +1,14 @@
-"""armguard.runtime: compiled model, controllers, detectors, calibration (numpy + stdlib at import)."""
+"""armguard.runtime (numpy + stdlib at import).
 
-from armguard.runtime.compile import CompileError, CompilerNotFound
-from armguard.runtime.model import Model, StaleModelError, load_model
+Subpackages, in pipeline order:
+  model/        the compiled model (generated C via ctypes, compile cache)
+  control/      controllers, detectors, the streaming monitor, calibration
+  scenarios/    scenario schema, desired trajectories, builders
+  simulation/   the closed loop against the PyBullet plant
+  experiments/  identification, calibration runs, paper experiments, demo, figures
+  bench/        benchmarks
+"""
+
+from armguard.runtime.model import CompileError, CompilerNotFound, Model, StaleModelError, load_model
 
 __all__ = ["load_model", "Model", "StaleModelError", "CompileError", "CompilerNotFound"]

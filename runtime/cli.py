@@ -9,7 +9,7 @@ import numpy as np
 
 from armguard.errors import InputError
 from armguard.fileio import atomic_write
-from armguard.runtime.bench import write_json
+from armguard.runtime.bench.run import write_json
 
 
 def _save_npz(path: Path, **arrays):
@@ -46,7 +46,7 @@ def write_run(res, model, out: Path, csv=False, calibration=None, plots=True):
         atomic_write(out / "log.csv",
                      lambda tmp: np.savetxt(tmp, data, delimiter=",", header=",".join(cols), comments=""))
     if plots:
-        from armguard.runtime import plots as P
+        from armguard.runtime.experiments import plots as P
 
         if "r" in res.log and len(res.log["r"]):
             P.fig_histograms(res.log["r"], out / "eps_hist.png")
@@ -63,10 +63,10 @@ def write_run(res, model, out: Path, csv=False, calibration=None, plots=True):
 
 
 def _cmd_run(args) -> int:
-    from armguard.runtime.calibration import load_calibration
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.control.calibration import load_calibration
+    from armguard.runtime.simulation.loop import simulate
     from armguard.runtime.model import load_model
-    from armguard.runtime.scenario import load_scenario
+    from armguard.runtime.scenarios.scenario import load_scenario
 
     sc = load_scenario(args.scenario, robot_override=args.robot)
     model = load_model(sc.robot)
@@ -82,9 +82,9 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_calibrate(args) -> int:
-    from armguard.runtime.experiments import calibrate_scenario, identify
+    from armguard.runtime.experiments.runs import calibrate_scenario, identify
     from armguard.runtime.model import load_model
-    from armguard.runtime.scenario import load_scenario
+    from armguard.runtime.scenarios.scenario import load_scenario
 
     model = load_model(args.robot)
     sc = load_scenario(args.scenario, robot_override=model.name)
@@ -111,7 +111,7 @@ def _cmd_params(args) -> int:
 
 
 def _cmd_demo(args) -> int:
-    from armguard.runtime.demo import demo
+    from armguard.runtime.experiments.demo import demo
 
     return demo(Path(args.out), identify_s=args.identify)
 

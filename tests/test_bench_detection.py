@@ -6,9 +6,9 @@ import json
 
 import pytest
 
-from armguard.runtime import bench_cases as BC
-from armguard.runtime import bench_detection as B
-from armguard.runtime.bench_results import _clean
+from armguard.runtime.bench import cases as BC
+from armguard.runtime.bench import detection as B
+from armguard.runtime.bench.results import _clean
 
 pytest.importorskip("pybullet")
 

@@ -17,7 +17,7 @@ import pytest
 from armguard.derive.emit import input_hash
 from armguard.derive.spec import load_spec
 from armguard.runtime import CompileError, CompilerNotFound, StaleModelError, load_model
-from armguard.runtime.compile import compile_library
+from armguard.runtime.model.compile import compile_library
 from support import ROOT, derivation, rel_close, states, sympy_functions
 
 RTOL = 1e-10
@@ -139,7 +139,7 @@ def test_cache_is_reused(tmp_path, monkeypatch):
     src = ROOT / "generated" / "planar2" / "model.c"
     lib = compile_library(src, "planar2")
     stat = lib.stat()
-    import armguard.runtime.compile as comp
+    import armguard.runtime.model.compile as comp
 
     def no_compiler(*a, **k):
         raise AssertionError("recompiled although the cache holds the library")

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from armguard.cli import main
-from armguard.runtime.calibration import CalibrationError, calibrate, load_calibration, residual_stats
-from armguard.runtime.detectors import ThresholdRule, reversal_band
-from armguard.runtime.loop import simulate
-from armguard.runtime.scenario import load_scenario
+from armguard.runtime.control.calibration import CalibrationError, calibrate, load_calibration, residual_stats
+from armguard.runtime.control.detectors import ThresholdRule, reversal_band
+from armguard.runtime.simulation.loop import simulate
+from armguard.runtime.scenarios.scenario import load_scenario
 
 
 def test_calibration_statistics_known_distribution(tmp_path):
@@ -94,7 +94,7 @@ def test_momentum_observer_is_first_order_low_pass_of_external_torque():
 def test_momentum_calibration_is_of_the_observer_residual_on_a_free_run():
     """`calibrate --detector momentum` pools De Luca's residual of collision-free runs (no detector in the
     loop): equal to the statistics of the observer recorded alongside the same seeded run."""
-    from armguard.runtime.experiments import calibrate_scenario
+    from armguard.runtime.experiments.runs import calibrate_scenario
     from armguard.runtime.model import load_model
 
     m = load_model("arm3")

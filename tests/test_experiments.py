@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from armguard.cli import main
-from armguard.runtime.experiments import cup_experiment, identify, payload_experiment, residual_table
-from armguard.runtime.loop import simulate
+from armguard.runtime.experiments.runs import cup_experiment, identify, payload_experiment, residual_table
+from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
-from armguard.runtime.scenario import ScenarioError, load_scenario
+from armguard.runtime.scenarios.scenario import ScenarioError, load_scenario
 from support import ROOT
 
 
@@ -76,7 +76,7 @@ def test_antimasking_keeps_a_slow_push_in_the_residual(arm3):
         trajectory={"kind": "fourier", "period": 8.0, "amplitude": 0.4, "candidates": 1},
         events=({"shape": "ramp", "link": 3, "magnitude": 10.0, "direction": [0, 0, -1],
                  "point": [-0.15, 0, 0], "start": 4.0, "duration": 6.0, "hold": 10.0},))
-    from armguard.runtime.calibration import calibrate
+    from armguard.runtime.control.calibration import calibrate
 
     # k = 1e9: the rule never fires; k_suspect = 0: every step is suspicious, so with anti-masking the
     # adaptation stays frozen through the push, and without it the update law runs as in the paper

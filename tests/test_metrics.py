@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from armguard.runtime import metrics as M
-from armguard.runtime.detectors import ThresholdRule
+from armguard.runtime.bench import metrics as M
+from armguard.runtime.control.detectors import ThresholdRule
 
 DT = 1e-3
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.calibration import Calibration, calibrate
-from armguard.runtime.loop import simulate
+from armguard.runtime.control.calibration import Calibration, calibrate
+from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
-from armguard.runtime.scenario import load_scenario
+from armguard.runtime.scenarios.scenario import load_scenario
 
 
 def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False):

@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from armguard.runtime import bench_cases as BC
-from armguard.runtime import metrics as M
+from armguard.runtime.bench import cases as BC
+from armguard.runtime.bench import metrics as M
 
 DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")
 KS = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0)   # ROC grid: k (uniform over joints)
@@ -48,7 +48,7 @@ def _det_table(plus: bool, k=None, ctx=None) -> dict:
 
 def _cal(robot, det, entry):
     """A runtime Calibration (mu, sigma) from a calibration entry of pool_stats."""
-    from armguard.runtime.calibration import Calibration
+    from armguard.runtime.control.calibration import Calibration
 
     return Calibration(robot=robot, detector=det, mu=tuple(entry["mu"]), sigma=tuple(entry["sigma"]), a_hat=None,
                        base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S)
@@ -67,8 +67,8 @@ def _extra(run, model, qd_des) -> np.ndarray:
 def identify_job(robot: str, duration: float) -> dict:
     """experiments.identify; if it has not converged (error > 0.3), a fallback on the benchmark's task
     motion from a 10 %-off estimate (measured: panda's identification trajectory saturates its torques)."""
-    from armguard.runtime.experiments import identify
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.experiments.runs import identify
+    from armguard.runtime.simulation.loop import simulate
 
     model = _model(robot)
     r = identify(robot, duration=duration, model=model)
@@ -90,7 +90,7 @@ def identify_job(robot: str, duration: float) -> dict:
 
 
 def _warm(sc, model, a_id, warm):
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.simulation.loop import simulate
 
     if warm <= 0:
         return None
@@ -100,14 +100,14 @@ def _warm(sc, model, a_id, warm):
 
 
 def _qd_des(sc, model):
-    from armguard.runtime.build import trajectory_for
+    from armguard.runtime.scenarios.build import trajectory_for
 
     return trajectory_for(sc, model.spec).qd
 
 
 def calib_job(case, ctx) -> dict:
     """Stage 1 of calibration: residual statistics of adaptive, momentum and pdff on one collision-free run."""
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.simulation.loop import simulate
 
     model = _model(case.robot)
     a_id = np.array(ctx["a_id"][case.robot])
@@ -126,7 +126,7 @@ def calib_job(case, ctx) -> dict:
 def calib_plus_job(case, ctx) -> dict:
     """Stage 2: adaptive+ on the same runs (suspicion band on adaptive's sigma; never latching: a
     collision-free run), so that adaptive+ gets thresholds of its own residual."""
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.simulation.loop import simulate
 
     model = _model(case.robot)
     a_id = np.array(ctx["a_id"][case.robot])
@@ -141,7 +141,7 @@ def calib_plus_job(case, ctx) -> dict:
 
 def eval_job(case, ctx) -> list[dict]:
     """All detector records of one evaluation case (see the module docstring)."""
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.simulation.loop import simulate
 
     model = _model(case.robot)
     a_id = np.array(ctx["a_id"][case.robot])
@@ -186,7 +186,7 @@ def eval_job(case, ctx) -> list[dict]:
 def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> dict:
     """The record of one detector on one run: detection (calibrated rule; and the paper's k without the
     band), delay, ROC row, masking, residual statistics, parameter error, closed-loop outcome."""
-    from armguard.runtime.build import paper_k
+    from armguard.runtime.scenarios.build import paper_k
 
     dt, r = run.dt, np.asarray(r, float)
     N, n = r.shape
@@ -286,8 +286,8 @@ def _closed(case, run, force, baseline, model) -> dict:
 
 def timing_job(robot: str, ctx) -> dict:
     """Controller + detector compute time per control step (µs), replaying 3000 logged steps."""
-    from armguard.runtime.build import build_controller, build_detector, trajectory_for
-    from armguard.runtime.loop import simulate
+    from armguard.runtime.scenarios.build import build_controller, build_detector, trajectory_for
+    from armguard.runtime.simulation.loop import simulate
 
     model = _model(robot)
     case = BC.make_case(robot, "free", 0, quick=True, role="calib", duration=3.0)
@@ -297,7 +297,7 @@ def timing_job(robot: str, ctx) -> dict:
     entry = ctx["calibration"].get(f"{robot}/full") or next(v for k, v in ctx["calibration"].items()
                                                             if k.startswith(robot + "/"))
     cal = _cal(robot, "adaptive", entry["adaptive"])
-    from armguard.runtime.detectors import reversal_band
+    from armguard.runtime.control.detectors import reversal_band
 
     q, qd = run.log["q"], run.log["qd"]
     fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(model.n)])

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.runtime.bench_results import DETS, _atomic, _sel
+from armguard.runtime.bench.results import DETS, _atomic, _sel
 
 COLORS = {"adaptive": "tab:blue", "adaptive+": "tab:green", "pdff": "tab:orange", "momentum": "tab:red"}
 

@@ -83,7 +83,7 @@ class Case:
 
 def scenario(case: Case):
     """The Scenario of a case (open loop: reaction none; closed loop: stop on detection)."""
-    from armguard.runtime.scenario import Scenario, load_scenario
+    from armguard.runtime.scenarios.scenario import Scenario, load_scenario
 
     if case.family == "cup":
         base = load_scenario("cup", robot_override=case.robot)
@@ -160,8 +160,8 @@ def point_path(spec, link: int, local, q) -> np.ndarray:
 
 
 def _traj(robot, spec, seed, duration, trajectory):
-    from armguard.runtime.build import trajectory_for
-    from armguard.runtime.scenario import Scenario
+    from armguard.runtime.scenarios.build import trajectory_for
+    from armguard.runtime.scenarios.scenario import Scenario
 
     sc = Scenario(name="t", robot=robot, duration=duration, control_dt=1e-3, seed=seed, trajectory=trajectory,
                   controller={}, detector={}, reaction={}, plant={})

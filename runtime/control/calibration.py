@@ -37,7 +37,7 @@ class Calibration:
     format: int = 1
 
     def save(self, path) -> None:
-        from armguard.runtime.bench import write_json
+        from armguard.runtime.bench.run import write_json
 
         write_json(Path(path), asdict(self))
 

@@ -48,15 +48,15 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
         if item == "derive":
             rows = bench_derive(robots)
         elif item == "kernels":
-            from armguard.runtime.bench_kernels import run
+            from armguard.runtime.bench.kernels import run
 
             rows = run(robots, quick=quick)
         elif item == "loop":
-            from armguard.runtime.bench_loop import run
+            from armguard.runtime.bench.loop import run
 
             rows = run(quick=quick)
         else:
-            from armguard.runtime.bench_detection import main as detection
+            from armguard.runtime.bench.detection import main as detection
 
             detection(folder / "detection", quick=quick, dask=dask, workers=workers)
             continue

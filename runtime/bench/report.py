@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.runtime import metrics as M
-from armguard.runtime.bench_results import (  # noqa: F401  (re-exported for bench_detection / plots / tests)
+from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench.results import (  # noqa: F401  (re-exported for bench_detection / plots / tests)
     DETS,
     HEAD,
     _atomic,
@@ -32,7 +32,7 @@ from armguard.runtime.bench_results import (  # noqa: F401  (re-exported for ben
 def rebuild(out_dir) -> dict:
     """Recompute the derived tables of out_dir/results.json from its records with the current code and
     rewrite results.json, report.md and the plots (no simulation)."""
-    from armguard.runtime.bench_detection import KS, PS
+    from armguard.runtime.bench.detection import KS, PS
 
     out_dir = Path(out_dir)
     res = json.loads((out_dir / "results.json").read_text())
@@ -55,7 +55,7 @@ def write_all(out_dir, results) -> None:
     if abl.exists():
         results["ablation"] = json.loads(abl.read_text())
     write_results(out_dir / "results.json", results)
-    from armguard.runtime.bench_plots import plots
+    from armguard.runtime.bench.plots import plots
 
     plots(out_dir, results)
     text = report(results)

@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from armguard.runtime.calibration import calibrate
-from armguard.runtime.loop import simulate
+from armguard.runtime.control.calibration import calibrate
+from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
-from armguard.runtime.scenario import load_scenario
+from armguard.runtime.scenarios.scenario import load_scenario
 
 
 def _scenario(robot, seconds):
@@ -36,7 +36,7 @@ def _fake_calibration(model):
 
 def python_overhead_us(model, steps=20000) -> float:
     """Controller step + residual + threshold rule per control step, no plant (us, median of 5)."""
-    from armguard.runtime.build import build_controller, build_detector, trajectory_for
+    from armguard.runtime.scenarios.build import build_controller, build_detector, trajectory_for
 
     sc = _scenario(model.name, steps * 1e-3)
     traj = trajectory_for(sc, model.spec, model=model)

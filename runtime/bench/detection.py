@@ -27,9 +27,9 @@ import os
 import time
 from pathlib import Path
 
-from armguard.runtime import bench_cases as BC
-from armguard.runtime import metrics as M
-from armguard.runtime.bench_jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
+from armguard.runtime.bench import cases as BC
+from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
     ADAPTIVE_PLUS,
     ARM_S,
     DETECTORS,
@@ -109,7 +109,7 @@ class Runner:
 
 def pool_calibration(parts: list[dict], n: int) -> dict:
     """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k)."""
-    from armguard.runtime.build import paper_k
+    from armguard.runtime.scenarios.build import paper_k
 
     return {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0]}
 
@@ -150,7 +150,7 @@ def run_suite(cases, ctx, runner) -> list[dict]:
 def main(out_dir, quick: bool = False, dask=None, workers: int | None = None, robots=None, progress=None,
          counts=None) -> dict:
     """Run the benchmark and write results.json, report.md and the plots into out_dir; returns results."""
-    from armguard.runtime import bench_report as R
+    from armguard.runtime.bench import report as R
 
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
@@ -186,7 +186,7 @@ ABLATION = {   # adaptive+ variants (runtime.loop: freeze while suspicious / aft
 def ablation(out_dir, workers: int = 2, pushes: int = 10, frees: int = 6, dask=None) -> dict:
     """adaptive+ variants on arm3 (headline condition), on push and free cases that are not in the suite
     (indices 100+): each variant calibrated (stage 2) and evaluated; writes out_dir/ablation.json."""
-    from armguard.runtime.bench_results import _atomic
+    from armguard.runtime.bench.results import _atomic
 
     runner = Runner(workers, dask, progress=False)
     out = {}

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from armguard.derive.spec import RobotSpec, load_spec, resolve
-from armguard.runtime.compile import compile_library
+from armguard.runtime.model.compile import compile_library
 
-GENERATED_DIR = Path(__file__).resolve().parent.parent / "generated"
+GENERATED_DIR = Path(__file__).resolve().parents[2] / "generated"
 
 
 class StaleModelError(RuntimeError):

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from armguard.runtime.build import build_controller, build_detector, build_plant, trajectory_for
-from armguard.runtime.detectors import reversal_band
+from armguard.runtime.scenarios.build import build_controller, build_detector, build_plant, trajectory_for
+from armguard.runtime.control.detectors import reversal_band
 
 ARM_AFTER_S = 0.2   # s
 
@@ -69,7 +69,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     # detector.momentum_model = "live": fed the adapting a_hat, it would be masked like eps (measured).
     a_mom = None if sc.detector.get("momentum_model", "identified") == "live" else ctrl.a_hat.copy()
     if observer is None and record_momentum:
-        from armguard.runtime.detectors import MomentumObserver
+        from armguard.runtime.control.detectors import MomentumObserver
 
         gain = momentum_gain if momentum_gain is not None else sc.detector.get("observer_gain", 50.0)
         mom_only = MomentumObserver(model, gain, dt)

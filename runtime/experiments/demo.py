@@ -7,12 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.runtime.bench import write_json
+from armguard.runtime.bench.run import write_json
 
 
 def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
-    from armguard.runtime import plots as P
-    from armguard.runtime.experiments import cup_experiment
+    from armguard.runtime.experiments import plots as P
+    from armguard.runtime.experiments.runs import cup_experiment
     from armguard.runtime.model import load_model
 
     t0 = time.perf_counter()

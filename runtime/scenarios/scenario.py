@@ -14,7 +14,7 @@ from pathlib import Path
 
 from armguard.errors import InputError
 
-SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+SCENARIO_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 class ScenarioError(InputError):
@@ -177,7 +177,7 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
 
 def _check_against_robot(sc: Scenario):
     from armguard.derive.spec import load_spec
-    from armguard.runtime.build import trajectory_for
+    from armguard.runtime.scenarios.build import trajectory_for
 
     spec = load_spec(sc.robot)
     n = spec.n

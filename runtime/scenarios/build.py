@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.controllers import (
+from armguard.runtime.control.controllers import (
     AdaptiveController,
     PDFFController,
     default_gains,
@@ -12,8 +12,8 @@ from armguard.runtime.controllers import (
     normalized_gamma_inv,
     trajectory_kd,
 )
-from armguard.runtime.detectors import MomentumObserver, ThresholdRule
-from armguard.runtime.trajectory import exciting, waypoints
+from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule
+from armguard.runtime.scenarios.trajectory import exciting, waypoints
 
 PAPER_K = (4.0, 3.0)   # paper sec. IV-B: 4 sigma on joint 1, 3 sigma on the others
 

@@ -17,15 +17,15 @@ from pathlib import Path
 import numpy as np
 
 from armguard.fileio import atomic_write
-from armguard.runtime import metrics as M
+from armguard.runtime.bench import metrics as M
 
 DETS = ("adaptive", "adaptive+", "pdff", "momentum")
 HEAD = "full"                    # the headline condition: noise + friction + payload
 
 
 def _cfg():
-    from armguard.runtime import bench_cases as BC
-    from armguard.runtime import bench_detection as B
+    from armguard.runtime.bench import cases as BC
+    from armguard.runtime.bench import detection as B
 
     return {"ks": B.KS, "persistence_steps": B.PS, "persistence_ms": B.PERSISTENCE_MS, "margin": B.MARGIN,
             "reversal_velocity": B.REV_V, "adaptive_plus": B.ADAPTIVE_PLUS, "observer_gain": B.OBSERVER_GAIN,
@@ -88,13 +88,13 @@ def headline(records, robot) -> dict:
 
 
 def _edges():
-    from armguard.runtime.bench_detection import FORCE_EDGES
+    from armguard.runtime.bench.detection import FORCE_EDGES
 
     return FORCE_EDGES
 
 
 def build_results(records, ctx, timing, cases, quick, wall_s, executor="") -> dict:
-    from armguard.runtime.bench_detection import KS, PS
+    from armguard.runtime.bench.detection import KS, PS
 
     robots = sorted({r["robot"] for r in records})
     sims = sum(3 + (2 if c.closed_loop else 0) - (c.family == "cold") for c in cases)

@@ -1,0 +1,1 @@
+"""Control: controllers (eq. 3-4, 18-19), detectors (eq. 13-14, momentum observer), the streaming monitor, calibration."""

@@ -1,0 +1,1 @@
+"""Scenarios: the TOML schema, desired trajectories, and the builders that turn a scenario into run objects."""

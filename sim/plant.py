@@ -272,6 +272,48 @@ class Plant:
         self.log.end_step(self.t)
         self.sensors.sample(self._q, self._qd)
 
+    def brake(self) -> None:
+        """Advance one control period braking (the fault reaction): every joint's velocity motor is driven
+        to zero velocity with up to tau_max (PyBullet VELOCITY_CONTROL, solved implicitly by the constraint
+        solver), no torque command; the plant's friction, events and obstacles act as in ``step``.
+        The motors stay engaged until ``release_brake``."""
+        lim = [float(x) for x in self.spec.limits()["tau_max"]]
+        if self._motor != lim:
+            p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
+                                        forces=lim, **self._cid)
+            self._motor = lim
+        t0 = self.t
+        for k in range(self.substeps):
+            ts = t0 + k * self.physics_dt
+            p.setJointMotorControlArray(self.body, self.joints, p.TORQUE_CONTROL,
+                                        forces=(-self.friction.torque(self._qd)).tolist(), **self._cid)
+            contrib = []
+            for ev in self.events:
+                c = ev.apply(self, ts)
+                if c is not None:
+                    contrib.append(c)
+            for ob in self._penalty:
+                contrib.extend(ob.before_substep(self, ts))
+            axes = self.axes() if contrib else None
+            p.stepSimulation(**self._cid)
+            self._read()
+            for ob in self.obstacles:
+                contrib_ob = ob.after_substep(self, ts)
+                if contrib_ob:
+                    axes = axes if axes is not None else self.axes()
+                    contrib.extend(contrib_ob)
+            self.log.add_substep(ts, contrib, axes)
+        self.steps += 1
+        self.log.end_step(self.t)
+        self.sensors.sample(self._q, self._qd)
+
+    def release_brake(self) -> None:
+        """Disengage the brake motors (torque control again from the next ``step``)."""
+        zero = [0.0] * self.n
+        p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
+                                    forces=zero, **self._cid)
+        self._motor = zero
+
     def implicit_joints(self, qd) -> np.ndarray:
         """(n,) bool: the joints whose friction a substep at velocity qd (rad/s) treats implicitly."""
         return np.abs(np.asarray(qd, dtype=float)) < self._v_implicit

@@ -9,6 +9,16 @@ The plant samples the true state once per control period; ``measure`` returns th
             = (q_meas[k] - q_meas[k-1]) / dt           velocity = "fd"  (finite difference, backward)
 
 All off by default (q_meas = q, qd_meas = qd, no delay). The RNG is seeded (numpy default_rng(seed)).
+
+Sensor faults (``SensorFault``, scenario ``[[fault]]``), applied to joint j's sample taken at t in
+[start, start + duration), before the velocity estimate and the delay line (so a finite-difference
+velocity sees them as a real driver would):
+  nan      q_j and qd_j read NaN
+  stuck    q_j frozen at its value when the fault began (velocity "fd": qd_j then reads 0; "true": a
+           separate velocity sensor, qd_j keeps reading)
+  dropout  q_j and qd_j hold the last sample delivered before the fault (a lost-frame zero-order hold)
+  spike    q_j + magnitude (rad) while active (duration 0: one sample)
+  delay    joint j's sample is the one of magnitude s earlier (rounded to periods)
 Units: rad, rad/s, s.
 """
 
@@ -54,6 +64,37 @@ class SensorModel:
                    seed=seed)
 
 
+FAULT_KINDS = ("nan", "stuck", "dropout", "spike", "delay")
+
+
+@dataclass(frozen=True)
+class SensorFault:
+    """One injected sensor fault on joint `joint` (1-based) from `start` s for `duration` s; see the module
+    docstring for `kind` and the meaning of `magnitude` (spike: rad; delay: s; else unused)."""
+
+    kind: str
+    joint: int
+    start: float
+    duration: float = 0.0
+    magnitude: float = 0.0
+
+    def __post_init__(self):
+        if self.kind not in FAULT_KINDS:
+            raise ValueError(f"fault kind must be one of {', '.join(FAULT_KINDS)}, got {self.kind!r}")
+        if self.joint < 1:
+            raise ValueError("fault joint is 1-based")
+        if not (math.isfinite(self.start) and math.isfinite(self.duration) and math.isfinite(self.magnitude)):
+            raise ValueError("fault start, duration and magnitude must be finite")
+        if self.start < 0 or self.duration < 0:
+            raise ValueError("fault start and duration must be >= 0")
+        if self.kind == "delay" and self.magnitude < 0:
+            raise ValueError("a delay fault's magnitude (s) must be >= 0")
+
+    def active(self, t: float, dt: float) -> bool:
+        """Active on the sample at t (s); a zero duration covers one sample."""
+        return self.start - 1e-9 <= t < self.start + max(self.duration, dt) - 1e-9
+
+
 class Sensors:
     """Stateful sampler of a SensorModel for an n-joint arm at control period dt (s)."""
 
@@ -62,6 +103,18 @@ class Sensors:
         self.rng = np.random.default_rng(model.seed)
         self._buf: deque = deque(maxlen=model.delay_steps + 1)
         self._q_prev: np.ndarray | None = None
+        self.faults: list[SensorFault] = []
+        self._k = 0                      # index of the sample being taken (t = k dt)
+        self._hist: deque | None = None  # past faulted samples, for delay faults
+        self._fault_state: dict = {}
+
+    def add_fault(self, fault: SensorFault) -> None:
+        """Inject a SensorFault (kept across reset)."""
+        if fault.joint > self.n:
+            raise ValueError(f"fault joint {fault.joint} beyond the arm's {self.n} joints")
+        self.faults.append(fault)
+        longest = max((int(round(f.magnitude / self.dt)) for f in self.faults if f.kind == "delay"), default=0)
+        self._hist = deque(maxlen=longest + 1) if longest else None
 
     def _quantize(self, q: np.ndarray) -> np.ndarray:
         step = self.model.q_step
@@ -76,6 +129,10 @@ class Sensors:
         """Start at the true state (q, qd): the delay line is filled with this state's measurement."""
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         self._buf.clear()
+        self._k = 0
+        self._fault_state = {}
+        if self._hist is not None:
+            self._hist.clear()
         # finite differences start as if the arm had been moving at qd for one period
         self._q_prev = self._q_meas(q - qd * self.dt)
         qm, qdm = self._sample(q, qd)
@@ -84,15 +141,42 @@ class Sensors:
 
     def _sample(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         qm = self._q_meas(q)
-        if self.model.velocity == "fd":
+        fd = self.model.velocity == "fd"
+        act = [f for f in self.faults if f.active(self._k * self.dt, self.dt)] if self.faults else ()
+        last = self._buf[-1] if (act and self._buf) else None
+        for f in act:
+            j = f.joint - 1
+            if f.kind == "nan":
+                qm[j] = np.nan
+            elif f.kind == "stuck":
+                qm[j] = self._fault_state.setdefault(id(f), qm[j] if last is None else last[0][j])
+            elif f.kind == "dropout" and last is not None:
+                qm[j] = last[0][j]
+            elif f.kind == "spike":
+                qm[j] += f.magnitude
+        if fd:
             qdm = (qm - self._q_prev) / self.dt
         else:
             qdm = qd + self.rng.normal(0.0, self.model.qd_noise, self.n) if self.model.qd_noise > 0 else qd.copy()
-        self._q_prev = qm
+        for f in act:
+            j = f.joint - 1
+            if f.kind == "nan":
+                qdm[j] = np.nan
+            elif f.kind == "dropout" and last is not None:
+                qdm[j] = last[1][j]
+        self._q_prev = qm.copy()
+        if self._hist is not None:
+            self._hist.append((qm.copy(), qdm.copy()))
+            for f in act:
+                if f.kind == "delay":
+                    d = min(int(round(f.magnitude / self.dt)), len(self._hist) - 1)
+                    old = self._hist[-1 - d]
+                    qm[f.joint - 1], qdm[f.joint - 1] = old[0][f.joint - 1], old[1][f.joint - 1]
         return qm, qdm
 
     def sample(self, q: np.ndarray, qd: np.ndarray) -> None:
         """Take this period's sample of the true state (q, qd) (n,) rad, rad/s."""
+        self._k += 1
         self._buf.append(self._sample(np.asarray(q, dtype=float), np.asarray(qd, dtype=float)))
 
     def measure(self) -> tuple[np.ndarray, np.ndarray]:

@@ -112,6 +112,16 @@ class AdaptiveController:
         b[5][:] = self._a_next
         return self.tau_a, self.tau_d, self.s
 
+    @property
+    def kd(self) -> np.ndarray:
+        """K_D (n,), N m s/rad (read-only copy)."""
+        return self._b[7].copy()
+
+    @property
+    def lam(self) -> np.ndarray:
+        """Lambda (n,), 1/s (read-only copy)."""
+        return self._b[6].copy()
+
 
 class PDFFController:
     """PD + full dynamics feed-forward with constant a_bar, eq. (18)-(19). Same step() signature."""

@@ -24,7 +24,8 @@ class ThresholdRule:
     = max_i |r_i - mu_i| / (k_i sigma_i).
     """
 
-    def __init__(self, mu, sigma, k, persistence: int, k_suspect=None, suspect_persistence: int | None = None):
+    def __init__(self, mu, sigma, k, persistence: int, k_suspect=None, suspect_persistence: int | None = None,
+                 persistence_s: float | None = None, suspect_s: float | None = None):
         self.mu = np.asarray(mu, float)
         self.sigma = np.asarray(sigma, float)
         n = self.mu.shape[0]
@@ -43,14 +44,43 @@ class ThresholdRule:
         self._dev = np.zeros(n)
         self._thr = self.thr.copy()
         self._last_thr = self.thr
+        # time-based persistence (update with dt): the condition must hold for persistence_s of stamps
+        self.persistence_s = persistence_s
+        self.suspect_s = persistence_s if suspect_s is None else suspect_s
+        self.held = np.zeros(n)
+        self.held_s = np.zeros(n)
+        self._tol = 1e-6
 
     def reset(self):
         self.count[:] = 0
+        self.count_s[:] = 0
+        self.held[:] = 0.0
+        self.held_s[:] = 0.0
         self.detected = False
+        self.suspicious = False
+        self.over[:] = False
 
-    def update(self, r, extra=None, scale=None) -> bool:
+    @property
+    def active(self) -> bool:
+        """The persistence condition holds at the last update (not latched)."""
+        if self.persistence_s is not None:
+            return bool(self.held.max() >= self.persistence_s * (1 - self._tol))
+        return bool(self.count.max() >= self.persistence)
+
+    @property
+    def active_joints(self) -> np.ndarray:
+        """(n,) bool: the joints whose persistence condition holds at the last update."""
+        if self.persistence_s is not None:
+            return self.held >= self.persistence_s * (1 - self._tol)
+        return self.count >= self.persistence
+
+    def update(self, r, extra=None, scale=None, dt=None) -> bool:
         """One step with residual r (n,). For this step the thresholds are k sigma * scale + extra:
-        `scale` (n,) multiplies sigma (noise-model scaling), `extra` (n,) N m is added (reversal band)."""
+        `scale` (n,) multiplies sigma (noise-model scaling), `extra` (n,) N m is added (reversal band).
+        With dt (s, the time since the previous sample) and persistence_s set, persistence counts time:
+        each consecutive over-threshold sample adds its dt (equal to the step count on a uniform grid)."""
+        if dt is not None and self.persistence_s is not None:
+            return self._update_timed(r, extra, scale, dt)
         dev = self._dev
         np.subtract(r, self.mu, out=dev)
         np.abs(dev, out=dev)
@@ -73,6 +103,31 @@ class ThresholdRule:
             self.count_s = np.where(dev > sthr, self.count_s + 1, 0)
             self.suspicious = bool(self.count_s.max() >= self.suspect_persistence)
         if not self.detected and count.max() >= self.persistence:
+            self.detected = True
+        return self.detected
+
+    def _update_timed(self, r, extra, scale, dt) -> bool:
+        dev = self._dev
+        np.subtract(r, self.mu, out=dev)
+        np.abs(dev, out=dev)
+        if extra is None and scale is None:
+            thr = self.thr
+        else:
+            thr = self._thr
+            np.multiply(self.thr, 1.0 if scale is None else scale, out=thr)
+            if extra is not None:
+                thr += extra
+        over = self.over
+        np.greater(dev, thr, out=over)
+        held = self.held
+        held += dt
+        held *= over
+        self._last_thr = thr
+        if self.suspect_thr is not None:
+            sthr = self.suspect_thr * (1.0 if scale is None else scale) + (0.0 if extra is None else extra)
+            self.held_s = np.where(dev > sthr, self.held_s + dt, 0.0)
+            self.suspicious = bool(self.held_s.max() >= self.suspect_s * (1 - self._tol))
+        if not self.detected and held.max() >= self.persistence_s * (1 - self._tol):
             self.detected = True
         return self.detected
 
@@ -113,10 +168,16 @@ class MomentumObserver:
         self.integral = np.zeros(model.n)
         self.p0 = None
 
-    def update(self, q, qd, tau, a_hat) -> np.ndarray:
+    def reset(self):
+        self.r = np.zeros(len(self.K))
+        self.integral = np.zeros(len(self.K))
+        self.p0 = None
+
+    def update(self, q, qd, tau, a_hat, dt=None) -> np.ndarray:
+        """One sample; dt (s) is the time since the previous sample (default: the constructor's dt)."""
         p, beta = self.f(q, qd, a_hat)
         if self.p0 is None:
             self.p0 = p.copy()
-        self.integral += (tau - beta + self.r) * self.dt
+        self.integral += (tau - beta + self.r) * (self.dt if dt is None else dt)
         self.r = self.K * (p - self.p0 - self.integral)
         return self.r

@@ -25,7 +25,7 @@ NUM = (int, float)
 SCHEMA = {
     "": {"name": str, "robot": str, "description": str, "duration": NUM, "control_dt": NUM, "seed": int,
          "trajectory": dict, "controller": dict, "detector": dict, "reaction": dict, "plant": dict,
-         "event": list, "obstacle": list, "calibration": dict},
+         "event": list, "obstacle": list, "calibration": dict, "fault": list},
     "trajectory": {"kind": str, "period": NUM, "harmonics": int, "amplitude": NUM, "center": list,
                    "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int},
     "controller": {"kind": str, "lam": (list, *NUM), "kd": (list, *NUM), "kp": (list, *NUM), "gamma": NUM,
@@ -46,6 +46,7 @@ SCHEMA = {
     "obstacle": {"kind": str, "position": list, "stand_top": NUM, "crush_force": NUM, "stiffness": NUM,
                  "center": list, "half_extents": list, "region": str, "placement": str},
     "calibration": {"skip": NUM},
+    "fault": {"kind": str, "joint": int, "start": NUM, "duration": NUM, "magnitude": NUM},
 }
 CHOICES = {
     "trajectory.kind": ("fourier", "waypoints", "repeat", "cup_path"),
@@ -58,6 +59,7 @@ CHOICES = {
     "plant.sensors.velocity": ("true", "fd"),
     "event.shape": ("pulse", "step", "ramp"),
     "obstacle.kind": ("cup", "wall", "soft"),
+    "fault.kind": ("nan", "stuck", "dropout", "spike", "delay"),
 }
 
 
@@ -80,6 +82,7 @@ class Scenario:
     calibration: dict = field(default_factory=dict)
     description: str = ""
     path: str = ""
+    faults: tuple = ()                 # [[fault]] sensor faults (sim.sensors.SensorFault fields)
 
     @property
     def steps(self) -> int:
@@ -170,9 +173,36 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
                   controller=data.get("controller", {}), detector=data.get("detector", {}),
                   reaction=data.get("reaction", {}), plant=plant, events=tuple(data.get("event", [])),
                   obstacles=tuple(data.get("obstacle", [])), calibration=data.get("calibration", {}),
-                  description=data.get("description", ""), path=str(path))
+                  description=data.get("description", ""), path=str(path),
+                  faults=_faults(path, data.get("fault", []), float(data["duration"])))
     _check_against_robot(sc)
     return sc
+
+
+def _faults(path, entries, duration) -> tuple:
+    """[[fault]] tables: kind (nan|stuck|dropout|spike|delay), joint (1-based), start s, duration s >= 0,
+    magnitude (spike: rad, |m| <= 2 pi; delay: s in [0, 1]); start within the run."""
+    out = []
+    for i, f in enumerate(entries, 1):
+        if not isinstance(f, dict):
+            raise ScenarioError(path, f"fault[{i}]", "must be a table")
+        _check(path, f"fault[{i}].", f, "fault")
+        for key in ("kind", "joint", "start"):
+            if key not in f:
+                raise ScenarioError(path, f"fault[{i}].{key}", "missing")
+        if f["joint"] < 1:
+            raise ScenarioError(path, f"fault[{i}].joint", f"is 1-based, got {f['joint']}")
+        if not 0 <= f["start"] < duration:
+            raise ScenarioError(path, f"fault[{i}].start", f"must be in [0, duration = {duration}) s, got {f['start']}")
+        if f.get("duration", 0.0) < 0:
+            raise ScenarioError(path, f"fault[{i}].duration", f"must be >= 0 s, got {f['duration']}")
+        m = f.get("magnitude", 0.0)
+        if f["kind"] == "spike" and abs(m) > 2 * math.pi:
+            raise ScenarioError(path, f"fault[{i}].magnitude", f"a spike is in rad, |m| <= 2 pi, got {m}")
+        if f["kind"] == "delay" and not 0 <= m <= 1.0:
+            raise ScenarioError(path, f"fault[{i}].magnitude", f"a delay is in s, in [0, 1], got {m}")
+        out.append(dict(f))
+    return tuple(out)
 
 
 def _check_against_robot(sc: Scenario):
@@ -188,6 +218,9 @@ def _check_against_robot(sc: Scenario):
     k = sc.detector.get("k")
     if isinstance(k, list) and len(k) != n:
         raise ScenarioError(sc.path, "detector.k", f"needs {n} entries for {spec.name}, got {len(k)}")
+    for i, f in enumerate(sc.faults, 1):
+        if f["joint"] > n:
+            raise ScenarioError(sc.path, f"fault[{i}].joint", f"must be in 1..{n}, got {f['joint']}")
     for i, ev in enumerate(sc.events, 1):
         if not 1 <= ev["link"] <= n:
             raise ScenarioError(sc.path, f"event[{i}].link", f"must be in 1..{n}, got {ev['link']}")

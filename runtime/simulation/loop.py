@@ -1,10 +1,10 @@
-"""The closed loop: PyBullet plant <-> controller + detector, one fused compiled call per control step.
+"""The closed loop: PyBullet plant <-> controller -> monitor -> reaction -> plant, and a recorder.
 
-Per step k (period dt): measure (q, qd) -> controller (tau_a, tau_d; eq. 3/16, 15) -> residual
-(eps = tau_a - tau_d, or the momentum observer's r) -> threshold rule -> reaction -> plant.step(tau_a).
-Anti-masking (`detector.antimasking`): adaptation is frozen while any residual is above the suspicion
-band k_suspect sigma (and for freeze_hold_ms after), and for good after a detection.
-The reaction ('stop') replaces the desired trajectory by a hold at the measured position.
+Per step k (period dt, stamp t_k = k dt): measure (q, qd) -> controller (tau_a, tau_d; eq. 3/16, 15) ->
+`Monitor.update` (the same streaming object a real arm or a replayed log uses: residual, threshold rule,
+reversal band, noise-model scaling, anti-masking, lagged reference, fault checks) -> reaction (stop: hold at
+the measured position; float: gravity compensation; on a fault: brake) -> plant.step(tau). The monitor's
+status.freeze (anti-masking) and a detection with a reaction freeze adaptation from the next step.
 """
 
 from __future__ import annotations
@@ -14,8 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from armguard.runtime.scenarios.build import build_controller, build_detector, build_plant, trajectory_for
-from armguard.runtime.control.detectors import reversal_band
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
+from armguard.runtime.scenarios.build import build_controller, build_plant, trajectory_for
+from armguard.runtime.simulation.reaction import BRAKE_S, Reaction
+from armguard.runtime.simulation.recorder import Recorder
 
 ARM_AFTER_S = 0.2   # s
 
@@ -39,6 +41,9 @@ class RunResult:
     obstacles: dict = field(default_factory=dict)
     wall_s: float = 0.0
     step_us: dict = field(default_factory=dict)
+    fault: dict | None = None      # {kind, joint (1-based), t_s} when the monitor declared a fault (then braked)
+    a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
+    monitor_options: MonitorOptions | None = None
 
     @property
     def delay_ms(self) -> float | None:
@@ -47,13 +52,29 @@ class RunResult:
         return (self.t_detect - self.t_contact) * 1e3
 
 
+def monitor_for(sc, model, ctrl, det_kind, calibration=None, record=True, record_momentum=False,
+                momentum_gain=None) -> Monitor:
+    """The Monitor of a simulated run: options from the scenario's [detector] table, the controller's live
+    estimate, its gains for the noise model."""
+    d = sc.detector
+    adaptive = ctrl.kind == "adaptive"
+    gain = d.get("observer_gain", 50.0)
+    if det_kind != "momentum" and momentum_gain is not None:
+        gain = momentum_gain
+    opts = MonitorOptions.from_detector_table(
+        d, sc.control_dt, det_kind, model.n, observer_gain=gain, also_momentum=record_momentum,
+        kd=ctrl.kd if adaptive else None, lam=ctrl.lam if adaptive else None, track_noise_gain=record)
+    return Monitor(model, calibration, opts, a_hat=ctrl.a_hat)
+
+
 def simulate(sc, model=None, calibration=None, controller=None, detector=None, a0=None, gui=False,
              progress=False, a_log_every: float = 0.05, stop_on_detect=None, record=True, snapshots=(),
              record_momentum=False, momentum_gain=None):
     """Run scenario `sc` and return a RunResult. controller/detector override the scenario's kinds.
 
     log["r"] is the residual the detector uses, log["eps"] always tau_a - tau_d; with record_momentum (or
-    the momentum detector) log["r_mom"] is De Luca's observer residual on the same run.
+    the momentum detector) log["r_mom"] is De Luca's observer residual on the same run. On a fault the arm
+    brakes for BRAKE_S and the run ends there (res.fault).
     """
     from armguard.runtime.model import load_model
     from armguard.sim.readback import true_base_params
@@ -64,135 +85,71 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     traj = trajectory_for(sc, spec, model=model)
     ctrl = build_controller(sc, model, traj, kind=controller, calibration=calibration, a0=a0)
     det_kind = detector or sc.detector.get("kind", "residual")
-    rule, observer = build_detector(sc, model, kind=det_kind, calibration=calibration)
-    # De Luca's observer runs on the identified model (the estimate at the start of the run) unless
-    # detector.momentum_model = "live": fed the adapting a_hat, it would be masked like eps (measured).
-    a_mom = None if sc.detector.get("momentum_model", "identified") == "live" else ctrl.a_hat.copy()
-    if observer is None and record_momentum:
-        from armguard.runtime.control.detectors import MomentumObserver
-
-        gain = momentum_gain if momentum_gain is not None else sc.detector.get("observer_gain", 50.0)
-        mom_only = MomentumObserver(model, gain, dt)
-    else:
-        mom_only = None
+    mon = monitor_for(sc, model, ctrl, det_kind, calibration, record, record_momentum, momentum_gain)
     plant = build_plant(sc, spec, gui=gui)
+    _add_faults(plant, sc)
     plant.reset(traj.q[0], traj.qd[0])
-    d = sc.detector
-    antimask = bool(d.get("antimasking", False))
-    hold_steps = int(round(d.get("freeze_hold_ms", 200.0) * 1e-3 / dt))
-    # the detector is armed after the start transient (sensor start-up, finite-difference velocity);
-    # calibration skips the same window (experiments.calibration_runs, skip = ARM_AFTER_S)
-    arm_step = int(round(d.get("arm_after_s", ARM_AFTER_S) / dt))
-    band_v = d.get("reversal_velocity", 0.05) if d.get("reversal_band", False) else None
-    held = _held_mask(traj.qd, 1e-3, int(round(0.25 / dt))) if band_v is not None else None
-    # lagged reference (anti-masking): r = tau_a - Y(q_d, qd_d, qdd_d) a_ref, where a_ref follows a_hat
-    # with time constant reference_lag_s and stops while the residual is suspicious or after detection,
-    # so torque the update law absorbs into a_hat (a slow push) stays visible in r.
-    lag = d.get("reference_lag_s")
-    a_ref = ctrl.a_hat.copy() if lag else None
-    id_fn = model.functions["inverse_dynamics"]
-    fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(n)])
-    has_cmd = hasattr(ctrl, "tau_cmd")
-    # noise model of eps: the finite-difference velocity noise enters as (K_D + Lambda H^(q)) qd_noise, so
-    # with detector.inertia_scaling the thresholds scale by that gain relative to its calibration mean
-    # (an unknown payload raises H^ and the residual's spread with it)
-    gain_every = 20
-    kd_l = ctrl._b[7].copy() if ctrl.kind == "adaptive" else np.zeros(n)
-    lam_l = ctrl._b[6].copy() if ctrl.kind == "adaptive" else np.zeros(n)
-    ng_cal = None
-    if d.get("inertia_scaling") and calibration is not None and calibration.noise_gain is not None:
-        ng_cal = np.asarray(calibration.noise_gain, float)
-    gain_log = np.zeros((N, n)) if record else None
-    ng = kd_l + lam_l
-    scale = None
-    reaction = sc.reaction.get("kind", "stop") if det_kind != "none" else "none"
-    react_delay = int(round(sc.reaction.get("delay_ms", 0.0) * 1e-3 / dt))
+    opt = mon.opt
+    held = held_mask(traj.t, traj.qd, 1e-3, 0.25) if opt.reversal_band else None
+    # the controller's own tau_d is the residual's reference (bit-identical eps); the lagged one is the monitor's
+    pass_ref = mon.a_ref is None
     tau_max = spec.limits()["tau_max"]
-    keys = ["q", "qd", "q_des", "tau_a", "tau_d", "r", "eps"] + (["r_mom"] if (observer or mom_only) else [])
-    L = {k: np.zeros((N, n)) for k in keys} if record else {}
-    adapt_log = np.zeros(N, dtype=bool)
-    alarm_log = np.zeros(N, dtype=bool)     # the rule's condition at each step (not latched)
+    react = Reaction(sc.reaction.get("kind", "stop") if det_kind != "none" else "none",
+                     sc.reaction.get("delay_ms", 0.0) * 1e-3, dt, n, tau_max)
+    rec = Recorder(N, n, record, momentum=det_kind == "momentum" or record_momentum, noise_gain=True)
+    adaptive = ctrl.kind == "adaptive"
+    has_cmd = hasattr(ctrl, "tau_cmd")
     a_every = max(1, int(round(a_log_every / dt)))
-    a_t, a_log = [], []
-    q_des, qd_des, qdd_des = traj.q, traj.qd, traj.qdd
-    hold = None
-    freeze_until = -1
-    t_detect = None
-    adapt = True
     snaps = {min(max(int(round(ts / dt)) - 1, 0), N - 1): path for ts, path in snapshots}
     bar = _progress(N, progress)
+    t_detect, fault, adapt, k_end = None, None, True, None
+    zeros = np.zeros(n)
     t0 = time.perf_counter()
     for k in range(N):
+        t = k * dt
         qm, qdm = plant.measure()
-        if hold is None:
-            qdes, qddes, qdddes = q_des[k], qd_des[k], qdd_des[k]
-        else:
-            qdes, qddes, qdddes = hold, np.zeros(n), np.zeros(n)
+        qdes, qddes, qdddes = react.desired(k, traj.q, traj.qd, traj.qdd)
         tau_a, tau_d, s = ctrl.step(qm, qdm, qdes, qddes, qdddes, adapt)
-        r_mom = None
-        if observer is not None:
-            r = r_mom = observer.update(qm, qdm, tau_a, ctrl.a_hat if a_mom is None else a_mom)
-        else:
-            r = ctrl.eps if a_ref is None else tau_a - id_fn(qdes, qddes, qdddes, a_ref)
-            if mom_only is not None:
-                r_mom = mom_only.update(qm, qdm, tau_a, ctrl.a_hat if a_mom is None else a_mom)
-        if k % gain_every == 0 and ctrl.kind == "adaptive" and (record or ng_cal is not None):
-            ng = kd_l + lam_l * np.diag(model.H(qm, ctrl.a_hat))
-            if ng_cal is not None:
-                scale = ng / ng_cal
-        if record and gain_log is not None:
-            gain_log[k] = ng
-        if det_kind != "none" and k >= arm_step:
-            was = rule.detected
-            band = None
-            if band_v is not None:
-                band = reversal_band(ctrl.a_hat[fc_idx], qddes, band_v, held[k] if hold is None else True)
-            rule.update(r, band, scale)
-            alarm_log[k] = rule.count.max() >= rule.persistence
-            if rule.detected and not was:
-                t_detect = (k + 1) * dt
-                if stop_on_detect:
-                    N = k + 1
-            if antimask and rule.suspicious:
-                freeze_until = k + hold_steps
-        if a_ref is not None and not (rule.suspicious or rule.detected):
-            a_ref += (dt / lag) * (ctrl.a_hat - a_ref)
-        frozen_after_detect = rule.detected and (antimask or reaction != "none")
-        adapt = not (frozen_after_detect or (antimask and k <= freeze_until))
-        if t_detect is not None and hold is None and reaction == "stop" and k >= round(t_detect / dt) - 1 + react_delay:
-            hold = qm.copy()
-        if t_detect is not None and reaction == "float" and k >= round(t_detect / dt) - 1 + react_delay:
-            cmd = np.clip(model.G(qm, ctrl.a_hat), -tau_max, tau_max)
-        elif has_cmd:
-            cmd = ctrl.tau_cmd                      # clipped to +-tau_max in the compiled step
-        else:
-            cmd = np.clip(tau_a, -tau_max, tau_max)
+        hk = None if held is None else (held[k] if react.hold is None else True)
+        st = mon.update(t, qm, qdm, tau_a, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
+        if st.fault is not None:
+            fault = st.fault
+            react.fault(k)
+            k_end = min(sc.steps, k + int(round(BRAKE_S / dt)))
+            break
+        rec.alarm[k] = st.active
+        if st.detected_now:
+            t_detect = (k + 1) * dt
+            react.detected(k)
+            if stop_on_detect:
+                N = k + 1
+        adapt = not (st.freeze or (st.alarm and react.kind != "none"))
+        react.after_monitor(k, qm)
+        cmd = react.command(k, qm, model, ctrl.a_hat)
+        if cmd is None:
+            cmd = ctrl.tau_cmd if has_cmd else np.clip(tau_a, -tau_max, tau_max)  # tau_cmd: clipped in C
         plant.step(cmd)
-        if record:
-            q, qd = plant.state()
-            L["q"][k], L["qd"][k], L["q_des"][k] = q, qd, qdes
-            L["tau_a"][k], L["tau_d"][k], L["r"][k], L["eps"][k] = cmd, tau_d, r, ctrl.eps
-            if r_mom is not None:
-                L["r_mom"][k] = r_mom
-            adapt_log[k] = adapt
+        ng = st.noise_gain if adaptive else zeros
+        rec.step(k, t, qm, qdm, tau_a, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng)
+        rec.adapt[k] = adapt
         if k in snaps:
             plant.render(snaps[k])
         if k % a_every == 0:
-            a_t.append(k * dt)
-            a_log.append(ctrl.a_hat.copy())
+            rec.estimate(k * dt, ctrl.a_hat)
         if bar is not None and k % 500 == 0:
             bar.update(500)
         if stop_on_detect and t_detect is not None and k + 1 >= N:
             break
+    steps_done = min(N, sc.steps)
+    if fault is not None:
+        for kb in range(k, k_end):
+            plant.brake()
+            rec.braking(kb, plant)
+        steps_done = k_end
     wall = time.perf_counter() - t0
     if bar is not None:
         bar.close()
-    steps_done = min(N, sc.steps)
-    log = {k: v[:steps_done] for k, v in L.items()}
-    log["adapt"] = adapt_log[:steps_done]
-    log["alarm"] = alarm_log[:steps_done]
-    if gain_log is not None:
-        log["noise_gain"] = gain_log[:steps_done]
+    log = rec.arrays(steps_done)
     truth = plant.log
     log["contact_force"] = np.asarray(truth.link_force)[:steps_done] if record else None
     log["tau_ext"] = np.asarray(truth.tau_ext)[:steps_done] if record else None
@@ -201,21 +158,32 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     res = RunResult(scenario=sc.name, robot=model.name, controller=ctrl.kind, detector=det_kind, dt=dt,
                     t=(np.arange(steps_done) + 1) * dt, log=log, detected=t_detect is not None,
                     t_detect=t_detect, t_contact=truth.first_contact_time(), a_hat=ctrl.a_hat.copy(),
-                    a_true=a_true, a_log_t=np.array(a_t), a_log=np.array(a_log), obstacles=obstacles,
-                    wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6})
+                    a_true=a_true, a_log_t=np.array(rec.a_t), a_log=np.array(rec.a_log), obstacles=obstacles,
+                    wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
+                    a_monitor=mon._a_obs.copy(), monitor_options=opt)
     plant.close()
     return res
 
 
-def _held_mask(qd_des, v_still, half_window):
-    """(N, n) bool: joint i is held still, i.e. |qd_d,i| < v_still everywhere within +-half_window steps.
+def _add_faults(plant, sc) -> None:
+    """The scenario's [[fault]] entries (sensor faults) into the plant's sensors."""
+    from armguard.sim.sensors import SensorFault
 
-    Computed from the known desired trajectory; the reversal band is off there (nothing slips)."""
+    for f in getattr(sc, "faults", ()):
+        plant.sensors.add_fault(SensorFault(kind=f["kind"], joint=int(f["joint"]), start=float(f["start"]),
+                                            duration=float(f.get("duration", 0.0)),
+                                            magnitude=float(f.get("magnitude", 0.0))))
+
+
+def held_mask(t, qd_des, v_still, half_window_s):
+    """(N, n) bool: joint i is held still, i.e. |qd_d,i| < v_still everywhere within +-half_window_s of t_k.
+
+    Computed from the known desired trajectory (stamps t (N,) s, any spacing); the reversal band is off there."""
+    t = np.asarray(t, float)
     fast = (np.abs(qd_des) >= v_still).astype(np.int64)
     c = np.vstack([np.zeros((1, fast.shape[1]), np.int64), np.cumsum(fast, axis=0)])
-    N = fast.shape[0]
-    lo = np.clip(np.arange(N) - half_window, 0, N)
-    hi = np.clip(np.arange(N) + half_window + 1, 0, N)
+    lo = np.searchsorted(t, t - half_window_s - 1e-9, side="left")
+    hi = np.searchsorted(t, t + half_window_s + 1e-9, side="right")
     return (c[hi] - c[lo]) == 0
 
 

@@ -1,0 +1,352 @@
+"""The streaming collision monitor: one object the simulator, a replayed log and a user's 1 kHz loop all call.
+
+    mon = Monitor(model, calibration, MonitorOptions(detector="momentum"))
+    for each sample:  st = mon.update(t, q, qd, tau[, q_des, qd_des, qdd_des])
+        st.alarm (latched collision), st.active (the rule's condition now), st.joints (which joints
+        triggered), st.residual (n,) N m, st.threshold (n,) N m about mu, st.fault (None or
+        {"kind", "joint", "t_s"}), st.freeze (tell an adaptive controller to stop adapting).
+
+Residuals (options.detector):
+  "residual"  the paper's eps = tau_a - tau_d (eq. 10-11), tau_d = H^(q_d) qdd_d + C^(q_d, qd_d) qd_d + G^(q_d)
+              (eq. 15) on the estimate; needs the desired trajectory. A caller that already has the
+              controller's tau_d passes it as `tau_ref` (the sim does; bit-identical to the controller).
+              With reference_lag_s the reference uses a lagged estimate a_ref (anti-masking).
+  "momentum"  De Luca's generalized-momentum observer on the estimate (DESIGN sec. 1), dt from the stamps.
+  "id"        inverse-dynamics residual tau_f - Y(q, qd_f, qdd_f) a^, with qd_f, qdd_f (and tau_f, for the
+              same lag) from a critically damped second-order state-variable filter of bandwidth id_bandwidth.
+  "none"      eps is computed (when a desired trajectory is given), the rule is off; faults still checked.
+
+Threshold rule (eq. 13-14 + persistence, `detectors.ThresholdRule`): |r_i - mu_i| > k_i sigma_i s_i + b_i for
+persistence_s of consecutive samples, where s_i is the noise-model scaling (inertia_scaling: (K_D + Lambda
+H^_ii(q)) / its calibration mean) and b_i the reversal band (2 Fc^_i exp(-(qd_d,i / v_w)^2)). Time is taken
+from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
+
+Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
+estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
+a position reading that has not changed for stuck_s while the joint is commanded to move
+(|qd_d| > stuck_velocity); a tracking error |q - q_d| > tracking_max; q inconsistent with the integral of qd
+(leaky integral of dq - qd dt beyond consistency_max, i.e. a jump). A fault latches: status.fault =
+{"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).
+
+Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule, reversal_band
+
+TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
+
+
+@dataclass
+class MonitorOptions:
+    """Options of a Monitor; vectors are (n,) or scalars broadcast over the joints."""
+
+    detector: str = "momentum"            # residual | momentum | id | none
+    k: object = 3.0                       # threshold multiples of sigma (paper: 4, 3, 3)
+    persistence_s: float = 5e-3           # s the condition must hold
+    arm_after_s: float = 0.2              # s after the first sample before the rule is armed
+    k_suspect: float | None = None        # suspicion band (anti-masking, lagged reference)
+    suspect_s: float | None = None        # s the suspicion band must hold (default persistence_s)
+    antimasking: bool = False             # status.freeze while suspicious (+ freeze_hold_s) and after detection
+    freeze_hold_s: float = 0.2
+    reversal_band: bool = False
+    reversal_velocity: float = 0.05       # rad/s, v_w of the band
+    held_window_s: float = 0.5            # causal "held still" window when the caller gives no `held`
+    reference_lag_s: float | None = None  # lagged reference a_ref (residual detector)
+    inertia_scaling: bool = False         # needs kd, lam and calibration.noise_gain
+    kd: object = None                     # controller K_D (n,), N m s/rad (noise model)
+    lam: object = None                    # controller Lambda (n,), 1/s (noise model)
+    gain_every: int = 20                  # samples between noise-gain updates (H^ costs a call)
+    track_noise_gain: bool = False        # compute the noise gain even without scaling (for logs)
+    observer_gain: object = 50.0          # K_O, 1/s
+    observer_model: str = "identified"    # identified: the estimate at construction; live: the live estimate
+    also_momentum: bool = False           # run the momentum observer alongside (status.r_mom)
+    id_bandwidth: float = 60.0            # rad/s, state-variable filter of the "id" residual
+    dt0: float = 1e-3                     # s, the step assumed before the first sample
+    check_faults: bool = True
+    q_margin: float = 0.1                 # rad beyond the position limits
+    qd_factor: float = 1.5                # x qd_max
+    tracking_max: float = 0.5             # rad, |q - q_d| (only with a desired trajectory)
+    stuck_s: float = 0.1                  # s of a bit-identical reading while commanded to move
+    stuck_velocity: float = 0.05          # rad/s of |qd_d| that counts as commanded motion
+    consistency_max: float = 0.03         # rad, leaky integral of (dq - qd dt)
+    consistency_tau_s: float = 0.2        # s, its leak time constant
+    extra: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_detector_table(cls, d: dict, dt: float, kind: str, n: int, **over) -> "MonitorOptions":
+        """Options from a scenario's [detector] table, with the loop's step-count rounding at period dt."""
+        from armguard.runtime.scenarios.build import paper_k
+
+        pers = max(1, int(round(d.get("persistence_ms", 5.0) * 1e-3 / dt)))
+        lag = d.get("reference_lag_s")
+        suspect = d.get("k_suspect", 2.0) if (d.get("antimasking") or lag) else None
+        sp = max(int(round(d.get("suspect_ms", d.get("persistence_ms", 5.0)) * 1e-3 / dt)), 1)
+        k = d.get("k")
+        opts = cls(detector=kind, k=paper_k(n) if k is None else k, persistence_s=pers * dt,
+                   arm_after_s=int(round(d.get("arm_after_s", 0.2) / dt)) * dt, k_suspect=suspect,
+                   suspect_s=sp * dt, antimasking=bool(d.get("antimasking", False)),
+                   freeze_hold_s=int(round(d.get("freeze_hold_ms", 200.0) * 1e-3 / dt)) * dt,
+                   reversal_band=bool(d.get("reversal_band", False)),
+                   reversal_velocity=d.get("reversal_velocity", 0.05), reference_lag_s=lag,
+                   inertia_scaling=bool(d.get("inertia_scaling", False)),
+                   observer_gain=d.get("observer_gain", 50.0),
+                   observer_model=d.get("momentum_model", "identified"), dt0=dt)
+        for key, val in over.items():
+            setattr(opts, key, val)
+        return opts
+
+
+class Status:
+    """What one update returns (the same object every call; arrays are the monitor's buffers)."""
+
+    __slots__ = ("t", "alarm", "active", "detected_now", "t_detect", "joints", "residual", "threshold",
+                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed")
+
+    def __init__(self, n):
+        self.t = 0.0
+        self.alarm = False                 # latched: a collision was declared at or before this sample
+        self.active = False                # the persistence condition holds at this sample (not latched)
+        self.detected_now = False          # this sample declared the collision
+        self.t_detect = None               # stamp of the detecting sample, s
+        self.joints = np.zeros(n, bool)    # joints over threshold at detection (then latched)
+        self.residual = np.zeros(n)        # N m
+        self.threshold = np.zeros(n)       # N m about mu (k sigma scale + band)
+        self.fault = None                  # None or {"kind", "joint" (1-based or None), "t_s"}
+        self.freeze = False                # adaptation should be frozen for the next step
+        self.suspicious = False
+        self.r_mom = None                  # momentum residual alongside (also_momentum)
+        self.noise_gain = None             # K_D + Lambda diag H^(q), N m s/rad (when tracked)
+        self.armed = False
+
+    def as_dict(self) -> dict:
+        return {"t": self.t, "alarm": self.alarm, "active": self.active, "t_detect": self.t_detect,
+                "joints": (np.flatnonzero(self.joints) + 1).tolist(), "residual": self.residual.tolist(),
+                "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze}
+
+
+class Monitor:
+    """Streaming collision detector and fault monitor on a compiled Model; see the module docstring.
+
+    model: armguard Model. calibration: a Calibration (mu, sigma, a_hat, noise_gain) or None (mu = 0,
+    sigma = 1: thresholds in N m). a_hat: the estimate (p_b,); pass the adaptive controller's live array
+    to follow it (it is read, never written), else calibration.a_hat, else the nominal spec's base parameters.
+    """
+
+    def __init__(self, model, calibration=None, options: MonitorOptions | None = None, a_hat=None):
+        self.model = model
+        self.opt = o = options or MonitorOptions()
+        n = self.n = model.n
+        if o.detector not in ("residual", "momentum", "id", "none"):
+            raise ValueError(f"detector must be residual, momentum, id or none, got {o.detector!r}")
+        if a_hat is None:
+            a_hat = (np.array(calibration.a_hat, float) if calibration is not None and calibration.a_hat is not None
+                     else model.true_base_params.copy())
+        a_hat = np.asarray(a_hat, float)
+        if a_hat.shape != (model.p_b,):
+            raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
+        self.a_hat = a_hat                              # live reference when the caller mutates it
+        mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
+        pers = 1 if o.persistence_s <= 0 else 10 ** 9  # time-based persistence (counts unused)
+        self.rule = ThresholdRule(mu, sigma, o.k, pers, k_suspect=o.k_suspect,
+                                  persistence_s=o.persistence_s,
+                                  suspect_s=o.persistence_s if o.suspect_s is None else o.suspect_s)
+        self.detect = o.detector != "none"
+        self._id = model.functions["inverse_dynamics"]
+        a_obs = self.a_hat if o.observer_model == "live" else self.a_hat.copy()
+        self._a_obs = a_obs
+        self.observer = MomentumObserver(model, o.observer_gain, o.dt0) if o.detector == "momentum" else None
+        self.observer_alongside = (MomentumObserver(model, o.observer_gain, o.dt0)
+                                   if o.also_momentum and o.detector != "momentum" else None)
+        self.a_ref = self.a_hat.copy() if (o.reference_lag_s and o.detector in ("residual", "none")) else None
+        self._fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(n)])
+        self._kd = None if o.kd is None else np.broadcast_to(np.asarray(o.kd, float), (n,)).copy()
+        self._lam = None if o.lam is None else np.broadcast_to(np.asarray(o.lam, float), (n,)).copy()
+        self._ng_cal = None
+        if o.inertia_scaling and calibration is not None and calibration.noise_gain is not None:
+            self._ng_cal = np.asarray(calibration.noise_gain, float)
+        self._track_ng = self._kd is not None and self._lam is not None and (self._ng_cal is not None
+                                                                               or o.track_noise_gain)
+        lim = model.spec.limits()
+        self._q_lo = np.asarray(lim["q_min"], float) - o.q_margin
+        self._q_hi = np.asarray(lim["q_max"], float) + o.q_margin
+        self._qd_max = o.qd_factor * np.asarray(lim["qd_max"], float)
+        self.status = Status(n)
+        self._r = self.status.residual
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Forget the history (observer, filters, rule, alarm, fault); keep calibration and options."""
+        n, st = self.n, self.status
+        self.rule.reset()
+        for obs in (self.observer, self.observer_alongside):
+            if obs is not None:
+                obs.reset()
+        self._t_prev = None
+        self._t0 = None
+        self._freeze_until = -math.inf
+        self._scale = None
+        self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
+        self._samples = 0
+        self._svf = None
+        self._q_prev = None
+        self._qd_prev = None
+        self._cons = np.zeros(n)
+        self._changed_at = np.zeros(n)
+        self._fast_until = np.full(n, -math.inf)
+        st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = False
+        st.t_detect, st.fault = None, None
+        st.joints[:] = False
+        st.residual[:] = 0.0
+        st.threshold[:] = self.rule.thr
+
+    # ------------------------------------------------------------------ the hot path
+    def update(self, t, q, qd, tau, q_des=None, qd_des=None, qdd_des=None, tau_ref=None, held=None) -> Status:
+        """One sample at stamp t (s): measured q (n,) rad, qd (n,) rad/s (None: backward difference),
+        torque tau (n,) N m (commanded or measured joint torque), optional desired q_d, qd_d, qdd_d (n,).
+        tau_ref: the reference torque tau_d of the residual detector if the caller has it. held: (n,) bool
+        joints held still (reversal band off there); default: |qd_d| small over the last held_window_s."""
+        st, o = self.status, self.opt
+        st.t = t
+        st.detected_now = False
+        if st.fault is not None:
+            return st
+        t_prev = self._t_prev
+        dt = o.dt0 if t_prev is None else t - t_prev
+        if qd is None:
+            qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
+        if o.check_faults and self._check(t, dt, q, qd, tau, q_des, qd_des):
+            return st
+        self._t_prev = t
+        if self._q_prev is None:
+            self._q_prev, self._qd_prev = np.array(q, float), np.array(qd, float)
+        else:
+            self._q_prev[:] = q
+            self._qd_prev[:] = qd
+        if self._t0 is None:
+            self._t0 = t
+        kind = o.detector
+        r = self._r
+        if kind == "momentum":
+            r[:] = self.observer.update(q, qd, tau, self._a_obs, dt)
+        elif kind == "id":
+            r[:] = self._id_residual(q, qd, tau, dt)
+        elif q_des is not None:                       # residual (or none: eps for the record)
+            if self.a_ref is not None:
+                np.subtract(tau, self._id(q_des, qd_des, qdd_des, self.a_ref), out=r)
+            elif tau_ref is not None:
+                np.subtract(tau, tau_ref, out=r)
+            else:
+                np.subtract(tau, self._id(q_des, qd_des, qdd_des, self.a_hat), out=r)
+        if self.observer_alongside is not None:
+            st.r_mom = self.observer_alongside.update(q, qd, tau, self._a_obs, dt)
+        elif kind == "momentum":
+            st.r_mom = r
+        if self._track_ng and self._samples % o.gain_every == 0:
+            self._ng = self._kd + self._lam * np.diag(self.model.H(q, self.a_hat))
+            if self._ng_cal is not None:
+                self._scale = self._ng / self._ng_cal
+        st.noise_gain = self._ng
+        self._samples += 1
+        if o.check_faults and not math.isfinite(r.sum()):
+            return self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
+        rule = self.rule
+        if self.detect and t - self._t0 >= o.arm_after_s - TOL:
+            st.armed = True
+            band = None
+            if o.reversal_band:
+                qdd = np.zeros(self.n) if qd_des is None else qd_des
+                if held is None:
+                    held = self._held(t, qdd)
+                band = reversal_band(self.a_hat[self._fc_idx], qdd, o.reversal_velocity, held)
+            was = rule.detected
+            rule.update(r, band, self._scale, dt)
+            st.active = rule.active
+            st.threshold[:] = rule._last_thr
+            if rule.detected and not was:
+                st.alarm, st.detected_now, st.t_detect = True, True, t
+                st.joints[:] = rule.active_joints
+            if o.antimasking and rule.suspicious:
+                self._freeze_until = t + o.freeze_hold_s
+        st.suspicious = rule.suspicious
+        if self.a_ref is not None and not (rule.suspicious or rule.detected):
+            self.a_ref += (dt / o.reference_lag_s) * (self.a_hat - self.a_ref)
+        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
+        return st
+
+    # ------------------------------------------------------------------ pieces
+    def _held(self, t, qd_des):
+        """Causal: joint i held still when |qd_d,i| < 1e-3 rad/s for the last held_window_s."""
+        fast = np.abs(qd_des) >= 1e-3
+        self._fast_until[fast] = t
+        return t - self._fast_until >= self.opt.held_window_s - TOL
+
+    def _id_residual(self, q, qd, tau, dt):
+        """tau_f - Y(q, qd_f, qdd_f) a^ with a critically damped 2nd-order state-variable filter (bandwidth w):
+        x'' = w^2 (u - x) - 2 w x' on u = qd and on u = tau (same lag); semi-implicit Euler with the stamps' dt."""
+        w = self.opt.id_bandwidth
+        if self._svf is None:
+            self._svf = [np.array(qd, float), np.zeros(self.n), np.array(tau, float), np.zeros(self.n)]
+        v, a, tf, tfd = self._svf
+        a += dt * (w * w * (qd - v) - 2.0 * w * a)
+        v += dt * a
+        tfd += dt * (w * w * (tau - tf) - 2.0 * w * tfd)
+        tf += dt * tfd
+        return tf - self._id(q, v, a, self.a_hat)
+
+    def _check(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
+        """Fault checks; True (and status.fault set) on a fault. Finite checks by one sum each (NaN/inf
+        propagate through a sum), the joint is located only when one fails."""
+        o = self.opt
+        if not dt > 0.0:
+            return self._fault("timestamp", None, t) is not None
+        for name, x in (("q", q), ("qd", qd), ("tau", tau)):
+            if not math.isfinite(x.sum()):
+                return self._fault(f"nonfinite_{name}", int(np.flatnonzero(~np.isfinite(x))[0]), t) is not None
+        if not math.isfinite(self.a_hat.sum()):
+            return self._fault("nonfinite_estimate", None, t) is not None
+        if q_des is not None:
+            s = q_des.sum() + qd_des.sum()
+            if not math.isfinite(s):
+                bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
+                return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
+        if (q < self._q_lo).any() or (q > self._q_hi).any():
+            j = int(np.flatnonzero((q < self._q_lo) | (q > self._q_hi))[0])
+            return self._fault("position_limit", j, t) is not None
+        if (np.abs(qd) > self._qd_max).any():
+            return self._fault("velocity_limit", int(np.flatnonzero(np.abs(qd) > self._qd_max)[0]), t) is not None
+        qp = self._q_prev
+        if qp is not None:
+            # q against the integral of qd (a jump or a position reading that disagrees with the velocity)
+            c = self._cons
+            c *= math.exp(-dt / o.consistency_tau_s)
+            c += (q - qp) - 0.5 * (qd + self._qd_prev) * dt
+            if (np.abs(c) > o.consistency_max).any():
+                return self._fault("consistency", int(np.argmax(np.abs(c))), t) is not None
+            if q_des is not None:
+                # a reading frozen bit for bit while the joint is commanded to move: a stuck encoder
+                changed = self._changed_at
+                changed[q != qp] = t
+                stuck = (t - changed >= o.stuck_s - TOL) & (np.abs(qd_des) > o.stuck_velocity)
+                if stuck.any():
+                    return self._fault("stuck", int(np.flatnonzero(stuck)[0]), t) is not None
+                err = np.abs(q - q_des)
+                if (err > o.tracking_max).any():
+                    return self._fault("tracking", int(np.argmax(err)), t) is not None
+        else:
+            self._changed_at[:] = t
+        return False
+
+    def _fault(self, kind, joint, t):
+        st = self.status
+        st.fault = {"kind": kind, "joint": None if joint is None else joint + 1, "t_s": float(t)}
+        st.freeze = True
+        return st.fault
+

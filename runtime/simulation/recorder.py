@@ -1,0 +1,66 @@
+"""Preallocated per-step record of a simulated run (N steps, n joints); trimmed to the steps done.
+
+Arrays (N, n) unless noted: q, qd (true state after the step), q_des (the desired state given to the
+controller), tau_a (the command sent to the plant), tau_d, r (the detector's residual), eps (tau_a - tau_d),
+r_mom (momentum observer, when run), noise_gain; and for the log format (runtime.logs.io): the monitor's
+inputs t_meas (N,), q_meas, qd_meas, tau_mon (the torque the monitor saw), qd_des, qdd_des.
+adapt, alarm (N,) bool. Units: rad, rad/s, N m, s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+VECTORS = ("q", "qd", "q_des", "tau_a", "tau_d", "r", "eps")
+MONITOR = ("q_meas", "qd_meas", "tau_mon", "qd_des", "qdd_des")
+
+
+class Recorder:
+    def __init__(self, N: int, n: int, record: bool, momentum: bool, noise_gain: bool):
+        self.record, self.N = record, N
+        keys = VECTORS + MONITOR + (("r_mom",) if momentum else ()) if record else ()
+        self.v = {k: np.zeros((N, n)) for k in keys}
+        self.noise_gain = np.zeros((N, n)) if (record and noise_gain) else None
+        self.t_meas = np.zeros(N) if record else None
+        self.adapt = np.zeros(N, dtype=bool)
+        self.alarm = np.zeros(N, dtype=bool)
+        self.a_t, self.a_log = [], []
+
+    def step(self, k, t, qm, qdm, tau_mon, qdes, qddes, qdddes, plant, cmd, tau_d, r, eps, r_mom, ng):
+        if not self.record:
+            return
+        v = self.v
+        q, qd = plant.state()
+        v["q"][k], v["qd"][k], v["q_des"][k] = q, qd, qdes
+        v["tau_a"][k], v["tau_d"][k], v["r"][k], v["eps"][k] = cmd, tau_d, r, eps
+        v["q_meas"][k], v["qd_meas"][k], v["tau_mon"][k] = qm, qdm, tau_mon
+        v["qd_des"][k], v["qdd_des"][k] = qddes, qdddes
+        self.t_meas[k] = t
+        if r_mom is not None and "r_mom" in v:
+            v["r_mom"][k] = r_mom
+        if self.noise_gain is not None and ng is not None:
+            self.noise_gain[k] = ng
+
+    def braking(self, k, plant):
+        """A braking step: the true state only (no controller, no monitor)."""
+        if not self.record:
+            return
+        q, qd = plant.state()
+        self.v["q"][k], self.v["qd"][k] = q, qd
+        for key in ("q_des", "q_meas"):
+            self.v[key][k] = q
+        self.t_meas[k] = np.nan
+
+    def estimate(self, t, a_hat):
+        self.a_t.append(t)
+        self.a_log.append(a_hat.copy())
+
+    def arrays(self, steps: int) -> dict:
+        log = {k: a[:steps] for k, a in self.v.items()}
+        log["adapt"] = self.adapt[:steps]
+        log["alarm"] = self.alarm[:steps]
+        if self.noise_gain is not None:
+            log["noise_gain"] = self.noise_gain[:steps]
+        if self.t_meas is not None:
+            log["t_meas"] = self.t_meas[:steps]
+        return log

@@ -23,8 +23,8 @@ from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, s
 
 Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
 estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
-a position reading that has not changed for stuck_s while the joint is commanded to move
-(|qd_d| > stuck_velocity); a tracking error |q - q_d| > tracking_max; q inconsistent with the integral of qd
+a position reading that has not changed (bit for bit) for stuck_s while the desired position moved by
+more than stuck_travel since it last changed; a tracking error |q - q_d| > tracking_max (when set); q inconsistent with the integral of qd
 (leaky integral of dq - qd dt beyond consistency_max, i.e. a jump). A fault latches: status.fault =
 {"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).
 
@@ -72,9 +72,11 @@ class MonitorOptions:
     check_faults: bool = True
     q_margin: float = 0.1                 # rad beyond the position limits
     qd_factor: float = 1.5                # x qd_max
-    tracking_max: float = 0.5             # rad, |q - q_d| (only with a desired trajectory)
-    stuck_s: float = 0.1                  # s of a bit-identical reading while commanded to move
-    stuck_velocity: float = 0.05          # rad/s of |qd_d| that counts as commanded motion
+    tracking_max: float | None = None     # rad, |q - q_d| bound (off by default: PD+FF under a 1 kg payload
+                                          # the model lacks tracks 0.5 rad off, measured)
+    stuck_s: float = 0.1                  # s of a bit-identical reading ...
+    stuck_travel: float = 0.25            # rad ... while the desired position moved this far (stiction holds
+                                          # a joint still for tens of ms at reversals, far less far)
     consistency_max: float = 0.03         # rad, leaky integral of (dq - qd dt)
     consistency_tau_s: float = 0.2        # s, its leak time constant
     extra: dict = field(default_factory=dict)
@@ -200,6 +202,7 @@ class Monitor:
         self._qd_prev = None
         self._cons = np.zeros(n)
         self._changed_at = np.zeros(n)
+        self._qdes_at_change = np.zeros(n)
         self._fast_until = np.full(n, -math.inf)
         st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = False
         st.t_detect, st.fault = None, None
@@ -332,16 +335,20 @@ class Monitor:
                 return self._fault("consistency", int(np.argmax(np.abs(c))), t) is not None
             if q_des is not None:
                 # a reading frozen bit for bit while the joint is commanded to move: a stuck encoder
-                changed = self._changed_at
-                changed[q != qp] = t
-                stuck = (t - changed >= o.stuck_s - TOL) & (np.abs(qd_des) > o.stuck_velocity)
+                moved = q != qp
+                self._changed_at[moved] = t
+                self._qdes_at_change[moved] = q_des[moved]
+                stuck = ((t - self._changed_at >= o.stuck_s - TOL)
+                         & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
                 if stuck.any():
                     return self._fault("stuck", int(np.flatnonzero(stuck)[0]), t) is not None
-                err = np.abs(q - q_des)
-                if (err > o.tracking_max).any():
+                err = None if o.tracking_max is None else np.abs(q - q_des)
+                if err is not None and (err > o.tracking_max).any():
                     return self._fault("tracking", int(np.argmax(err)), t) is not None
         else:
             self._changed_at[:] = t
+            if q_des is not None:
+                self._qdes_at_change[:] = q_des
         return False
 
     def _fault(self, kind, joint, t):

@@ -25,7 +25,7 @@ def run_summary(res, model, calibration=None) -> dict:
            "obstacles": res.obstacles, "param_relative_error": rel, "wall_s": res.wall_s,
            "us_per_step": res.step_us.get("total"),
            "base_param_names": model.base_param_names, "a_hat": res.a_hat.tolist(),
-           "a_true_readback": res.a_true.tolist()}
+           "a_true_readback": res.a_true.tolist(), "fault": getattr(res, "fault", None)}
     if eps is not None and len(eps):
         out["residual_mean_Nm"] = eps.mean(axis=0).tolist()
         out["residual_sigma_Nm"] = eps.std(axis=0, ddof=1).tolist()
@@ -40,6 +40,12 @@ def write_run(res, model, out: Path, csv=False, calibration=None, plots=True):
     write_json(out / "summary.json", summary)
     arrays = {k: v for k, v in res.log.items() if v is not None}
     _save_npz(out / "log.npz", t=res.t, a_log_t=res.a_log_t, a_log=res.a_log, a_true=res.a_true, **arrays)
+    if "t_meas" in res.log:   # the monitor's inputs in the robot-log format (armguard replay / identify)
+        from armguard.runtime.logs.io import run_log, write_log
+
+        write_log(out / "armlog.npz", run_log(res))
+        if csv:
+            write_log(out / "armlog.csv", run_log(res))
     if csv:
         cols = ["t"] + [f"{k}{i + 1}" for k in ("q", "qd", "q_des", "tau_a", "tau_d", "r") for i in range(model.n)]
         data = np.column_stack([res.t] + [res.log[k] for k in ("q", "qd", "q_des", "tau_a", "tau_d", "r")])
@@ -78,6 +84,10 @@ def _cmd_run(args) -> int:
     print(f"{sc.name} on {model.name}: {res.controller} + {res.detector}, {s['duration_s']:.2f} s simulated in "
           f"{res.wall_s:.2f} s; detected={res.detected} delay_ms={res.delay_ms}; "
           f"param error {s['param_relative_error']:.3%}; obstacles {res.obstacles} -> {out}")
+    if res.fault is not None:
+        print(f"armguard: fault: {res.fault['kind']} on joint {res.fault['joint']} at {res.fault['t_s']:.3f} s; "
+              "braked", flush=True)
+        return 4
     return 0
 
 
@@ -142,3 +152,6 @@ def add_run_commands(sub) -> None:
     p.add_argument("--out", default="runs/demo")
     p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
     p.set_defaults(func=_cmd_demo)
+    from armguard.runtime.logs.cli import add_log_commands
+
+    add_log_commands(sub)

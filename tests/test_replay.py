@@ -1,0 +1,139 @@
+"""Issue 11: a replayed log runs the same monitor as the loop; injected contacts; irregular stamps."""
+
+import numpy as np
+import pytest
+
+from armguard.cli import main
+from armguard.runtime.control.calibration import calibrate
+from armguard.runtime.control.monitor import MonitorOptions
+from armguard.runtime.logs.inject import Injection, contact_torque, inject, parse_injection
+from armguard.runtime.logs.io import RobotLog, degrade, read_log, run_log, write_log
+from armguard.runtime.logs.replay import replay, run_monitor
+from armguard.runtime.model import load_model
+from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
+
+
+@pytest.fixture(scope="module")
+def arm3():
+    return load_model("arm3")
+
+
+def _scenario(detector, **over):
+    sc = load_scenario("cup").replace(
+        duration=2.0, obstacles=(), seed=4,
+        trajectory={"kind": "fourier", "period": 4.0, "amplitude": 0.4, "candidates": 1},
+        controller={"initial": "true"},
+        detector={"kind": detector, "reversal_band": False, "inertia_scaling": False, **over},
+        events=({"shape": "step", "link": 3, "magnitude": 15.0, "direction": [0, 0, -1], "point": [-0.1, 0, 0],
+                 "start": 1.2, "duration": 0.5},))
+    return sc
+
+
+def _cal(model, detector):
+    r = np.random.default_rng(0).standard_normal((500, model.n)) * 0.3
+    return calibrate(r, model.name, detector, None, model.base_param_names, 0.2)
+
+
+@pytest.mark.parametrize("detector", ["momentum", "residual"])
+def test_replay_of_simulated_log_equals_in_loop_detector(arm3, detector, tmp_path):
+    sc = _scenario(detector)
+    cal = _cal(arm3, detector)
+    res = simulate(sc, model=arm3, calibration=cal)
+    assert res.detected and res.fault is None
+    path = write_log(tmp_path / "run.npz", run_log(res))          # through the file format
+    log = read_log(path, n=arm3.n)
+    R, T, A, mon, _ = run_monitor(log, arm3, res.monitor_options, cal, a_hat=res.a_monitor)
+    k = len(R)
+    assert k == len(res.t)
+    assert np.array_equal(R, res.log["r"][:k])                    # bit for bit
+    assert np.array_equal(A, res.log["alarm"][:k])
+    assert mon.status.t_detect + res.dt == pytest.approx(res.t_detect, abs=1e-12)
+
+
+def test_injected_contact_detected_with_the_expected_delay(arm3):
+    """Momentum observer (first order, K_O = 50 1/s) on a contact-free simulated log; a 30 N step at link 3.
+    Expected delay: the first joint whose r_i = tau_ext,i (1 - exp(-K t)) leaves mu_i +- k_i sigma_i, plus
+    the persistence (3 ms)."""
+    sc = _scenario("none").replace(events=(), duration=3.0)
+    res = simulate(sc, model=arm3)
+    log = run_log(res)
+    inj = Injection(link=3, force=30.0, start=2.0, duration=0.3, direction="z")
+    opts = MonitorOptions(detector="momentum", k=[4.0, 3.0, 3.0], persistence_s=3e-3, observer_gain=50.0)
+    out = replay(log, arm3, opts, a_hat=res.a_monitor, calibrate_until=1.5, injections=[inj])
+    s = out.summary
+    assert s["false_alarms"] == 0
+    (hit,) = s["injections"]
+    assert hit["detected"]
+    k0 = np.searchsorted(log.t, 2.0)
+    step = contact_torque(arm3.spec, log.q[k0], 3, [0, 0, 30.0])
+    mu, thr = np.array(out.calibration.mu), np.array(out.calibration.sigma) * np.array([4.0, 3.0, 3.0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(np.abs(step) > thr, (thr + np.sign(step) * mu) / np.abs(step), np.nan)
+        expect = np.nanmin(-np.log(1 - frac) / 50.0) * 1e3 + 3.0
+    assert hit["delay_ms"] == pytest.approx(expect, abs=3.0)
+
+
+def test_irregular_stamps_and_gaps(arm3):
+    """Gaps up to 9 ms and 20 us jitter: dt is taken from the stamps, so the momentum observer's integral
+    stays right (a fixed dt would accumulate the missing time as a torque error) and nothing fires."""
+    sc = _scenario("none").replace(events=(), duration=3.0)
+    res = simulate(sc, model=arm3)
+    log = degrade(run_log(res), seed=1, gaps_per_s=20.0)
+    dts = np.diff(log.t)
+    assert np.median(dts) == pytest.approx(1e-3, abs=1e-5) and dts.max() > 5e-3
+    opts = MonitorOptions(detector="momentum", k=[4.0, 3.0, 3.0], persistence_s=3e-3, dt0=1e-3)
+    out = replay(log, arm3, opts, a_hat=res.a_monitor, calibrate_until=1.0)
+    assert out.fault is None and out.summary["false_alarms"] == 0
+    # the same log with the stamps replaced by a fixed 1 ms grid: the observer drifts (what dt-from-t avoids)
+    fixed = RobotLog(t=log.t[0] + np.arange(len(log.t)) * 1e-3, q=log.q, qd=log.qd, tau=log.tau)
+    R_fixed, _, _, mon_fixed, _ = run_monitor(fixed, arm3, opts, None, a_hat=res.a_monitor)
+    R_true, _, _, mon_true, _ = run_monitor(log, arm3, opts, None, a_hat=res.a_monitor)
+    assert mon_true.status.fault is None and len(R_true) == len(log.t)
+    # q no longer agrees with the integral of qd: the consistency check stops it (or the residual grows)
+    n = len(R_fixed)
+    assert (mon_fixed.status.fault is not None and mon_fixed.status.fault["kind"] == "consistency") or (
+        np.sqrt((R_fixed ** 2).mean()) > 2 * np.sqrt((R_true[:n] ** 2).mean()))
+
+
+def test_inject_is_jacobian_transpose(arm3):
+    """J^T F by finite differences of the link frame's position: tau = (d p_L / d q)^T F."""
+    from armguard.sim.kinematics import forward_kinematics
+
+    q = np.array([0.3, -0.5, 0.8])
+    F = np.array([1.0, -2.0, 3.0])
+    J = np.zeros((3, arm3.n))
+    for j in range(arm3.n):
+        dq = np.zeros(arm3.n)
+        dq[j] = 1e-6
+        J[:, j] = (forward_kinematics(arm3.spec, q + dq)[3][:3, 3] - forward_kinematics(arm3.spec, q - dq)[3][:3, 3]) / 2e-6
+    np.testing.assert_allclose(contact_torque(arm3.spec, q, 3, F), J.T @ F, atol=1e-6)
+    log = RobotLog(t=np.arange(5) * 1e-3, q=np.tile(q, (5, 1)), qd=np.zeros((5, 3)), tau=np.zeros((5, 3)))
+    tau, ext = inject(log, arm3.spec, [Injection(3, 10.0, 1e-3, 2e-3, "y")])
+    assert np.all(ext[[0, 3, 4]] == 0) and np.allclose(ext[1], contact_torque(arm3.spec, q, 3, [0, 10.0, 0]))
+    assert parse_injection("link=2,force=5,start=1,duration=0.1,direction=z", 3) == Injection(2, 5.0, 1.0, 0.1, "z")
+    for bad in ("link=9,force=5,start=1", "link=1,force=5", "link=1,force=5,start=1,direction=w", "lnk=1"):
+        with pytest.raises(Exception) as e:
+            parse_injection(bad, 3)
+        assert type(e.value).__name__ == "InputError"
+
+
+def test_replay_cli_and_bad_logs(arm3, tmp_path, capsys):
+    sc = _scenario("none").replace(events=(), duration=2.0)
+    res = simulate(sc, model=arm3)
+    log = degrade(run_log(res), seed=2)
+    write_log(tmp_path / "log.csv", log)
+    back = read_log(tmp_path / "log.csv", n=3)
+    np.testing.assert_array_equal(back.q, log.q)
+    out = tmp_path / "rep"
+    assert main(["replay", str(tmp_path / "log.csv"), "--robot", "arm3", "--out", str(out), "--calibrate-until",
+                 "1.0", "--inject", "link=3,force=40,start=1.5,duration=0.2,direction=z", "--no-plots"]) == 0
+    import json
+
+    s = json.loads((out / "summary.json").read_text())
+    assert s["injections"][0]["detected"] and s["false_alarms"] == 0 and len(s["residual_sigma_Nm"]) == 3
+    (tmp_path / "bad.csv").write_text("t,q1,q2,q3,tau1,tau2,tau3\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n")
+    assert main(["replay", str(tmp_path / "bad.csv"), "--robot", "arm3", "--out", str(tmp_path / "x")]) == 2
+    assert "strictly increasing" in capsys.readouterr().err
+    (tmp_path / "bad2.csv").write_text("t,q1,q2,tau1,tau2,tau3\n0,0,0,0,0,0\n")
+    assert main(["replay", str(tmp_path / "bad2.csv"), "--robot", "arm3", "--out", str(tmp_path / "x")]) == 2

@@ -64,6 +64,11 @@ def monitor_for(sc, model, ctrl, det_kind, calibration=None, record=True, record
     opts = MonitorOptions.from_detector_table(
         d, sc.control_dt, det_kind, model.n, observer_gain=gain, also_momentum=record_momentum,
         kd=ctrl.kd if adaptive else None, lam=ctrl.lam if adaptive else None, track_noise_gain=record)
+    if not adaptive:
+        # PD+FF with constant parameters under an unmodelled payload sticks at reversals while the desired
+        # position moves on (measured: 30 ms frozen over 0.02 rad of travel, 1.4 rad tracking error in 40 s):
+        # the stuck-encoder check is loosened there (0.1 s frozen over 0.25 rad: no false fault in 40 s)
+        opts.stuck_s, opts.stuck_travel = 0.1, 0.25
     return Monitor(model, calibration, opts, a_hat=ctrl.a_hat)
 
 

@@ -1,0 +1,113 @@
+"""Issue 10 (in-loop part): sensor faults injected by a scenario end in a brake, never in a runaway; the
+fault is reported (summary.json) and `armguard run` exits 4. Short arm3 runs (1.5 s, fault at 0.8 s)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from armguard.cli import main
+from armguard.runtime.model import load_model
+from armguard.runtime.scenarios.scenario import ScenarioError, load_scenario
+from armguard.runtime.simulation.loop import simulate
+from support import ROOT
+
+
+@pytest.fixture(scope="module")
+def arm3():
+    return load_model("arm3")
+
+
+def _sc(fault, velocity="fd", detector="none"):
+    return load_scenario("cup").replace(
+        duration=1.5, obstacles=(), seed=4, controller={"initial": "true"},
+        trajectory={"kind": "fourier", "period": 4.0, "amplitude": 0.4, "candidates": 1},
+        detector={"kind": detector}, faults=(fault,),
+        plant={"sensors": {"counts_per_rev": 131072, "velocity": velocity, "delay_steps": 1,
+                           "qd_noise": 0.01 if velocity == "true" else 0.0}})
+
+
+@pytest.mark.parametrize("velocity", ["fd", "true"])
+@pytest.mark.parametrize("kind,duration,magnitude,expect,within_s", [
+    ("nan", 0.05, 0.0, {"nonfinite_q"}, 0.003),
+    ("stuck", 1.0, 0.0, {"stuck", "consistency"}, 0.15),
+    ("spike", 0.0, 0.05, {"velocity_limit", "consistency"}, 0.003),
+    ("dropout", 0.3, 0.0, {"stuck", "consistency"}, 0.15),
+])
+def test_fault_kinds_end_in_a_brake(arm3, kind, duration, magnitude, expect, within_s, velocity):
+    f = {"kind": kind, "joint": 2, "start": 0.8, "duration": duration, "magnitude": magnitude}
+    r = simulate(_sc(f, velocity), model=arm3)
+    assert r.fault is not None and r.fault["kind"] in expect, r.fault
+    assert 0.8 <= r.fault["t_s"] <= 0.8 + within_s
+    k = int(round(r.fault["t_s"] / r.dt))
+    q = r.log["q"]
+    assert np.abs(q[k:] - q[k]).max() < 0.1                  # no runaway: the brake holds within 0.1 rad
+    assert np.abs(r.log["qd"][-1]).max() < 0.01               # and the arm is still at the end
+    assert len(r.t) == k + 500                                # braked for 0.5 s, then the run ends
+
+
+@pytest.mark.parametrize("velocity", ["fd", "true"])
+def test_small_faults_measured_outcomes(arm3, velocity):
+    """A 20 ms extra delay on one joint is tolerated (no fault, tracking within 0.02 rad); a 5 ms dropout
+    too with a separate velocity sensor; with a finite-difference velocity the jump after it reads as
+    a velocity beyond 1.5 qd_max, a fault (measured: 6 rad/s for 0.3 rad/s motion)."""
+    r = simulate(_sc({"kind": "delay", "joint": 3, "start": 0.8, "duration": 0.5, "magnitude": 0.02}, velocity),
+                 model=arm3)
+    assert r.fault is None and np.abs(r.log["q"] - r.log["q_des"]).max() < 0.02
+    r = simulate(_sc({"kind": "dropout", "joint": 1, "start": 0.8, "duration": 0.02}, velocity), model=arm3)
+    if velocity == "true":
+        assert r.fault is None
+    else:
+        assert r.fault["kind"] == "velocity_limit" and np.abs(r.log["qd"][-1]).max() < 0.01
+
+
+def test_stuck_encoder_without_the_monitor_would_run_away(arm3):
+    """The reference for the test above: the same stuck encoder with the fault checks off runs away."""
+    from armguard.runtime.simulation import loop
+
+    orig = loop.monitor_for
+
+    def no_checks(*a, **kw):
+        m = orig(*a, **kw)
+        m.opt.check_faults = False
+        return m
+
+    loop.monitor_for = no_checks
+    try:
+        r = simulate(_sc({"kind": "stuck", "joint": 1, "start": 0.8, "duration": 0.7}), model=arm3)
+    finally:
+        loop.monitor_for = orig
+    assert r.fault is None and np.abs(r.log["q"] - r.log["q_des"]).max() > 1.0
+
+
+def test_run_exits_4_with_the_fault_in_summary(tmp_path, capsys):
+    sc = tmp_path / "f.toml"
+    sc.write_text((ROOT / "scenarios" / "converge.toml").read_text().replace("duration = 60.0", "duration = 1.0")
+                  + '\n[[fault]]\nkind = "nan"\njoint = 2\nstart = 0.5\nduration = 0.1\n')
+    assert main(["run", "--scenario", str(sc), "--out", str(tmp_path / "o")]) == 4
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["fault"] == {"kind": "nonfinite_q", "joint": 2, "t_s": pytest.approx(0.5)}
+    assert "fault" in capsys.readouterr().out
+    assert (tmp_path / "o" / "armlog.npz").exists()
+
+
+@pytest.mark.parametrize("text,field", [
+    ('kind = "melt"\njoint = 1\nstart = 0.1', "fault[1].kind"),
+    ('kind = "nan"\njoint = 0\nstart = 0.1', "fault[1].joint"),
+    ('kind = "nan"\njoint = 4\nstart = 0.1', "fault[1].joint"),
+    ('kind = "nan"\njoint = 1\nstart = 5.0', "fault[1].start"),
+    ('kind = "nan"\njoint = 1', "fault[1].start"),
+    ('kind = "nan"\njoint = 1\nstart = 0.1\nduration = -1.0', "fault[1].duration"),
+    ('kind = "spike"\njoint = 1\nstart = 0.1\nmagnitude = 90.0', "fault[1].magnitude"),
+    ('kind = "delay"\njoint = 1\nstart = 0.1\nmagnitude = 5.0', "fault[1].magnitude"),
+    ('kind = "nan"\njoint = 1\nstart = 0.1\ncolour = 1', "fault[1].colour"),
+])
+def test_bad_fault_tables_are_named(tmp_path, text, field, capsys):
+    sc = tmp_path / "f.toml"
+    sc.write_text((ROOT / "scenarios" / "converge.toml").read_text().replace("duration = 60.0", "duration = 1.0")
+                  + f"\n[[fault]]\n{text}\n")
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(sc)
+    assert e.value.field == field
+    assert main(["run", "--scenario", str(sc), "--out", str(tmp_path / "o")]) == 2
+    assert field in capsys.readouterr().err

@@ -1,0 +1,136 @@
+"""Issue 11: the streaming Monitor on synthetic streams (exact model, no simulator): residuals against an
+independent reference, dt from the stamps, persistence in time, fault handling (issue 10)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from armguard.runtime.control.calibration import calibrate
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
+from armguard.runtime.model import load_model
+
+
+@pytest.fixture(scope="module")
+def arm3():
+    return load_model("arm3")
+
+
+def _stream(model, t):
+    """A smooth motion q(t) and its exact joint torque (nominal model = the 'plant' here)."""
+    w = np.array([1.3, 0.9, 1.7])
+    q = 0.4 * np.sin(np.outer(t, w)) + np.array([0.1, -0.3, 0.5])
+    qd = 0.4 * w * np.cos(np.outer(t, w))
+    qdd = -0.4 * w**2 * np.sin(np.outer(t, w))
+    tau = np.array([model.inverse_dynamics(a, b, c) for a, b, c in zip(q, qd, qdd)])
+    return q, qd, qdd, tau
+
+
+def _irregular(T, seed=0):
+    rng = np.random.default_rng(seed)
+    steps = rng.choice([0.5e-3, 1e-3, 1e-3, 1e-3, 2e-3, 9e-3], size=int(T / 1e-3) + 10)
+    return np.cumsum(steps)[np.cumsum(steps) < T]
+
+
+def test_momentum_observer_follows_external_torque_on_irregular_stamps(arm3):
+    """De Luca: r_dot = K (tau_ext - r). 5 N m more motor torque on joint 2 from t = 1 s with the same motion,
+    i.e. an external torque of -5 N m; stamps 0.5 .. 9 ms apart.
+    Reference: the exact first-order response -5 (1 - exp(-K (t - 1)))."""
+    t = _irregular(2.0)
+    q, qd, qdd, tau = _stream(arm3, t)
+    ext = np.zeros_like(tau)
+    ext[t >= 1.0, 1] = 5.0
+    K = 40.0
+    mon = Monitor(arm3, None, MonitorOptions(detector="momentum", observer_gain=K, k=1e9))
+    r = np.array([mon.update(tk, a, b, c + e).residual.copy() for tk, a, b, c, e in zip(t, q, qd, tau, ext)])
+    ref = np.where(t >= 1.0, -5.0 * (1 - np.exp(-K * np.clip(t - 1.0, 0, None))), 0.0)
+    # explicit Euler over steps up to 9 ms at K = 40 1/s: first-order error K dt / 2 of the step at most
+    assert np.abs(r[:, 1] - ref).max() < 0.25 * 5.0
+    late = t > 1.3
+    assert np.abs(r[late, 1] + 5.0).max() < 0.05 and np.abs(r[late][:, [0, 2]]).max() < 0.05
+
+
+def test_residual_and_id_residual_are_zero_on_the_exact_model(arm3):
+    t = np.arange(0, 1.0, 1e-3)
+    q, qd, qdd, tau = _stream(arm3, t)
+    mon = Monitor(arm3, None, MonitorOptions(detector="residual", k=1e9))
+    eps = np.array([mon.update(a, b, c, d, b, c, e).residual.copy() for a, b, c, d, e in zip(t, q, qd, tau, qdd)])
+    assert np.abs(eps).max() < 1e-9                       # tau_d from the estimate, on the desired = measured
+    mon = Monitor(arm3, None, MonitorOptions(detector="id", k=1e9, id_bandwidth=200.0))
+    r = np.array([mon.update(a, b, c, d).residual.copy() for a, b, c, d in zip(t, q, qd, tau)])
+    # filtered qd, qdd and tau share the filter lag: the residual is small against the torque itself
+    assert np.abs(r[t > 0.2]).max() < 0.05 * np.abs(tau).max()
+
+
+def test_persistence_is_time_not_samples(arm3):
+    """The same 10 ms persistence fires after 10 ms whether the stamps are 0.5 ms or 2 ms apart."""
+    cal = calibrate(np.random.default_rng(0).standard_normal((100, 3)), "arm3", "residual", None, [], 0.2)
+    for step in (0.5e-3, 2e-3):
+        t = np.arange(0, 1.0, step)
+        q, qd, qdd, tau = _stream(arm3, t)
+        mon = Monitor(arm3, cal, MonitorOptions(detector="residual", k=3.0, persistence_s=10e-3, arm_after_s=0.1,
+                                                dt0=step))
+        bump = np.where(t >= 0.5, 100.0, 0.0)
+        td = None
+        for k in range(len(t)):
+            st = mon.update(t[k], q[k], qd[k], tau[k] + [0, bump[k], 0], q[k], qd[k], qdd[k])
+            if st.detected_now:
+                td = st.t_detect
+        first = t[t >= 0.5][0]
+        assert td == pytest.approx(first + 10e-3 - step, abs=1e-9)
+        assert list(np.flatnonzero(mon.status.joints) + 1) == [2]
+
+
+@pytest.mark.parametrize("what,kind", [("q", "nonfinite_q"), ("qd", "nonfinite_qd"), ("tau", "nonfinite_tau"),
+                                       ("inf", "nonfinite_tau"), ("limit", "position_limit"),
+                                       ("speed", "velocity_limit"), ("stamp", "timestamp"),
+                                       ("estimate", "nonfinite_estimate"), ("jump", "consistency")])
+def test_faults_latch_and_nan_never_passes(arm3, what, kind):
+    t = np.arange(0, 0.5, 1e-3)
+    q, qd, qdd, tau = _stream(arm3, t)
+    a = arm3.true_base_params.copy()
+    mon = Monitor(arm3, None, MonitorOptions(detector="momentum"), a_hat=a)
+    for k in range(len(t)):
+        qq, vv, tt, stamp = q[k].copy(), qd[k].copy(), tau[k].copy(), t[k]
+        if k == 300:
+            if what == "q":
+                qq[1] = np.nan
+            elif what == "qd":
+                vv[2] = np.nan
+            elif what == "tau":
+                tt[0] = np.nan
+            elif what == "inf":
+                tt[0] = np.inf
+            elif what == "limit":
+                qq[1] = arm3.spec.limits()["q_max"][1] + 0.2
+            elif what == "speed":
+                vv[1] = 2 * arm3.spec.limits()["qd_max"][1]
+            elif what == "stamp":
+                stamp = t[k - 1]
+            elif what == "estimate":
+                a[4] = np.nan
+            elif what == "jump":
+                qq[1] += 0.05
+        st = mon.update(stamp, qq, vv, tt)
+        if k < 300:
+            assert st.fault is None
+    assert st.fault["kind"] == kind and st.fault["t_s"] == pytest.approx(t[299] if what == "stamp" else t[300])
+    if what in ("q", "limit", "speed", "jump"):
+        assert st.fault["joint"] == 2
+    assert st.freeze and math.isfinite(st.residual.sum())   # the residual buffer never took the NaN
+
+
+def test_stuck_reading_while_commanded_to_move(arm3):
+    t = np.arange(0, 1.0, 1e-3)
+    q, qd, qdd, tau = _stream(arm3, t)
+    mon = Monitor(arm3, None, MonitorOptions(detector="residual", k=1e9))
+    frozen = q[500].copy()
+    for k in range(len(t)):
+        qq = q[k].copy()
+        if k >= 500:
+            qq[0] = frozen[0]
+        st = mon.update(t[k], qq, qd[k], tau[k], q[k], qd[k], qdd[k])
+        if st.fault:
+            break
+    assert st.fault["kind"] in ("stuck", "consistency") and st.fault["joint"] == 1
+    assert st.fault["t_s"] < 0.5 + 0.1

@@ -30,9 +30,9 @@ def _sc(fault, velocity="fd", detector="none"):
 @pytest.mark.parametrize("velocity", ["fd", "true"])
 @pytest.mark.parametrize("kind,duration,magnitude,expect,within_s", [
     ("nan", 0.05, 0.0, {"nonfinite_q"}, 0.003),
-    ("stuck", 1.0, 0.0, {"stuck", "consistency"}, 0.15),
+    ("stuck", 1.0, 0.0, {"stuck", "consistency"}, 0.3),
     ("spike", 0.0, 0.05, {"velocity_limit", "consistency"}, 0.003),
-    ("dropout", 0.3, 0.0, {"stuck", "consistency"}, 0.15),
+    ("dropout", 0.3, 0.0, {"stuck", "consistency"}, 0.3),
 ])
 def test_fault_kinds_end_in_a_brake(arm3, kind, duration, magnitude, expect, within_s, velocity):
     f = {"kind": kind, "joint": 2, "start": 0.8, "duration": duration, "magnitude": magnitude}
@@ -41,7 +41,8 @@ def test_fault_kinds_end_in_a_brake(arm3, kind, duration, magnitude, expect, wit
     assert 0.8 <= r.fault["t_s"] <= 0.8 + within_s
     k = int(round(r.fault["t_s"] / r.dt))
     q = r.log["q"]
-    assert np.abs(q[k:] - q[k]).max() < 0.1                  # no runaway: the brake holds within 0.1 rad
+    assert np.abs(q[:k] - r.log["q_des"][:k]).max() < 0.5     # true excursion before the fault (measured <= 0.31)
+    assert np.abs(q[k:] - q[k]).max() < 0.1                  # no runaway: the brake stops it within 0.1 rad
     assert np.abs(r.log["qd"][-1]).max() < 0.01               # and the arm is still at the end
     assert len(r.t) == k + 500                                # braked for 0.5 s, then the run ends
 

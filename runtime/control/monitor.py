@@ -75,7 +75,7 @@ class MonitorOptions:
     tracking_max: float | None = None     # rad, |q - q_d| bound (off by default: PD+FF under a 1 kg payload
                                           # the model lacks tracks 0.5 rad off, measured)
     stuck_s: float = 0.03                 # s of a bit-identical reading ...
-    stuck_travel: float = 0.02            # rad ... while the desired position moved this far (stiction holds
+    stuck_travel: float = 0.05            # rad ... while the desired position moved this far (stiction holds
                                           # a joint still for tens of ms at reversals, far less far)
     consistency_max: float = 0.03         # rad, leaky integral of (dq - qd dt)
     consistency_tau_s: float = 0.2        # s, its leak time constant

@@ -85,15 +85,16 @@ def test_irregular_stamps_and_gaps(arm3):
     opts = MonitorOptions(detector="momentum", k=[4.0, 3.0, 3.0], persistence_s=3e-3, dt0=1e-3)
     out = replay(log, arm3, opts, a_hat=res.a_monitor, calibrate_until=1.0)
     assert out.fault is None and out.summary["false_alarms"] == 0
-    # the same log with the stamps replaced by a fixed 1 ms grid: the observer drifts (what dt-from-t avoids)
-    fixed = RobotLog(t=log.t[0] + np.arange(len(log.t)) * 1e-3, q=log.q, qd=log.qd, tau=log.tau)
-    R_fixed, _, _, mon_fixed, _ = run_monitor(fixed, arm3, opts, None, a_hat=res.a_monitor)
-    R_true, _, _, mon_true, _ = run_monitor(log, arm3, opts, None, a_hat=res.a_monitor)
-    assert mon_true.status.fault is None and len(R_true) == len(log.t)
-    # q no longer agrees with the integral of qd: the consistency check stops it (or the residual grows)
-    n = len(R_fixed)
-    assert (mon_fixed.status.fault is not None and mon_fixed.status.fault["kind"] == "consistency") or (
-        np.sqrt((R_fixed ** 2).mean()) > 2 * np.sqrt((R_true[:n] ** 2).mean()))
+    # against the residual of the complete log at the same samples: the gaps shift it by a fraction of sigma
+    full = run_log(res)
+    R_full = run_monitor(full, arm3, opts, None, a_hat=res.a_monitor)[0]
+    R_gap, _, _, mon, _ = run_monitor(log, arm3, opts, None, a_hat=res.a_monitor)
+    assert mon.status.fault is None and len(R_gap) == len(log.t)
+    idx = np.rint((log.t - full.t[0]) / 1e-3).astype(int)
+    after = log.t > 0.5
+    diff = np.abs(R_gap - R_full[idx])[after].max(axis=0)
+    sigma = R_full[full.t > 0.5].std(axis=0)
+    assert np.all(diff < 1.0 * sigma), (diff, sigma)
 
 
 def test_inject_is_jacobian_transpose(arm3):

@@ -49,6 +49,7 @@ class ThresholdRule:
         self.suspect_s = persistence_s if suspect_s is None else suspect_s
         self.held = np.zeros(n)
         self.held_s = np.zeros(n)
+        self._hmax = 0.0
         self._tol = 1e-6
 
     def reset(self):
@@ -56,6 +57,7 @@ class ThresholdRule:
         self.count_s[:] = 0
         self.held[:] = 0.0
         self.held_s[:] = 0.0
+        self._hmax = 0.0
         self.detected = False
         self.suspicious = False
         self.over[:] = False
@@ -64,7 +66,7 @@ class ThresholdRule:
     def active(self) -> bool:
         """The persistence condition holds at the last update (not latched)."""
         if self.persistence_s is not None:
-            return bool(self.held.max() >= self.persistence_s * (1 - self._tol))
+            return bool(self._hmax >= self.persistence_s * (1 - self._tol))
         return bool(self.count.max() >= self.persistence)
 
     @property
@@ -122,12 +124,13 @@ class ThresholdRule:
         held = self.held
         held += dt
         held *= over
+        self._hmax = np.maximum.reduce(held)
         self._last_thr = thr
         if self.suspect_thr is not None:
             sthr = self.suspect_thr * (1.0 if scale is None else scale) + (0.0 if extra is None else extra)
             self.held_s = np.where(dev > sthr, self.held_s + dt, 0.0)
             self.suspicious = bool(self.held_s.max() >= self.suspect_s * (1 - self._tol))
-        if not self.detected and held.max() >= self.persistence_s * (1 - self._tol):
+        if not self.detected and self._hmax >= self.persistence_s * (1 - self._tol):
             self.detected = True
         return self.detected
 
@@ -167,17 +170,32 @@ class MomentumObserver:
         self.r = np.zeros(model.n)
         self.integral = np.zeros(model.n)
         self.p0 = None
+        self._tmp = np.zeros(model.n)
 
     def reset(self):
-        self.r = np.zeros(len(self.K))
-        self.integral = np.zeros(len(self.K))
+        self.r[:] = 0.0
+        self.integral[:] = 0.0
         self.p0 = None
 
     def update(self, q, qd, tau, a_hat, dt=None) -> np.ndarray:
-        """One sample; dt (s) is the time since the previous sample (default: the constructor's dt)."""
-        p, beta = self.f(q, qd, a_hat)
+        """One sample; dt (s) is the time since the previous sample (default: the constructor's dt).
+        Returns self.r, updated in place (copy it to keep it)."""
+        f = self.f
+        b = f.inputs
+        b[0][:] = q
+        b[1][:] = qd
+        b[2][:] = a_hat
+        f.raw()
+        p, beta = f.outputs[0], f.outputs[1]
         if self.p0 is None:
             self.p0 = p.copy()
-        self.integral += (tau - beta + self.r) * (self.dt if dt is None else dt)
-        self.r = self.K * (p - self.p0 - self.integral)
-        return self.r
+        tmp = self._tmp
+        np.subtract(tau, beta, out=tmp)
+        tmp += self.r
+        tmp *= self.dt if dt is None else dt
+        self.integral += tmp
+        r = self.r
+        np.subtract(p, self.p0, out=r)
+        r -= self.integral
+        r *= self.K
+        return r

@@ -41,6 +41,7 @@ import numpy as np
 from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule, reversal_band
 
 TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
+_sum, _max, _any = np.add.reduce, np.maximum.reduce, np.logical_or.reduce   # without ndarray-method wrappers
 
 
 @dataclass
@@ -179,7 +180,16 @@ class Monitor:
         self._q_lo = np.asarray(lim["q_min"], float) - o.q_margin
         self._q_hi = np.asarray(lim["q_max"], float) + o.q_margin
         self._qd_max = o.qd_factor * np.asarray(lim["qd_max"], float)
+        # |x - mid| > half on x = (q, qd): the position and velocity limits in one comparison
+        self._mid = np.concatenate([(self._q_lo + self._q_hi) / 2, np.zeros(n)])
+        self._half = np.concatenate([(self._q_hi - self._q_lo) / 2, self._qd_max])
+        self._fin = np.zeros(3 * n + model.p_b)
+        self._tmp2n = np.zeros(2 * n)
+        self._b2n = np.zeros(2 * n, bool)
+        self._t1, self._t2 = np.zeros(n), np.zeros(n)
         self.status = Status(n)
+        if self.observer is not None:
+            self.status.residual = self.observer.r                 # the observer updates it in place
         self._r = self.status.residual
         self.reset()
 
@@ -238,7 +248,7 @@ class Monitor:
         kind = o.detector
         r = self._r
         if kind == "momentum":
-            r[:] = self.observer.update(q, qd, tau, self._a_obs, dt)
+            self.observer.update(q, qd, tau, self._a_obs, dt)      # writes status.residual (its r) in place
         elif kind == "id":
             r[:] = self._id_residual(q, qd, tau, dt)
         elif q_des is not None:                       # residual (or none: eps for the record)
@@ -258,7 +268,7 @@ class Monitor:
                 self._scale = self._ng / self._ng_cal
         st.noise_gain = self._ng
         self._samples += 1
-        if o.check_faults and not math.isfinite(r.sum()):
+        if o.check_faults and not math.isfinite(_sum(r)):
             return self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
         rule = self.rule
         if self.detect and t - self._t0 >= o.arm_after_s - TOL:
@@ -305,36 +315,43 @@ class Monitor:
         return tf - self._id(q, v, a, self.a_hat)
 
     def _check(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
-        """Fault checks; True (and status.fault set) on a fault. Finite checks by one sum each (NaN/inf
-        propagate through a sum), the joint is located only when one fails."""
-        o = self.opt
+        """Fault checks; True (and status.fault set) on a fault. Finiteness by one sum over q, qd, tau and
+        the estimate (NaN and inf propagate through a sum); the culprit is located only when one fails."""
+        o, n = self.opt, self.n
         if not dt > 0.0:
             return self._fault("timestamp", None, t) is not None
-        for name, x in (("q", q), ("qd", qd), ("tau", tau)):
-            if not math.isfinite(x.sum()):
-                return self._fault(f"nonfinite_{name}", int(np.flatnonzero(~np.isfinite(x))[0]), t) is not None
-        if not math.isfinite(self.a_hat.sum()):
+        buf = self._fin
+        np.concatenate((q, qd, tau, self.a_hat), out=buf)
+        if not math.isfinite(_sum(buf)):
+            for name, x in (("q", q), ("qd", qd), ("tau", tau)):
+                bad = ~np.isfinite(np.asarray(x, float))
+                if bad.any():
+                    return self._fault(f"nonfinite_{name}", int(np.flatnonzero(bad)[0]), t) is not None
             return self._fault("nonfinite_estimate", None, t) is not None
-        if q_des is not None:
-            s = q_des.sum() + qd_des.sum()
-            if not math.isfinite(s):
-                bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
-                return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
-        if (q < self._q_lo).any() or (q > self._q_hi).any():
-            j = int(np.flatnonzero((q < self._q_lo) | (q > self._q_hi))[0])
-            return self._fault("position_limit", j, t) is not None
-        if (np.abs(qd) > self._qd_max).any():
-            return self._fault("velocity_limit", int(np.flatnonzero(np.abs(qd) > self._qd_max)[0]), t) is not None
+        if q_des is not None and not math.isfinite(q_des.sum() + qd_des.sum()):
+            bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
+            return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
+        z = self._tmp2n
+        np.subtract(buf[:2 * n], self._mid, out=z)
+        np.abs(z, out=z)
+        if _any(np.greater(z, self._half, out=self._b2n)):
+            j = int(np.flatnonzero(z > self._half)[0])
+            return self._fault("position_limit" if j < n else "velocity_limit", j % n, t) is not None
         qp = self._q_prev
         if qp is not None:
             # q against the integral of qd (a jump or a position reading that disagrees with the velocity)
-            c = self._cons
+            c, t1, t2 = self._cons, self._t1, self._t2
             c *= math.exp(-dt / o.consistency_tau_s)
-            c += (q - qp) - 0.5 * (qd + self._qd_prev) * dt
-            if (np.abs(c) > o.consistency_max).any():
-                return self._fault("consistency", int(np.argmax(np.abs(c))), t) is not None
+            np.subtract(q, qp, out=t1)
+            np.add(qd, self._qd_prev, out=t2)
+            t2 *= 0.5 * dt
+            t1 -= t2
+            c += t1
+            np.abs(c, out=t1)
+            if _max(t1) > o.consistency_max:
+                return self._fault("consistency", int(np.argmax(t1)), t) is not None
             if q_des is not None:
-                # a reading frozen bit for bit while the joint is commanded to move: a stuck encoder
+                # a reading frozen bit for bit while the desired position moved on: a stuck encoder
                 moved = q != qp
                 self._changed_at[moved] = t
                 self._qdes_at_change[moved] = q_des[moved]

@@ -209,8 +209,13 @@ def degrade(log: RobotLog, seed: int = 0, gaps_per_s: float = 4.0, max_gap_s: fl
     keep = np.ones(N, bool)
     n_gaps = rng.poisson(gaps_per_s * (log.t[-1] - log.t[0]))
     max_miss = max(int(round(max_gap_s / dt)) - 1, 1)
-    for k0 in rng.integers(1, N - max_miss - 1, size=n_gaps):
-        keep[k0:k0 + rng.integers(1, max_miss + 1)] = False
+    last = -10
+    for k0 in np.sort(rng.integers(1, N - max_miss - 1, size=n_gaps)):
+        if k0 <= last + 1:                           # gaps never merge: each is at most max_gap_s
+            continue
+        m = int(rng.integers(1, max_miss + 1))
+        keep[k0:k0 + m] = False
+        last = k0 + m
     out = log.select(keep)
     t = out.t + rng.normal(0.0, jitter_s, len(out.t))
     t[0] = out.t[0]

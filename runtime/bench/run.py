@@ -42,7 +42,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
     out = Path(out)
     folder = out if out.suffix != ".json" else out.parent
     robots = list(SHIPPED)
-    todo = ["derive", "kernels", "loop", "detection"] if what == "all" else [what]
+    todo = ["derive", "kernels", "loop", "replay", "detection"] if what == "all" else [what]
     for item in todo:
         path = out if (out.suffix == ".json" and what != "all") else folder / f"{item}.json"
         if item == "derive":
@@ -53,6 +53,10 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
             rows = run(robots, quick=quick)
         elif item == "loop":
             from armguard.runtime.bench.loop import run
+
+            rows = run(quick=quick)
+        elif item == "replay":
+            from armguard.runtime.bench.replay import run
 
             rows = run(quick=quick)
         else:

@@ -25,7 +25,7 @@ Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desir
 estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
 a position reading that has not changed (bit for bit) for stuck_s while the desired position moved by
 more than stuck_travel since it last changed; a tracking error |q - q_d| > tracking_max (when set); q inconsistent with the integral of qd
-(leaky integral of dq - qd dt beyond consistency_max, i.e. a jump). A fault latches: status.fault =
+(|q - q_anchor - sum qd dt| beyond consistency_max, re-anchored every consistency_window_s: a jump). A fault latches: status.fault =
 {"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
@@ -78,8 +78,8 @@ class MonitorOptions:
     stuck_s: float = 0.03                 # s of a bit-identical reading ...
     stuck_travel: float = 0.05            # rad ... while the desired position moved this far (stiction holds
                                           # a joint still for tens of ms at reversals, far less far)
-    consistency_max: float = 0.03         # rad, leaky integral of (dq - qd dt)
-    consistency_tau_s: float = 0.2        # s, its leak time constant
+    consistency_max: float = 0.03         # rad, |q - (q_anchor + integral of qd dt)|
+    consistency_window_s: float = 0.2     # s between re-anchors of that integral
     extra: dict = field(default_factory=dict)
 
     @classmethod
@@ -186,7 +186,7 @@ class Monitor:
         self._fin = np.zeros(3 * n + model.p_b)
         self._tmp2n = np.zeros(2 * n)
         self._b2n = np.zeros(2 * n, bool)
-        self._t1, self._t2 = np.zeros(n), np.zeros(n)
+        self._t1 = np.zeros(n)
         self.status = Status(n)
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
@@ -209,8 +209,8 @@ class Monitor:
         self._samples = 0
         self._svf = None
         self._q_prev = None
-        self._qd_prev = None
-        self._cons = np.zeros(n)
+        self._integral_qd = np.zeros(n)
+        self._anchor_t = None
         self._changed_at = np.zeros(n)
         self._qdes_at_change = np.zeros(n)
         self._fast_until = np.full(n, -math.inf)
@@ -239,10 +239,9 @@ class Monitor:
             return st
         self._t_prev = t
         if self._q_prev is None:
-            self._q_prev, self._qd_prev = np.array(q, float), np.array(qd, float)
+            self._q_prev = np.array(q, float)
         else:
             self._q_prev[:] = q
-            self._qd_prev[:] = qd
         if self._t0 is None:
             self._t0 = t
         kind = o.detector
@@ -315,8 +314,9 @@ class Monitor:
         return tf - self._id(q, v, a, self.a_hat)
 
     def _check(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
-        """Fault checks; True (and status.fault set) on a fault. Finiteness by one sum over q, qd, tau and
-        the estimate (NaN and inf propagate through a sum); the culprit is located only when one fails."""
+        """Fault checks; True (and status.fault set) on a fault. Cheap on the hot path: one sum over q, qd,
+        tau and the estimate (NaN and inf propagate through a sum); one max of |(q, qd) - mid| - half, which
+        is NaN-propagating too (`not m <= 0` catches both); the culprit is located only when one fails."""
         o, n = self.opt, self.n
         if not dt > 0.0:
             return self._fault("timestamp", None, t) is not None
@@ -328,29 +328,32 @@ class Monitor:
                 if bad.any():
                     return self._fault(f"nonfinite_{name}", int(np.flatnonzero(bad)[0]), t) is not None
             return self._fault("nonfinite_estimate", None, t) is not None
-        if q_des is not None and not math.isfinite(q_des.sum() + qd_des.sum()):
-            bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
-            return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
         z = self._tmp2n
         np.subtract(buf[:2 * n], self._mid, out=z)
         np.abs(z, out=z)
-        if _any(np.greater(z, self._half, out=self._b2n)):
-            j = int(np.flatnonzero(z > self._half)[0])
+        z -= self._half
+        if _max(z) > 0.0:
+            j = int(np.argmax(z))
             return self._fault("position_limit" if j < n else "velocity_limit", j % n, t) is not None
-        qp = self._q_prev
-        if qp is not None:
-            # q against the integral of qd (a jump or a position reading that disagrees with the velocity)
-            c, t1, t2 = self._cons, self._t1, self._t2
-            c *= math.exp(-dt / o.consistency_tau_s)
-            np.subtract(q, qp, out=t1)
-            np.add(qd, self._qd_prev, out=t2)
-            t2 *= 0.5 * dt
-            t1 -= t2
-            c += t1
-            np.abs(c, out=t1)
+        if q_des is not None and not math.isfinite(_sum(q_des) + _sum(qd_des)):
+            bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
+            return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
+        # q against the integral of qd since the last anchor (re-anchored every consistency_window_s):
+        # a jump, or a position reading that disagrees with the velocity reading
+        I, t1 = self._integral_qd, self._t1
+        if self._anchor_t is None or t - self._anchor_t >= o.consistency_window_s:
+            I[:] = q
+            self._anchor_t = t
+        else:
+            np.multiply(qd, dt, out=t1)
+            I += t1
+            np.subtract(q, I, out=t1)
+            np.abs(t1, out=t1)
             if _max(t1) > o.consistency_max:
                 return self._fault("consistency", int(np.argmax(t1)), t) is not None
-            if q_des is not None:
+        qp = self._q_prev
+        if q_des is not None:
+            if qp is not None:
                 # a reading frozen bit for bit while the desired position moved on: a stuck encoder
                 moved = q != qp
                 self._changed_at[moved] = t
@@ -362,9 +365,8 @@ class Monitor:
                 err = None if o.tracking_max is None else np.abs(q - q_des)
                 if err is not None and (err > o.tracking_max).any():
                     return self._fault("tracking", int(np.argmax(err)), t) is not None
-        else:
-            self._changed_at[:] = t
-            if q_des is not None:
+            else:
+                self._changed_at[:] = t
                 self._qdes_at_change[:] = q_des
         return False
 

@@ -111,6 +111,6 @@ def add_log_commands(sub) -> None:
     p.add_argument("log")
     p.add_argument("--robot", required=True)
     p.add_argument("--out", required=True, help="JSON to write (usable as --params)")
-    p.add_argument("--cutoff", type=float, default=10.0, help="zero-phase low-pass cutoff, Hz")
+    p.add_argument("--cutoff", type=float, default=20.0, help="zero-phase low-pass cutoff, Hz")
     p.add_argument("--holdout", type=float, default=0.25, help="validation fraction (the log's end)")
     p.set_defaults(func=_cmd_identify)

@@ -1,0 +1,61 @@
+"""Issue 11: base parameters identified from a log (weighted least squares on the compiled regressor)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from armguard.cli import main
+from armguard.runtime.logs.identify import identify_log, load_params
+from armguard.runtime.logs.io import degrade, run_log, write_log
+from armguard.runtime.model import load_model
+from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
+
+TOOL = {"mass": 0.6, "com": [-0.04, 0.0, 0.02], "attach_time": 0.0}   # on the flange, not in the spec
+
+
+@pytest.fixture(scope="module")
+def arm3():
+    return load_model("arm3")
+
+
+def _run(model, sensors=None, seconds=24.0):
+    plant = {"payload": TOOL}
+    if sensors:
+        plant["sensors"] = sensors
+    sc = load_scenario("converge").replace(duration=seconds, seed=2, plant=plant,
+                                           controller={"initial": "true", "gamma": 0.0})
+    return simulate(sc, model=model, detector="none")
+
+
+def _err(a, ref):
+    return np.linalg.norm(a - ref) / np.linalg.norm(ref)
+
+
+def test_noise_free_log_recovers_the_plants_base_parameters(arm3):
+    """The plant carries a 0.6 kg tool the spec lacks; truth = PyBullet read-back. <= 2 %."""
+    r = _run(arm3)
+    out = identify_log(run_log(r), arm3)
+    a = np.array(out["base_params"])
+    assert _err(a, r.a_true) <= 0.02, _err(a, r.a_true)
+    assert _err(arm3.true_base_params, r.a_true) > 0.05           # the nominal spec is visibly off
+    assert np.all(np.array(out["validation_rms_Nm"]) < 0.2 * np.array(out["nominal_rms_Nm"]))
+
+
+def test_noisy_irregular_log_beats_the_nominal_spec(arm3, tmp_path):
+    """17-bit encoders, 0.02 rad/s velocity noise, gaps to 9 ms, stamp jitter: the fit still beats the nominal
+    spec on every joint's held-out torque, and the file serves as --params and as an initial estimate."""
+    r = _run(arm3, {"counts_per_rev": 131072, "velocity": "true", "qd_noise": 0.02})
+    log = degrade(run_log(r), seed=5)
+    path = write_log(tmp_path / "log.csv", log)
+    assert main(["identify", str(path), "--robot", "arm3", "--out", str(tmp_path / "p.json")]) == 0
+    d = json.loads((tmp_path / "p.json").read_text())
+    v, nom = np.array(d["validation_rms_Nm"]), np.array(d["nominal_rms_Nm"])
+    assert np.all(v < nom), (v, nom)
+    assert d["condition_number"] > 1 and d["samples_validation"] > 100
+    a = load_params(tmp_path / "p.json", arm3)
+    assert _err(a, r.a_true) < _err(arm3.true_base_params, r.a_true)
+    sc = load_scenario("converge").replace(duration=0.3)
+    res = simulate(sc, model=arm3, a0=a, detector="none", record=False)
+    assert res.fault is None and np.allclose(res.a_log[0], a)

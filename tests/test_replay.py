@@ -107,7 +107,8 @@ def test_inject_is_jacobian_transpose(arm3):
     for j in range(arm3.n):
         dq = np.zeros(arm3.n)
         dq[j] = 1e-6
-        J[:, j] = (forward_kinematics(arm3.spec, q + dq)[3][:3, 3] - forward_kinematics(arm3.spec, q - dq)[3][:3, 3]) / 2e-6
+        hi, lo = forward_kinematics(arm3.spec, q + dq)[3], forward_kinematics(arm3.spec, q - dq)[3]
+        J[:, j] = (hi[:3, 3] - lo[:3, 3]) / 2e-6
     np.testing.assert_allclose(contact_torque(arm3.spec, q, 3, F), J.T @ F, atol=1e-6)
     log = RobotLog(t=np.arange(5) * 1e-3, q=np.tile(q, (5, 1)), qd=np.zeros((5, 3)), tau=np.zeros((5, 3)))
     tau, ext = inject(log, arm3.spec, [Injection(3, 10.0, 1e-3, 2e-3, "y")])

@@ -24,8 +24,9 @@ from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, s
 Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
 estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
 a position reading that has not changed (bit for bit) for stuck_s while the desired position moved by
-more than stuck_travel since it last changed; a tracking error |q - q_d| > tracking_max (when set); q inconsistent with the integral of qd
-(|q - q_anchor - sum qd dt| beyond consistency_max, re-anchored every consistency_window_s: a jump). A fault latches: status.fault =
+more than stuck_travel since it last changed; a tracking error |q - q_d| > tracking_max (when set); q
+inconsistent with the integral of qd (|q - q_anchor - sum qd dt| beyond consistency_max, re-anchored every
+consistency_window_s: a jump or a reading that disagrees with the velocity). A fault latches: status.fault =
 {"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
@@ -340,14 +341,14 @@ class Monitor:
             return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
         # q against the integral of qd since the last anchor (re-anchored every consistency_window_s):
         # a jump, or a position reading that disagrees with the velocity reading
-        I, t1 = self._integral_qd, self._t1
+        acc, t1 = self._integral_qd, self._t1
         if self._anchor_t is None or t - self._anchor_t >= o.consistency_window_s:
-            I[:] = q
+            acc[:] = q
             self._anchor_t = t
         else:
             np.multiply(qd, dt, out=t1)
-            I += t1
-            np.subtract(q, I, out=t1)
+            acc += t1
+            np.subtract(q, acc, out=t1)
             np.abs(t1, out=t1)
             if _max(t1) > o.consistency_max:
                 return self._fault("consistency", int(np.argmax(t1)), t) is not None

@@ -18,7 +18,8 @@ def _options(args, model, log):
 
     det = args.detector
     if det == "residual" and not log.has_desired:
-        raise InputError(log.path, "qdes1", "the paper's residual needs the desired trajectory (qdes*, qddes*, qdddes*)")
+        raise InputError(log.path, "qdes1", "the paper's residual needs the desired trajectory "
+                         "(qdes*, qddes*, qdddes*)")
     k = paper_k(model.n) if args.k is None else float(args.k)
     return MonitorOptions(detector=det, k=k, persistence_s=args.persistence_ms * 1e-3,
                           observer_gain=args.observer_gain, dt0=float(np.median(np.diff(log.t))),
@@ -26,13 +27,13 @@ def _options(args, model, log):
 
 
 def _cmd_replay(args) -> int:
+    from armguard.runtime.bench.run import write_json
     from armguard.runtime.control.calibration import load_calibration
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.inject import parse_injection
     from armguard.runtime.logs.io import read_log
     from armguard.runtime.logs.replay import plot, replay
     from armguard.runtime.model import load_model
-    from armguard.runtime.bench.run import write_json
 
     model = load_model(args.robot)
     out = Path(args.out)

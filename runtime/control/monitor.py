@@ -187,6 +187,7 @@ class Monitor:
         self._fin = np.zeros(3 * n + model.p_b)
         self._tmp2n = np.zeros(2 * n)
         self._b2n = np.zeros(2 * n, bool)
+        self._bn = np.zeros(n, bool)
         self._t1 = np.zeros(n)
         self.status = Status(n)
         if self.observer is not None:
@@ -356,13 +357,18 @@ class Monitor:
         if q_des is not None:
             if qp is not None:
                 # a reading frozen bit for bit while the desired position moved on: a stuck encoder
-                moved = q != qp
-                self._changed_at[moved] = t
-                self._qdes_at_change[moved] = q_des[moved]
-                stuck = ((t - self._changed_at >= o.stuck_s - TOL)
-                         & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
-                if stuck.any():
-                    return self._fault("stuck", int(np.flatnonzero(stuck)[0]), t) is not None
+                same = np.equal(q, qp, out=self._bn)
+                if not _any(same):                      # every reading changed: the common case, 4 calls
+                    self._changed_at[:] = t
+                    self._qdes_at_change[:] = q_des
+                else:
+                    moved = ~same
+                    self._changed_at[moved] = t
+                    self._qdes_at_change[moved] = q_des[moved]
+                    stuck = ((t - self._changed_at >= o.stuck_s - TOL)
+                             & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
+                    if stuck.any():
+                        return self._fault("stuck", int(np.flatnonzero(stuck)[0]), t) is not None
                 err = None if o.tracking_max is None else np.abs(q - q_des)
                 if err is not None and (err > o.tracking_max).any():
                     return self._fault("tracking", int(np.argmax(err)), t) is not None

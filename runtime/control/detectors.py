@@ -135,6 +135,11 @@ class ThresholdRule:
         return self.detected
 
     @property
+    def last_threshold(self) -> np.ndarray:
+        """(n,) N m about mu used at the last update (k sigma scale + extra); a buffer, copy to keep."""
+        return self._last_thr
+
+    @property
     def score(self) -> float:
         """max_i |r_i - mu_i| / threshold_i at the last update."""
         return float((self._dev / self._last_thr).max())

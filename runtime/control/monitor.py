@@ -35,7 +35,7 @@ Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -81,7 +81,6 @@ class MonitorOptions:
                                           # a joint still for tens of ms at reversals, far less far)
     consistency_max: float = 0.03         # rad, |q - (q_anchor + integral of qd dt)|
     consistency_window_s: float = 0.2     # s between re-anchors of that integral
-    extra: dict = field(default_factory=dict)
 
     @classmethod
     def from_detector_table(cls, d: dict, dt: float, kind: str, n: int, **over) -> "MonitorOptions":
@@ -157,8 +156,8 @@ class Monitor:
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
         self.a_hat = a_hat                              # live reference when the caller mutates it
         mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
-        pers = 1 if o.persistence_s <= 0 else 10 ** 9  # time-based persistence (counts unused)
-        self.rule = ThresholdRule(mu, sigma, o.k, pers, k_suspect=o.k_suspect,
+        # time-based persistence: update() always passes dt, so the step count (1) is unused
+        self.rule = ThresholdRule(mu, sigma, o.k, 1, k_suspect=o.k_suspect,
                                   persistence_s=o.persistence_s,
                                   suspect_s=o.persistence_s if o.suspect_s is None else o.suspect_s)
         self.detect = o.detector != "none"
@@ -194,6 +193,12 @@ class Monitor:
             self.status.residual = self.observer.r                 # the observer updates it in place
         self._r = self.status.residual
         self.reset()
+
+    @property
+    def observer_estimate(self) -> np.ndarray:
+        """The parameters (p_b,) the momentum observer runs on (a copy): the estimate at construction
+        ('identified') or the live one ('live')."""
+        return self._a_obs.copy()
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
@@ -283,7 +288,7 @@ class Monitor:
             was = rule.detected
             rule.update(r, band, self._scale, dt)
             st.active = rule.active
-            st.threshold[:] = rule._last_thr
+            st.threshold[:] = rule.last_threshold
             if rule.detected and not was:
                 st.alarm, st.detected_now, st.t_detect = True, True, t
                 st.joints[:] = rule.active_joints

@@ -165,7 +165,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
                     t_detect=t_detect, t_contact=truth.first_contact_time(), a_hat=ctrl.a_hat.copy(),
                     a_true=a_true, a_log_t=np.array(rec.a_t), a_log=np.array(rec.a_log), obstacles=obstacles,
                     wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
-                    a_monitor=mon._a_obs.copy(), monitor_options=opt)
+                    a_monitor=mon.observer_estimate, monitor_options=opt)
     plant.close()
     return res
 

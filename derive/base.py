@@ -1,7 +1,10 @@
 """Base (identifiable) parameters by numerical QR (stage 4; Gautier 1990, Khalil & Dombre 2002 sec. 12.3).
 
-The full regressor is stacked over random states, W (N n, p). Its columns are normalised, then
-W = Q R (no pivoting): column k depends on the columns before it iff |R_kk| is ~0. The independent
+The full regressor is stacked over random states, W (N n, p), and W = Q R (no pivoting): column k
+depends on the columns before it iff |R_kk| is ~0. "~0" is decided against the scale of the *largest*
+column, |R_kk| <= RANK_TOL * max_j ||W_j||. Columns are deliberately NOT normalised one by one: that lifts
+a numerically zero column (norm ~1e-15, e.g. the Panda's mz2) to unit norm and keeps it as a spurious
+base parameter. The count is checked against the numerical rank of W (SVD, same tolerance). The independent
 columns a_1 are kept in their natural order; the others a_2 satisfy W_2 = W_1 K_d, so
 
     Y a = Y_1 a_1 + Y_2 a_2 = Y_1 (a_1 + K_d a_2) = Y_b a_b,       a_b = a_1 + K_d a_2
@@ -19,7 +22,7 @@ import numpy as np
 from armguard.derive.regressor import Derivation
 
 N_SAMPLES_PER_PARAM = 3       # states per full parameter, at least 60
-RANK_TOL = 1e-7               # |R_kk| of a unit-norm column below this: dependent
+RANK_TOL = 1e-9               # |R_kk| below RANK_TOL * (largest column norm): dependent
 SEED = 20260101               # fixed, so `make derive` is reproducible
 # QR keeps the earliest independent columns. Khalil's regrouping keeps ZZ, XX, XY, XZ, YZ, mx, my and
 # folds YY, mz and m of link j into link j-1's parameters; ordering the columns so the regroupable ones
@@ -59,6 +62,12 @@ def stacked_regressor(d: Derivation, n_samples: int, rng: np.random.Generator) -
     return W.transpose(2, 0, 1).reshape(n_samples * n, -1)   # (N, n, p) -> (N n, p)
 
 
+def numerical_rank(W: np.ndarray, rel_tol: float = RANK_TOL) -> int:
+    """Rank of W (N, p): singular values above rel_tol * (largest column norm), the QR's own scale."""
+    sv = np.linalg.svd(W, compute_uv=False)
+    return int(np.sum(sv > rel_tol * float(np.linalg.norm(W, axis=0).max())))
+
+
 def column_order(n: int) -> list[int]:
     """Full-vector indices in QR order: PREFERRED of every link (base to tip), then REGROUPED."""
     from armguard.derive.spec import PARAMS_PER_LINK
@@ -75,20 +84,22 @@ def base_parameters(d: Derivation) -> BaseParams:
     rng = np.random.default_rng(SEED)
     W = stacked_regressor(d, max(60, N_SAMPLES_PER_PARAM * p), rng)
     norms = np.linalg.norm(W, axis=0)
-    scale = np.where(norms > 0, norms, 1.0)
+    tol = RANK_TOL * float(norms.max())
     order = column_order(d.spec.n)
-    R = np.linalg.qr((W / scale)[:, order], mode="r")
+    R = np.linalg.qr(W[:, order], mode="r")
     diag = np.empty(p)
     diag[order] = np.abs(np.diag(R))
-    keep = diag > RANK_TOL
+    keep = diag > tol
     base_idx = tuple(int(i) for i in np.flatnonzero(keep))
     dep_idx = tuple(int(i) for i in np.flatnonzero(~keep))
     W1, W2 = W[:, base_idx], W[:, dep_idx]
     K_d = np.linalg.lstsq(W1, W2, rcond=None)[0] if dep_idx else np.zeros((len(base_idx), 0))
     K_d[np.abs(K_d) < 1e-10] = 0.0
     resid = float(np.abs(W1 @ K_d - W2).max() / np.abs(W).max()) if dep_idx else 0.0
-    if np.linalg.matrix_rank(W1 / scale[list(base_idx)]) != len(base_idx):
-        raise RuntimeError(f"{d.spec.name}: base regressor is rank deficient; raise RANK_TOL")
+    rank = numerical_rank(W)
+    if rank != len(base_idx):
+        raise RuntimeError(f"{d.spec.name}: {len(base_idx)} base parameters kept but the stacked regressor "
+                           f"has numerical rank {rank}; adjust RANK_TOL")
     margin = float(diag[keep].min() / max(diag[~keep].max(), 1e-300)) if dep_idx else float("inf")
     exprs = []
     for r, bi in enumerate(base_idx):

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): cf6f332a5b0620be222c382406d6528071aa3012a510efd1ea2241e26bb0cfad
+ * input hash (sha256 of spec + derivation source): 88f905237491e2e223b6e361f2348bdb9bcac205292f0670dd836f3b39607998
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 9e0afeb0fdad4ede7ef9d56c405d8ef1d8b537dce54d97cfa7c0c49ae9aa5b65
+ * input hash (sha256 of spec + derivation source): 325ee28b81ae9108b582e1ee423e7163e09af19e0e989c4bcf78c7cd54fc969f
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

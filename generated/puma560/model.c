@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): e465c428faf7f889fc3ec2ae33e90a0e244f619ebd2553bdd4025105ef821ae8
+ * input hash (sha256 of spec + derivation source): 5bb546cd1cee78a853e6dac548f76445d1e49769a63edb6973d4998c0dac2791
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): b77d6bd82064e34e04ff83d3f2bdf8e76a4d83640675194e37c1c845440dca6f
+ * input hash (sha256 of spec + derivation source): 282f3a68ab8606754a626379b5c0719d6c9c5a5cc6022931466110a7adc76a23
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,4 +1,12 @@
-"""From a Scenario to the objects of a run: trajectory, plant, controller, detector (builders only)."""
+"""From a Scenario to the objects of a run: trajectory, plant, controller, detector (builders only).
+
+Nominal model and plant are kept apart. `model` (the compiled robot spec) is the *nominal* model: the
+trajectory, the gains, Gamma^-1, the initial estimate and the detector are computed from it, from the
+desired trajectory and (later) from measurements only. The plant (`plant_spec`) is the nominal spec
+perturbed (sim.perturb, seeded by `[plant] seed`, default sim.perturb.DEFAULT_PLANT_SEED), or a spec of
+its own (`[plant] spec = "FILE.toml"`), or the nominal spec itself (`[plant] perturb = false`). Nothing
+here but build_plant reads the plant.
+"""
 
 from __future__ import annotations
 
@@ -51,6 +59,28 @@ def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
                      repeat=(kind == "repeat"), start_delay=tr.get("start_delay", 0.0))
 
 
+def nominal_base_params(model) -> np.ndarray:
+    """(p_b,) base parameters of the nominal spec (the model's own values; never the plant's)."""
+    return np.array(model.true_base_params, float)   # Model names it "true": it is the spec's = nominal
+
+
+def plant_spec(sc, spec):
+    """The plant's RobotSpec for scenario `sc` on nominal `spec` (see the module docstring).
+
+    A plant spec of its own must have the nominal kinematics, else InputError (exit 2)."""
+    from armguard.derive.spec import load_spec
+    from armguard.sim.perturb import DEFAULT_PLANT_SEED, check_same_kinematics, perturbed_spec
+
+    pl = sc.plant
+    if pl.get("spec"):
+        ps = load_spec(pl["spec"])
+        check_same_kinematics(spec, ps, where="plant.spec")
+        return ps
+    if not pl.get("perturb", True):
+        return spec
+    return perturbed_spec(spec, seed=pl.get("seed", DEFAULT_PLANT_SEED))
+
+
 def build_plant(sc, spec, gui=False):
     from armguard.sim.events import ForceEvent
     from armguard.sim.friction import Friction
@@ -60,6 +90,7 @@ def build_plant(sc, spec, gui=False):
     from armguard.sim.world import PaperCup, RigidWall, SoftObject, default_cup_placement
 
     pl = sc.plant
+    spec = plant_spec(sc, spec)
     if pl.get("friction", True):
         st = pl.get("stribeck", 0.0)
         friction = Friction.from_spec(spec, scale_v=np.asarray(pl.get("friction_scale_v", 1.0)),
@@ -106,19 +137,57 @@ def build_plant(sc, spec, gui=False):
 
 
 def initial_estimate(sc, model, calibration=None) -> np.ndarray:
-    """a_hat(0) (p_b,): 'offset' = each true base parameter off by +-initial_error (random signs, seeded);
-    'true'; 'calibrated' = the converged estimate stored in the calibration file."""
-    kind = sc.controller.get("initial", "offset")
+    """a_hat(0) (p_b,) from the nominal model or a file, never from the plant.
+
+    controller.initial: 'nominal' (default) = the nominal spec's base parameters; 'calibrated' = the
+    converged estimate of the calibration file; a path to a calibration JSON (its a_hat) or to a JSON list
+    of p_b numbers. 'nominal_offset' multiplies the nominal values by 1 +- initial_error (random signs,
+    seeded): a worse start, still without the truth. The truth-derived start exists only as
+    `truth_initial_estimate` for ablations, never from a scenario.
+    """
+    kind = {"true": "nominal", "offset": "nominal_offset"}.get(sc.controller.get("initial", "nominal"),
+                                                              sc.controller.get("initial", "nominal"))
     if kind == "calibrated":
         if calibration is None or calibration.a_hat is None:
             raise ValueError("controller.initial = 'calibrated' needs a calibration file with a_hat")
         return np.array(calibration.a_hat, float)
-    a = model.true_base_params.copy()
-    if kind == "true":
+    a = nominal_base_params(model)
+    if kind == "nominal":
         return a
-    e = sc.controller.get("initial_error", 0.5)
-    signs = np.random.default_rng([sc.seed, 7]).choice([-1.0, 1.0], size=a.shape)
-    return a * (1.0 + e * signs)
+    if kind == "nominal_offset":
+        e = sc.controller.get("initial_error", 0.5)
+        signs = np.random.default_rng([sc.seed, 7]).choice([-1.0, 1.0], size=a.shape)
+        return a * (1.0 + e * signs)
+    return initial_from_file(kind, model, where="controller.initial")
+
+
+def initial_from_file(path, model, where="controller.initial") -> np.ndarray:
+    """a_hat(0) from a JSON file: a calibration/identification file with "a_hat", or a bare list (p_b,)."""
+    import json
+    from pathlib import Path
+
+    from armguard.errors import InputError
+
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+    except OSError as e:
+        raise InputError(p, where, f"cannot read the initial estimate: {e.strerror}") from None
+    except json.JSONDecodeError as e:
+        raise InputError(p, where, f"not valid JSON: {e}") from None
+    if isinstance(data, dict):
+        data = data.get("a_hat")
+    if not isinstance(data, list) or len(data) != model.p_b or not all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in data):
+        raise InputError(p, where, f"needs a_hat: a list of {model.p_b} finite base parameters of {model.name}")
+    return np.array(data, float)
+
+
+def truth_initial_estimate(plant_obj, model) -> np.ndarray:
+    """ABLATION ONLY: a_hat(0) = the plant's base parameters read back from PyBullet (the answer)."""
+    from armguard.sim.readback import true_base_params
+
+    return true_base_params(plant_obj, model)
 
 
 def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):

@@ -37,7 +37,8 @@ SCHEMA = {
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool},
     "reaction": {"kind": str, "delay_ms": NUM},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
-              "substeps": int, "sensors": dict, "payload": dict, "friction": bool},
+              "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,
+              "seed": int},
     "plant.sensors": {"counts_per_rev": int, "q_noise": NUM, "qd_noise": NUM, "velocity": str,
                       "delay_steps": int},
     "plant.payload": {"mass": NUM, "com": list, "inertia": list, "attach_time": NUM},
@@ -50,7 +51,6 @@ SCHEMA = {
 CHOICES = {
     "trajectory.kind": ("fourier", "waypoints", "repeat", "cup_path"),
     "controller.kind": ("adaptive", "pdff"),
-    "controller.initial": ("offset", "true", "calibrated"),
     "controller.gamma_mode": ("matrix", "uniform", "column"),
     "detector.kind": ("residual", "momentum", "none"),
     "reaction.kind": ("stop", "float", "none"),
@@ -59,6 +59,21 @@ CHOICES = {
     "event.shape": ("pulse", "step", "ramp"),
     "obstacle.kind": ("cup", "wall", "soft"),
 }
+
+
+# a_hat(0): from the nominal model ('nominal', 'nominal_offset'; 'offset' and 'true' are the old names of
+# those two: with the nominal model kept apart from the plant neither is the truth), the calibration file,
+# or a JSON file path (runtime.scenarios.build.initial_estimate)
+INITIAL_CHOICES = ("nominal", "nominal_offset", "calibrated", "offset", "true")
+
+
+def _relative_to(scenario_path: Path, file: str) -> Path:
+    """A file named in a scenario: as given if it exists, else relative to the scenario's folder."""
+    f = Path(file)
+    if f.is_absolute() or f.exists():
+        return f
+    cand = Path(scenario_path).parent / f
+    return cand if cand.exists() else f
 
 
 @dataclass(frozen=True)
@@ -163,6 +178,14 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     dt = data.get("control_dt", 1e-3)
     if not 0 < dt <= 0.01:
         raise ScenarioError(path, "control_dt", f"must be in (0, 0.01] s, got {dt}")
+    init = data.get("controller", {}).get("initial")
+    if init is not None and init not in INITIAL_CHOICES and not init.endswith(".json"):
+        raise ScenarioError(path, "controller.initial",
+                            f"must be one of {', '.join(INITIAL_CHOICES)} or a .json file, got {init!r}")
+    if init is not None and init.endswith(".json"):
+        data["controller"]["initial"] = str(_relative_to(path, init))
+    if "spec" in plant:
+        plant["spec"] = str(_relative_to(path, plant["spec"]))
     if "trajectory" not in data or "kind" not in data["trajectory"]:
         raise ScenarioError(path, "trajectory.kind", "missing")
     sc = Scenario(name=data["name"], robot=robot_override or data["robot"], duration=float(data["duration"]),

@@ -77,8 +77,17 @@ class AdaptiveController:
 
     kind = "adaptive"
 
-    def __init__(self, model: Model, a0, lam, kd, gamma_inv, dt: float, bounds=None, tau_max=None):
+    def __init__(self, model: Model, a0, lam, kd, gamma_inv, dt: float, bounds=None, tau_max=None,
+                 prediction=None, gamma_p=None, ls=None, adapt_enabled: bool = True):
         self.model, self.dt = model, float(dt)
+        # composite adaptation (Slotine & Li 1989): a_dot = -Gamma^-1 Y_SL^T s - Gamma_p W^T e, with e the
+        # filtered torque-prediction error of `prediction` (runtime.control.composite.FilteredPrediction)
+        self.prediction = prediction
+        self.gamma_p = None if gamma_p is None else np.asarray(gamma_p, float)
+        self.ls = ls          # CompositeLS: least-squares gain P for both terms (then gamma_inv is ignored)
+        self.adapt_enabled = bool(adapt_enabled)
+        self.lower = None if bounds is None else np.asarray(bounds[0], float)
+        self.pred_stats = np.zeros(3)    # sum |e|^2, sum |tau_f|^2, samples (after the filter warm-up)
         self.f = model.functions["adaptive_step"]
         b = self.f.inputs   # q qd q_des qd_des qdd_des a_hat lam kd gamma_inv dt adapt
         b[5][:] = a0
@@ -101,12 +110,30 @@ class AdaptiveController:
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
         b = self._b
+        adapt = adapt and self.adapt_enabled
+        pr = self.prediction
+        fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
         _load_state(b, q, qd, q_des, qd_des, qdd_des)
         b[10][0] = 1.0 if adapt else 0.0
         self.f.raw()
-        if self.gamma_matrix is not None and adapt:
+        ls = self.ls
+        if ls is not None and adapt:
+            # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound)
+            self._a_next[:] = b[5] - ls.track_gain * (ls.P @ (b[5] - self._a_next))
+        elif self.gamma_matrix is not None and adapt:
             # the C step used Gamma^-1 = I (a_next = max(a - dt Y^T s, a_min)); apply the full matrix here
             self._a_next[:] = np.maximum(b[5] - self.gamma_matrix @ (b[5] - self._a_next), b[11])
+        if fresh and pr.ready:
+            e = pr.error(b[5])
+            self.pred_stats += (e @ e, pr.tau_f @ pr.tau_f, 1.0)
+            if adapt and ls is not None:
+                self._a_next -= ls.update(pr.W, e)
+                if self.lower is not None:
+                    np.maximum(self._a_next, self.lower, out=self._a_next)
+            elif adapt and self.gamma_p is not None:
+                self._a_next -= self.dt * (self.gamma_p @ (pr.W.T @ e))
+                if self.lower is not None:
+                    np.maximum(self._a_next, self.lower, out=self._a_next)
         if self.upper is not None:
             np.minimum(self._a_next, self.upper, out=self._a_next)
         b[5][:] = self._a_next

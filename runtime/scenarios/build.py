@@ -81,11 +81,33 @@ def plant_spec(sc, spec):
     return perturbed_spec(spec, seed=pl.get("seed", DEFAULT_PLANT_SEED))
 
 
+DEFAULT_SENSORS = {"counts_per_rev": 2**18, "q_noise_quanta": 0.5, "velocity": "fd", "delay_steps": 1}
+
+
+def sensor_model(sc):
+    """The scenario's SensorModel. Defaults (realistic): 2^18 counts/rev, position noise 0.5 quanta (std,
+    before quantisation), finite-difference velocity, one-step delay. counts_per_rev = 0: no quantisation;
+    q_noise (rad) overrides q_noise_quanta."""
+    import math
+
+    from armguard.sim.sensors import SensorModel
+
+    se = sc.plant.get("sensors", {})
+    counts = se.get("counts_per_rev", DEFAULT_SENSORS["counts_per_rev"])
+    counts = counts or None
+    if "q_noise" in se:
+        qn = se["q_noise"]
+    else:
+        qn = se.get("q_noise_quanta", DEFAULT_SENSORS["q_noise_quanta"]) * (2 * math.pi / counts if counts else 0.0)
+    return SensorModel(counts_per_rev=counts, q_noise=qn, qd_noise=se.get("qd_noise", 0.0),
+                       velocity=se.get("velocity", DEFAULT_SENSORS["velocity"]),
+                       delay_steps=se.get("delay_steps", DEFAULT_SENSORS["delay_steps"]), seed=sc.seed)
+
+
 def build_plant(sc, spec, gui=False):
     from armguard.sim.events import ForceEvent
     from armguard.sim.friction import Friction
     from armguard.sim.plant import Plant
-    from armguard.sim.sensors import SensorModel
     from armguard.sim.urdf import Payload
     from armguard.sim.world import PaperCup, RigidWall, SoftObject, default_cup_placement
 
@@ -98,10 +120,7 @@ def build_plant(sc, spec, gui=False):
                                       stribeck=st if st else None)
     else:
         friction = "none"
-    se = pl.get("sensors", {})
-    sensors = SensorModel(counts_per_rev=se.get("counts_per_rev"), q_noise=se.get("q_noise", 0.0),
-                          qd_noise=se.get("qd_noise", 0.0), velocity=se.get("velocity", "true"),
-                          delay_steps=se.get("delay_steps", 0), seed=sc.seed)
+    sensors = sensor_model(sc)
     payload = None
     if "payload" in pl:
         py = pl["payload"]
@@ -204,8 +223,24 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     gi = normalized_gamma_inv(model, traj, c.get("gamma", g["gamma"]), mode=c.get("gamma_mode", "uniform"), kd=kd,
                               reg=c.get("gamma_reg", 3e-3))
     bounds = friction_bounds(model) if c.get("bounds", True) else None
+    pred, gp, ls = None, None, None
+    mode = c.get("composite", "ls")
+    if mode not in (False, "none"):
+        from armguard.runtime.control.composite import CompositeLS, FilteredPrediction, prediction_gain
+
+        delay = sc.plant.get("sensors", {}).get("delay_steps", DEFAULT_SENSORS["delay_steps"])
+        pred = FilteredPrediction(model, sc.control_dt, bandwidth=c.get("prediction_bandwidth", 10.0),
+                                  delay_steps=c.get("prediction_delay", delay))
+        if mode == "gradient":
+            gp = prediction_gain(model, traj, c.get("prediction_gamma", 0.3), reg=c.get("prediction_reg", 1e-3))
+        else:
+            ls = CompositeLS(model, traj, a0, pred.dt, kd=kd, prior_frac=c.get("prior_frac", 0.5),
+                             noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
+                             forgetting=c.get("forgetting", 0.0))
+            gi = np.ones(model.p_b)
     return AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
-                              tau_max=model.spec.limits()["tau_max"])
+                              tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,
+                              adapt_enabled=c.get("adapt", True))
 
 
 def build_detector(sc, model, kind=None, calibration=None):

@@ -1,0 +1,196 @@
+"""Composite adaptation's torque-prediction error (Slotine & Li, "Composite adaptive control of robot
+manipulators", Automatica 25(4), 1989): filtered torque against a filtered regressor, no acceleration needed.
+
+The dynamics (eq. 1-2) written with the momentum p = H(q) qd and the Christoffel C (H_dot = C + C^T):
+
+    tau = d/dt (H qd) + N(q, qd),     N = C qd + G + F(qd) - H_dot qd = (Y_p(q, qd)' + Y_n(q, qd)) a
+
+Both sides pass through the same low-pass F(s) = (f / (s + f))^2 (two first-order stages, f rad/s). The
+derivative of p is taken *after* the first stage (d/dt F1[p] = F1[d/dt p], exact for a linear filter), so
+
+    tau_f = F[tau],    W = F2[d/dt F1[Y_p]] + F[Y_n],    e = W a_hat - tau_f     (n,) N m,  W (n, p_b)
+
+and e = W (a_hat - a) with no qdd and no approximation beyond sampling: the prediction error measures the
+parameter error directly. Here, from the compiled base regressor Y(q, qd, qdd) (n, p_b):
+
+    Y_p v   = Y(q, 0, v) - Y(q, 0, 0)                          (H v: friction and C vanish at qd = 0)
+    H_dot v = [Y_p(q + h v, v) - Y_p(q - h v, v)] / (2 h)       (central difference along the motion)
+    Y_n     = Y(q, v, 0) - H_dot v
+
+Samples are taken at the midpoint of the last measured position step (q = (q_c + q_{c-1})/2,
+v = (q_c - q_{c-1})/dt): with quantised encoders this *is* the finite-difference velocity, and the pair
+matches the torque applied over that step (`delay_steps` control periods earlier than the newest
+measurement, the sensor's known latency). The friction columns (Fv_i v_i, Fc_i sgn(v_i)) are the one
+nonlinearity a noisy velocity biases (sgn of a quantisation-noisy speed near a reversal averages toward
+0), so they use a central difference over 2 `smooth` steps instead; the whole sample is taken `smooth`
+steps behind the newest measurement so that window is centred (identification tolerates the delay).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+
+class FilteredPrediction:
+    """Filtered regressor W (n, p_b) and filtered torque tau_f (n,) N m from measured q and applied tau.
+
+    update(q_meas, tau_prev) every control period, with q_meas (n,) rad the newest measurement and
+    tau_prev (n,) N m the torque applied over the previous period (the controller's own last command).
+    The filters run every `every` periods on a segment of that many steps (torque averaged over it,
+    q and v = mean velocity at its ends/middle; O(segment^2) accurate): update() returns True when a
+    new sample was made. .ready is False during the first `warmup_s` (filters settling).
+    """
+
+    def __init__(self, model, dt: float, bandwidth: float = 10.0, delay_steps: int = 1, h: float = 1e-4,
+                 warmup_s: float = 1.0, every: int = 5, smooth: int = 3):
+        self.model, self.f, self.h = model, float(bandwidth), float(h)
+        self.E, self.m = int(every), int(smooth)
+        self.dt = float(dt) * self.E          # sample period of the filters, s
+        n, pb = model.n, model.p_b
+        self.n, self.p_b = n, pb
+        self.alpha = 1.0 - np.exp(-self.f * self.dt)
+        self._Y = model.functions["regressor"]
+        self._in = self._Y.inputs
+        self._out = self._Y._views[0]
+        self.p1 = np.zeros((n, pb))     # F1[Y_p]
+        self.w2 = np.zeros((n, pb))     # F1[d/dt F1[Y_p]]
+        self.n1 = np.zeros((n, pb))
+        self.n2 = np.zeros((n, pb))
+        self.t1 = np.zeros(n)
+        self.t2 = np.zeros(n)
+        self.W = np.zeros((n, pb))
+        self.tau_f = self.t2
+        self.e = np.zeros(n)
+        self._qs: deque = deque(maxlen=self.E + 2 * self.m + 1)
+        self._taus: deque = deque(maxlen=int(delay_steps) + self.m + self.E)
+        names = model.base_param_names
+        self._fv = np.array([names.index(f"Fv{i + 1}") for i in range(n)])
+        self._fc = np.array([names.index(f"Fc{i + 1}") for i in range(n)])
+        self._rows = np.arange(n)
+        self._cv = float(model.manifest["coulomb_velocity"])
+        self._k = 0
+        self._tick = 0
+        self._warm = int(round(warmup_s / self.dt))
+        self._first = True
+        self._zero = np.zeros(n)
+
+    @property
+    def ready(self) -> bool:
+        return self._k > self._warm
+
+    def _reg(self, q, qd, qdd) -> np.ndarray:
+        b = self._in
+        b[0][:] = q
+        b[1][:] = qd
+        b[2][:] = qdd
+        self._Y.raw()
+        return self._out.copy()
+
+    def _Yp(self, q, v):
+        return self._reg(q, self._zero, v) - self._reg(q, self._zero, self._zero)
+
+    def update(self, q_meas, tau_prev) -> bool:
+        """Advance by one control period; returns True when a new filtered sample was made."""
+        self._qs.append(np.array(q_meas, float))
+        self._taus.append(np.array(tau_prev, float))
+        self._tick += 1
+        if self._tick % self.E or len(self._qs) < self._qs.maxlen or len(self._taus) < self._taus.maxlen:
+            return False
+        qs, E, m, dt = self._qs, self.E, self.m, self.dt
+        tau = np.mean([self._taus[j] for j in range(E)], axis=0)   # applied over the segment
+        qc, qc0 = qs[-1 - m], qs[m]                                  # segment ends
+        qm = 0.5 * (qc + qc0)
+        v = (qc - qc0) / dt
+        vs = (qs[-1] - qs[0]) / ((E + 2 * m) * dt / E)               # wider centred window (friction)
+        Yp = self._Yp(qm, v)
+        dq = self.h * v
+        Hdot_v = (self._Yp(qm + dq, v) - self._Yp(qm - dq, v)) / (2.0 * self.h)
+        Yn = self._reg(qm, v, self._zero) - Hdot_v
+        Yn[self._rows, self._fv] = vs
+        Yn[self._rows, self._fc] = np.tanh(vs / self._cv)
+        a = self.alpha
+        if self._first:      # start the filters at the first sample (no step response at t = 0)
+            self.p1[:] = Yp
+            self.n1[:] = Yn
+            self.n2[:] = Yn
+            self.t1[:] = tau
+            self.t2[:] = tau
+            self.w2[:] = 0.0
+            self._first = False
+        d1 = (a / dt) * (Yp - self.p1)          # d/dt F1[Y_p] over this sample period
+        self.p1 += a * (Yp - self.p1)
+        self.w2 += a * (d1 - self.w2)
+        self.n1 += a * (Yn - self.n1)
+        self.n2 += a * (self.n1 - self.n2)
+        self.t1 += a * (tau - self.t1)
+        self.t2 += a * (self.t1 - self.t2)
+        np.add(self.w2, self.n2, out=self.W)
+        self._k += 1
+        return True
+
+    def error(self, a_hat) -> np.ndarray:
+        """e = W a_hat - tau_f (n,) N m: the filtered torque-prediction error."""
+        np.subtract(self.W @ a_hat, self.t2, out=self.e)
+        return self.e
+
+
+def prediction_gain(model, traj, gamma: float, stride: int = 20, reg: float = 1e-3) -> np.ndarray:
+    """Gamma_p (p_b, p_b) = gamma (E[Y_d^T Y_d] + reg tr/p_b I)^-1 along the desired trajectory (nominal
+    model's regressor only, no parameters): the averaged prediction term then decays the parameter error
+    at about gamma 1/s in every direction (a_tilde_dot ~ -Gamma_p E[W^T W] a_tilde)."""
+    Y = np.stack([model.regressor(q, qd, qdd) for q, qd, qdd in
+                  zip(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])])
+    M = np.einsum("tij,tik->jk", Y, Y) / len(Y)
+    M += reg * np.trace(M) / len(M) * np.eye(len(M))
+    return gamma * np.linalg.inv(M)
+
+
+class CompositeLS:
+    """Least-squares gain for composite adaptation (Slotine & Li 1989, the "composite adaptive law with a
+    least-squares gain"): a_dot = -P (k_s Y_SL^T s + W^T R e),  P_dot = beta P - P W^T R W P.
+
+    Discretely the prediction part is exact recursive least squares on the filtered samples (W, tau_f):
+
+        S = sigma_e^2 I + W P W^T (n, n),  G = P W^T S^-1 (p_b, n),  a -= G e,  P -= G W P
+
+    P(0) = diag(sigma_a^2) is a prior around the nominal estimate: sigma_a = prior_frac |a_nom| + prior_floor
+    mean|a_nom| (base-parameter units). sigma_e (n,) N m = noise_frac x the RMS nominal torque of each joint
+    along the desired trajectory (so weak joints weigh as much as strong ones). The tracking term's gain is
+    track_weight mean(K_D / sigma_e^2) P. forgetting beta (1/s) keeps P from vanishing (P <= P(0)) for a
+    plant that changes; 0 for identification (the estimate then settles like a batch fit and does not drift).
+    """
+
+    def __init__(self, model, traj, a_nominal, dt: float, kd=None, prior_frac: float = 0.5,
+                 prior_floor: float = 0.1, noise_frac: float = 0.02, track_weight: float = 0.0,
+                 forgetting: float = 0.0, stride: int = 20):
+        a = np.abs(np.asarray(a_nominal, float))
+        sa = prior_frac * a + prior_floor * a.mean()
+        self.P0 = np.diag(sa**2)
+        self.P = self.P0.copy()
+        tau = np.array([model.inverse_dynamics(q, qd, qdd, a_nominal) for q, qd, qdd in
+                        zip(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])])
+        rms = np.sqrt((tau**2).mean(axis=0))
+        self.sigma_e = noise_frac * np.maximum(rms, 1e-3 * rms.max())
+        self._S0 = np.diag(self.sigma_e**2)
+        kd = np.ones(model.n) if kd is None else np.asarray(kd, float)
+        self.track_gain = float(track_weight * np.mean(kd / self.sigma_e**2)) * dt / dt
+        self.beta, self.dt = float(forgetting), float(dt)
+        self._p0_diag = np.diag(self.P0).copy()
+
+    def update(self, W, e) -> np.ndarray:
+        """One RLS step on the sample (W (n, p_b), e (n,)); returns the correction G e (p_b,)."""
+        P = self.P
+        WP = W @ P
+        S = WP @ W.T + self._S0
+        G = np.linalg.solve(S, WP).T
+        P -= G @ WP
+        if self.beta > 0.0:
+            P *= 1.0 + self.beta * self.dt
+            d = np.diag(P)
+            over = d > self._p0_diag
+            if over.any():          # bounded gain: no direction more uncertain than the prior
+                s = np.sqrt(np.where(over, self._p0_diag / d, 1.0))
+                P *= np.outer(s, s)
+        return G @ e

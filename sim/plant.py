@@ -321,7 +321,15 @@ class Plant:
         rhs[idx, 1 + np.arange(idx.size)] = 1.0
         x = np.linalg.solve(H, rhs)
         fv = self.friction.Fv[idx]
-        w = np.linalg.solve(np.eye(idx.size) + dt * x[idx, 1:] * fv, v[idx] + dt * x[idx, 0])
+        A = np.eye(idx.size) + dt * x[idx, 1:] * fv
+        w = np.linalg.solve(A, v[idx] + dt * x[idx, 0])
+        # the velocity motor takes the Coulomb level (up to Fc, opposing the motion) in the same step: include
+        # it, or w (and Fv w) is overestimated and a joint driven above Fc never breaks away (ur5 joint 6 stayed
+        # stuck at tau = 3 Fc); a joint whose Coulomb-corrected w reverses sticks (w = 0)
+        fc = np.asarray(self._motor, float)[idx]
+        if np.any(fc > 0):
+            w_c = np.linalg.solve(A, v[idx] + dt * (x[idx, 0] - x[idx, 1:] @ (fc * np.sign(w))))
+            w = np.where(np.sign(w_c) == np.sign(w), w_c, 0.0)
         out = f.copy()
         out[idx] = fv * w
         return out

@@ -62,6 +62,12 @@ class FilteredPrediction:
         self.t2 = np.zeros(n)
         self.W = np.zeros((n, pb))
         self.tau_f = self.t2
+        # rows valid for identification: joint i was not near standstill within the filter's memory (static
+        # friction is not the smooth Coulomb law: a stuck joint takes any torque up to Fc, measured on ur5 j6)
+        self.v_stick = 3.0 * float(model.manifest["coulomb_velocity"])
+        self.s1 = np.zeros(n)
+        self.s2 = np.zeros(n)
+        self.valid = np.ones(n, dtype=bool)
         self.e = np.zeros(n)
         self._qs: deque = deque(maxlen=self.E + 2 * self.m + 1)
         self._taus: deque = deque(maxlen=int(delay_steps) + self.m + self.E)
@@ -126,6 +132,10 @@ class FilteredPrediction:
         self.n2 += a * (self.n1 - self.n2)
         self.t1 += a * (tau - self.t1)
         self.t2 += a * (self.t1 - self.t2)
+        low = (np.abs(vs) < self.v_stick).astype(float)
+        self.s1 += a * (low - self.s1)
+        self.s2 += a * (self.s1 - self.s2)
+        np.less(self.s2, 0.01, out=self.valid)
         np.add(self.w2, self.n2, out=self.W)
         self._k += 1
         return True
@@ -179,11 +189,16 @@ class CompositeLS:
         self.beta, self.dt = float(forgetting), float(dt)
         self._p0_diag = np.diag(self.P0).copy()
 
-    def update(self, W, e) -> np.ndarray:
-        """One RLS step on the sample (W (n, p_b), e (n,)); returns the correction G e (p_b,)."""
+    def update(self, W, e, valid=None) -> np.ndarray:
+        """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
         P = self.P
+        S0 = self._S0
+        if valid is not None and not valid.all():
+            if not valid.any():
+                return np.zeros(len(P))
+            W, e, S0 = W[valid], e[valid], S0[np.ix_(valid, valid)]
         WP = W @ P
-        S = WP @ W.T + self._S0
+        S = WP @ W.T + S0
         G = np.linalg.solve(S, WP).T
         P -= G @ WP
         if self.beta > 0.0:

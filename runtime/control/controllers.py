@@ -19,14 +19,21 @@ def default_gains(model: Model) -> dict:
             "gamma": 5.0}
 
 
-def trajectory_kd(model: Model, traj, scale: float = 10.0, stride: int = 20, floor: float = 1.0) -> np.ndarray:
-    """K_D (n,) N m s/rad = scale * max over the desired trajectory of diag H(q_d).
+def trajectory_kd(model: Model, traj, scale: float = 10.0, stride: int = 20, floor: float = 0.0,
+                  dt: float | None = None, cap_frac: float = 0.2) -> np.ndarray:
+    """K_D (n,) N m s/rad = scale * max over the desired trajectory of diag H(q_d) (nominal model).
 
     The s-loop bandwidth K_D / H is then at least `scale` rad/s everywhere on the path, not only at
-    mid-range (arm3's waist inertia H11 goes from 0.10 to 1.5 kg m^2 as the arm stretches out).
+    mid-range (arm3's waist inertia H11 goes from 0.10 to 1.5 kg m^2 as the arm stretches out). With the
+    control period dt given, K_D is capped at cap_frac * min diag H / dt: a sampled velocity loop with a
+    one-step delay needs K_D dt / H well below 1 (the old 1 N m s/rad floor made the UR5's wrist, H66 ~
+    1.3e-4 kg m^2, a 7.7 dt-gain loop: 0.24 rad tracking error and a model mismatch of 80 % of its torque).
     """
-    Hd = np.max([np.diag(model.H(q)) for q in traj.q[::stride]], axis=0)
-    return np.maximum(scale * Hd, floor)
+    Hs = np.array([np.diag(model.H(q)) for q in traj.q[::stride]])
+    kd = np.maximum(scale * Hs.max(axis=0), floor)
+    if dt is not None:
+        kd = np.minimum(kd, cap_frac * Hs.min(axis=0) / dt)
+    return kd
 
 
 def normalized_gamma_inv(model: Model, traj, gamma: float, stride: int = 20, mode: str = "uniform",
@@ -103,6 +110,13 @@ class AdaptiveController:
         self._b = b
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
         self.upper = None if bounds is None or np.all(np.isinf(bounds[1])) else np.asarray(bounds[1], float)
+        # Coulomb feed-forward on the reference velocity qr_d instead of the measured qd (numpy term): a joint
+        # stuck in static friction (qd ~ 0) would otherwise get no Coulomb torque and stick-slip (ur5 wrist)
+        names = model.base_param_names
+        self._fc_idx = np.array([names.index(f"Fc{i + 1}") for i in range(model.n)])
+        self._cv = float(model.manifest["coulomb_velocity"])
+        self._lam = np.asarray(lam, float) * np.ones(model.n)
+        self.coulomb_on_reference = True
 
     @property
     def a_hat(self) -> np.ndarray:
@@ -115,7 +129,13 @@ class AdaptiveController:
         fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
         _load_state(b, q, qd, q_des, qd_des, qdd_des)
         b[10][0] = 1.0 if adapt else 0.0
+        fc = b[5][self._fc_idx]
         self.f.raw()
+        if self.coulomb_on_reference:
+            qr = qd_des - self._lam * (q - q_des)
+            self.tau_a += fc * (np.tanh(qr / self._cv) - np.tanh(np.asarray(qd) / self._cv))
+            np.subtract(self.tau_a, self.tau_d, out=self.eps)
+            np.clip(self.tau_a, -b[12], b[12], out=self.tau_cmd)
         ls = self.ls
         if ls is not None and adapt:
             # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound)
@@ -127,7 +147,7 @@ class AdaptiveController:
             e = pr.error(b[5])
             self.pred_stats += (e @ e, pr.tau_f @ pr.tau_f, 1.0)
             if adapt and ls is not None:
-                self._a_next -= ls.update(pr.W, e)
+                self._a_next -= ls.update(pr.W, e, pr.valid)
                 if self.lower is not None:
                     np.maximum(self._a_next, self.lower, out=self._a_next)
             elif adapt and self.gamma_p is not None:

@@ -215,7 +215,7 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     c = sc.controller
     n = model.n
     lam, kp = _vec(c.get("lam"), n, g["lam"]), _vec(c.get("kp"), n, g["kp"])
-    kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0)))
+    kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0), dt=sc.control_dt))
     if a0 is None:
         a0 = initial_estimate(sc, model, calibration)
     if kind == "pdff":

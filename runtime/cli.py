@@ -70,6 +70,9 @@ def _cmd_run(args) -> int:
 
     sc = load_scenario(args.scenario, robot_override=args.robot)
     model = load_model(sc.robot)
+    plant = _plant_arg(args, model)
+    if plant:
+        sc = sc.replace(plant={"spec": str(plant)})
     cal = load_calibration(args.thresholds, model) if args.thresholds else None
     res = simulate(sc, model=model, calibration=cal, controller=args.controller, detector=args.detector,
                    gui=args.gui, progress=sc.duration > 3.0)
@@ -81,16 +84,56 @@ def _cmd_run(args) -> int:
     return 0
 
 
+LATER_CHANGES = ("payload", "friction_scale_v", "friction_scale_c", "stribeck")
+
+
+def calibration_view(sc, plant=None):
+    """The scenario as calibration may see it: the plant as it is now (no later payload, no friction change)."""
+    import dataclasses
+
+    pl = {k: v for k, v in sc.plant.items() if k not in LATER_CHANGES}
+    if plant:
+        pl["spec"] = str(plant)
+    return dataclasses.replace(sc, plant=pl)
+
+
+def _plant_arg(args, model):
+    if not getattr(args, "plant", None):
+        return None
+    from armguard.derive.spec import load_spec
+    from armguard.sim.perturb import check_same_kinematics
+
+    check_same_kinematics(model.spec, load_spec(args.plant), where="--plant")
+    return args.plant
+
+
 def _cmd_calibrate(args) -> int:
-    from armguard.runtime.experiments.runs import calibrate_scenario, identify
+    import sys
+
+    from armguard.runtime.experiments.identify import identification_scenario, identify_robot
+    from armguard.runtime.experiments.runs import calibrate_scenario
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
 
     model = load_model(args.robot)
-    sc = load_scenario(args.scenario, robot_override=model.name)
-    ident = identify(model.name, duration=args.identify, seed=sc.seed, model=model, progress=True)
-    cal = calibrate_scenario(sc, model, ident.a_hat, detector=args.detector, repeats=args.repeats)
+    plant = _plant_arg(args, model)
+    sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
+    res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=True)
+    if not ident["converged"]:
+        print(f"armguard: identification of {model.name} did not converge after {args.identify:g} s: "
+              + "; ".join(ident["reasons"]) + f". No thresholds written to {args.out}.", file=sys.stderr)
+        return 3
+    if sc is None:
+        sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant)
+    sc = calibration_view(sc, plant)
+    cal = calibrate_scenario(sc, model, ident["a_hat"], detector=args.detector, repeats=args.repeats)
+    import dataclasses
+
+    cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"})
     cal.save(args.out)
+    print(f"identified {model.name} in {args.identify:g} s: held-out residual "
+          f"{ident['heldout_prediction_residual']:.2%}, drift {ident['drift_rate_per_s']:.2g}/s, error vs plant "
+          f"{ident['relative_error_vs_plant']:.2%} (report only)")
     print(f"calibrated {model.name} on '{sc.name}' ({cal.samples} samples): mu = {np.round(cal.mu, 4).tolist()}, "
           f"sigma = {np.round(cal.sigma, 4).tolist()} N m -> {args.out}")
     return 0
@@ -126,10 +169,16 @@ def add_run_commands(sub) -> None:
     p.add_argument("--out", help="output folder (default runs/<scenario>)")
     p.add_argument("--csv", action="store_true", help="also write log.csv")
     p.add_argument("--gui", action="store_true", help="open the PyBullet GUI (needs a display)")
+    p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot); default: the nominal spec "
+                                   "perturbed (sim/perturb.py)")
     p.set_defaults(func=_cmd_run)
-    p = sub.add_parser("calibrate", help="identify, then calibrate mu/sigma on collision-free runs")
+    p = sub.add_parser("calibrate", help="identify, then calibrate mu/sigma on collision-free runs (exit 3 if "
+                                         "identification does not converge)")
     p.add_argument("robot")
-    p.add_argument("--scenario", required=True)
+    p.add_argument("--scenario", help="task to calibrate on (default: exciting motion of the robot)")
+    p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot)")
+    p.add_argument("--calibrate-s", type=float, default=10.0, help="length of each calibration run without "
+                                                                   "--scenario, s (default 10)")
     p.add_argument("--out", required=True, help="thresholds JSON to write")
     p.add_argument("--detector", choices=["residual", "momentum"], default="residual")
     p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")

@@ -3,7 +3,10 @@ collision-free run after convergence, saved as JSON together with the converged 
 
 File format (all arrays per joint, N m; a_hat per base parameter):
   {"format": 1, "robot": "arm3", "detector": "residual", "mu": [...], "sigma": [...],
-   "a_hat": [...], "base_param_names": [...], "samples": 50000, "skip_s": 5.0, "scenario": "..."}
+   "a_hat": [...], "base_param_names": [...], "samples": 50000, "skip_s": 5.0, "scenario": "...",
+   "setup": {"a0": [...], "kd": [...], "lam": [...], "gamma_inv": [...]},
+   "identification": {"converged": true, "heldout_prediction_residual": 0.01, "drift_rate_per_s": 1e-5,
+                      "saturation_fraction": 0.0, "relative_error_vs_plant": 0.01, ...}}
 """
 
 from __future__ import annotations
@@ -34,6 +37,8 @@ class Calibration:
     skip_s: float
     scenario: str = ""
     noise_gain: tuple | None = None      # mean of K_D + Lambda diag H^(q) during calibration, N m s/rad
+    setup: dict | None = None            # what the method used: a0, kd, lam, gamma_inv (+ composite gain)
+    identification: dict | None = None   # converged (observable criteria), relative_error_vs_plant (report only)
     format: int = 1
 
     def save(self, path) -> None:

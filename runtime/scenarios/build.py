@@ -47,7 +47,8 @@ def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
     if kind == "fourier":
         return exciting(spec, t, period=tr.get("period", 10.0), harmonics=tr.get("harmonics", 5),
                         amplitude=tr.get("amplitude", 0.6), center=tr.get("center"), seed=sc.seed,
-                        candidates=tr.get("candidates", 8), model=model)
+                        candidates=tr.get("candidates", 8), model=model,
+                        torque_margin=tr.get("torque_margin") if model is not None else None)
     if kind == "cup_path":
         from armguard.sim.world import default_cup_placement
 
@@ -209,6 +210,30 @@ def truth_initial_estimate(plant_obj, model) -> np.ndarray:
     return true_base_params(plant_obj, model)
 
 
+# diagnostics hook: the controllers built most recently (the held-out check reads their prediction stats)
+LAST_CONTROLLERS: list = []
+
+
+def controller_setup(ctrl) -> dict:
+    """What the method was given, as used: a0 (p_b,), kd, lam (n,), gamma_inv (p_b,) or (p_b, p_b)."""
+    b = ctrl._b
+    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b[8]
+    out = {"a0": ctrl.a0.tolist(), "kd": b[7].tolist(), "lam": b[6].tolist(), "gamma_inv": np.asarray(gi).tolist()}
+    if getattr(ctrl, "ls", None) is not None:
+        out["composite"] = {"kind": "ls", "P0_diag": np.diag(ctrl.ls.P0).tolist(),
+                            "sigma_e_Nm": ctrl.ls.sigma_e.tolist(), "forgetting_per_s": ctrl.ls.beta,
+                            "bandwidth_rad_s": ctrl.prediction.f}
+    return out
+
+
+def setup_of(sc, model) -> dict:
+    """The setup of scenario `sc` (trajectory, gains, Gamma, a0) without building the plant."""
+    traj = trajectory_for(sc, model.spec, model=model)
+    ctrl = build_controller(sc, model, traj)
+    LAST_CONTROLLERS.clear()
+    return {**controller_setup(ctrl), "trajectory_q": traj.q[::500].tolist()}
+
+
 def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     kind = kind or sc.controller.get("kind", "adaptive")
     g = default_gains(model)
@@ -216,6 +241,7 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     n = model.n
     lam, kp = _vec(c.get("lam"), n, g["lam"]), _vec(c.get("kp"), n, g["kp"])
     kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0), dt=sc.control_dt))
+    a0_given = a0 is not None
     if a0 is None:
         a0 = initial_estimate(sc, model, calibration)
     if kind == "pdff":
@@ -234,13 +260,18 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
         if mode == "gradient":
             gp = prediction_gain(model, traj, c.get("prediction_gamma", 0.3), reg=c.get("prediction_reg", 1e-3))
         else:
-            ls = CompositeLS(model, traj, a0, pred.dt, kd=kd, prior_frac=c.get("prior_frac", 0.5),
+            start_known = c.get("initial", "nominal") not in ("nominal", "nominal_offset", "true", "offset")
+            ls = CompositeLS(model, traj, a0, pred.dt, kd=kd,
+                             prior_frac=c.get("prior_frac", 0.02 if start_known or a0_given else 0.5),
                              noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
                              forgetting=c.get("forgetting", 0.0))
             gi = np.ones(model.p_b)
-    return AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
+    ctrl = AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
                               tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,
                               adapt_enabled=c.get("adapt", True))
+    ctrl.a0 = np.array(a0, float)
+    LAST_CONTROLLERS[:] = [ctrl]
+    return ctrl
 
 
 def build_detector(sc, model, kind=None, calibration=None):

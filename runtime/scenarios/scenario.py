@@ -27,7 +27,8 @@ SCHEMA = {
          "trajectory": dict, "controller": dict, "detector": dict, "reaction": dict, "plant": dict,
          "event": list, "obstacle": list, "calibration": dict},
     "trajectory": {"kind": str, "period": NUM, "harmonics": int, "amplitude": NUM, "center": list,
-                   "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int},
+                   "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int,
+                   "torque_margin": NUM},
     "controller": {"kind": str, "lam": (list, *NUM), "kd": (list, *NUM), "kp": (list, *NUM), "gamma": NUM,
                    "initial_error": NUM, "initial": str, "gamma_mode": str,
                    "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool, "composite": (str, bool),
@@ -222,7 +223,15 @@ def _check_against_robot(sc: Scenario):
         for j, pt in enumerate(pts):
             if not isinstance(pt, list) or len(pt) != n:
                 raise ScenarioError(sc.path, f"trajectory.points[{j}]", f"needs {n} joint angles (rad)")
-    tr = trajectory_for(sc, spec, model=None, t=None, quick_check=True)
+    model = None
+    if sc.trajectory.get("torque_margin"):        # the design shrinks it to the torques: check that one
+        from armguard.runtime.model import StaleModelError, load_model
+
+        try:
+            model = load_model(sc.robot)
+        except StaleModelError:
+            model = None
+    tr = trajectory_for(sc, spec, model=model, t=None, quick_check=True)
     bad = tr.check_limits(spec, margin=1e-9)
     if bad:
         raise ScenarioError(sc.path, "trajectory", f"exceeds the limits of {spec.name}: " + "; ".join(bad))

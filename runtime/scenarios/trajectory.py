@@ -53,12 +53,26 @@ def fourier(t, q0, a, b, wf) -> Trajectory:
 
 
 def exciting(spec, t, period=10.0, harmonics=5, amplitude=0.7, center=None, seed=0, candidates=8,
-             model=None) -> Trajectory:
+             model=None, torque_margin=None) -> Trajectory:
     """A Fourier exciting trajectory within `amplitude` of the limits (fraction of half-range / qd_max).
 
     With `model` given, the best of `candidates` random seeds by the condition number of the stacked base
-    regressor is returned; otherwise the first.
+    regressor is returned; otherwise the first. With `torque_margin` (fraction of tau_max) too, the chosen
+    trajectory is shrunk (amplitude x 0.85 per try) until the nominal model's inverse dynamics, friction
+    included, stays within torque_margin * tau_max on every joint (room left for feedback and the
+    plant's difference from the nominal model).
     """
+    if model is not None and torque_margin is not None:
+        tau_max = spec.limits()["tau_max"]
+        tt = np.linspace(0, period, 300, endpoint=False)
+        amp = amplitude
+        for _ in range(20):
+            tr = exciting(spec, tt, period, harmonics, amp, center, seed, candidates, model)
+            tau = np.array([model.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(tr.q, tr.qd, tr.qdd)])
+            if np.all(np.abs(tau).max(axis=0) <= torque_margin * tau_max):
+                break
+            amp *= 0.85
+        return exciting(spec, t, period, harmonics, amp, center, seed, candidates, model)
     lim = spec.limits()
     n = spec.n
     q_mid = (lim["q_min"] + lim["q_max"]) / 2 if center is None else np.asarray(center, float)

@@ -17,8 +17,9 @@ from armguard.runtime.scenarios.scenario import load_scenario
 
 
 def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False):
-    """Adaptive identification on the 'converge' scenario; returns the RunResult (a_hat, a_log, a_true)."""
-    sc = load_scenario("converge", robot_override=robot).replace(duration=duration, seed=seed)
+    """Adaptive identification on the 'identify' scenario (from the nominal model, against the default
+    perturbed plant, realistic sensors); returns the RunResult (a_hat, a_log, a_true read back)."""
+    sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=seed)
     return simulate(sc, model=model, progress=progress, record=False)
 
 

@@ -264,7 +264,9 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
             ls = CompositeLS(model, traj, a0, pred.dt, kd=kd,
                              prior_frac=c.get("prior_frac", 0.02 if start_known or a0_given else 0.5),
                              noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
-                             forgetting=c.get("forgetting", 0.0))
+                             # identification settles (no forgetting); a task run from an identified estimate
+                             # keeps tracking a plant that changes (payload, friction): ~10 s memory
+                             forgetting=c.get("forgetting", 0.1 if start_known or a0_given else 0.0))
             gi = np.ones(model.p_b)
     ctrl = AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
                               tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,

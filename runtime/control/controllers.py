@@ -25,14 +25,18 @@ def trajectory_kd(model: Model, traj, scale: float = 10.0, stride: int = 20, flo
 
     The s-loop bandwidth K_D / H is then at least `scale` rad/s everywhere on the path, not only at
     mid-range (arm3's waist inertia H11 goes from 0.10 to 1.5 kg m^2 as the arm stretches out). With the
-    control period dt given, K_D is capped at cap_frac * min diag H / dt: a sampled velocity loop with a
-    one-step delay needs K_D dt / H well below 1 (the old 1 N m s/rad floor made the UR5's wrist, H66 ~
+    control period dt given, K_D is capped at cap_frac * min over the path of the effective inertia 1 / (H^-1)_ii,
+    divided by dt: a sampled velocity loop with a one-step delay needs K_D dt / H well below 1 (the old 1 N m s/rad floor made the UR5's wrist, H66 ~
     1.3e-4 kg m^2, a 7.7 dt-gain loop: 0.24 rad tracking error and a model mismatch of 80 % of its torque).
     """
-    Hs = np.array([np.diag(model.H(q)) for q in traj.q[::stride]])
+    Hm = [model.H(q) for q in traj.q[::stride]]
+    Hs = np.array([np.diag(H) for H in Hm])
     kd = np.maximum(scale * Hs.max(axis=0), floor)
     if dt is not None:
-        kd = np.minimum(kd, cap_frac * Hs.min(axis=0) / dt)
+        # the effective inertia 1 / (H^-1)_ii (joint i pushed, the others free) is what a velocity kick meets;
+        # it is far below H_ii where axes line up (Panda joints 1 and 3 at q2 ~ 0: 10 % saturation measured)
+        eff = np.array([1.0 / np.diag(np.linalg.inv(H)) for H in Hm]).min(axis=0)
+        kd = np.minimum(kd, cap_frac * eff / dt)
     return kd
 
 

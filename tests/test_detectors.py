@@ -75,7 +75,9 @@ def test_momentum_observer_is_first_order_low_pass_of_external_torque():
     """De Luca: r_dot = K_O (tau_ext - r). Exact model (no adaptation), a step force on link 3."""
     K = 50.0
     sc = load_scenario("converge").replace(
-        duration=2.0, controller={"initial": "true", "gamma": 0.0},
+        duration=2.0, controller={"initial": "nominal", "gamma": 0.0, "composite": "none", "adapt": False},
+        # an oracle test of the observer: the plant IS the nominal model, ideal sensors (not a method claim)
+        plant={"perturb": False, "sensors": {"counts_per_rev": 0, "velocity": "true", "delay_steps": 0}},
         events=({"shape": "step", "link": 3, "magnitude": 20.0, "direction": [0, 0, -1],
                  "point": [-0.1, 0, 0], "start": 1.0, "duration": 1.0},))
     res = simulate(sc, detector="none", record_momentum=True, momentum_gain=K)

@@ -23,15 +23,17 @@ def arm3():
 
 @pytest.fixture(scope="module")
 def identified(arm3):
-    """60 s of Slotine-Li adaptation from a 50 %-off estimate, noise-free, friction in the plant."""
+    """60 s of composite adaptation from the nominal model against the default perturbed plant, realistic
+    sensors (2^18 counts/rev, 0.5 quanta, finite-difference velocity, one-step delay)."""
     return identify("arm3", duration=60.0, model=arm3)
 
 
 def test_parameter_convergence_within_2_percent(identified, arm3):
     r = identified
-    np.testing.assert_allclose(r.a_true, arm3.true_base_params, atol=1e-9)   # PyBullet read-back = spec
+    nominal = arm3.true_base_params                       # the spec's values: the nominal model
     err = np.linalg.norm(r.a_log - r.a_true, axis=1) / np.linalg.norm(r.a_true)
-    assert err[0] == pytest.approx(0.5, abs=0.01)
+    assert err[0] == pytest.approx(np.linalg.norm(nominal - r.a_true) / np.linalg.norm(r.a_true))
+    assert err[0] > 0.05                                   # the plant is not the nominal model
     assert err[-1] <= 0.02, f"||a_hat - a|| / ||a|| = {err[-1]:.3%} after 60 s"
 
 
@@ -71,8 +73,8 @@ def test_antimasking_keeps_a_slow_push_in_the_residual(arm3):
     """Without anti-masking the update law absorbs a slow push into a_hat and eps fades; with adaptation
     frozen while the residual is suspicious, eps keeps carrying the contact torque."""
     base = load_scenario("converge").replace(
-        duration=12.0, seed=3, controller={"initial": "true", "gamma_mode": "uniform", "gamma": 50.0,
-                                           "kd_scale": 10.0},
+        duration=12.0, seed=3, controller={"initial": "nominal", "gamma_mode": "uniform", "gamma": 50.0,
+                                           "kd_scale": 10.0, "composite": "none"},
         trajectory={"kind": "fourier", "period": 8.0, "amplitude": 0.4, "candidates": 1},
         events=({"shape": "ramp", "link": 3, "magnitude": 10.0, "direction": [0, 0, -1],
                  "point": [-0.15, 0, 0], "start": 4.0, "duration": 6.0, "hold": 10.0},))
@@ -107,6 +109,7 @@ def test_scenario_beyond_limits_is_refused(tmp_path, capsys):
 def test_scenario_beyond_torque_limits_is_refused(tmp_path):
     """Within the position and velocity limits but too fast: arm3's shoulder would need ~300 N m (> 250)."""
     text = (ROOT / "scenarios" / "converge.toml").read_text().replace("period = 6.0", "period = 0.2")
+    text = text.replace("torque_margin = 0.6", "")       # without the margin the trajectory is not shrunk
     path = tmp_path / "fast.toml"
     path.write_text(text)
     with pytest.raises(ScenarioError) as err:

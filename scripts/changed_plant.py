@@ -54,7 +54,8 @@ for t in rise:
 res = {"robot": robot, "eval_s": dur, "ident_s": ident_s, "identification_converged": ident["converged"],
        "relative_error_vs_plant_at_identification": ident["relative_error_vs_plant"],
        "change": changed, "false_alarms": int(false), "false_alarms_per_hour": false / dur * 3600.0,
-       "pulses": int(len(starts)), "detected": int(hit.sum()), "detection_rate": float(hit.mean()) if len(hit) else None,
+       "pulses": int(len(starts)), "detected": int(hit.sum()),
+       "detection_rate": float(hit.mean()) if len(hit) else None,
        "sigma_Nm": list(cal.sigma), "wall_s": time.time() - t0}
 print(json.dumps(res))
 with open(out, "w") as fh:

@@ -8,8 +8,8 @@ import pytest
 from armguard.cli import main
 from armguard.runtime.control.calibration import CalibrationError, calibrate, load_calibration, residual_stats
 from armguard.runtime.control.detectors import ThresholdRule, reversal_band
-from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
 
 
 def test_calibration_statistics_known_distribution(tmp_path):

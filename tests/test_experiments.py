@@ -10,9 +10,9 @@ import pytest
 
 from armguard.cli import main
 from armguard.runtime.experiments.runs import cup_experiment, identify, payload_experiment, residual_table
-from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import ScenarioError, load_scenario
+from armguard.runtime.simulation.loop import simulate
 from support import ROOT
 
 

@@ -166,7 +166,8 @@ class CompositeLS:
         S = sigma_e^2 I + W P W^T (n, n),  G = P W^T S^-1 (p_b, n),  a -= G e,  P -= G W P
 
     P(0) = diag(sigma_a^2) is a prior around the nominal estimate: sigma_a = prior_frac |a_nom| + prior_floor
-    mean|a_nom| (base-parameter units; prior_floor defaults to 0.2 prior_frac). sigma_e (n,) N m = noise_frac x the RMS nominal torque of each joint
+    mean|a_nom| (base-parameter units; prior_floor defaults to 0.2 prior_frac). sigma_e (n,) N m =
+    noise_frac x the RMS nominal torque of each joint
     along the desired trajectory (so weak joints weigh as much as strong ones). The tracking term's gain is
     track_weight mean(K_D / sigma_e^2) P. forgetting beta (1/s) keeps P from vanishing (P <= P(0)) for a
     plant that changes; 0 for identification (the estimate then settles like a batch fit and does not drift).

@@ -26,8 +26,9 @@ def trajectory_kd(model: Model, traj, scale: float = 10.0, stride: int = 20, flo
     The s-loop bandwidth K_D / H is then at least `scale` rad/s everywhere on the path, not only at
     mid-range (arm3's waist inertia H11 goes from 0.10 to 1.5 kg m^2 as the arm stretches out). With the
     control period dt given, K_D is capped at cap_frac * min over the path of the effective inertia 1 / (H^-1)_ii,
-    divided by dt: a sampled velocity loop with a one-step delay needs K_D dt / H well below 1 (the old 1 N m s/rad floor made the UR5's wrist, H66 ~
-    1.3e-4 kg m^2, a 7.7 dt-gain loop: 0.24 rad tracking error and a model mismatch of 80 % of its torque).
+    divided by dt: a sampled velocity loop with a one-step delay needs K_D dt / H well below 1 (the old
+    1 N m s/rad floor made the UR5's wrist, H66 ~ 1.3e-4 kg m^2, a 7.7 dt-gain loop: 0.24 rad tracking
+    error and a model mismatch of 80 % of its torque).
     """
     Hm = [model.H(q) for q in traj.q[::stride]]
     Hs = np.array([np.diag(H) for H in Hm])

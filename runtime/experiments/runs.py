@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from armguard.runtime.control.calibration import Calibration, calibrate
-from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
 
 
 def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False):

@@ -11,14 +11,15 @@ from __future__ import annotations
 import numpy as np
 
 from armguard.runtime.control.calibration import Calibration, calibrate
-from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
 
 
 def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False):
-    """Adaptive identification on the 'converge' scenario; returns the RunResult (a_hat, a_log, a_true)."""
-    sc = load_scenario("converge", robot_override=robot).replace(duration=duration, seed=seed)
+    """Adaptive identification on the 'identify' scenario (from the nominal model, against the default
+    perturbed plant, realistic sensors); returns the RunResult (a_hat, a_log, a_true read back)."""
+    sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=seed)
     return simulate(sc, model=model, progress=progress, record=False)
 
 

@@ -1,4 +1,12 @@
-"""From a Scenario to the objects of a run: trajectory, plant, controller, detector (builders only)."""
+"""From a Scenario to the objects of a run: trajectory, plant, controller, detector (builders only).
+
+Nominal model and plant are kept apart. `model` (the compiled robot spec) is the *nominal* model: the
+trajectory, the gains, Gamma^-1, the initial estimate and the detector are computed from it, from the
+desired trajectory and (later) from measurements only. The plant (`plant_spec`) is the nominal spec
+perturbed (sim.perturb, seeded by `[plant] seed`, default sim.perturb.DEFAULT_PLANT_SEED), or a spec of
+its own (`[plant] spec = "FILE.toml"`), or the nominal spec itself (`[plant] perturb = false`). Nothing
+here but build_plant reads the plant.
+"""
 
 from __future__ import annotations
 
@@ -39,7 +47,8 @@ def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
     if kind == "fourier":
         return exciting(spec, t, period=tr.get("period", 10.0), harmonics=tr.get("harmonics", 5),
                         amplitude=tr.get("amplitude", 0.6), center=tr.get("center"), seed=sc.seed,
-                        candidates=tr.get("candidates", 8), model=model)
+                        candidates=tr.get("candidates", 8), model=model,
+                        torque_margin=tr.get("torque_margin") if model is not None else None)
     if kind == "cup_path":
         from armguard.sim.world import default_cup_placement
 
@@ -51,15 +60,60 @@ def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
                      repeat=(kind == "repeat"), start_delay=tr.get("start_delay", 0.0))
 
 
+def nominal_base_params(model) -> np.ndarray:
+    """(p_b,) base parameters of the nominal spec (the model's own values; never the plant's)."""
+    return np.array(model.true_base_params, float)   # Model names it "true": it is the spec's = nominal
+
+
+def plant_spec(sc, spec):
+    """The plant's RobotSpec for scenario `sc` on nominal `spec` (see the module docstring).
+
+    A plant spec of its own must have the nominal kinematics, else InputError (exit 2)."""
+    from armguard.derive.spec import load_spec
+    from armguard.sim.perturb import DEFAULT_PLANT_SEED, check_same_kinematics, perturbed_spec
+
+    pl = sc.plant
+    if pl.get("spec"):
+        ps = load_spec(pl["spec"])
+        check_same_kinematics(spec, ps, where="plant.spec")
+        return ps
+    if not pl.get("perturb", True):
+        return spec
+    return perturbed_spec(spec, seed=pl.get("seed", DEFAULT_PLANT_SEED))
+
+
+DEFAULT_SENSORS = {"counts_per_rev": 2**18, "q_noise_quanta": 0.5, "velocity": "fd", "delay_steps": 1}
+
+
+def sensor_model(sc):
+    """The scenario's SensorModel. Defaults (realistic): 2^18 counts/rev, position noise 0.5 quanta (std,
+    before quantisation), finite-difference velocity, one-step delay. counts_per_rev = 0: no quantisation;
+    q_noise (rad) overrides q_noise_quanta."""
+    import math
+
+    from armguard.sim.sensors import SensorModel
+
+    se = sc.plant.get("sensors", {})
+    counts = se.get("counts_per_rev", DEFAULT_SENSORS["counts_per_rev"])
+    counts = counts or None
+    if "q_noise" in se:
+        qn = se["q_noise"]
+    else:
+        qn = se.get("q_noise_quanta", DEFAULT_SENSORS["q_noise_quanta"]) * (2 * math.pi / counts if counts else 0.0)
+    return SensorModel(counts_per_rev=counts, q_noise=qn, qd_noise=se.get("qd_noise", 0.0),
+                       velocity=se.get("velocity", DEFAULT_SENSORS["velocity"]),
+                       delay_steps=se.get("delay_steps", DEFAULT_SENSORS["delay_steps"]), seed=sc.seed)
+
+
 def build_plant(sc, spec, gui=False):
     from armguard.sim.events import ForceEvent
     from armguard.sim.friction import Friction
     from armguard.sim.plant import Plant
-    from armguard.sim.sensors import SensorModel
     from armguard.sim.urdf import Payload
     from armguard.sim.world import PaperCup, RigidWall, SoftObject, default_cup_placement
 
     pl = sc.plant
+    spec = plant_spec(sc, spec)
     if pl.get("friction", True):
         st = pl.get("stribeck", 0.0)
         friction = Friction.from_spec(spec, scale_v=np.asarray(pl.get("friction_scale_v", 1.0)),
@@ -67,10 +121,7 @@ def build_plant(sc, spec, gui=False):
                                       stribeck=st if st else None)
     else:
         friction = "none"
-    se = pl.get("sensors", {})
-    sensors = SensorModel(counts_per_rev=se.get("counts_per_rev"), q_noise=se.get("q_noise", 0.0),
-                          qd_noise=se.get("qd_noise", 0.0), velocity=se.get("velocity", "true"),
-                          delay_steps=se.get("delay_steps", 0), seed=sc.seed)
+    sensors = sensor_model(sc)
     payload = None
     if "payload" in pl:
         py = pl["payload"]
@@ -106,19 +157,81 @@ def build_plant(sc, spec, gui=False):
 
 
 def initial_estimate(sc, model, calibration=None) -> np.ndarray:
-    """a_hat(0) (p_b,): 'offset' = each true base parameter off by +-initial_error (random signs, seeded);
-    'true'; 'calibrated' = the converged estimate stored in the calibration file."""
-    kind = sc.controller.get("initial", "offset")
+    """a_hat(0) (p_b,) from the nominal model or a file, never from the plant.
+
+    controller.initial: 'nominal' (default) = the nominal spec's base parameters; 'calibrated' = the
+    converged estimate of the calibration file; a path to a calibration JSON (its a_hat) or to a JSON list
+    of p_b numbers. 'nominal_offset' multiplies the nominal values by 1 +- initial_error (random signs,
+    seeded): a worse start, still without the truth. The truth-derived start exists only as
+    `truth_initial_estimate` for ablations, never from a scenario.
+    """
+    kind = {"true": "nominal", "offset": "nominal_offset"}.get(sc.controller.get("initial", "nominal"),
+                                                              sc.controller.get("initial", "nominal"))
     if kind == "calibrated":
         if calibration is None or calibration.a_hat is None:
             raise ValueError("controller.initial = 'calibrated' needs a calibration file with a_hat")
         return np.array(calibration.a_hat, float)
-    a = model.true_base_params.copy()
-    if kind == "true":
+    a = nominal_base_params(model)
+    if kind == "nominal":
         return a
-    e = sc.controller.get("initial_error", 0.5)
-    signs = np.random.default_rng([sc.seed, 7]).choice([-1.0, 1.0], size=a.shape)
-    return a * (1.0 + e * signs)
+    if kind == "nominal_offset":
+        e = sc.controller.get("initial_error", 0.5)
+        signs = np.random.default_rng([sc.seed, 7]).choice([-1.0, 1.0], size=a.shape)
+        return a * (1.0 + e * signs)
+    return initial_from_file(kind, model, where="controller.initial")
+
+
+def initial_from_file(path, model, where="controller.initial") -> np.ndarray:
+    """a_hat(0) from a JSON file: a calibration/identification file with "a_hat", or a bare list (p_b,)."""
+    import json
+    from pathlib import Path
+
+    from armguard.errors import InputError
+
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+    except OSError as e:
+        raise InputError(p, where, f"cannot read the initial estimate: {e.strerror}") from None
+    except json.JSONDecodeError as e:
+        raise InputError(p, where, f"not valid JSON: {e}") from None
+    if isinstance(data, dict):
+        data = data.get("a_hat")
+    if not isinstance(data, list) or len(data) != model.p_b or not all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in data):
+        raise InputError(p, where, f"needs a_hat: a list of {model.p_b} finite base parameters of {model.name}")
+    return np.array(data, float)
+
+
+def truth_initial_estimate(plant_obj, model) -> np.ndarray:
+    """ABLATION ONLY: a_hat(0) = the plant's base parameters read back from PyBullet (the answer)."""
+    from armguard.sim.readback import true_base_params
+
+    return true_base_params(plant_obj, model)
+
+
+# diagnostics hook: the controllers built most recently (the held-out check reads their prediction stats)
+LAST_CONTROLLERS: list = []
+
+
+def controller_setup(ctrl) -> dict:
+    """What the method was given, as used: a0 (p_b,), kd, lam (n,), gamma_inv (p_b,) or (p_b, p_b)."""
+    b = ctrl._b
+    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b[8]
+    out = {"a0": ctrl.a0.tolist(), "kd": b[7].tolist(), "lam": b[6].tolist(), "gamma_inv": np.asarray(gi).tolist()}
+    if getattr(ctrl, "ls", None) is not None:
+        out["composite"] = {"kind": "ls", "P0_diag": np.diag(ctrl.ls.P0).tolist(),
+                            "sigma_e_Nm": ctrl.ls.sigma_e.tolist(), "forgetting_per_s": ctrl.ls.beta,
+                            "bandwidth_rad_s": ctrl.prediction.f}
+    return out
+
+
+def setup_of(sc, model) -> dict:
+    """The setup of scenario `sc` (trajectory, gains, Gamma, a0) without building the plant."""
+    traj = trajectory_for(sc, model.spec, model=model)
+    ctrl = build_controller(sc, model, traj)
+    LAST_CONTROLLERS.clear()
+    return {**controller_setup(ctrl), "trajectory_q": traj.q[::500].tolist()}
 
 
 def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
@@ -127,7 +240,8 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     c = sc.controller
     n = model.n
     lam, kp = _vec(c.get("lam"), n, g["lam"]), _vec(c.get("kp"), n, g["kp"])
-    kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0)))
+    kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0), dt=sc.control_dt))
+    a0_given = a0 is not None
     if a0 is None:
         a0 = initial_estimate(sc, model, calibration)
     if kind == "pdff":
@@ -135,8 +249,31 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
     gi = normalized_gamma_inv(model, traj, c.get("gamma", g["gamma"]), mode=c.get("gamma_mode", "uniform"), kd=kd,
                               reg=c.get("gamma_reg", 3e-3))
     bounds = friction_bounds(model) if c.get("bounds", True) else None
-    return AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
-                              tau_max=model.spec.limits()["tau_max"])
+    pred, gp, ls = None, None, None
+    mode = c.get("composite", "ls")
+    if mode not in (False, "none"):
+        from armguard.runtime.control.composite import CompositeLS, FilteredPrediction, prediction_gain
+
+        delay = sc.plant.get("sensors", {}).get("delay_steps", DEFAULT_SENSORS["delay_steps"])
+        pred = FilteredPrediction(model, sc.control_dt, bandwidth=c.get("prediction_bandwidth", 10.0),
+                                  delay_steps=c.get("prediction_delay", delay))
+        if mode == "gradient":
+            gp = prediction_gain(model, traj, c.get("prediction_gamma", 0.3), reg=c.get("prediction_reg", 1e-3))
+        else:
+            start_known = c.get("initial", "nominal") not in ("nominal", "nominal_offset", "true", "offset")
+            ls = CompositeLS(model, traj, a0, pred.dt, kd=kd,
+                             prior_frac=c.get("prior_frac", 0.02 if start_known or a0_given else 0.5),
+                             noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
+                             # identification settles (no forgetting); a task run from an identified estimate
+                             # keeps tracking a plant that changes (payload, friction): ~10 s memory
+                             forgetting=c.get("forgetting", 0.1 if start_known or a0_given else 0.0))
+            gi = np.ones(model.p_b)
+    ctrl = AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
+                              tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,
+                              adapt_enabled=c.get("adapt", True))
+    ctrl.a0 = np.array(a0, float)
+    LAST_CONTROLLERS[:] = [ctrl]
+    return ctrl
 
 
 def build_detector(sc, model, kind=None, calibration=None):

@@ -27,19 +27,24 @@ SCHEMA = {
          "trajectory": dict, "controller": dict, "detector": dict, "reaction": dict, "plant": dict,
          "event": list, "obstacle": list, "calibration": dict, "fault": list},
     "trajectory": {"kind": str, "period": NUM, "harmonics": int, "amplitude": NUM, "center": list,
-                   "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int},
+                   "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int,
+                   "torque_margin": NUM},
     "controller": {"kind": str, "lam": (list, *NUM), "kd": (list, *NUM), "kp": (list, *NUM), "gamma": NUM,
                    "initial_error": NUM, "initial": str, "gamma_mode": str,
-                   "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool},
+                   "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool, "composite": (str, bool),
+                   "prior_frac": NUM, "noise_frac": NUM, "track_weight": NUM, "forgetting": NUM,
+                   "prediction_bandwidth": NUM, "prediction_delay": int, "prediction_gamma": NUM,
+                   "prediction_reg": NUM, "adapt": bool},
     "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
                  "momentum_model": str, "arm_after_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool},
     "reaction": {"kind": str, "delay_ms": NUM},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
-              "substeps": int, "sensors": dict, "payload": dict, "friction": bool},
-    "plant.sensors": {"counts_per_rev": int, "q_noise": NUM, "qd_noise": NUM, "velocity": str,
-                      "delay_steps": int},
+              "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,
+              "seed": int},
+    "plant.sensors": {"counts_per_rev": int, "q_noise": NUM, "q_noise_quanta": NUM, "qd_noise": NUM,
+                      "velocity": str, "delay_steps": int},
     "plant.payload": {"mass": NUM, "com": list, "inertia": list, "attach_time": NUM},
     "event": {"shape": str, "link": int, "magnitude": NUM, "direction": list, "point": list, "start": NUM,
               "duration": NUM, "hold": NUM},
@@ -51,7 +56,6 @@ SCHEMA = {
 CHOICES = {
     "trajectory.kind": ("fourier", "waypoints", "repeat", "cup_path"),
     "controller.kind": ("adaptive", "pdff"),
-    "controller.initial": ("offset", "true", "calibrated"),
     "controller.gamma_mode": ("matrix", "uniform", "column"),
     "detector.kind": ("residual", "momentum", "none"),
     "reaction.kind": ("stop", "float", "none"),
@@ -61,6 +65,21 @@ CHOICES = {
     "obstacle.kind": ("cup", "wall", "soft"),
     "fault.kind": ("nan", "stuck", "dropout", "spike", "delay"),
 }
+
+
+# a_hat(0): from the nominal model ('nominal', 'nominal_offset'; 'offset' and 'true' are the old names of
+# those two: with the nominal model kept apart from the plant neither is the truth), the calibration file,
+# or a JSON file path (runtime.scenarios.build.initial_estimate)
+INITIAL_CHOICES = ("nominal", "nominal_offset", "calibrated", "offset", "true")
+
+
+def _relative_to(scenario_path: Path, file: str) -> Path:
+    """A file named in a scenario: as given if it exists, else relative to the scenario's folder."""
+    f = Path(file)
+    if f.is_absolute() or f.exists():
+        return f
+    cand = Path(scenario_path).parent / f
+    return cand if cand.exists() else f
 
 
 @dataclass(frozen=True)
@@ -166,6 +185,14 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     dt = data.get("control_dt", 1e-3)
     if not 0 < dt <= 0.01:
         raise ScenarioError(path, "control_dt", f"must be in (0, 0.01] s, got {dt}")
+    init = data.get("controller", {}).get("initial")
+    if init is not None and init not in INITIAL_CHOICES and not init.endswith(".json"):
+        raise ScenarioError(path, "controller.initial",
+                            f"must be one of {', '.join(INITIAL_CHOICES)} or a .json file, got {init!r}")
+    if init is not None and init.endswith(".json"):
+        data["controller"]["initial"] = str(_relative_to(path, init))
+    if "spec" in plant:
+        plant["spec"] = str(_relative_to(path, plant["spec"]))
     if "trajectory" not in data or "kind" not in data["trajectory"]:
         raise ScenarioError(path, "trajectory.kind", "missing")
     sc = Scenario(name=data["name"], robot=robot_override or data["robot"], duration=float(data["duration"]),
@@ -229,7 +256,15 @@ def _check_against_robot(sc: Scenario):
         for j, pt in enumerate(pts):
             if not isinstance(pt, list) or len(pt) != n:
                 raise ScenarioError(sc.path, f"trajectory.points[{j}]", f"needs {n} joint angles (rad)")
-    tr = trajectory_for(sc, spec, model=None, t=None, quick_check=True)
+    model = None
+    if sc.trajectory.get("torque_margin"):        # the design shrinks it to the torques: check that one
+        from armguard.runtime.model import StaleModelError, load_model
+
+        try:
+            model = load_model(sc.robot)
+        except StaleModelError:
+            model = None
+    tr = trajectory_for(sc, spec, model=model, t=None, quick_check=True)
     bad = tr.check_limits(spec, margin=1e-9)
     if bad:
         raise ScenarioError(sc.path, "trajectory", f"exceeds the limits of {spec.name}: " + "; ".join(bad))

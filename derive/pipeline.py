@@ -1,14 +1,18 @@
 """The whole derivation chain for one robot: spec -> regressors -> base parameters -> C + manifest.
 
 `derive_robot("panda")` writes generated/panda/model.c and generated/panda/manifest.json (or into
-`out_dir`). Both files are first written under temporary names, then renamed into place.
+`out_dir`). A user spec (any spec that is not robots/<name>.toml) goes beside its file, to
+`<spec stem>.generated/` (spec.generated_dir_for), never into the shipped generated/.
+
+Both files are written into a staging folder beside the target, which then replaces the target folder in
+one atomic exchange (fileio.staged_dir), so a derive killed at any point leaves the old pair or the new pair,
+never a new model.c beside an old manifest. The target folder is checked (a folder holding nothing but a
+previous derive's files, or new) before any SymPy work starts.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -18,13 +22,16 @@ import sympy as sp
 from armguard.derive.base import base_parameters
 from armguard.derive.emit import (
     FORMAT,
-    GENERATED_DIR,
     derive_source_hash,
     input_hash,
     sx_functions,
 )
 from armguard.derive.regressor import COULOMB_VELOCITY, derive
-from armguard.derive.spec import RobotSpec, load_spec
+from armguard.derive.spec import RobotSpec, generated_dir_for, load_spec
+from armguard.fileio import Locked, staged_dir
+from armguard.validate import check_out_dir
+
+DERIVE_FILES = {"model.c", "manifest.json"}
 
 
 def _shape(f: ca.Function, i: int, out: bool):
@@ -60,29 +67,28 @@ def _header(spec: RobotSpec, h: str, sigs: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _atomic_write_many(files: dict[Path, str]):
-    """Write every file to a temp name in its folder first, then rename them all into place."""
-    tmps = []
+def write_derived(out: Path, files: dict[str, str]) -> Path:
+    """Write {name: text} as the folder `out`: staged beside it, then swapped in whole (old or new, never mixed).
+
+    A second derive writing the same folder at the same time is refused (InputError, exit 2)."""
+    from armguard.errors import InputError
+
     try:
-        for path, text in files.items():
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-            with os.fdopen(fd, "w") as fh:
-                fh.write(text)
-            os.chmod(tmp, 0o644)
-            tmps.append((tmp, path))
-        for tmp, path in tmps:
-            os.replace(tmp, path)
-    finally:
-        for tmp, _ in tmps:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        with staged_dir(out) as tmp:
+            for name, text in files.items():
+                (tmp / name).write_text(text, encoding="utf-8")
+                (tmp / name).chmod(0o644)
+    except Locked as e:
+        raise InputError(out, "--out", f"another derive (pid {e.pid}) is writing this folder") from None
+    return out
 
 
 def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False) -> dict:
     """Run the chain for `robot` (name or spec path); returns the manifest dict it wrote."""
     t0 = time.perf_counter()
     spec = load_spec(robot)
+    out = Path(out_dir) if out_dir else generated_dir_for(spec)
+    check_out_dir(out, "--out", allowed=DERIVE_FILES)
     d = derive(spec)
     t1 = time.perf_counter()
     bp = base_parameters(d)
@@ -117,9 +123,7 @@ def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False) -> d
                       "codegen": t4 - t3, "total": t4 - t0, **{f"sympy_{k}": v for k, v in d.timings.items()}},
         "versions": {"sympy": sp.__version__, "casadi": ca.__version__},
     }
-    out = Path(out_dir) if out_dir else GENERATED_DIR / spec.name
-    _atomic_write_many({out / "model.c": source,
-                        out / "manifest.json": json.dumps(manifest, indent=1) + "\n"})
+    write_derived(out, {"model.c": source, "manifest.json": json.dumps(manifest, indent=1) + "\n"})
     if verbose:
         print(f"{spec.name}: n={spec.n}, {len(spec.param_names())} full -> {len(bp.names)} base parameters, "
               f"{len(d.prog.assigns)} SymPy assignments, derive {t4 - t0:.2f} s -> {out}")

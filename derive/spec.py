@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard import validate as V
 from armguard.errors import InputError
 
 CONVENTIONS = ("standard", "modified")
@@ -47,6 +48,11 @@ JOINT_TYPES = ("revolute",)
 PARAMS_PER_LINK = ("m", "mx", "my", "mz", "XX", "XY", "XZ", "YY", "YZ", "ZZ", "Fv", "Fc")
 ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 SHIPPED = ("planar2", "arm3", "puma560", "ur5", "panda")
+GENERATED_DIR = Path(__file__).resolve().parent.parent / "generated"
+MAX_JOINTS = 20
+# Beyond these a value is a typo or a unit mistake, not a robot (SI units).
+LIMITS = {"length": 100.0, "mass": 1e4, "inertia": 1e4, "qd_max": 1e3, "tau_max": 1e6, "Fv": 1e5,
+          "gravity": 100.0}
 
 _TOP_REQUIRED = {"name": str, "convention": str, "gravity": list, "link": list, "sources": dict}
 _TOP_OPTIONAL = {"description": str}
@@ -136,8 +142,13 @@ class RobotSpec:
 def resolve(robot: str | Path) -> Path:
     """A shipped robot name (e.g. 'panda') or a path to a spec TOML -> the TOML path."""
     p = Path(robot)
+    if str(robot) == "":
+        raise SpecError(p, "name", "empty robot name")
     if p.suffix == ".toml" or p.exists():
         return p
+    if not V.IDENTIFIER.fullmatch(str(robot)):
+        raise SpecError(p, "name", f"no such spec file, and {str(robot)!r} is not a robot name "
+                                   f"(shipped: {', '.join(SHIPPED)})")
     cand = ROBOTS_DIR / f"{robot}.toml"
     if not cand.exists():
         raise SpecError(p, "name", f"no shipped robot '{robot}' (shipped: {', '.join(SHIPPED)}) "
@@ -152,6 +163,8 @@ def load_spec(robot: str | Path) -> RobotSpec:
         raw = path.read_bytes()
     except OSError as e:
         raise SpecError(path, "<file>", f"cannot read: {e.strerror}") from None
+    if len(raw) > 1 << 20:
+        raise SpecError(path, "<file>", f"{len(raw)} bytes: too large for a robot spec (> 1 MiB)")
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
@@ -193,10 +206,14 @@ def _vector(path, field, val, length):
 
 def _build(path: Path, data: dict, sha: str) -> RobotSpec:
     _check_fields(path, "", data, _TOP_REQUIRED, _TOP_OPTIONAL)
+    V.identifier(path, "name", data["name"])
     if data["convention"] not in CONVENTIONS:
         raise SpecError(path, "convention",
                         f"unknown convention {data['convention']!r} (use one of {', '.join(CONVENTIONS)})")
     gravity = _vector(path, "gravity", data["gravity"], 3)
+    if math.hypot(*gravity) > LIMITS["gravity"]:
+        raise SpecError(path, "gravity", f"|g| = {math.hypot(*gravity):.4g} m/s^2 is beyond physical sense "
+                                         f"(> {LIMITS['gravity']:g})")
     for key, val in data["sources"].items():
         if key not in _SOURCE_KEYS:
             raise SpecError(path, f"sources.{key}", f"unknown field (allowed: {', '.join(sorted(_SOURCE_KEYS))})")
@@ -207,6 +224,9 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
             raise SpecError(path, f"sources.{key}", "missing (every published number needs a source)")
     if not data["link"]:
         raise SpecError(path, "link", "at least one [[link]] is required")
+    if len(data["link"]) > MAX_JOINTS:
+        raise SpecError(path, "link", f"{len(data['link'])} links: at most {MAX_JOINTS} joints are supported "
+                                      "(derivation and compiled code grow fast with n)")
     links = []
     for i, tab in enumerate(data["link"], start=1):
         where = f"link[{i}]."
@@ -219,16 +239,7 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
         com = _vector(path, where + "com", tab["com"], 3)
         inertia = _vector(path, where + "inertia", tab["inertia"], 6)
         vals = {k: float(tab[k]) for k, t in _LINK_REQUIRED.items() if t is float}
-        if vals["mass"] <= 0:
-            raise SpecError(path, where + "mass", f"must be positive, got {vals['mass']!r} kg")
-        if not vals["q_min"] < vals["q_max"]:
-            raise SpecError(path, where + "q_max", f"must exceed q_min ({vals['q_min']} rad)")
-        for key in ("qd_max", "tau_max"):
-            if vals[key] <= 0:
-                raise SpecError(path, where + key, f"must be positive, got {vals[key]!r}")
-        for key in ("Fv", "Fc"):
-            if vals[key] < 0:
-                raise SpecError(path, where + key, f"friction must be >= 0, got {vals[key]!r}")
+        _check_link_ranges(path, where, tab, vals, com)
         _check_inertia(path, where + "inertia", inertia)
         links.append(Link(name=tab["name"], joint=tab["joint"], com=com, inertia=inertia,
                           source=tab.get("source", ""), **vals))
@@ -237,13 +248,58 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
                      description=data.get("description", ""), path=str(path), sha256=sha)
 
 
+def _check_link_ranges(path, where, tab, vals, com):
+    """Ranges, in SI units: what no real arm has is refused (angles beyond +-2 pi are degrees by mistake)."""
+    if not isinstance(tab["name"], str) or not tab["name"].strip():
+        raise SpecError(path, where + "name", "must be a non-empty string")
+    for key in ("alpha", "theta", "q_min", "q_max"):
+        V.angle(path, where + key, vals[key])
+    for key in ("a", "d"):
+        V.number(path, where + key, vals[key], -LIMITS["length"], LIMITS["length"], unit="m")
+    if vals["mass"] <= 0:
+        raise SpecError(path, where + "mass", f"must be positive, got {vals['mass']!r} kg")
+    V.number(path, where + "mass", vals["mass"], hi=LIMITS["mass"], unit="kg (beyond physical sense)")
+    if not vals["q_min"] < vals["q_max"]:
+        raise SpecError(path, where + "q_max", f"must exceed q_min ({vals['q_min']} rad)")
+    for key in ("qd_max", "tau_max"):
+        if vals[key] <= 0:
+            raise SpecError(path, where + key, f"must be positive, got {vals[key]!r}")
+        V.number(path, where + key, vals[key], hi=LIMITS[key], unit="(beyond physical sense)")
+    for key in ("Fv", "Fc"):
+        if vals[key] < 0:
+            raise SpecError(path, where + key, f"friction must be >= 0, got {vals[key]!r}")
+    V.number(path, where + "Fv", vals["Fv"], hi=LIMITS["Fv"], unit="N m s/rad")
+    if vals["Fc"] >= vals["tau_max"]:
+        raise SpecError(path, where + "Fc", f"Coulomb friction {vals['Fc']:g} N m >= tau_max {vals['tau_max']:g}: "
+                                            "the joint could never move")
+    for k, c in enumerate(com):
+        V.number(path, f"{where}com[{k}]", c, -LIMITS["length"], LIMITS["length"], unit="m")
+
+
+def generated_dir_for(spec: RobotSpec) -> Path:
+    """Where a spec's generated code lives: generated/<name>/ for a shipped spec (robots/<name>.toml);
+    `<spec folder>/<spec stem>.generated/` for any other spec, so a user spec never writes into (or is
+    mistaken for) the shipped generated/ -- not even one that reuses a shipped robot's name."""
+    sp = Path(spec.path).resolve()
+    shipped = ROBOTS_DIR / f"{spec.name}.toml"
+    if spec.name in SHIPPED and shipped.exists() and sp == shipped.resolve():
+        return GENERATED_DIR / spec.name
+    return sp.parent / f"{sp.stem}.generated"
+
+
 def _check_inertia(path, field, inertia):
+    big = max(abs(x) for x in inertia)
+    if big > LIMITS["inertia"]:
+        raise SpecError(path, field, f"entry {big:.4g} kg m^2 is beyond physical sense (> {LIMITS['inertia']:g})")
     xx, yy, zz, xy, xz, yz = inertia
     mat = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
     eig = np.linalg.eigvalsh(mat)
     if eig.min() <= 0:
         raise SpecError(path, field, f"not positive definite (eigenvalues {eig.round(9).tolist()} kg m^2)")
     a, b, c = sorted(eig)
+    if c > LIMITS["inertia"]:
+        raise SpecError(path, field, f"principal moment {c:.4g} kg m^2 is beyond physical sense "
+                                     f"(> {LIMITS['inertia']:g})")
     tol = 1e-9 * c
     if a + b < c - tol:
         raise SpecError(path, field, f"principal moments {[a, b, c]} break the triangle inequality "

@@ -8,13 +8,13 @@ Imports numpy and the standard library only.
 from __future__ import annotations
 
 import ctypes
-import json
 from pathlib import Path
 
 import numpy as np
 
-from armguard.derive.spec import RobotSpec, load_spec, resolve
+from armguard.derive.spec import RobotSpec, generated_dir_for, load_spec, resolve
 from armguard.runtime.model.compile import compile_library
+from armguard.validate import load_manifest
 
 GENERATED_DIR = Path(__file__).resolve().parents[2] / "generated"
 
@@ -158,7 +158,7 @@ _CACHE: dict = {}
 
 
 def model_files(spec: RobotSpec, generated_dir: Path | None = None) -> tuple[Path, Path]:
-    d = Path(generated_dir) if generated_dir else GENERATED_DIR / spec.name
+    d = Path(generated_dir) if generated_dir else generated_dir_for(spec)
     return d / "model.c", d / "manifest.json"
 
 
@@ -172,7 +172,7 @@ def load_model(robot="arm3", generated_dir: Path | str | None = None) -> Model:
     hint = f"run `make derive` (or `armguard derive {resolve(robot)}`)"
     if not c_file.exists() or not m_file.exists():
         raise StaleModelError(f"robot '{spec.name}': no generated code in {c_file.parent}; {hint}")
-    manifest = json.loads(m_file.read_text())
+    manifest = load_manifest(m_file, spec)
     if manifest["hashes"]["spec_sha256"] != spec.sha256:
         raise StaleModelError(f"robot '{spec.name}': generated code in {c_file.parent} is stale "
                               f"(its spec {spec.path} changed since it was generated); {hint}")

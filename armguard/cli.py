@@ -1,7 +1,9 @@
 """`armguard` command line. Subcommands import their stage lazily (the runtime never needs SymPy).
 
-Bad input (a spec, a scenario, a thresholds file) prints one line naming the file, the field and the
-problem, and exits with status 2.
+Bad input (a spec, a scenario, a thresholds file, a manifest, an output path) prints one line naming the
+file, the field and the problem, and exits with status 2; compiler and cache problems (including a `CC`
+that does not parse and an unusable `ARMGUARD_CACHE`) exit 3; a fault stop exits 4. Any other error prints
+one line too (exit 1; set ARMGUARD_DEBUG=1 for the traceback).
 """
 
 from __future__ import annotations
@@ -16,6 +18,10 @@ def _cmd_derive(args) -> int:
     from armguard.derive.spec import SHIPPED
 
     robots = args.robots or list(SHIPPED)
+    if args.out and len(robots) != 1:
+        from armguard.errors import InputError
+
+        raise InputError(args.out, "--out", f"needs exactly one robot, got {len(robots)}")
     for r in robots:
         derive_robot(r, out_dir=args.out if len(robots) == 1 else None, verbose=True)
     return 0
@@ -73,21 +79,48 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+COMPILING = {"run", "calibrate", "summary", "demo", "bench"}    # commands that compile generated C
+
+
+def _one_line(e: BaseException) -> str:
+    text = str(e).strip() or type(e).__name__
+    first, _, rest = text.partition("\n")
+    return first + (" (...)" if rest.strip() else "")
+
+
 def main(argv=None) -> int:
+    import os
+
     from armguard.errors import InputError
 
     args = build_parser().parse_args(argv)
     try:
+        if args.cmd in COMPILING:
+            from armguard.validate import check_environment
+
+            check_environment()
         return int(args.func(args) or 0)
     except InputError as e:
-        print(f"armguard: error: {e}", file=sys.stderr)
+        print(f"armguard: error: {_one_line(e)}", file=sys.stderr)
         return 2
-    except Exception as e:   # stale generated code (2), compiler problems (3) carry an exit code
+    except KeyboardInterrupt:
+        print("armguard: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:   # stale generated code (2), compiler and cache problems (3), faults (4)
         code = getattr(e, "exit_code", None)
         if code is not None:
-            print(f"armguard: error: {e}", file=sys.stderr)
+            # compiler diagnostics are multi-line on purpose: keep them
+            print(f"armguard: error: {e if code == 3 else _one_line(e)}", file=sys.stderr)
             return code
-        raise
+        if os.environ.get("ARMGUARD_DEBUG"):
+            raise
+        if isinstance(e, OSError):
+            where = f"{e.filename}: " if e.filename else ""
+            print(f"armguard: error: {where}{e.strerror or e}", file=sys.stderr)
+            return 2
+        print(f"armguard: internal error: {type(e).__name__}: {_one_line(e)} (ARMGUARD_DEBUG=1 for the "
+              "traceback; please report it)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

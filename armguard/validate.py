@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 import re
 import shlex
@@ -37,7 +38,8 @@ class EnvironmentProblem(RuntimeError):
 
 
 def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
+    """A real number (Python or numpy scalar), not a boolean."""
+    return isinstance(x, numbers.Real) and not isinstance(x, bool) and type(x).__name__ != "bool_"
 
 
 def number(path, field: str, x, lo: float | None = None, hi: float | None = None, *, lo_open=False,
@@ -57,7 +59,7 @@ def number(path, field: str, x, lo: float | None = None, hi: float | None = None
 
 def integer(path, field: str, x, lo: int | None = None, hi: int | None = None) -> int:
     """An int (not a bool, not a float) in [lo, hi]."""
-    if isinstance(x, bool) or not isinstance(x, int):
+    if isinstance(x, bool) or not isinstance(x, numbers.Integral) or type(x).__name__ == "bool_":
         raise InputError(path, field, f"must be an integer, got {x!r}")
     if lo is not None and x < lo:
         raise InputError(path, field, f"must be >= {lo}, got {x}")
@@ -68,6 +70,8 @@ def integer(path, field: str, x, lo: int | None = None, hi: int | None = None) -
 
 def vector(path, field: str, v, length: int | None = None, lo=None, hi=None, unit: str = "") -> tuple:
     """A list/tuple of finite numbers (optionally of `length`, each in [lo, hi]) -> tuple of floats."""
+    if type(v).__name__ == "ndarray" and getattr(v, "ndim", 0) == 1:
+        v = v.tolist()
     if not isinstance(v, (list, tuple)):
         raise InputError(path, field, f"must be a list of numbers, got {v!r}")
     if length is not None and len(v) != length:
@@ -250,4 +254,21 @@ def check_out_dir(out, field: str = "--out", marker: str | None = None, allowed:
             want = f"holds {marker}" if marker else f"holds only {', '.join(sorted(allowed or ()))}"
             raise InputError(out, field, f"folder exists and is not an armguard output (nothing it {want}); "
                                          "refusing to replace it")
+    return out
+
+
+def check_out_file(out, field: str = "--out") -> Path:
+    """An output file we may write (atomically, beside itself): not a folder, in a writable folder."""
+    out = Path(out)
+    if str(out) == "" or out.name in ("", ".", ".."):
+        raise InputError(out, field, "must name a file")
+    if out.is_dir():
+        raise InputError(out, field, "is a folder; name a file")
+    anc = _writable_parent(out.resolve().parent)
+    if anc is None or not anc.is_dir():
+        raise InputError(out, field, f"cannot be created: {anc} is not a folder")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise InputError(out, field, f"cannot be written: {anc} is not writable")
+    if out.exists() and not os.access(out, os.W_OK):
+        raise InputError(out, field, "exists and is not writable")
     return out

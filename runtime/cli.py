@@ -1,4 +1,10 @@
-"""Run-time subcommands of `armguard`: run, calibrate, params, demo."""
+"""Run-time subcommands of `armguard`: run, calibrate, params, demo.
+
+`run` checks --out before simulating (a folder of its own, writable, not another tool's folder) and takes a
+lock on it (`.<out>.lock` beside it: a second run into the same folder is refused, exit 2). The results are
+written into a staging folder that replaces --out in one step at the end (armguard.fileio.staged_dir), so a
+killed or failed run leaves the previous run's complete folder, never a mix of two runs.
+"""
 
 from __future__ import annotations
 
@@ -34,8 +40,40 @@ def run_summary(res, model, calibration=None) -> dict:
     return out
 
 
-def write_run(res, model, out: Path, csv=False, calibration=None, plots=True):
-    out.mkdir(parents=True, exist_ok=True)
+RUN_MARKER = "summary.json"
+
+
+def check_run_out(out) -> Path:
+    """--out of a run: a new folder, an empty one, or a previous run's (holds summary.json). InputError if not."""
+    from armguard.validate import check_out_dir
+
+    return check_out_dir(out, "--out", marker=RUN_MARKER)
+
+
+def lock_run_out(out: Path):
+    """The DirLock on --out, acquired (InputError, exit 2, when another live run holds it)."""
+    from armguard.fileio import DirLock, Locked
+
+    try:
+        return DirLock(out).acquire()
+    except Locked as e:
+        raise InputError(out, "--out", f"another run (pid {e.pid}) is writing this folder; wait for it "
+                                       f"or choose another --out (lock {e.path})") from None
+
+
+def write_run(res, model, out: Path, csv=False, calibration=None, plots=True, lock=True):
+    """Write a run's folder whole: staged beside `out`, then swapped in (lock: True, or a held DirLock)."""
+    from armguard.fileio import Locked, staged_dir
+
+    out = Path(out)
+    try:
+        with staged_dir(out, lock=lock) as tmp:
+            return _write_run_files(res, model, tmp, csv, calibration, plots)
+    except Locked as e:
+        raise InputError(out, "--out", f"another run (pid {e.pid}) is writing this folder") from None
+
+
+def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=True):
     summary = run_summary(res, model, calibration)
     write_json(out / "summary.json", summary)
     arrays = {k: v for k, v in res.log.items() if v is not None}
@@ -64,17 +102,26 @@ def write_run(res, model, out: Path, csv=False, calibration=None, plots=True):
 
 def _cmd_run(args) -> int:
     from armguard.runtime.control.calibration import load_calibration
-    from armguard.runtime.simulation.loop import simulate
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
+    from armguard.runtime.simulation.loop import simulate
 
     sc = load_scenario(args.scenario, robot_override=args.robot)
+    out = check_run_out(args.out or f"runs/{sc.name}")
     model = load_model(sc.robot)
-    cal = load_calibration(args.thresholds, model) if args.thresholds else None
-    res = simulate(sc, model=model, calibration=cal, controller=args.controller, detector=args.detector,
-                   gui=args.gui, progress=sc.duration > 3.0)
-    out = Path(args.out or f"runs/{sc.name}")
-    s = write_run(res, model, out, csv=args.csv, calibration=cal)
+    det = args.detector or sc.detector.get("kind", "residual")
+    ctl = args.controller or sc.controller.get("kind", "adaptive")
+    cal = load_calibration(args.thresholds, model, detector=det, controller=ctl) if args.thresholds else None
+    if sc.controller.get("initial") == "calibrated" and (cal is None or cal.a_hat is None):
+        raise InputError(args.thresholds or sc.path, "controller.initial" if cal is None else "a_hat",
+                         "'calibrated' starts from a thresholds file's a_hat: pass --thresholds with one")
+    lock = lock_run_out(out)
+    try:
+        res = simulate(sc, model=model, calibration=cal, controller=args.controller, detector=args.detector,
+                       gui=args.gui, progress=sc.duration > 3.0)
+        s = write_run(res, model, out, csv=args.csv, calibration=cal, lock=lock)
+    finally:
+        lock.release()
     print(f"{sc.name} on {model.name}: {res.controller} + {res.detector}, {s['duration_s']:.2f} s simulated in "
           f"{res.wall_s:.2f} s; detected={res.detected} delay_ms={res.delay_ms}; "
           f"param error {s['param_relative_error']:.3%}; obstacles {res.obstacles} -> {out}")
@@ -82,15 +129,20 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_calibrate(args) -> int:
+    import dataclasses
+
     from armguard.runtime.experiments.runs import calibrate_scenario, identify
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
+    from armguard.validate import check_out_file
 
+    out = check_out_file(args.out, "--out")
     model = load_model(args.robot)
     sc = load_scenario(args.scenario, robot_override=model.name)
     ident = identify(model.name, duration=args.identify, seed=sc.seed, model=model, progress=True)
     cal = calibrate_scenario(sc, model, ident.a_hat, detector=args.detector, repeats=args.repeats)
-    cal.save(args.out)
+    cal = dataclasses.replace(cal, controller="adaptive")     # calibrate_scenario's controller
+    cal.save(out)
     print(f"calibrated {model.name} on '{sc.name}' ({cal.samples} samples): mu = {np.round(cal.mu, 4).tolist()}, "
           f"sigma = {np.round(cal.sigma, 4).tolist()} N m -> {args.out}")
     return 0

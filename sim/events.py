@@ -21,6 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
+from armguard import validate as V
+from armguard.errors import InputError
+
 SHAPES = ("pulse", "step", "ramp")
 _count = 0
 
@@ -47,16 +50,22 @@ class ForceEvent:
     is_event: bool = field(default=True, init=False)
 
     def __post_init__(self):
+        """Validate (InputError naming the field, path 'ForceEvent'): units N, s, m."""
+        where = f"ForceEvent {self.name}".strip()
         if self.shape not in SHAPES:
-            raise ValueError(f"shape must be one of {SHAPES}, got {self.shape!r}")
-        d = np.asarray(self.direction, dtype=float)
+            raise InputError(where, "shape", f"must be one of {', '.join(SHAPES)}, got {self.shape!r}")
+        V.integer(where, "link", self.link, 1)
+        V.number(where, "magnitude", self.magnitude, unit="N")
+        d = np.asarray(V.vector(where, "direction", self.direction, 3), dtype=float)
         norm = np.linalg.norm(d)
         if norm == 0:
-            raise ValueError("direction must be non-zero")
+            raise InputError(where, "direction", "must be non-zero")
         self._dir = d / norm
-        self._point = np.asarray(self.point, dtype=float)
-        if self.duration <= 0 and self.shape != "step":
-            raise ValueError("duration must be positive")
+        self._point = np.asarray(V.vector(where, "point", self.point, 3, unit="m"), dtype=float)
+        V.number(where, "start", self.start, 0.0, unit="s")
+        if not (self.shape == "step" and self.duration == math.inf):
+            V.number(where, "duration", self.duration, 0.0, lo_open=True, unit="s")
+        V.number(where, "hold", self.hold, 0.0, unit="s")
         if not self.name:
             self.name = _auto_name(f"{self.shape}_")
 

@@ -33,12 +33,18 @@ class SensorModel:
     seed: int = 0
 
     def __post_init__(self):
+        """Validate (InputError naming the field, path 'SensorModel')."""
+        from armguard import validate as V
+        from armguard.errors import InputError
+
         if self.velocity not in ("true", "fd"):
-            raise ValueError(f"velocity must be 'true' or 'fd', got {self.velocity!r}")
-        if self.delay_steps < 0:
-            raise ValueError("delay_steps must be >= 0")
-        if self.counts_per_rev is not None and self.counts_per_rev <= 0:
-            raise ValueError("counts_per_rev must be positive")
+            raise InputError("SensorModel", "velocity", f"must be 'true' or 'fd', got {self.velocity!r}")
+        V.integer("SensorModel", "delay_steps", self.delay_steps, 0)
+        if self.counts_per_rev is not None:
+            V.integer("SensorModel", "counts_per_rev", self.counts_per_rev, 1)
+        V.number("SensorModel", "q_noise", self.q_noise, 0.0, unit="rad")
+        V.number("SensorModel", "qd_noise", self.qd_noise, 0.0, unit="rad/s")
+        V.integer("SensorModel", "seed", self.seed, 0)
 
     @property
     def q_step(self) -> float:

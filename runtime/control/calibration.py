@@ -3,19 +3,27 @@ collision-free run after convergence, saved as JSON together with the converged 
 
 File format (all arrays per joint, N m; a_hat per base parameter):
   {"format": 1, "robot": "arm3", "detector": "residual", "mu": [...], "sigma": [...],
-   "a_hat": [...], "base_param_names": [...], "samples": 50000, "skip_s": 5.0, "scenario": "..."}
+   "a_hat": [...], "base_param_names": [...], "samples": 50000, "skip_s": 5.0, "scenario": "...",
+   "noise_gain": [...] or null, "controller": "adaptive"}
+
+`load_calibration` refuses (CalibrationError, exit 2, naming the field) anything that would silently weaken
+detection: non-finite or non-positive sigma, non-finite mu / noise_gain / a_hat, a file for another robot
+(name, joint count or base parameters), another detector or another controller than the run's.
 """
 
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from armguard import validate as V
 from armguard.errors import InputError
+
+DETECTORS = ("residual", "momentum")
+CONTROLLERS = ("adaptive", "pdff")
 
 
 class CalibrationError(InputError):
@@ -35,6 +43,7 @@ class Calibration:
     scenario: str = ""
     noise_gain: tuple | None = None      # mean of K_D + Lambda diag H^(q) during calibration, N m s/rad
     format: int = 1
+    controller: str = ""                 # the controller the residual was calibrated under ("" = unrecorded)
 
     def save(self, path) -> None:
         from armguard.runtime.bench.run import write_json
@@ -48,25 +57,27 @@ def residual_stats(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return r.mean(axis=0), r.std(axis=0, ddof=1)
 
 
-def calibrate(r, robot, detector, a_hat, base_names, skip_s, scenario="", noise_gain=None) -> Calibration:
+def calibrate(r, robot, detector, a_hat, base_names, skip_s, scenario="", noise_gain=None,
+              controller="") -> Calibration:
     mu, sigma = residual_stats(r)
     sigma = np.maximum(sigma, 1e-9)
     return Calibration(robot=robot, detector=detector, mu=tuple(mu.tolist()), sigma=tuple(sigma.tolist()),
                        a_hat=None if a_hat is None else tuple(np.asarray(a_hat, float).tolist()),
                        base_param_names=tuple(base_names), samples=int(len(r)), skip_s=float(skip_s),
-                       scenario=scenario,
+                       scenario=scenario, controller=controller,
                        noise_gain=None if noise_gain is None else tuple(np.asarray(noise_gain, float).tolist()))
 
 
-def load_calibration(path, model=None) -> Calibration:
-    """Load and validate a thresholds file; with `model`, check it belongs to that robot."""
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except OSError as e:
-        raise CalibrationError(path, "<file>", f"cannot read: {e.strerror}") from None
-    except json.JSONDecodeError as e:
-        raise CalibrationError(path, "<file>", f"not valid JSON: {e}") from None
+def _finite_list(path, key, v, n=None, positive=False):
+    if not isinstance(v, list) or (n is not None and len(v) != n):
+        raise CalibrationError(path, key, f"must be a list of {n if n is not None else 'finite'} numbers"
+                                          f"{'' if n is None else ' (one per joint)'}")
+    for k, x in enumerate(v):
+        V.number(path, f"{key}[{k}]", x, 0.0 if positive else None, lo_open=positive)
+
+
+def check_calibration_data(path, data) -> None:
+    """Structure and ranges of a parsed thresholds file (no model needed). Raises CalibrationError."""
     if not isinstance(data, dict):
         raise CalibrationError(path, "<file>", "must be a JSON object")
     fields = set(Calibration.__dataclass_fields__)
@@ -76,18 +87,69 @@ def load_calibration(path, model=None) -> Calibration:
     for key in ("robot", "detector", "mu", "sigma", "samples", "skip_s", "base_param_names"):
         if key not in data:
             raise CalibrationError(path, key, "missing")
+    try:
+        V.identifier(path, "robot", data["robot"])
+        if data["detector"] not in DETECTORS:
+            raise CalibrationError(path, "detector", f"must be one of {', '.join(DETECTORS)}, got {data['detector']!r}")
+        if data.get("controller", "") not in (*CONTROLLERS, ""):
+            raise CalibrationError(path, "controller", f"must be one of {', '.join(CONTROLLERS)}, "
+                                                       f"got {data['controller']!r}")
+        if data.get("format", 1) != 1 or isinstance(data.get("format"), bool):
+            raise CalibrationError(path, "format", f"unsupported format {data.get('format')!r} (this armguard reads 1)")
+        mu = data["mu"]
+        if not isinstance(mu, list) or not 1 <= len(mu) <= 20:
+            raise CalibrationError(path, "mu", "must be a list of 1 to 20 finite numbers (one per joint)")
+        n = len(mu)
+        _finite_list(path, "mu", mu, n)
+        _finite_list(path, "sigma", data["sigma"], n, positive=True)
+        if data.get("noise_gain") is not None:
+            _finite_list(path, "noise_gain", data["noise_gain"], n, positive=True)
+        names = data["base_param_names"]
+        if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
+            raise CalibrationError(path, "base_param_names", "must be a list of names")
+        if data.get("a_hat") is not None:
+            _finite_list(path, "a_hat", data["a_hat"], len(names))
+        V.integer(path, "samples", data["samples"], 2)
+        V.number(path, "skip_s", data["skip_s"], 0.0, unit="s")
+        if not isinstance(data.get("scenario", ""), str):
+            raise CalibrationError(path, "scenario", "must be a string")
+    except CalibrationError:
+        raise
+    except InputError as e:
+        raise CalibrationError(e.path, e.field, e.problem) from None
+
+
+def load_calibration(path, model=None, detector: str | None = None, controller: str | None = None) -> Calibration:
+    """Load and validate a thresholds file; with `model`, `detector`, `controller`, check it belongs to them.
+
+    A file calibrated for another robot, detector ('residual'/'momentum') or controller ('adaptive'/'pdff')
+    is refused: its mu and sigma describe another residual. detector 'none' skips the detector check.
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise CalibrationError(path, "<file>", f"cannot read: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise CalibrationError(path, "<file>", "not UTF-8 text") from None
+    except (json.JSONDecodeError, RecursionError) as e:
+        raise CalibrationError(path, "<file>", f"not valid JSON: {e}") from None
+    check_calibration_data(path, data)
     n = len(data["mu"])
-    for key in ("mu", "sigma"):
-        v = data[key]
-        if not isinstance(v, list) or len(v) != n or not all(isinstance(x, (int, float)) and math.isfinite(x)
-                                                              for x in v):
-            raise CalibrationError(path, key, f"must be a list of {n} finite numbers")
-    if any(s <= 0 for s in data["sigma"]):
-        raise CalibrationError(path, "sigma", "every sigma must be positive")
     if model is not None:
         if data["robot"] != model.name or n != model.n:
-            raise CalibrationError(path, "robot", f"is for {data['robot']!r} (n={n}), not {model.name!r}")
+            raise CalibrationError(path, "robot", f"is for {data['robot']!r} (n={n}), not {model.name!r} "
+                                                  f"(n={model.n})")
+        if list(data["base_param_names"]) != list(model.base_param_names):
+            raise CalibrationError(path, "base_param_names", f"do not match {model.name}'s {model.p_b} base "
+                                                             "parameters (another derivation of the robot)")
         if data.get("a_hat") is not None and len(data["a_hat"]) != model.p_b:
             raise CalibrationError(path, "a_hat", f"needs {model.p_b} base parameters")
+    if detector not in (None, "none") and data["detector"] != detector:
+        raise CalibrationError(path, "detector", f"was calibrated for the {data['detector']} detector, "
+                                                 f"not {detector}")
+    if controller is not None and data.get("controller") and data["controller"] != controller:
+        raise CalibrationError(path, "controller", f"was calibrated under the {data['controller']} controller, "
+                                                   f"not {controller}")
     vals = {k: (tuple(v) if isinstance(v, list) else v) for k, v in data.items()}
     return Calibration(**vals)

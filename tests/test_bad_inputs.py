@@ -16,9 +16,9 @@ from collections import Counter
 from pathlib import Path
 
 import pytest
+from badinputs import SCENARIO, SPEC, calibration_data, deep, toml_dumps
 
 from armguard.errors import InputError
-from badinputs import SCENARIO, SPEC, calibration_data, deep, toml_dumps
 from support import ROOT
 
 DEL = object()

@@ -120,42 +120,37 @@ def _check_complete_run(out: Path, durations: dict) -> str:
     return s["scenario"]
 
 
-def test_second_run_into_locked_folder_is_refused(tmp_path, capsys):
-    """A live run holds --out (here a subprocess holding the lock): a second run is refused before simulating."""
+def test_concurrent_runs_into_one_folder(tmp_path, capsys):
+    """(1) While a live process holds --out, a second run is refused before simulating (exit 2, one line naming
+    the holder); once the holder is gone its stale lock is taken over. (2) Two `armguard run` processes
+    started together into that folder (which holds an older complete run): each finishes or is refused, and
+    the folder ends as one complete run, never a mix of files from two runs."""
     from armguard.cli import main
 
     out = tmp_path / "run"
-    sc = _scenario(tmp_path, "runa", 0.3)
+    durations = {"runa": 0.3, "runb": 0.4, "runc": 0.5}
+    scs = {nm: _scenario(tmp_path, nm, d) for nm, d in durations.items()}
     holder = _holder(out)
     try:
-        assert main(["run", "--scenario", str(sc), "--out", str(out)]) == 2
+        assert main(["run", "--scenario", str(scs["runc"]), "--out", str(out)]) == 2
         err = capsys.readouterr().err
         assert f"pid {holder.pid}" in err and "--out" in err and "\n" not in err.strip()
         assert not out.exists()
     finally:
         holder.kill()
         holder.wait()
-    assert main(["run", "--scenario", str(sc), "--out", str(out)]) == 0          # stale lock: taken over
-    assert _check_complete_run(out, {"runa": 0.3}) == "runa"
-
-
-def test_two_concurrent_run_processes_never_mix(tmp_path):
-    """Two `armguard run` processes started together into one --out: each either finishes or is refused
-    (exit 2, another run holds the folder); the folder ends as one complete run, never a mix."""
-    out = tmp_path / "run"
-    durations = {"runa": 0.3, "runb": 0.4}
-    # an old complete run first, so a mix of old and new files would show
-    assert subprocess.run(_run_cmd(_scenario(tmp_path, "runb", 0.4), out), capture_output=True).returncode == 0
-    procs = [subprocess.Popen(_run_cmd(_scenario(tmp_path, nm, d), out), stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for nm, d in durations.items()]
+    assert main(["run", "--scenario", str(scs["runc"]), "--out", str(out)]) == 0     # stale lock taken over
+    assert _check_complete_run(out, durations) == "runc"
+    procs = [subprocess.Popen(_run_cmd(scs[nm], out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for nm in ("runa", "runb")]
     results = [(p.wait(timeout=300), p.stderr.read()) for p in procs]
     for code, err in results:
         assert code in (0, 2), err
         if code == 2:
             assert "another run" in err and "Traceback" not in err
     assert any(code == 0 for code, _ in results)
-    _check_complete_run(out, durations)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "runa.toml", "runb.toml"]
+    assert _check_complete_run(out, durations) in ("runa", "runb")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "runa.toml", "runb.toml", "runc.toml"]
 
 
 def test_bad_out_fails_before_simulating(tmp_path, monkeypatch, capsys):

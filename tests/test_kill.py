@@ -1,0 +1,187 @@
+"""Issue 10: SIGKILL at several points of `derive` and `run` leaves the old complete or the new complete folder.
+
+Each case runs the real command in a subprocess whose `armguard.fileio` (or pathlib write) is wrapped to
+SIGKILL the process at one point: after the k-th file written into the staging folder, just before the
+atomic exchange, just after it (before the old folder is removed). Then the target folder is checked to be
+a consistent old or new state, and the next writer cleans what the killed one left.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from badinputs import SCENARIO, deep, toml_dumps
+
+from support import ROOT
+
+CHEAP_PLOTS = r'''
+def cheap_plots():
+    """The run's figures as tiny files written the same way (atomic_write into the staging folder):
+    matplotlib rendering is 90 % of a short run and irrelevant to what a kill leaves behind."""
+    import armguard.runtime.experiments.plots as P
+    from armguard.fileio import atomic_write_bytes
+
+    def fake(name):
+        def f(*a, **k):
+            path = [x for x in a if hasattr(x, "suffix") and str(x).endswith(".png")][0]
+            atomic_write_bytes(path, name.encode())
+        return f
+    for name in ("fig_histograms", "fig_torques", "fig_params", "fig_collision"):
+        setattr(P, name, fake(name))
+'''
+
+
+def _cheap_plots(monkeypatch):
+    """CHEAP_PLOTS in this process, undone after the test."""
+    import armguard.runtime.experiments.plots as P
+
+    ns = {}
+    exec(CHEAP_PLOTS, ns)
+    for name in ("fig_histograms", "fig_torques", "fig_params", "fig_collision"):
+        monkeypatch.setattr(P, name, getattr(P, name))      # restored after the test
+    ns["cheap_plots"]()
+
+
+WRAPPER = CHEAP_PLOTS + r'''
+import os, signal, sys, pathlib
+import armguard.fileio as F
+
+point, count = sys.argv[1].split(":")
+count = int(count)
+seen = [0]
+
+def die():
+    os.kill(os.getpid(), signal.SIGKILL)
+
+def hit():
+    seen[0] += 1
+    if seen[0] == count:
+        die()
+
+if point == "write":                     # the k-th file written into a staging folder (then killed)
+    real_wt, real_rep = pathlib.Path.write_text, os.replace
+    def write_text(self, *a, **k):
+        r = real_wt(self, *a, **k)
+        if ".staging-" in str(self):
+            hit()
+        return r
+    def replace(src, dst, *a, **k):
+        r = real_rep(src, dst, *a, **k)
+        if ".staging-" in str(dst):
+            hit()
+        return r
+    pathlib.Path.write_text, os.replace = write_text, replace
+elif point in ("before_swap", "after_swap"):
+    real_x = F._exchange
+    def exchange(a, b):
+        if point == "before_swap":
+            die()
+        r = real_x(a, b)
+        die()
+        return r
+    F._exchange = exchange
+if os.environ.get("ARMGUARD_TEST_CHEAP_PLOTS"):
+    cheap_plots()
+from armguard.cli import main
+sys.exit(main(sys.argv[2:]))
+'''
+
+
+def _killed(tmp_path, point, argv):
+    w = tmp_path / "wrapper.py"
+    w.write_text(WRAPPER)
+    proc = subprocess.run([sys.executable, str(w), point, *argv], capture_output=True, text=True, timeout=300)
+    return proc
+
+
+def _derive_state(d: Path) -> str | None:
+    """'old'/'new' if d holds a consistent derive pair (model.c stamped with the manifest's input hash)."""
+    if not d.exists():
+        return None
+    assert {p.name for p in d.iterdir()} == {"model.c", "manifest.json"}
+    m = json.loads((d / "manifest.json").read_text())
+    head = (d / "model.c").read_text()[:600]
+    assert m["hashes"]["input"] in head, "model.c and manifest.json from different derivations"
+    return m["hashes"]["input"]
+
+
+@pytest.mark.parametrize("point", ["write:1", "write:2", "before_swap:1", "after_swap:1"])
+def test_sigkill_during_derive(tmp_path, point):
+    from armguard.derive.emit import input_hash
+    from armguard.derive.spec import load_spec
+
+    out = tmp_path / "gen"
+    shutil.copytree(ROOT / "generated" / "planar2", out)
+    # make the old pair recognisable (and different from what derive writes now)
+    old = json.loads((out / "manifest.json").read_text())["hashes"]["input"]
+    new = input_hash(load_spec("planar2"))
+    if old == new:
+        c = (out / "model.c").read_text().replace(old, "0" * 64, 1)
+        (out / "model.c").write_text(c)
+        m = json.loads((out / "manifest.json").read_text())
+        m["hashes"]["input"] = old = "0" * 64
+        (out / "manifest.json").write_text(json.dumps(m))
+    proc = _killed(tmp_path, point, ["derive", "planar2", "--out", str(out)])
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
+    state = _derive_state(out)
+    assert state == (new if point == "after_swap:1" else old)
+    # the next derive succeeds, removes the killed one's staging folder and writes the new pair
+    from armguard.derive.pipeline import derive_robot
+
+    derive_robot("planar2", out_dir=out)
+    assert _derive_state(out) == new
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["gen", "wrapper.py"]
+
+
+def test_sigkill_during_first_derive_leaves_nothing(tmp_path):
+    out = tmp_path / "gen"
+    proc = _killed(tmp_path, "write:2", ["derive", "planar2", "--out", str(out)])
+    assert proc.returncode == -signal.SIGKILL
+    assert not out.exists()          # no half-written folder where a model is looked for
+
+
+RUN_FILES = {"summary.json", "log.npz", "eps_hist.png", "tau_a_vs_tau_d.png", "params.png"}
+
+
+def _run_state(out: Path):
+    """The scenario of the complete run in out (all files, summary and log agree), or None if out is absent."""
+    if not out.exists():
+        return None
+    assert {p.name for p in out.iterdir()} == RUN_FILES
+    s = json.loads((out / "summary.json").read_text())
+    t = np.load(out / "log.npz")["t"]
+    assert t[-1] == pytest.approx(s["duration_s"], abs=1e-9)
+    return s["scenario"]
+
+
+def test_sigkill_during_run(tmp_path, monkeypatch):
+    """One old complete run; then a new run killed after its 2nd file, before the exchange, after it."""
+    from armguard.cli import main
+
+    monkeypatch.setenv("ARMGUARD_TEST_CHEAP_PLOTS", "1")
+    _cheap_plots(monkeypatch)
+    out = tmp_path / "run"
+    scs = {}
+    for nm, dur in (("old", 0.3), ("new", 0.4)):
+        d = deep(SCENARIO)
+        d.update(name=nm, duration=dur)
+        scs[nm] = tmp_path / f"{nm}.toml"
+        scs[nm].write_text(toml_dumps(d))
+    assert main(["run", "--scenario", str(scs["old"]), "--out", str(out)]) == 0
+    mine = {"run", "old.toml", "new.toml", "wrapper.py"}
+    for point, want in (("write:2", "old"), ("before_swap:1", "old"), ("after_swap:1", "new")):
+        proc = _killed(tmp_path, point, ["run", "--scenario", str(scs["new"]), "--out", str(out)])
+        assert proc.returncode == -signal.SIGKILL, proc.stderr
+        assert _run_state(out) == want, point
+        leftovers = {p.name for p in tmp_path.iterdir()} - mine
+        assert leftovers and all(n.startswith(".run.") for n in leftovers)   # the killed run's staging / lock
+    assert main(["run", "--scenario", str(scs["old"]), "--out", str(out)]) == 0   # stale lock: taken over
+    assert _run_state(out) == "old"
+    assert {p.name for p in tmp_path.iterdir()} == mine                          # orphans cleaned

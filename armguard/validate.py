@@ -237,6 +237,8 @@ def check_out_dir(out, field: str = "--out", marker: str | None = None, allowed:
     cwd = Path.cwd().resolve()
     if res == cwd or res in cwd.parents or res == Path(res.anchor):
         raise InputError(out, field, "is the current folder or one of its parents; name a folder of its own")
+    if out.is_symlink():
+        raise InputError(out, field, "is a symbolic link; name the folder itself (it is replaced as a whole)")
     if out.exists() and not out.is_dir():
         raise InputError(out, field, "exists and is not a folder")
     anc = _writable_parent(res.parent)

@@ -189,7 +189,7 @@ SCENARIO_CASES = [
     ("fourier period 0", S(T, {"kind": "fourier", "period": 0.0}), "trajectory.period", "> 0"),
     ("fourier period 1 ms", S(T, {"kind": "fourier", "period": 0.001}), "trajectory.period", "10 control"),
     ("fourier amplitude 0", S(T, {"kind": "fourier", "amplitude": 0.0}), "trajectory.amplitude", "> 0"),
-    ("fourier amplitude 2", S(T, {"kind": "fourier", "amplitude": 2.0}), "trajectory.amplitude", "<= 1"),
+    ("fourier amplitude 2", S(T, {"kind": "fourier", "amplitude": 2.0}), "trajectory", "exceeds the limits"),
     ("fourier harmonics 0", S(T, {"kind": "fourier", "harmonics": 0}), "trajectory.harmonics", ">= 1"),
     ("fourier harmonics 1000", S(T, {"kind": "fourier", "harmonics": 1000}), "trajectory.harmonics", "<= 50"),
     ("fourier candidates 0", S(T, {"kind": "fourier", "candidates": 0}), "trajectory.candidates", ">= 1"),
@@ -368,6 +368,7 @@ def _cli_cases():
         ("run --out is a parent of the current folder", "out_parent", 2, "--out"),
         ("run --out is a foreign non-empty folder", "out_foreign", 2, "not an armguard output"),
         ("run --out under a file", "out_under_file", 2, "--out"),
+        ("run --out is a symbolic link", "out_symlink", 2, "symbolic link"),
         ("run --out locked by a live run", "out_locked", 2, "another run"),
         ("run --thresholds missing", "thr_missing", 2, "cannot read"),
         ("run --thresholds of another detector", "thr_detector", 2, "detector"),
@@ -522,6 +523,10 @@ def _cli_argv(tmp_path, what, monkeypatch):
     if what == "out_under_file":
         (tmp_path / "f").write_text("x")
         return run + ["--out", str(tmp_path / "f" / "run")]
+    if what == "out_symlink":
+        (tmp_path / "real").mkdir()
+        (tmp_path / "link").symlink_to(tmp_path / "real")
+        return run + ["--out", str(tmp_path / "link")]
     if what == "out_locked":
         (tmp_path / ".r.lock").write_text(f"{os.getppid()} \n")     # a live process (our parent) holds it
         return run + ["--out", str(tmp_path / "r")]

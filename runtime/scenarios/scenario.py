@@ -205,7 +205,7 @@ def _num_or_list(path, fld, v, lo=None, hi=None, lo_open=False, unit=""):
 # turns stability or detection upside down; zero is refused where it divides or disables silently.
 RANGES = {
     ("trajectory", "period"): (0.0, 1e4, True, "s"),
-    ("trajectory", "amplitude"): (0.0, 1.0, True, "(fraction of the limits)"),
+    ("trajectory", "amplitude"): (0.0, 1e3, True, "(fraction of the limits; > 1 fails the limits check)"),
     ("trajectory", "segment_time"): (0.0, 1e4, True, "s"),
     ("trajectory", "dwell"): (0.0, 1e4, False, "s"),
     ("trajectory", "start_delay"): (0.0, None, False, "s"),

@@ -73,7 +73,10 @@ def _finite_list(path, key, v, n=None, positive=False):
         raise CalibrationError(path, key, f"must be a list of {n if n is not None else 'finite'} numbers"
                                           f"{'' if n is None else ' (one per joint)'}")
     for k, x in enumerate(v):
-        V.number(path, f"{key}[{k}]", x, 0.0 if positive else None, lo_open=positive)
+        try:
+            V.number(path, key, x, 0.0 if positive else None, lo_open=positive)
+        except InputError as e:
+            raise CalibrationError(path, key, f"entry {k} (joint/parameter {k + 1}) {e.problem}") from None
 
 
 def check_calibration_data(path, data) -> None:

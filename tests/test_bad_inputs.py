@@ -424,7 +424,7 @@ CASES = ([("spec", *c) for c in SPEC_CASES] + [("spec file", *c) for c in SPEC_F
 HOW = {
     "spec": "derive/spec.py: types, ranges (angles within +-2 pi, masses, inertias, limits), <= 20 joints",
     "spec file": "derive/spec.py: unreadable, not TOML / UTF-8, > 1 MiB",
-    "scenario": "runtime/scenarios/scenario.py: check_ranges + checks against the robot",
+    "scenario": "runtime/scenarios/ranges.py check_ranges + scenario.py checks against the robot",
     "scenario file": "runtime/scenarios/scenario.py: unreadable, not TOML / UTF-8",
     "thresholds": "runtime/control/calibration.py: check_calibration_data + robot / detector / controller",
     "thresholds file": "runtime/control/calibration.py: unreadable, not JSON / UTF-8",

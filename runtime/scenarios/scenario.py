@@ -21,6 +21,7 @@ class ScenarioError(InputError):
     """A scenario is invalid (file, field, problem; exit status 2)."""
 
 
+MIN_CONTROL_DT = 1e-5           # s (100 kHz)
 NUM = (int, float)
 SCHEMA = {
     "": {"name": str, "robot": str, "description": str, "duration": NUM, "control_dt": NUM, "seed": int,
@@ -64,6 +65,8 @@ CHOICES = {
     "event.shape": ("pulse", "step", "ramp"),
     "obstacle.kind": ("cup", "wall", "soft"),
     "fault.kind": ("nan", "stuck", "dropout", "spike", "delay"),
+    "obstacle.region": ("skull", "face", "neck", "back", "chest", "belly", "pelvis", "upper_arm", "lower_arm",
+                        "hand", "thigh", "lower_leg"),   # sim.world.ISO_TS_15066_K (importing it pulls in PyBullet)
 }
 
 
@@ -156,9 +159,11 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     """Load and validate a scenario (shipped name or path). Raises ScenarioError (exit code 2)."""
     path = resolve(name)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except OSError as e:
         raise ScenarioError(path, "<file>", f"cannot read: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(path, "<file>", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(path, "<file>", f"not valid TOML: {e}") from None
     _check(path, "", data, "")
@@ -183,8 +188,8 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     if data["duration"] <= 0:
         raise ScenarioError(path, "duration", f"must be positive, got {data['duration']}")
     dt = data.get("control_dt", 1e-3)
-    if not 0 < dt <= 0.01:
-        raise ScenarioError(path, "control_dt", f"must be in (0, 0.01] s, got {dt}")
+    if not MIN_CONTROL_DT <= dt <= 0.01:
+        raise ScenarioError(path, "control_dt", f"must be in [{MIN_CONTROL_DT:g}, 0.01] s, got {dt}")
     init = data.get("controller", {}).get("initial")
     if init is not None and init not in INITIAL_CHOICES and not init.endswith(".json"):
         raise ScenarioError(path, "controller.initial",
@@ -195,6 +200,14 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
         plant["spec"] = str(_relative_to(path, plant["spec"]))
     if "trajectory" not in data or "kind" not in data["trajectory"]:
         raise ScenarioError(path, "trajectory.kind", "missing")
+    try:
+        from armguard.runtime.scenarios.ranges import check_ranges
+
+        check_ranges(path, data)
+    except ScenarioError:
+        raise
+    except InputError as e:
+        raise ScenarioError(e.path, e.field, e.problem) from None
     sc = Scenario(name=data["name"], robot=robot_override or data["robot"], duration=float(data["duration"]),
                   control_dt=float(dt), seed=int(data.get("seed", 0)), trajectory=data["trajectory"],
                   controller=data.get("controller", {}), detector=data.get("detector", {}),
@@ -232,22 +245,39 @@ def _faults(path, entries, duration) -> tuple:
     return tuple(out)
 
 
+def _check_memory(sc: Scenario, n: int):
+    from armguard.runtime.scenarios.ranges import memory_budget, memory_estimate
+
+    need, budget = memory_estimate(sc.steps, n), memory_budget()
+    if need > budget:
+        raise ScenarioError(sc.path, "duration", f"a recorded run of {sc.steps:.3g} steps on {n} joints needs "
+                                                 f"~{need / 2**30:.1f} GiB (budget {budget / 2**30:.1f} GiB: half "
+                                                 "the free memory, at most 8)")
+
+
 def _check_against_robot(sc: Scenario):
     from armguard.derive.spec import load_spec
     from armguard.runtime.scenarios.build import trajectory_for
 
     spec = load_spec(sc.robot)
     n = spec.n
-    for key in ("lam", "kd", "kp"):
-        v = sc.controller.get(key)
+    _check_memory(sc, n)
+    per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain")]
+    per_joint += [("plant", "friction_scale_v"), ("plant", "friction_scale_c"), ("trajectory", "center")]
+    for table, key in per_joint:
+        v = getattr(sc, table).get(key)
         if isinstance(v, list) and len(v) != n:
-            raise ScenarioError(sc.path, f"controller.{key}", f"needs {n} entries for {spec.name}, got {len(v)}")
-    k = sc.detector.get("k")
-    if isinstance(k, list) and len(k) != n:
-        raise ScenarioError(sc.path, "detector.k", f"needs {n} entries for {spec.name}, got {len(k)}")
+            raise ScenarioError(sc.path, f"{table}.{key}", f"needs {n} entries for {spec.name}, got {len(v)}")
     for i, f in enumerate(sc.faults, 1):
         if f["joint"] > n:
             raise ScenarioError(sc.path, f"fault[{i}].joint", f"must be in 1..{n}, got {f['joint']}")
+    if sc.trajectory["kind"] == "cup_path" and spec.name != "arm3":
+        raise ScenarioError(sc.path, "trajectory.kind", f"'cup_path' has a default placement for arm3 only, "
+                                                        f"not {spec.name}; use waypoints")
+    for i, ob in enumerate(sc.obstacles, 1):
+        if ob["kind"] == "cup" and "position" not in ob and spec.name != "arm3":
+            raise ScenarioError(sc.path, f"obstacle[{i}].position", f"missing: the default cup placement is "
+                                                                    f"for arm3, not {spec.name}")
     for i, ev in enumerate(sc.events, 1):
         if not 1 <= ev["link"] <= n:
             raise ScenarioError(sc.path, f"event[{i}].link", f"must be in 1..{n}, got {ev['link']}")

@@ -148,6 +148,27 @@ def sx_functions(d: Derivation, bp: BaseParams) -> list[ca.Function]:
     return [f_Y, f_sl, f_H, f_C, f_G, f_id] + fused_functions(f_Y, f_sl, f_H, f_C, n, pb)
 
 
+def nan_max(x, lo):
+    """max(x, lo) elementwise that keeps NaN: fmax(NaN, lo) = lo would turn a NaN into the bound.
+
+    (x < lo) is false for x = NaN, so NaN passes; lo = -inf leaves x free."""
+    return ca.if_else(x < lo, lo, x)
+
+
+def nan_clip(x, hi):
+    """x clipped to [-hi, hi] elementwise, NaN kept (fmin/fmax would return the bound for NaN)."""
+    return ca.if_else(x > hi, hi, ca.if_else(x < -hi, -hi, x))
+
+
+def nan_guard(args) -> ca.SX:
+    """0 when every entry of `args` is finite, NaN otherwise (added to each output of a fused step).
+
+    The test is |sum| < inf on the sum of all entries: NaN or +-inf anywhere makes the sum non-finite (a
+    finite sum beyond 1.8e308 counts as non-finite too, equally a fault)."""
+    total = ca.sum1(ca.vertcat(*[ca.vec(a) for a in args]))
+    return ca.if_else(ca.fabs(total) < ca.inf, 0.0, float("nan"))
+
+
 def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
     """The per-control-step work in one call each (controller issue).
 
@@ -159,6 +180,9 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
       a_next = max(a_hat - adapt dt gamma_inv Y_SL^T s, a_min)             eq. (4)/(17), explicit Euler,
                                                                            projected onto a >= a_min
       eps = tau_a - tau_d (the paper's residual); tau_cmd = tau_a clipped to +-tau_max
+      NaN safety: the max and the clip keep NaN (`nan_max`, `nan_clip`; never fmin/fmax, which return the
+      bound for a NaN), and a non-finite entry in any input but a_min/tau_max makes every output NaN
+      (`nan_guard`), so the runtime's fault check sees it instead of a torque at the bound.
       (lam, kd (n,) and gamma_inv (p_b,) are diagonals; adapt is 1 to adapt, 0 to freeze; a_min = -inf
       leaves a parameter free.)
     pdff_step(q, qd, q_des, qd_des, qdd_des, a_bar, kp, kd) -> tau_a, tau_d                 eq. (18)-(19)
@@ -179,19 +203,22 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
     tau_d = f_Y(q_des, qd_des, qdd_des) @ a
     a_min = ca.SX.sym("a_min", pb)
     tau_max = ca.SX.sym("tau_max", n)
-    a_next = ca.fmax(a - adapt * dt * gamma_inv * (Ysl.T @ s), a_min)
-    tau_cmd = ca.fmin(ca.fmax(tau_a, -tau_max), tau_max)
+    a_next = nan_max(a - adapt * dt * gamma_inv * (Ysl.T @ s), a_min)
+    tau_cmd = nan_clip(tau_a, tau_max)
+    # a non-finite state, desired state, estimate or gain makes every output NaN (the runtime's fault check)
+    bad = nan_guard([q, qd, q_des, qd_des, qdd_des, a, S["lam"], S["kd"], gamma_inv, dt, adapt])
     opts = {"cse": True}
     f_ad = ca.Function("adaptive_step",
                        [q, qd, q_des, qd_des, qdd_des, a, S["lam"], S["kd"], gamma_inv, dt, adapt, a_min, tau_max],
-                       [tau_a, tau_d, s, a_next, tau_a - tau_d, tau_cmd],
+                       [x + bad for x in (tau_a, tau_d, s, a_next, tau_a - tau_d, tau_cmd)],
                        ["q", "qd", "q_des", "qd_des", "qdd_des", "a_hat", "lam", "kd", "gamma_inv", "dt",
                         "adapt", "a_min", "tau_max"], ["tau_a", "tau_d", "s", "a_next", "eps", "tau_cmd"], opts)
     a_bar = ca.SX.sym("a_bar", pb)
     tau_a_pd = f_Y(q_des, qd_des, qdd_des - S["kp"] * e - S["kd"] * edot) @ a_bar
     tau_d_pd = f_Y(q_des, qd_des, qdd_des) @ a_bar
+    bad_pd = nan_guard([q, qd, q_des, qd_des, qdd_des, a_bar, S["kp"], S["kd"]])
     f_pd = ca.Function("pdff_step", [q, qd, q_des, qd_des, qdd_des, a_bar, S["kp"], S["kd"]],
-                       [tau_a_pd, tau_d_pd],
+                       [tau_a_pd + bad_pd, tau_d_pd + bad_pd],
                        ["q", "qd", "q_des", "qd_des", "qdd_des", "a_bar", "kp", "kd"], ["tau_a", "tau_d"], opts)
     a_b = ca.SX.sym("a_b", pb)
     Cm = f_C(q, qd, a_b)

@@ -1,21 +1,42 @@
-"""Compile generated C into a shared library in a cache keyed by the source hash (stdlib only).
+"""Compile generated C into a verified shared library in a cache keyed by the source hash (stdlib only).
 
-Cache: $ARMGUARD_CACHE, else $XDG_CACHE_HOME/armguard, else ~/.cache/armguard. The library is built
-under a temporary name and renamed into place, so concurrent first uses are safe: each process either
-finds the finished library or builds its own copy and atomically renames it over the same name.
+Cache: $ARMGUARD_CACHE, else $XDG_CACHE_HOME/armguard, else ~/.cache/armguard; when that folder cannot be
+created or written, a per-user folder under the system temp dir (with a warning), else CompileError.
+
+Layout: ``<tag>-<key>.so`` and beside it ``<tag>-<key>.so.sha256`` = "<sha256 of the .so> <key> <tag>".
+`compile_library` returns the library only when the sidecar exists and matches the file's content; a
+truncated, garbage or swapped library (another robot's .so under this name) fails that check and is
+rebuilt. The library also exports its key (`armguard_build_key`), which `load_library` compares after
+dlopen; a library that fails to load or carries the wrong key is rebuilt once.
+
+Cold compile: CasADi's single file is split into one translation unit per generated function
+(`split_units`), the units are compiled in parallel (one job per core) and linked, so the cold compile
+takes about the time of the largest function instead of the sum. A file that cannot be split is compiled
+as one unit. Each unit is built in a private `.build-<tag>-<pid>-*` folder and the library and sidecar
+are renamed into place (atomic), so a killed compile leaves the old complete state or the new one; build
+folders of dead processes (or older than a day) are removed by the next compile.
 """
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
+import re
 import shlex
 import shutil
 import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
-CFLAGS = ("-O2", "-fPIC", "-shared")
+# -O1 compiles the huge straight-line generated functions several times faster than -O2 and runs them as
+# fast (measured, `armguard bench kernels` rows "compile"); -fno-math-errno lets sqrt/fmin/fmax inline.
+OPT = ("-O1", "-fno-math-errno")
+CFLAGS = ("-fPIC",)
+LDFLAGS = ("-shared",)
+SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
 
 # A tight timing loop in C, compiled into every library: raw cost of one generated call.
 BENCH_SHIM = r"""
@@ -28,6 +49,19 @@ double armguard_time_ns(armguard_fn f, const double** arg, double** res, long lo
   for (long i = 0; i < iters; ++i) f(arg, res, iw, w, 0);
   clock_gettime(CLOCK_MONOTONIC, &b);
   return ((double)(b.tv_sec - a.tv_sec) * 1e9 + (double)(b.tv_nsec - a.tv_nsec)) / (double)iters;
+}
+/* Batch: N calls in one C loop. Input i of call k is in_base[i] + k in_step[i] (step 0: the same input for
+   every call), output j is out_base[j] + k out_step[j]; arg/res are the function's own pointer arrays
+   (sizes sz_arg, sz_res). Returns 0, or 1 + the index of the first call that failed. */
+long armguard_batch(armguard_fn f, int n_in, int n_out, const double** in_base, const long long* in_step,
+                    double** out_base, const long long* out_step, const double** arg, double** res,
+                    long long* iw, double* w, long n) {
+  for (long k = 0; k < n; ++k) {
+    for (int i = 0; i < n_in; ++i) arg[i] = in_base[i] + k * in_step[i];
+    for (int j = 0; j < n_out; ++j) res[j] = out_base[j] + k * out_step[j];
+    if (f(arg, res, iw, w, 0)) return k + 1;
+  }
+  return 0;
 }
 /* Bound calls: ctypes calls a no-argument trampoline ~4x faster than the 5-argument CasADi entry. */
 typedef struct { armguard_fn f; const double** arg; double** res; long long* iw; double* w; } armguard_slot;
@@ -60,6 +94,9 @@ class CompileError(RuntimeError):
     exit_code = 3
 
 
+ORPHAN_AGE_S = 24 * 3600.0
+
+
 def cache_dir() -> Path:
     if os.environ.get("ARMGUARD_CACHE"):
         return Path(os.environ["ARMGUARD_CACHE"])
@@ -67,11 +104,43 @@ def cache_dir() -> Path:
     return Path(base) / "armguard"
 
 
+def _writable_dir(d: Path) -> str | None:
+    """None when `d` exists (created if needed) and a file can be created in it, else the reason."""
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=d, prefix=".probe-")
+        os.close(fd)
+        os.unlink(probe)
+        return None
+    except OSError as e:
+        return f"{e.strerror or e} ({e.__class__.__name__})"
+
+
+def usable_cache_dir() -> Path:
+    """The cache folder, or the temp-dir fallback (warning on stderr) when it is not writable."""
+    d = cache_dir()
+    why = _writable_dir(d)
+    if why is None:
+        return d
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    fb = Path(tempfile.gettempdir()) / f"armguard-cache-{uid}"
+    why_fb = _writable_dir(fb)
+    if why_fb is None:
+        print(f"armguard: warning: cache folder {d} is not writable ({why}); using {fb}", file=sys.stderr)
+        return fb
+    raise CompileError(f"cache folder {d} is not writable ({why}) and neither is {fb} ({why_fb}); "
+                       "set ARMGUARD_CACHE to a writable folder")
+
+
 def find_compiler() -> list[str]:
     """The C compiler command: $CC if set, else the first of cc, gcc, clang on PATH."""
     env = os.environ.get("CC")
-    if env:
-        cmd = shlex.split(env)
+    if env is not None and env.strip():
+        try:
+            cmd = shlex.split(env)
+        except ValueError as e:
+            raise CompilerNotFound(f"$CC is set to {env!r}, which cannot be parsed as a command ({e}). "
+                                   "Fix the quoting or unset CC.") from None
         if shutil.which(cmd[0]) is None:
             raise CompilerNotFound(f"$CC is set to {env!r}, but {cmd[0]!r} is not on PATH. "
                                    "Install a C compiler or unset CC.")
@@ -85,27 +154,199 @@ def find_compiler() -> list[str]:
         "`dnf install gcc` (Fedora), or `xcode-select --install` (macOS).")
 
 
-def compile_library(c_source: Path, tag: str) -> Path:
-    """Path to the compiled shared library for `c_source`, building it on first use."""
+# --- splitting CasADi's file into one translation unit per function -------------------------------
+
+_FN_COMMENT = re.compile(r"^/\* [A-Za-z_]\w*:\(.*\)->\(.*\) \*/$", re.M)
+_GLOBAL_HELPER = re.compile(r"^casadi_real (casadi_\w+)\(", re.M)
+_CONFIG = re.compile(r"^/\* Configuration this file was compiled with \*/\n.*?(?=^static const casadi_int)",
+                     re.M | re.S)
+
+
+def split_units(text: str) -> list[str] | None:
+    """CasADi's generated file -> one C source per generated function (None: not in the expected layout).
+
+    Each unit is the file's preamble (macros, helpers, sparsity tables) plus one function section (the
+    `/* name:(...)->(...) */` comment up to the next one). The helpers CasADi defines non-static
+    (casadi_sq, casadi_fmin, ...) are made static, and the exported version queries stay in unit 0 only,
+    so the units link without duplicate symbols.
+    """
+    marks = [m.start() for m in _FN_COMMENT.finditer(text)]
+    if len(marks) < 2:
+        return None
+    pre = text[:marks[0]]
+    if not _CONFIG.search(pre):
+        return None
+    pre = _GLOBAL_HELPER.sub(r"static casadi_real \1(", pre)
+    pre_rest = _CONFIG.sub("", pre)
+    bounds = marks + [len(text)]
+    units = []
+    for i in range(len(marks)):
+        body = text[bounds[i]:bounds[i + 1]]
+        if "static int casadi_f" not in body:
+            return None
+        units.append((pre if i == 0 else pre_rest) + body)
+    return units
+
+
+# --- the verified cache ----------------------------------------------------------------------------
+
+def _sha256_file(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def sidecar(lib: Path) -> Path:
+    return lib.with_name(lib.name + ".sha256")
+
+
+def verify_library(lib: Path, key: str, tag: str) -> bool:
+    """True when `lib` exists and its sidecar names this content hash, key and tag."""
+    try:
+        words = sidecar(lib).read_text().split()
+    except (OSError, UnicodeDecodeError):
+        return False
+    if len(words) != 3 or words[1:] != [key, tag] or not lib.is_file():
+        return False
+    try:
+        return _sha256_file(lib) == words[0]
+    except OSError:
+        return False
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True
+    return True
+
+
+def clean_orphans(out_dir: Path, max_age_s: float = ORPHAN_AGE_S) -> list[Path]:
+    """Remove build folders left by killed compiles (their process is gone, or older than max_age_s)."""
+    removed = []
+    now = time.time()
+    for d in out_dir.glob(".build-*"):
+        m = re.match(r"\.build-.*?-(\d+)-", d.name)
+        try:
+            old = now - d.stat().st_mtime > max_age_s
+        except OSError:
+            continue
+        dead = m is not None and not _pid_alive(int(m.group(1)))
+        if old or dead or m is None:
+            shutil.rmtree(d, ignore_errors=True)
+            removed.append(d)
+    return removed
+
+
+def cache_key(src: bytes, cc: list[str]) -> str:
+    flags = " ".join(cc + list(OPT) + list(CFLAGS) + list(LDFLAGS)) + f" split{SPLIT_FORMAT}"
+    return hashlib.sha256(src + BENCH_SHIM.encode() + flags.encode()).hexdigest()[:24]
+
+
+def _run_parallel(cmds: list[list[str]], label: str, jobs: int) -> None:
+    """Run compiler commands, at most `jobs` at a time; CompileError with the output of the first failure."""
+    running: list[tuple[list[str], subprocess.Popen]] = []
+    pending = list(cmds)
+    failure = None
+    try:
+        while pending or running:
+            while pending and len(running) < jobs and failure is None:
+                cmd = pending.pop(0)
+                try:
+                    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                except OSError as e:
+                    raise CompilerNotFound(f"cannot run the C compiler {cmd[0]!r}: {e}") from None
+                running.append((cmd, proc))
+            if failure is not None and not running:
+                break
+            cmd, proc = running.pop(0)
+            out, _ = proc.communicate()
+            if proc.returncode != 0 and failure is None:
+                failure = (cmd, proc.returncode, out)
+                pending.clear()
+    finally:
+        for _, proc in running:
+            proc.kill()
+            proc.wait()
+    if failure is not None:
+        cmd, rc, out = failure
+        raise CompileError(f"compiling {label} failed (exit {rc}):\n$ {shlex.join(cmd)}\n{out}")
+
+
+def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | None = None) -> Path:
+    """Path to the verified shared library for `c_source`, building it on first use (or when `force`).
+
+    Raises CompilerNotFound / CompileError (exit status 3).
+    """
     src = Path(c_source).read_bytes()
     cc = find_compiler()
-    key = hashlib.sha256(src + BENCH_SHIM.encode() + " ".join(cc + list(CFLAGS)).encode()).hexdigest()[:24]
-    out_dir = cache_dir()
+    key = cache_key(src, cc)
+    out_dir = usable_cache_dir()
     lib = out_dir / f"{tag}-{key}.so"
-    if lib.exists():
+    if not force and verify_library(lib, key, tag):
         return lib
-    out_dir.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=out_dir, prefix=f".build-{tag}-") as tmp:
-        shim = Path(tmp) / "armguard_bench.c"
-        shim.write_text(BENCH_SHIM)
-        tmp_lib = Path(tmp) / "lib.so"
-        cmd = cc + list(CFLAGS) + ["-o", str(tmp_lib), str(c_source), str(shim), "-lm"]
-        try:
-            proc = subprocess.run(cmd, capture_output=True, text=True)
-        except OSError as e:
-            raise CompilerNotFound(f"cannot run the C compiler {cmd[0]!r}: {e}") from None
-        if proc.returncode != 0:
-            raise CompileError(f"compiling {c_source} failed (exit {proc.returncode}):\n$ {shlex.join(cmd)}\n"
-                               f"{proc.stdout}{proc.stderr}")
+    clean_orphans(out_dir)
+    units = split_units(src.decode("utf-8", errors="replace"))
+    with tempfile.TemporaryDirectory(dir=out_dir, prefix=f".build-{tag}-{os.getpid()}-") as tmp:
+        tmp = Path(tmp)
+        shim = tmp / "armguard_shim.c"
+        shim.write_text(BENCH_SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
+        sources = [Path(c_source)] if units is None else []
+        for i, u in enumerate(units or []):
+            sources.append(tmp / f"unit{i}.c")
+            sources[-1].write_text(u)
+        objs = [tmp / f"obj{i}.o" for i in range(len(sources) + 1)]
+        cmds = [cc + list(OPT) + list(CFLAGS) + ["-c", "-o", str(o), str(s)]
+                for o, s in zip(objs, sources + [shim])]
+        # biggest unit first, so the longest job starts at once
+        order = sorted(range(len(cmds)), key=lambda i: -((sources + [shim])[i].stat().st_size))
+        _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1))
+        tmp_lib = tmp / "lib.so"
+        _run_parallel([cc + list(LDFLAGS) + ["-o", str(tmp_lib)] + [str(o) for o in objs] + ["-lm"]],
+                      str(c_source), 1)
+        tmp_side = tmp / "lib.so.sha256"
+        tmp_side.write_text(f"{_sha256_file(tmp_lib)} {key} {tag}\n")
+        os.chmod(tmp_lib, 0o755)
         os.replace(tmp_lib, lib)
+        os.replace(tmp_side, sidecar(lib))
     return lib
+
+
+def _open(lib: Path, key: str) -> ctypes.CDLL | str:
+    try:
+        dll = ctypes.CDLL(str(lib))
+    except OSError as e:
+        return f"cannot load {lib}: {e}"
+    try:
+        got = (ctypes.c_char * (len(key) + 1)).in_dll(dll, "armguard_build_key").value
+    except ValueError:
+        return f"{lib} has no build key"
+    if got.decode(errors="replace") != key:
+        return f"{lib} carries build key {got!r}, expected {key!r}"
+    return dll
+
+
+def load_library(c_source: Path, tag: str) -> tuple[ctypes.CDLL, Path]:
+    """Compile (or find) and dlopen the library of `c_source`; a library that fails to load or is another
+    build (wrong key) is rebuilt once. Raises CompileError when the rebuilt one fails as well."""
+    lib = compile_library(c_source, tag)
+    key = lib.name[len(tag) + 1:-3]
+    dll = _open(lib, key)
+    if isinstance(dll, str):
+        print(f"armguard: warning: {dll}; rebuilding", file=sys.stderr)
+        lib = compile_library(c_source, tag, force=True)
+        # the dynamic loader returns an already loaded object by name: open the rebuilt one by a fresh name
+        fresh = lib.with_name(f".load-{os.getpid()}-{lib.name}")
+        shutil.copyfile(lib, fresh)
+        try:
+            dll = _open(fresh, key)
+        finally:
+            fresh.unlink(missing_ok=True)
+        if isinstance(dll, str):
+            raise CompileError(f"the rebuilt library does not load: {dll}")
+    return dll, lib

@@ -1,0 +1,286 @@
+"""One generated CasADi function called through ctypes: a checked path, an unchecked fast path, a batch path.
+
+Buffers: every input has its own C buffer (`inputs[i]`, flat float64, column-major for matrices) and every
+output too (`outputs[i]`); `raw()` runs C on whatever is in the buffers (the controllers fill the buffers
+themselves and call `raw()`). Three ways in:
+
+- ``f(*xs, out=None)``: checked. The argument count must match (a missing argument is named, never
+  taken from the previous call), no argument may be None, every shape must match (the argument is named)
+  and every entry must be finite (NaN anywhere, or +-inf outside the bound arguments `a_min`, `tau_max`,
+  raises ValueError naming the argument). Returns new arrays, or writes into ``out``.
+- ``f.fast(*xs, out=None)``: unchecked (only the argument count is checked). Inputs are written straight
+  into the C buffers; with ``out`` (float64, contiguous; F-ordered for matrices) C writes straight into the
+  caller's array (zero copies); without ``out`` it returns the function's own output buffers, overwritten
+  by the next call. NaN passes through (the runtime's fault check sees it downstream).
+- ``f.batch(*xs, out=None)``: N states in one C loop. An argument is either (N, *shape) or one state's
+  shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
+
+Not thread-safe: one set of buffers per function (per loaded library).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+
+ALLOW_INF = frozenset({"a_min", "tau_max"})   # bound arguments: +-inf means "no bound"; NaN is still refused
+
+
+def _count_msg(name, names, got):
+    missing = names[got:] if got < len(names) else []
+    tail = f"; missing {', '.join(repr(m) for m in missing)}" if missing else f"; {got - len(names)} too many"
+    return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
+
+
+def _addr(a: np.ndarray) -> int:
+    return a.__array_interface__["data"][0]
+
+
+class CFunction:
+    """A generated function bound to preallocated buffers; see the module docstring for the three paths.
+
+    Attributes: name, sig (manifest entry), in_names, out_names, in_shapes, out_shapes ((rows, cols)),
+    inputs, outputs (flat C buffers), raw (bound no-argument C call, returns the CasADi status).
+    """
+
+    def __init__(self, lib: ctypes.CDLL, sig: dict, slot: int):
+        self.name = sig["name"]
+        self.sig = sig
+        fn = getattr(lib, self.name)
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_int]
+        self._fn = fn
+        work = getattr(lib, self.name + "_work")
+        sz = [ctypes.c_longlong() for _ in range(4)]
+        work.argtypes = [ctypes.POINTER(ctypes.c_longlong)] * 4
+        work(*[ctypes.byref(s) for s in sz])
+        self._sz_arg, self._sz_res, sz_iw, sz_w = (max(int(s.value), 1) for s in sz)
+        self.in_names = [a["name"] for a in sig["inputs"]]
+        self.out_names = [a["name"] for a in sig["outputs"]]
+        self.in_shapes = [tuple(a["shape"]) for a in sig["inputs"]]
+        self.out_shapes = [tuple(a["shape"]) for a in sig["outputs"]]
+        self.n_in, self.n_out = len(self.in_shapes), len(self.out_shapes)
+        self._sz_arg = max(self._sz_arg, self.n_in)
+        self._sz_res = max(self._sz_res, self.n_out)
+        # all inputs in one block, strict (finite) arguments first: one sum checks them all
+        sizes = [r * c for r, c in self.in_shapes]
+        order = sorted(range(self.n_in), key=lambda i: self.in_names[i] in ALLOW_INF)
+        self._block = np.zeros(max(sum(sizes), 1))
+        self.inputs = [None] * self.n_in
+        off = 0
+        for i in order:
+            self.inputs[i] = self._block[off:off + sizes[i]]
+            off += sizes[i]
+        self._n_strict = sum(sizes[i] for i in order if self.in_names[i] not in ALLOW_INF)
+        self._strict = self._block[:self._n_strict]
+        self._loose = [i for i in order if self.in_names[i] in ALLOW_INF]
+        self._mv = [memoryview(b) for b in self.inputs]
+        self.outputs = [np.zeros(r * c) for r, c in self.out_shapes]
+        self._arg = (ctypes.c_void_p * self._sz_arg)(*[_addr(b) for b in self.inputs])
+        self._res = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
+        self._res_out = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
+        self._out_bound = [None] * self.n_out          # caller arrays the out= slot writes into
+        self._iw = np.zeros(max(sz_iw, 1), dtype=np.int64)
+        self._w = np.zeros(max(sz_w, 1))
+        self._args = (ctypes.addressof(self._arg), ctypes.addressof(self._res),
+                      _addr(self._iw), _addr(self._w), 0)
+        self._views = [self._view(b, s) for b, s in zip(self.outputs, self.out_shapes)]
+        self.fn_address = ctypes.cast(fn, ctypes.c_void_p).value
+        bind = lib.armguard_bind
+        bind.argtypes = [ctypes.c_int] + [ctypes.c_void_p] * 5
+        bind.restype = ctypes.c_int
+        self.raw = self._trampoline(lib, bind, 2 * slot, self._args[0], self._args[1])
+        self._raw_out = self._trampoline(lib, bind, 2 * slot + 1, self._args[0], ctypes.addressof(self._res_out))
+        # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
+        self._batch = lib.armguard_batch
+        self._batch.restype = ctypes.c_long
+        self._batch.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 8 + [ctypes.c_long]
+        self._b_arg = (ctypes.c_void_p * self._sz_arg)()
+        self._b_res = (ctypes.c_void_p * self._sz_res)()
+
+    def _trampoline(self, lib, bind, k, arg, res):
+        if bind(k, self.fn_address, arg, res, self._args[2], self._args[3]) != 0:
+            raise RuntimeError(f"no free call slot for {self.name} (the library has 32)")
+        call = getattr(lib, f"armguard_call{k}")
+        call.argtypes, call.restype = [], ctypes.c_int
+        return call
+
+    @staticmethod
+    def _view(buf, shape):
+        r, c = shape
+        return buf if c == 1 else buf.reshape(c, r).T   # column-major (r, c)
+
+    # ------------------------------------------------------------------ checked path
+    def _as_array(self, i, x) -> np.ndarray:
+        nm = self.in_names[i]
+        if x is None:
+            raise TypeError(f"{self.name}(): argument '{nm}' is None")
+        try:
+            a = np.asarray(x, dtype=float)
+        except (TypeError, ValueError) as e:
+            raise TypeError(f"{self.name}(): argument '{nm}' is not numeric ({e})") from None
+        return a
+
+    def _shape_error(self, i, got, batch=False):
+        r, c = self.in_shapes[i]
+        want = f"({r},)" if c == 1 else f"({r}, {c})"
+        if batch:
+            want = f"{want} or (N, {want[1:]}"
+        return ValueError(f"{self.name}(): argument '{self.in_names[i]}' must have shape {want}, got {got}")
+
+    def _put(self, i, x) -> None:
+        a = self._as_array(i, x)
+        r, c = self.in_shapes[i]
+        buf = self.inputs[i]
+        if c == 1:
+            if a.shape == (r,) or a.shape == (r, 1) or (r == 1 and a.shape == ()):
+                buf[:] = a.reshape(r)
+                return
+        elif a.shape == (r, c):
+            buf.reshape(c, r)[:] = a.T
+            return
+        raise self._shape_error(i, a.shape)
+
+    def _check_finite(self) -> None:
+        if not math.isfinite(float(self._strict.sum())):
+            for i, nm in enumerate(self.in_names):
+                if nm not in ALLOW_INF and not np.isfinite(self.inputs[i]).all():
+                    bad = np.flatnonzero(~np.isfinite(self.inputs[i]))
+                    raise ValueError(f"{self.name}(): argument '{nm}' has non-finite entries at {bad.tolist()} "
+                                     f"({self.inputs[i][bad[0]]}); use .fast() for the unchecked path")
+        for i in self._loose:
+            if np.isnan(self.inputs[i]).any():
+                raise ValueError(f"{self.name}(): argument '{self.in_names[i]}' has NaN entries at "
+                                 f"{np.flatnonzero(np.isnan(self.inputs[i])).tolist()}")
+
+    def _status(self, rc):
+        if rc:
+            raise RuntimeError(f"{self.name}: the generated code returned status {rc}")
+
+    def __call__(self, *xs, out=None):
+        if len(xs) != self.n_in:
+            raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
+        for i, x in enumerate(xs):
+            self._put(i, x)
+        self._check_finite()
+        self._status(self.raw())
+        if out is None:
+            if self.n_out == 1:
+                return self._views[0].copy()
+            return tuple(v.copy() for v in self._views)
+        outs = (out,) if self.n_out == 1 else out
+        if not isinstance(outs, (tuple, list)) or len(outs) != self.n_out:
+            raise TypeError(f"{self.name}(): out must be a tuple of {self.n_out} arrays ({', '.join(self.out_names)})")
+        for j, (o, v) in enumerate(zip(outs, self._views)):
+            if o is None:
+                continue
+            if not isinstance(o, np.ndarray) or o.dtype != np.float64 or o.size != v.size or not o.flags.writeable:
+                raise ValueError(f"{self.name}(): out '{self.out_names[j]}' must be a writeable float64 array "
+                                 f"of shape {v.shape}")
+            if o.shape == v.shape:
+                o[...] = v
+            elif o.ndim == 1 or o.shape == v.shape + (1,):
+                o[...] = v.reshape(o.shape)
+            else:
+                raise ValueError(f"{self.name}(): out '{self.out_names[j]}' must have shape {v.shape}, got {o.shape}")
+        return out
+
+    # ------------------------------------------------------------------ unchecked fast path
+    def _bind_out(self, j, o) -> bool:
+        """Point output j of the out= slot at `o` when its layout is C's; False when it cannot be."""
+        r, c = self.out_shapes[j]
+        ok = (isinstance(o, np.ndarray) and o.dtype == np.float64 and o.size == r * c and o.flags.writeable
+              and (o.flags.f_contiguous if c > 1 and o.ndim > 1 else o.flags.c_contiguous))
+        if ok and c > 1 and o.ndim > 1:
+            ok = o.shape == (r, c)
+        if not ok:
+            return False
+        self._res_out[j] = _addr(o)
+        self._out_bound[j] = o
+        return True
+
+    def fast(self, *xs, out=None):
+        if len(xs) != self.n_in:
+            raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
+        mv = self._mv
+        for i, x in enumerate(xs):
+            try:
+                mv[i][:] = x
+            except (TypeError, ValueError, NotImplementedError):
+                self.inputs[i][:] = np.reshape(x, -1) if np.ndim(x) > 1 else x
+        if out is None:
+            self._status(self.raw())
+            return self._views[0] if self.n_out == 1 else self._views
+        outs = (out,) if self.n_out == 1 else out
+        bound = self._out_bound
+        for j in range(self.n_out):
+            if outs[j] is not bound[j] and not self._bind_out(j, outs[j]):
+                break
+        else:
+            if self._raw_out():
+                self._status(1)
+            return out
+        # an out array C cannot write into directly (e.g. C-ordered matrix): compute, then copy
+        self._status(self.raw())
+        for o, v in zip(outs, self._views):
+            o[...] = v.reshape(o.shape)
+        return out
+
+    # ------------------------------------------------------------------ batch path
+    def batch(self, *xs, out=None, check=True):
+        """N states in one C loop: each argument (N, *shape) or one state's shape; returns (N, *out shape)."""
+        if len(xs) != self.n_in:
+            raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
+        arrs, steps, N = [], [], None
+        for i, x in enumerate(xs):
+            a = self._as_array(i, x)
+            r, c = self.in_shapes[i]
+            one = (r,) if c == 1 else (r, c)
+            single = {one} | ({(r, 1)} if c == 1 else set()) | ({()} if r * c == 1 else set())
+            if a.shape in single:
+                a = np.ascontiguousarray(a.reshape(one).T if c > 1 else a.reshape(r))
+                steps.append(0)
+            elif a.ndim >= 1 and a.shape[1:] in single:
+                if N is not None and a.shape[0] != N:
+                    raise ValueError(f"{self.name}(): argument '{self.in_names[i]}' has {a.shape[0]} states, "
+                                     f"the others {N}")
+                N = a.shape[0]
+                a = np.ascontiguousarray(a.reshape(N, r, c).transpose(0, 2, 1) if c > 1 else a.reshape(N, r))
+                steps.append(r * c)
+            else:
+                raise self._shape_error(i, a.shape, batch=True)
+            if check:
+                bad = np.isnan(a) if self.in_names[i] in ALLOW_INF else ~np.isfinite(a)
+                if bad.any():
+                    raise ValueError(f"{self.name}(): argument '{self.in_names[i]}' has non-finite entries "
+                                     f"(first at flat index {int(np.flatnonzero(bad)[0])})")
+            arrs.append(a)
+        N = 1 if N is None else N
+        if out is None:
+            outs = [np.empty((N, c, r)) for r, c in self.out_shapes]
+            views = [o.transpose(0, 2, 1) if c > 1 else o.reshape(N, r) for o, (r, c) in zip(outs, self.out_shapes)]
+        else:
+            views = [out] if self.n_out == 1 else list(out)
+            outs = []
+            for j, (v, (r, c)) in enumerate(zip(views, self.out_shapes)):
+                want = (N, r) if c == 1 else (N, r, c)
+                raw = v if c == 1 else (v.transpose(0, 2, 1) if isinstance(v, np.ndarray) and v.ndim == 3 else None)
+                if (not isinstance(v, np.ndarray) or v.shape != want or v.dtype != np.float64 or raw is None
+                        or not raw.flags.c_contiguous or not v.flags.writeable):
+                    raise ValueError(f"{self.name}.batch(): out '{self.out_names[j]}' must be a writeable float64 "
+                                     f"array of shape {want}" + ("" if c == 1 else ", column-major per state "
+                                                                 "(np.empty((N, c, r)).transpose(0, 2, 1))"))
+                outs.append(raw)
+        in_base = (ctypes.c_void_p * self.n_in)(*[_addr(a) for a in arrs])
+        in_step = (ctypes.c_longlong * self.n_in)(*steps)
+        out_base = (ctypes.c_void_p * self.n_out)(*[_addr(o) for o in outs])
+        out_step = (ctypes.c_longlong * self.n_out)(*[r * c for r, c in self.out_shapes])
+        rc = self._batch(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
+                         self._b_arg, self._b_res, self._args[2], self._args[3], N)
+        if rc:
+            raise RuntimeError(f"{self.name}: the generated code failed on state {rc - 1}")
+        if out is not None:
+            return out
+        return views[0] if self.n_out == 1 else tuple(views)

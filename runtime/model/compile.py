@@ -248,7 +248,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
     return hashlib.sha256(src + BENCH_SHIM.encode() + flags.encode()).hexdigest()[:24]
 
 
-def _run_parallel(cmds: list[list[str]], label: str, jobs: int) -> None:
+def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None = None) -> None:
     """Run compiler commands, at most `jobs` at a time; CompileError with the output of the first failure."""
     running: list[tuple[list[str], subprocess.Popen]] = []
     pending = list(cmds)
@@ -258,7 +258,8 @@ def _run_parallel(cmds: list[list[str]], label: str, jobs: int) -> None:
             while pending and len(running) < jobs and failure is None:
                 cmd = pending.pop(0)
                 try:
-                    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                            cwd=cwd)
                 except OSError as e:
                     raise CompilerNotFound(f"cannot run the C compiler {cmd[0]!r}: {e}") from None
                 running.append((cmd, proc))
@@ -294,21 +295,21 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
     units = split_units(src.decode("utf-8", errors="replace"))
     with tempfile.TemporaryDirectory(dir=out_dir, prefix=f".build-{tag}-{os.getpid()}-") as tmp:
         tmp = Path(tmp)
-        shim = tmp / "armguard_shim.c"
-        shim.write_text(BENCH_SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
-        sources = [Path(c_source)] if units is None else []
+        # relative names, run in the build folder: the library's bytes do not depend on the folder's
+        # name, so concurrent builds of one key are identical
+        (tmp / "armguard_shim.c").write_text(BENCH_SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
+        sources = [str(Path(c_source).resolve())] if units is None else []
         for i, u in enumerate(units or []):
-            sources.append(tmp / f"unit{i}.c")
-            sources[-1].write_text(u)
-        objs = [tmp / f"obj{i}.o" for i in range(len(sources) + 1)]
-        cmds = [cc + list(OPT) + list(CFLAGS) + ["-c", "-o", str(o), str(s)]
-                for o, s in zip(objs, sources + [shim])]
+            (tmp / f"unit{i}.c").write_text(u)
+            sources.append(f"unit{i}.c")
+        sources.append("armguard_shim.c")
+        objs = [f"obj{i}.o" for i in range(len(sources))]
+        cmds = [cc + list(OPT) + list(CFLAGS) + ["-c", "-o", o, s] for o, s in zip(objs, sources)]
         # biggest unit first, so the longest job starts at once
-        order = sorted(range(len(cmds)), key=lambda i: -((sources + [shim])[i].stat().st_size))
-        _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1))
+        order = sorted(range(len(cmds)), key=lambda i: -(tmp / sources[i]).stat().st_size)
+        _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1), cwd=tmp)
         tmp_lib = tmp / "lib.so"
-        _run_parallel([cc + list(LDFLAGS) + ["-o", str(tmp_lib)] + [str(o) for o in objs] + ["-lm"]],
-                      str(c_source), 1)
+        _run_parallel([cc + list(LDFLAGS) + ["-o", "lib.so"] + objs + ["-lm"]], str(c_source), 1, cwd=tmp)
         tmp_side = tmp / "lib.so.sha256"
         tmp_side.write_text(f"{_sha256_file(tmp_lib)} {key} {tag}\n")
         os.chmod(tmp_lib, 0o755)

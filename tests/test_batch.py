@@ -1,0 +1,136 @@
+"""The compiled Python API (issue 13 / 10): batch == single, out= paths, checked-argument errors.
+
+References: the checked single call (itself tested against SymPy in test_codegen) for the batch and fast
+paths; NumPy for the shapes.
+"""
+
+import numpy as np
+import pytest
+
+from armguard.runtime import load_model
+from support import states
+
+
+@pytest.fixture(scope="module", params=["planar2", "arm3"])
+def model(request):
+    return load_model(request.param)
+
+
+def _batch_states(m, k=12, seed=3):
+    rows = list(states(m.spec, k=k, seed=seed))
+    return [np.array([r[i] for r in rows]) for i in range(5)]
+
+
+def test_batch_equals_single(model):
+    m = model
+    q, qd, qdd, v, w = _batch_states(m)
+    a = m.true_base_params * np.linspace(0.5, 1.5, m.p_b)
+    Yb = m.regressor(q, qd, qdd)
+    Ysb = m.regressor_sl(q, qd, v, w)
+    Hb, Cb, Gb = m.H(q, a), m.C(q, qd, a), m.G(q, a)
+    tb = m.inverse_dynamics(q, qd, qdd, a)
+    assert Yb.shape == (len(q), m.n, m.p_b) and Hb.shape == (len(q), m.n, m.n) and Gb.shape == (len(q), m.n)
+    for k in range(len(q)):
+        np.testing.assert_array_equal(Yb[k], m.regressor(q[k], qd[k], qdd[k]))
+        np.testing.assert_array_equal(Ysb[k], m.regressor_sl(q[k], qd[k], v[k], w[k]))
+        np.testing.assert_array_equal(Hb[k], m.H(q[k], a))
+        np.testing.assert_array_equal(Cb[k], m.C(q[k], qd[k], a))
+        np.testing.assert_array_equal(Gb[k], m.G(q[k], a))
+        np.testing.assert_array_equal(tb[k], m.inverse_dynamics(q[k], qd[k], qdd[k], a))
+    # a multi-output function, broadcast arguments mixed with per-state ones
+    f = m.functions["momentum"]
+    p, beta = f.batch(q, qd, a)
+    for k in range(len(q)):
+        p1, b1 = f(q[k], qd[k], a)
+        np.testing.assert_array_equal(p[k], p1)
+        np.testing.assert_array_equal(beta[k], b1)
+    # a batch leaves the single-call buffers alone
+    f_sl = m.functions["regressor_sl"]
+    one = f_sl(q[0], qd[0], v[0], w[0])
+    m.regressor_sl(q, qd, v, w)
+    np.testing.assert_array_equal(f_sl.outputs[0], one.T.ravel())
+
+
+def test_batch_out_and_errors(model):
+    m = model
+    q, qd, qdd, _, _ = _batch_states(m, k=5)
+    out = np.empty((5, m.p_b, m.n)).transpose(0, 2, 1)
+    assert m.regressor(q, qd, qdd, out=out) is out
+    np.testing.assert_array_equal(out, m.regressor(q, qd, qdd))
+    with pytest.raises(ValueError, match="out 'Y'"):
+        m.regressor(q, qd, qdd, out=np.empty((5, m.n, m.p_b)))          # C-ordered per state: refused
+    with pytest.raises(ValueError, match=r"argument 'qd' has 4 states"):
+        m.regressor(q, qd[:4], qdd)
+    bad = qdd.copy()
+    bad[2, 0] = np.nan
+    with pytest.raises(ValueError, match="argument 'qdd' has non-finite"):
+        m.regressor(q, qd, bad)
+
+
+def test_fast_path_matches_checked(model):
+    m = model
+    for q, qd, qdd, v, w in states(m.spec, k=4, seed=5):
+        f = m.functions["regressor_sl"]
+        ref = m.regressor_sl(q, qd, v, w)
+        out = np.empty((m.n, m.p_b), order="F")
+        assert f.fast(q, qd, v, w, out=out) is out
+        np.testing.assert_array_equal(out, ref)
+        out_c = np.empty((m.n, m.p_b))                    # C order: C cannot write into it, copied instead
+        f.fast(q, qd, v, w, out=out_c)
+        np.testing.assert_array_equal(out_c, ref)
+        np.testing.assert_array_equal(f.fast(q, qd, v, w), ref)         # its own buffer without out=
+        np.testing.assert_array_equal(f.fast(list(q), qd, v, w), ref)   # lists through the fallback copy
+        g = m.functions["G"]
+        tau = np.empty(m.n)
+        g.fast(q, m.true_base_params, out=tau)
+        np.testing.assert_array_equal(tau, m.G(q))
+        # the out= slot does not disturb the function's own buffers (what the controllers read)
+        g(q, 2 * m.true_base_params)
+        g.fast(q, m.true_base_params, out=tau)
+        np.testing.assert_array_equal(g.outputs[0], m.G(q, 2 * m.true_base_params))
+
+
+def test_checked_errors_name_the_argument(model):
+    m = model
+    f = m.functions["regressor_sl"]
+    q = np.zeros(m.n)
+    f(q + 0.3, q + 0.2, q + 0.1, q + 0.4)                 # fills the buffers: the next calls must not reuse them
+    with pytest.raises(TypeError, match=r"takes 4 arguments .*got 3; missing 'qr_dd'"):
+        f(q, q, q)
+    with pytest.raises(TypeError, match=r"missing 'qr_dd'"):
+        f.fast(q, q, q)
+    with pytest.raises(TypeError, match=r"argument 'qd' is None"):
+        f(q, None, q, q)
+    with pytest.raises(ValueError, match=rf"argument 'qr_d' must have shape \({m.n},\), got \({m.n + 1},\)"):
+        f(q, q, np.zeros(m.n + 1), q)
+    with pytest.raises(TypeError, match=r"argument 'q' is not numeric"):
+        f("abc", q, q, q)
+    for bad in (np.nan, np.inf, -np.inf):
+        x = q.copy()
+        x[-1] = bad
+        with pytest.raises(ValueError, match=r"argument 'qd' has non-finite entries at \[%d\]" % (m.n - 1)):
+            m.regressor_sl(q, x, q, q)
+    with pytest.raises(ValueError, match="out 'Y'"):
+        f(q, q, q, q, out=np.empty(3))
+    # the unchecked path lets NaN through (downstream fault checks see it)
+    x = q.copy()
+    x[-1] = np.nan                                          # (arm3's regressor does not depend on q1)
+    assert np.isnan(f.fast(x, q, q, q)).any()
+
+
+def test_bounds_may_be_infinite_but_not_nan(model):
+    m = model
+    f = m.functions["adaptive_step"]
+    n, pb = m.n, m.p_b
+    z = np.zeros(n)
+    args = [z, z, z, z, z, m.true_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
+            np.full(pb, -np.inf), np.full(n, np.inf)]
+    out = f(*args)
+    assert all(np.isfinite(o).all() for o in out)
+    args[12] = np.full(n, np.nan)
+    with pytest.raises(ValueError, match="argument 'tau_max' has NaN"):
+        f(*args)
+    args[12] = np.full(n, np.inf)
+    args[9] = np.inf
+    with pytest.raises(ValueError, match="argument 'dt' has non-finite"):
+        f(*args)

@@ -206,3 +206,44 @@ def test_error_stale_and_missing(tmp_path):
         load_model(changed, generated_dir=gen)
     with pytest.raises(StaleModelError, match=r"robot 'planar2'.*no generated code.*make derive"):
         load_model(changed, generated_dir=tmp_path / "nothing-here")
+
+
+# --- NaN safety of the fused steps (issue 10) ------------------------------------------------------
+
+def _adaptive_args(m, q):
+    n, pb = m.n, m.p_b
+    z = np.zeros(n)
+    tau_max = np.full(n, 1e-3)                      # tiny limits: a finite torque is always clipped
+    return [q, z, z, z, z, m.true_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
+            np.where(m.friction_mask, 0.0, -np.inf), tau_max]
+
+
+@pytest.mark.parametrize("robot_name", ["planar2", "arm3"])
+def test_nan_input_gives_nan_torque_not_the_bound(robot_name):
+    """One NaN encoder sample: the old fmin/fmax clip commanded -tau_max; now every output is NaN."""
+    m = load_model(robot_name)
+    f = m.functions["adaptive_step"]
+    args = _adaptive_args(m, np.full(m.n, 0.3))
+    tau_a, tau_d, s, a_next, eps, tau_cmd = (x.copy() for x in f.fast(*args))
+    assert np.all(np.abs(tau_cmd) == 1e-3) and np.isfinite(a_next).all()     # finite input: clipped, bounded
+    for where in range(m.n):
+        q = np.full(m.n, 0.3)
+        q[where] = np.nan
+        args[0] = q
+        outs = f.fast(*args)
+        for name, o in zip(f.out_names, outs):
+            assert np.isnan(o).all(), f"{name} not all NaN with NaN in q[{where}]: {o}"
+    # NaN in the estimate, the desired state or a gain
+    for i in (1, 3, 5, 6, 9):
+        args = _adaptive_args(m, np.full(m.n, 0.3))
+        x = np.array(args[i], float, copy=True)
+        x.reshape(-1)[0] = np.nan
+        args[i] = x
+        assert all(np.isnan(o).all() for o in f.fast(*args)), f.in_names[i]
+    # the projection keeps NaN instead of returning a_min; a +-inf bound still means "no bound"
+    pd = m.functions["pdff_step"]
+    q = np.full(m.n, 0.3)
+    q[-1] = np.nan
+    z = np.zeros(m.n)
+    assert all(np.isnan(o).all() for o in pd.fast(q, z, z, z, z, m.true_base_params, z + 1, z + 1))
+    assert "fmax(" not in (ROOT / "generated" / robot_name / "model.c").read_text()

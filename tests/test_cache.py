@@ -171,7 +171,10 @@ def test_split_units_cover_every_function():
     text = SRC3.read_text()
     units = split_units(text)
     assert units is not None and len(units) == text.count("static int casadi_f")
-    for name in ("regressor", "regressor_sl", "adaptive_step", "momentum"):
-        assert sum(f"CASADI_SYMBOL_EXPORT int {name}(" in u for u in units) == 1
-    assert sum("model_casadi_version" in u for u in units) == 1
+    names = [nm for nm, _ in units]
+    assert names == ["regressor", "regressor_sl", "H", "C", "G", "inverse_dynamics", "adaptive_step", "pdff_step",
+                     "momentum"]
+    for name in names:
+        assert sum(f"CASADI_SYMBOL_EXPORT int {name}(" in u for _, u in units) == 1
+    assert sum("model_casadi_version" in u for _, u in units) == 1
     assert split_units("int main(void) { return 0; }\n") is None

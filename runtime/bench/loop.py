@@ -17,9 +17,9 @@ import time
 import numpy as np
 
 from armguard.runtime.control.calibration import calibrate
-from armguard.runtime.simulation.loop import simulate
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
+from armguard.runtime.simulation.loop import simulate
 
 
 def _scenario(robot, seconds):

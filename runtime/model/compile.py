@@ -31,9 +31,13 @@ import tempfile
 import time
 from pathlib import Path
 
-# -O1 compiles the huge straight-line generated functions several times faster than -O2 and runs them as
-# fast (measured, `armguard bench kernels` rows "compile"); -fno-math-errno lets sqrt/fmin/fmax inline.
+# Per-function optimisation: the per-control-step kernels at -O2; the bulky matrix functions (H, C, G and
+# the momentum observer's terms, most of the compile time) at -O1, which GCC compiles about 2x faster on this
+# straight-line code (register allocation dominates) with kernels as fast within the noise (measured:
+# `armguard bench compile`, rows "kernel_build"). -fno-math-errno lets sqrt and friends inline.
 OPT = ("-O1", "-fno-math-errno")
+OPT_HOT = ("-O2", "-fno-math-errno")
+HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step", "pdff_step"})
 CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
@@ -162,8 +166,9 @@ _CONFIG = re.compile(r"^/\* Configuration this file was compiled with \*/\n.*?(?
                      re.M | re.S)
 
 
-def split_units(text: str) -> list[str] | None:
-    """CasADi's generated file -> one C source per generated function (None: not in the expected layout).
+def split_units(text: str) -> list[tuple[str, str]] | None:
+    """CasADi's generated file -> (function name, C source) per generated function (None: not in the
+    expected layout).
 
     Each unit is the file's preamble (macros, helpers, sparsity tables) plus one function section (the
     `/* name:(...)->(...) */` comment up to the next one). The helpers CasADi defines non-static
@@ -184,7 +189,8 @@ def split_units(text: str) -> list[str] | None:
         body = text[bounds[i]:bounds[i + 1]]
         if "static int casadi_f" not in body:
             return None
-        units.append((pre if i == 0 else pre_rest) + body)
+        name = body[3:body.index(":(")]
+        units.append((name, (pre if i == 0 else pre_rest) + body))
     return units
 
 
@@ -244,7 +250,8 @@ def clean_orphans(out_dir: Path, max_age_s: float = ORPHAN_AGE_S) -> list[Path]:
 
 
 def cache_key(src: bytes, cc: list[str]) -> str:
-    flags = " ".join(cc + list(OPT) + list(CFLAGS) + list(LDFLAGS)) + f" split{SPLIT_FORMAT}"
+    flags = " ".join(cc + list(OPT) + list(OPT_HOT) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
+    flags += f" split{SPLIT_FORMAT}"
     return hashlib.sha256(src + BENCH_SHIM.encode() + flags.encode()).hexdigest()[:24]
 
 
@@ -299,12 +306,15 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         # name, so concurrent builds of one key are identical
         (tmp / "armguard_shim.c").write_text(BENCH_SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
         sources = [str(Path(c_source).resolve())] if units is None else []
-        for i, u in enumerate(units or []):
+        opts = [OPT_HOT] if units is None else []
+        for i, (name, u) in enumerate(units or []):
             (tmp / f"unit{i}.c").write_text(u)
             sources.append(f"unit{i}.c")
+            opts.append(OPT_HOT if name in HOT else OPT)
         sources.append("armguard_shim.c")
+        opts.append(OPT_HOT)
         objs = [f"obj{i}.o" for i in range(len(sources))]
-        cmds = [cc + list(OPT) + list(CFLAGS) + ["-c", "-o", o, s] for o, s in zip(objs, sources)]
+        cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
         # biggest unit first, so the longest job starts at once
         order = sorted(range(len(cmds)), key=lambda i: -(tmp / sources[i]).stat().st_size)
         _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1), cwd=tmp)

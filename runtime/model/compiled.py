@@ -85,7 +85,9 @@ class Model:
         return self._call(self._Y, (q, qd, qdd), out)
 
     def regressor_sl(self, q, qd, qr_d, qr_dd, out=None) -> np.ndarray:
-        """eq. (3): Slotine-Li regressor (n, p_b): Y_SL a_b = H qr_dd + C(q, qd) qr_d + G + f(qr_d); batch (N, n, p_b)."""
+        """eq. (3): Slotine-Li regressor (n, p_b): Y_SL a_b = H qr_dd + C(q, qd) qr_d + G + f(qr_d).
+
+        q rad, qd, qr_d rad/s, qr_dd rad/s^2, each (n,), or (N, n) for N states -> (N, n, p_b)."""
         return self._call(self._Ysl, (q, qd, qr_d, qr_dd), out)
 
     def inverse_dynamics(self, q, qd, qdd, a_b=None, friction=True, out=None) -> np.ndarray:

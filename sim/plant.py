@@ -39,6 +39,7 @@ Units: rad, rad/s, N m, s; arrays are (n,).
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import tempfile
 import warnings
@@ -209,6 +210,7 @@ class Plant:
         q = np.asarray(q, dtype=float).reshape(self.n)
         qd = np.zeros(self.n) if qd is None else np.asarray(qd, dtype=float).reshape(self.n)
         self._q, self._qd = q.copy(), qd.copy()
+        self._qdl = self._qd.tolist()
         if self.payload is not None and self._payload_attached != (self.payload.attach_time <= 0.0):
             self._load_arm(self.payload.attach_time <= 0.0)
         for j in self.joints:
@@ -221,8 +223,9 @@ class Plant:
 
     def _read(self) -> None:
         states = p.getJointStates(self.body, self.joints, **self._cid)
+        self._qdl = [s[1] for s in states]          # plain floats: the next substep's friction reads these
         self._q = np.array([s[0] for s in states])
-        self._qd = np.array([s[1] for s in states])
+        self._qd = np.array(self._qdl)
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """True (q, qd), copies, rad and rad/s."""
@@ -244,51 +247,61 @@ class Plant:
     def step(self, tau) -> None:
         """Advance one control period with joint torques tau (n,) N m held constant (zero-order hold)."""
         tau = np.asarray(tau, dtype=float).reshape(self.n)
-        t0 = self.t
+        t0 = self.steps * self.control_dt
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
+        tl = tau.tolist()
+        body, joints, cid = self.body, self.joints, self._cid
+        events, penalty, obstacles = self.events, self._penalty, self.obstacles
         for k in range(self.substeps):
             ts = t0 + k * self.physics_dt
-            applied = tau - self._friction_torque(tau)
-            p.setJointMotorControlArray(self.body, self.joints, p.TORQUE_CONTROL,
-                                        forces=applied.tolist(), **self._cid)
+            f = self._friction_torque(tau)
+            p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL,
+                                        forces=[a - b for a, b in zip(tl, f)], **cid)
             contrib = []
-            for ev in self.events:
+            for ev in events:
                 c = ev.apply(self, ts)
                 if c is not None:
                     contrib.append(c)
-            for ob in self._penalty:
+            for ob in penalty:
                 contrib.extend(ob.before_substep(self, ts))
             axes = self.axes() if contrib else None
-            p.stepSimulation(**self._cid)
+            p.stepSimulation(**cid)
             self._read()
-            for ob in self.obstacles:
+            for ob in obstacles:
                 contrib_ob = ob.after_substep(self, ts)
                 if contrib_ob:
                     axes = axes if axes is not None else self.axes()
                     contrib.extend(contrib_ob)
             self.log.add_substep(ts, contrib, axes)
         self.steps += 1
-        self.log.end_step(self.t)
+        self.log.end_step(self.steps * self.control_dt)
         self.sensors.sample(self._q, self._qd)
 
     def implicit_joints(self, qd) -> np.ndarray:
         """(n,) bool: the joints whose friction a substep at velocity qd (rad/s) treats implicitly."""
         return np.abs(np.asarray(qd, dtype=float)) < self._v_implicit
 
-    def _friction_torque(self, tau: np.ndarray) -> np.ndarray:
-        """(n,) friction torque to apply this substep; on stiff joints the Coulomb part goes to a
-        velocity motor (see the module docstring) and stiff viscous friction is taken implicitly."""
-        v = self._qd
-        f = self.friction.torque(v)
+    def _friction_torque(self, tau: np.ndarray) -> list:
+        """(n,) friction torque to apply this substep, plain floats; on stiff joints the Coulomb part goes to
+        a velocity motor (see the module docstring) and stiff viscous friction is taken implicitly.
+
+        Plain floats (math.tanh) rather than numpy: for n <= 7 a handful of numpy calls cost more than the
+        arithmetic (measured: the plant's friction was a third of its step time)."""
+        vl = self._qdl
+        fr = self.friction
+        if fr.Fs is None:
+            ie = 1.0 / fr.v_eps
+            f = [fv * x + fc * math.tanh(x * ie) for x, fv, fc in zip(vl, self._fv_list, self._fc_list)]
+        else:
+            f = fr.torque(self._qd).tolist()
         if not self._stiff_possible:
             return f
-        vl = v.tolist()  # plain floats: faster than numpy for n <= 7
         act = [abs(x) < t for x, t in zip(vl, self._vimp_list)]
-        if self.friction.Fs is None:
+        if fr.Fs is None:
             motor = [c if a else 0.0 for a, c in zip(act, self._fc_list)]
         else:
-            motor = [c if a else 0.0 for a, c in zip(act, self.friction.level(v).tolist())]
+            motor = [c if a else 0.0 for a, c in zip(act, fr.level(self._qd).tolist())]
         if motor != self._motor:
             p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                         forces=motor, **self._cid)
@@ -302,7 +315,7 @@ class Plant:
                 f[i] = fv[i] * vl[i]
         if any(a and s for a, s in zip(act, self._vstiff_list)):
             visc = np.array(act) & self._viscous_stiff
-            return self._implicit_viscous(tau, v, f, visc)
+            return self._implicit_viscous(tau, self._qd, np.array(f), visc).tolist()
         return f
 
     def _implicit_viscous(self, tau, v, f, visc) -> np.ndarray:

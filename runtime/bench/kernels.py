@@ -1,12 +1,18 @@
-"""`armguard bench kernels`: median microseconds per call of every generated function, per robot.
+"""`armguard bench kernels`: microseconds per call of every generated function, per robot.
 
-Modes (one JSON row each: {"robot", "function", "mode", "median_us"}):
-  c          raw C: a tight loop inside C (armguard_time_ns) over the same preallocated buffers
-  python     through the Python API (Model.regressor_sl(...) etc., inputs copied in, outputs copied out)
-  casadi     casadi.external on the same compiled library, called from Python
-  casadi_vm  the CasADi SX function in CasADi's virtual machine, called from Python
-  pinocchio  pinocchio.computeJointTorqueRegressor / rnea on the same robot (built from the DH spec),
-             when `pinocchio` is importable; measured in the same run
+Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; every figure measured here):
+  c               raw C: a tight loop inside C (armguard_time_ns) over the same preallocated buffers
+  python_checked  the checked API (Model.regressor_sl(...) etc.: count, shapes, finite values checked,
+                  inputs copied into the C buffers, a new output array returned)
+  python_fast     the unchecked path `f.fast(*xs, out=buf)`: inputs written straight into the C buffers, C
+                  writes straight into the caller's `out` array (no copy)
+  batch           `f.batch(...)` on N states (one C loop), microseconds per state; "single_loop": the same N
+                  states as N checked calls in a Python loop, per state (the batch's baseline)
+  casadi          casadi.external on the same compiled library, called from Python
+  casadi_vm       the CasADi SX function in CasADi's virtual machine, called from Python
+  pinocchio       pinocchio (when importable; `pip install pin`) on the same robot built from the DH spec:
+                  computeJointTorqueRegressor, rnea, and the Slotine-Li regressor with friction columns built
+                  from 3 regressor calls (see `_pinocchio_sl`), each timed itself
 Medians over repeats; ratios are only meaningful between rows of one run (the machine is noisy).
 """
 
@@ -41,10 +47,28 @@ def _median_us(fn, number, repeat=7):
 
 
 def _inputs(m, f, rng):
-    return [rng.normal(size=int(np.prod(s))) for s in f.in_shapes]
+    out = []
+    for nm, s in zip(f.in_names, f.in_shapes):
+        x = rng.uniform(-1.0, 1.0, size=int(np.prod(s)))
+        if nm in ("a_hat", "a_b", "a_bar"):
+            x = m.true_base_params.copy()
+        elif nm == "a_min":
+            x = np.full(x.size, -np.inf)
+        elif nm == "tau_max":
+            x = np.full(x.size, 1e3)
+        elif nm in ("dt",):
+            x = np.array([1e-3])
+        elif nm == "adapt":
+            x = np.array([1.0])
+        out.append(x)
+    return out
 
 
-def bench_robot(robot: str, quick: bool = False) -> list[dict]:
+def _out_buffers(f):
+    return [np.empty(s, order="F") if s[1] > 1 else np.empty(s[0]) for s in f.out_shapes]
+
+
+def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000) -> list[dict]:
     m = load_model(robot)
     rng = np.random.default_rng(0)
     rows = []
@@ -56,12 +80,41 @@ def bench_robot(robot: str, quick: bool = False) -> list[dict]:
         f(*ins)
         raw = [m.time_ns(f.fn_address, *f._args[:4], number * 5) / 1e3 for _ in range(7)]
         rows.append({"robot": robot, "function": name, "mode": "c", "median_us": statistics.median(raw),
-                     "n_instructions": f.sig["n_instructions"]})
+                     "n_instructions": f.sig["n_instructions"], "how": f"armguard_time_ns, {number * 5} calls x 7"})
         call = (lambda f=f, ins=ins: f(*ins)) if name not in API else (lambda name=name: API[name](m, x))
-        rows.append({"robot": robot, "function": name, "mode": "python", "median_us": _median_us(call, number)})
+        rows.append({"robot": robot, "function": name, "mode": "python_checked", "median_us": _median_us(call, number),
+                     "how": "Model method (or f(*xs)) from Python, new output arrays; median of 7"})
+        outs = _out_buffers(f)
+        out = outs[0] if len(outs) == 1 else tuple(outs)
+        fast = f.fast
+        rows.append({"robot": robot, "function": name, "mode": "python_fast",
+                     "median_us": _median_us(lambda fast=fast, ins=ins, out=out: fast(*ins, out=out), number),
+                     "how": "f.fast(*xs, out=preallocated) from Python; median of 7"})
+        if name in ("regressor", "regressor_sl", "inverse_dynamics", "H", "momentum"):
+            rows += _batch_rows(m, robot, name, f, rng, batch_n, max(number // 2000, 3))
     rows += _casadi_rows(m, robot, rng, number // 4)
     rows += _pinocchio_rows(m, robot, rng, number)
     return rows
+
+
+def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
+    ins = _inputs(m, f, rng)
+    per_state = {"q", "qd", "qdd", "qr_d", "qr_dd"}
+    batch_ins = [rng.uniform(-1, 1, (N, x.size)) if nm in per_state else x for nm, x in zip(f.in_names, ins)]
+    f.batch(*batch_ins)
+    tb = _median_us(lambda: f.batch(*batch_ins), 1, repeat=max(repeat, 5)) / N
+    singles = [[b[k] if nm in per_state else b for nm, b in zip(f.in_names, batch_ins)] for k in range(N)]
+
+    def loop():
+        for xs in singles:
+            f(*xs)
+
+    ts = _median_us(loop, 1, repeat=max(repeat, 5)) / N
+    how = f"{N} states; median of repeats, per state"
+    return [{"robot": robot, "function": name, "mode": "batch", "median_us": tb, "n_states": N,
+             "how": "f.batch(...) one C loop, " + how},
+            {"robot": robot, "function": name, "mode": "single_loop", "median_us": ts, "n_states": N,
+             "how": "N checked f(...) calls in a Python loop, " + how}]
 
 
 def _casadi_rows(m, robot, rng, number):
@@ -123,6 +176,26 @@ def pinocchio_model(spec):
     return model
 
 
+def _pinocchio_sl(pin, model, data, q, qd, v, w, out):
+    """Slotine-Li regressor with friction columns from 3 Pinocchio regressor calls -> out (n, 12 n).
+
+    Christoffel C(q, x) y is symmetric in x and y, so C(q, qd) v = [Q(qd + v) - Q(qd - v)] / 4 with
+    Q(x) = C(q, x) x; gravity cancels in that difference:
+        Y_SL = Y(q, 0, w) + [Y(q, qd + v, 0) - Y(q, qd - v, 0)] / 4,   then Fv, Fc columns Fv v, Fc tanh(v / v_c)
+    """
+    n = len(q)
+    z = np.zeros(n)
+    Y = np.array(pin.computeJointTorqueRegressor(model, data, q, z, w))
+    Y += 0.25 * np.array(pin.computeJointTorqueRegressor(model, data, q, qd + v, z))
+    Y -= 0.25 * np.array(pin.computeJointTorqueRegressor(model, data, q, qd - v, z))
+    out[:] = 0.0
+    out.reshape(n, n, 12)[:, :, :10] = Y.reshape(n, n, 10)
+    idx = np.arange(n)
+    out[idx, 12 * idx + 10] = v
+    out[idx, 12 * idx + 11] = np.tanh(v / 0.01)
+    return out
+
+
 def _pinocchio_rows(m, robot, rng, number):
     try:
         import pinocchio as pin
@@ -134,12 +207,22 @@ def _pinocchio_rows(m, robot, rng, number):
     rows = []
     pin.computeJointTorqueRegressor(model, data, q, v, a)
     rows.append({"robot": robot, "function": "regressor", "mode": "pinocchio",
-                 "median_us": _median_us(lambda: pin.computeJointTorqueRegressor(model, data, q, v, a), number)})
+                 "median_us": _median_us(lambda: pin.computeJointTorqueRegressor(model, data, q, v, a), number),
+                 "how": "pinocchio.computeJointTorqueRegressor (10 n columns, no friction); median of 7"})
     rows.append({"robot": robot, "function": "inverse_dynamics", "mode": "pinocchio",
-                 "median_us": _median_us(lambda: pin.rnea(model, data, q, v, a), number)})
-    # Pinocchio has no Slotine-Li regressor; the usual construction needs 3 regressor calls
+                 "median_us": _median_us(lambda: pin.rnea(model, data, q, v, a), number),
+                 "how": "pinocchio.rnea; median of 7"})
+    vr, wr = rng.normal(size=m.n), rng.normal(size=m.n)
+    out = np.zeros((m.n, 12 * m.n))
+    _pinocchio_sl(pin, model, data, q, v, vr, wr, out)
+    # check the construction: Pinocchio's parameters (its joint frames) + friction give our torque
+    pi = np.concatenate([np.r_[np.asarray(model.inertias[i + 1].toDynamicParameters()), lk.Fv, lk.Fc]
+                         for i, lk in enumerate(m.spec.links)])
+    err = float(np.abs(out @ pi - m.regressor_sl(q, v, vr, wr) @ m.true_base_params).max())
     rows.append({"robot": robot, "function": "regressor_sl", "mode": "pinocchio",
-                 "median_us": 3 * rows[0]["median_us"], "note": "3 x computeJointTorqueRegressor"})
+                 "median_us": _median_us(lambda: _pinocchio_sl(pin, model, data, q, v, vr, wr, out), number // 2),
+                 "how": "3 x computeJointTorqueRegressor + 2 adds + friction columns (n, 12 n), measured; "
+                        "median of 7", "check_max_abs_err_Nm": err})
     return rows
 
 

@@ -298,6 +298,12 @@ class Plant:
         if not self._stiff_possible:
             return f
         act = [abs(x) < t for x, t in zip(vl, self._vimp_list)]
+        if True not in act:                              # the common case: every joint moving (no motor)
+            if self._motor != self._zeros:
+                p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL,
+                                            targetVelocities=self._zeros, forces=self._zeros, **self._cid)
+                self._motor = list(self._zeros)
+            return f
         if fr.Fs is None:
             motor = [c if a else 0.0 for a, c in zip(act, self._fc_list)]
         else:
@@ -306,8 +312,6 @@ class Plant:
             p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                         forces=motor, **self._cid)
             self._motor = motor
-        if not any(act):
-            return f
         self.implicit_steps += 1
         fv = self._fv_list
         for i, a in enumerate(act):

@@ -1,12 +1,14 @@
-"""`armguard bench loop`: real-time factor of the simulated loop, bare and with controller + detector.
+"""`armguard bench loop`: the simulated 1 kHz loop against the bare PyBullet step, same URDF, same run.
 
-Rows (medians of `repeats` runs, all measured in this run):
-  {"robot", "mode": "bare", ...}          PyBullet plant alone (sim.bench.realtime_factor, 'fall')
-  {"robot", "mode": "closed_loop", ...}   plant + Slotine-Li controller + residual detector (+ reversal band)
+Rows (medians of `repeats` runs, each figure measured in this run; none computed from another row):
+  {"robot", "mode": "bare_pybullet", "us_per_step"}   set torques, stepSimulation, getJointStates on the
+                                                      plant's own body (no wrapper): the floor
+  {"robot", "mode": "plant", ...}          Plant.step + Plant.measure alone (sim.bench.realtime_factor, 'fall')
+  {"robot", "mode": "closed_loop", ...}    plant + Slotine-Li controller + residual detector (+ reversal band)
+  {"robot", "mode": "momentum", ...}       closed loop with the momentum observer as detector
   {"robot", "mode": "python_overhead", "us_per_step"}  controller + detector per step without the plant
-  {"robot", "mode": "momentum", ...}      closed loop with the momentum observer as detector
-Targets (issue 4/5): >= 30x real time for arm3 and >= 15x for panda at 1 kHz with controller and
-detector; Python overhead per control step <= 10 us for panda.
+The ratios (closed_loop / bare_pybullet etc.) go to the JSON's "ratios" with the rows they divide.
+Targets (issue 13): closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda.
 """
 
 from __future__ import annotations
@@ -53,6 +55,25 @@ def python_overhead_us(model, steps=20000) -> float:
     return statistics.median(out)
 
 
+def bare_pybullet_us(robot, seconds: float = 2.0) -> float:
+    """us per step of the bare PyBullet torque loop on the plant's own body (same URDF and set-up)."""
+    import pybullet as p
+
+    from armguard.sim.plant import Plant
+
+    with Plant(robot) as plant:
+        plant.reset(np.full(plant.n, 0.1))
+        z = [0.0] * plant.n
+        body, joints, cid = plant.body, plant.joints, plant.client
+        steps = round(seconds / plant.control_dt)
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=z, physicsClientId=cid)
+            p.stepSimulation(physicsClientId=cid)
+            p.getJointStates(body, joints, physicsClientId=cid)
+        return (time.perf_counter() - t0) / steps * 1e6
+
+
 def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
     from armguard.sim.bench import realtime_factor
 
@@ -60,10 +81,18 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
     rows = []
     for robot in robots:
         model = load_model(robot)
-        bare = [realtime_factor(robot, seconds=seconds, mode="fall") for _ in range(repeats)]
-        rows.append({"robot": robot, "mode": "bare",
-                     "realtime_factor": statistics.median(b["realtime_factor"] for b in bare),
-                     "us_per_step": statistics.median(b["us_per_step"] for b in bare)})
+        bare, plant = [], []
+        for _ in range(repeats):          # interleaved, so both see the same machine load
+            bare.append(bare_pybullet_us(robot, seconds))
+            plant.append(realtime_factor(robot, seconds=seconds, mode="fall"))
+        rows.append({"robot": robot, "mode": "bare_pybullet", "us_per_step": statistics.median(bare),
+                     "realtime_factor": 1e3 / statistics.median(bare),
+                     "how": f"setJointMotorControlArray + stepSimulation + getJointStates, {seconds} s, "
+                            f"median of {repeats}"})
+        rows.append({"robot": robot, "mode": "plant",
+                     "realtime_factor": statistics.median(b["realtime_factor"] for b in plant),
+                     "us_per_step": statistics.median(b["us_per_step"] for b in plant),
+                     "how": f"Plant.step + Plant.measure, zero torque, {seconds} s, median of {repeats}"})
         cal = _fake_calibration(model)
         for mode, det in (("closed_loop", "residual"), ("momentum", "momentum")):
             rtf, us = [], []
@@ -72,7 +101,21 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
                 rtf.append(seconds / r.wall_s)
                 us.append(r.step_us["total"])
             rows.append({"robot": robot, "mode": mode, "realtime_factor": statistics.median(rtf),
-                         "us_per_step": statistics.median(us)})
+                         "us_per_step": statistics.median(us),
+                         "how": f"simulate(record=False), {det} detector, {seconds} s, median of {repeats}"})
         rows.append({"robot": robot, "mode": "python_overhead",
-                     "us_per_step": python_overhead_us(model, 5000 if quick else 20000)})
+                     "us_per_step": python_overhead_us(model, 5000 if quick else 20000),
+                     "how": "controller step + residual rule per step without the plant, median of 5"})
     return rows
+
+
+def ratios(rows) -> list[dict]:
+    """Same-run ratios of measured rows (us per step of a mode / us per step of bare_pybullet)."""
+    out = []
+    for robot in sorted({r["robot"] for r in rows}):
+        us = {r["mode"]: r["us_per_step"] for r in rows if r["robot"] == robot}
+        for mode in ("plant", "closed_loop", "momentum"):
+            if mode in us and "bare_pybullet" in us:
+                out.append({"robot": robot, "ratio": f"{mode} / bare_pybullet", "value": us[mode] / us["bare_pybullet"],
+                            "target": {"arm3": 3.0, "panda": 2.5}.get(robot) if mode == "closed_loop" else None})
+    return out

@@ -19,8 +19,15 @@ def write_json(path: Path, obj) -> None:
 
 
 def _machine() -> dict:
-    return {"python": platform.python_version(), "machine": platform.machine(),
-            "cpus": os.cpu_count(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    cpu = platform.processor()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), cpu)
+    except OSError:
+        pass
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
+    return {"python": platform.python_version(), "machine": platform.machine(), "cpu": cpu,
+            "cpus": os.cpu_count(), "load_average_1_5_15": load, "date": time.strftime("%Y-%m-%d %H:%M:%S")}
 
 
 def bench_derive(robots) -> list[dict]:
@@ -42,7 +49,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
     out = Path(out)
     folder = out if out.suffix != ".json" else out.parent
     robots = list(SHIPPED)
-    todo = ["derive", "kernels", "loop", "detection"] if what == "all" else [what]
+    todo = ["derive", "kernels", "loop", "compile", "detection"] if what == "all" else [what]
     for item in todo:
         path = out if (out.suffix == ".json" and what != "all") else folder / f"{item}.json"
         if item == "derive":
@@ -52,9 +59,17 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
 
             rows = run(robots, quick=quick)
         elif item == "loop":
-            from armguard.runtime.bench.loop import run
+            from armguard.runtime.bench.loop import ratios, run
 
             rows = run(quick=quick)
+            write_json(path, {"machine": _machine(), "rows": rows, "ratios": ratios(rows)})
+            print(f"wrote {path} ({len(rows)} rows)")
+            continue
+        elif item == "compile":
+            from armguard.runtime.bench.compiletime import bench_compile
+
+            rows = bench_compile(chains=(4, 8) if quick else (4, 6, 8, 10, 12), kernels=not quick,
+                                 robots=("arm3",) if quick else ("arm3", "panda"))
         else:
             from armguard.runtime.bench.detection import main as detection
 

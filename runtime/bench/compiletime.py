@@ -95,10 +95,42 @@ def _kernel_times(lib_path: Path, manifest: dict, names=HOT, runs: int = 41, ite
     return out
 
 
-def bench_compile(robots=("planar2", "arm3", "panda"), chains=(4, 6, 8, 10, 12), baseline_max_n: int = 8,
-                  kernels: bool = True) -> list[dict]:
-    """Cold compile (and derive for the chains) per robot; the -O2 single-unit baseline up to baseline_max_n."""
+def compile_rows(name: str, gen: Path, tmp: Path, baseline: bool = True, kernels: bool = True) -> list[dict]:
+    """Cold compile rows (and kernel rows) of the generated code in `gen` (model.c + manifest.json)."""
     from armguard.runtime.model.compile import compile_library
+
+    rows = []
+    c_file = Path(gen) / "model.c"
+    manifest = json.loads((Path(gen) / "manifest.json").read_text())
+    n = manifest["n"]
+    with _env(ARMGUARD_CACHE=str(tmp / f"cache-{name}")):
+        t = time.perf_counter()
+        lib = compile_library(c_file, name)
+        rows.append({"what": "compile", "robot": name, "n": n, "mode": "split_parallel",
+                     "compile_s": time.perf_counter() - t, "jobs": os.cpu_count(),
+                     "load_average_1min": os.getloadavg()[0],
+                     "how": "compile_library into an empty cache, wall time"})
+    base = None
+    if baseline:
+        base = tmp / f"{name}-O2.so"
+        rows.append({"what": "compile", "robot": name, "n": n, "mode": "single_O2",
+                     "compile_s": _single_o2(c_file, base), "load_average_1min": os.getloadavg()[0],
+                     "how": "cc -O2 -shared on the one generated file (the previous build), wall time"})
+    if kernels:
+        for mode, path in (("split_parallel", lib), ("single_O2", base)):
+            if path is None:
+                continue
+            for fn, (mn, med) in _kernel_times(path, manifest).items():
+                rows.append({"what": "kernel_build", "robot": name, "function": fn, "mode": mode,
+                             "min_us": mn, "median_us": med, "how": "armguard_time_ns C loop, 300 calls x 41 runs"})
+    return rows
+
+
+def bench_compile(robots=("planar2", "arm3", "panda"), chains=(4, 6, 8, 10, 12), baseline_max_n: int = 8,
+                  kernels: bool = True, on_rows=None) -> list[dict]:
+    """Cold compile (and derive for the chains) per robot; the -O2 single-unit baseline up to baseline_max_n.
+
+    on_rows(rows): called with all rows so far after each item (to write partial results)."""
     from armguard.runtime.model.compiled import GENERATED_DIR
 
     rows = []
@@ -117,27 +149,8 @@ def bench_compile(robots=("planar2", "arm3", "panda"), chains=(4, 6, 8, 10, 12),
                              "how": "derive_robot wall time, this run"})
                 items.append((f"chain{n}", tmp / f"gen{n}"))
         for name, gen in items:
-            c_file = gen / "model.c"
-            manifest = json.loads((gen / "manifest.json").read_text())
-            n = manifest["n"]
-            with _env(ARMGUARD_CACHE=str(tmp / f"cache-{name}")):
-                t = time.perf_counter()
-                lib = compile_library(c_file, name)
-                rows.append({"what": "compile", "robot": name, "n": n, "mode": "split_parallel",
-                             "compile_s": time.perf_counter() - t, "jobs": os.cpu_count(),
-                             "how": "compile_library into an empty cache, wall time"})
-            base = None
-            if n <= baseline_max_n:
-                base = tmp / f"{name}-O2.so"
-                rows.append({"what": "compile", "robot": name, "n": n, "mode": "single_O2",
-                             "compile_s": _single_o2(c_file, base),
-                             "how": "cc -O2 -shared on the one generated file (the previous build), wall time"})
-            if kernels:
-                for mode, path in (("split_parallel", lib), ("single_O2", base)):
-                    if path is None:
-                        continue
-                    for fn, (mn, med) in _kernel_times(path, manifest).items():
-                        rows.append({"what": "kernel_build", "robot": name, "function": fn, "mode": mode,
-                                     "min_us": mn, "median_us": med,
-                                     "how": "armguard_time_ns C loop, 300 calls x 41 runs"})
+            n = json.loads((gen / "manifest.json").read_text())["n"]
+            rows += compile_rows(name, gen, tmp, baseline=n <= baseline_max_n, kernels=kernels)
+            if on_rows is not None:
+                on_rows(rows)
     return rows

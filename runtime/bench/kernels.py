@@ -37,12 +37,17 @@ API = {
 
 
 def _median_us(fn, number, repeat=7):
+    """Median over short chunks (50 calls each, `number * repeat` calls in all) of the time per call, us.
+
+    Short chunks: on a shared machine a long timing loop is usually cut by the scheduler, and a chunk that
+    was preempted is an outlier the median drops, while a long loop's mean keeps it."""
+    chunk = 50 if number >= 50 else max(number, 1)
     times = []
-    for _ in range(repeat):
+    for _ in range(max(repeat * number // chunk, 7)):
         t = time.perf_counter()
-        for _ in range(number):
+        for _ in range(chunk):
             fn()
-        times.append((time.perf_counter() - t) / number * 1e6)
+        times.append((time.perf_counter() - t) / chunk * 1e6)
     return statistics.median(times)
 
 
@@ -68,7 +73,7 @@ def _out_buffers(f):
     return [np.empty(s, order="F") if s[1] > 1 else np.empty(s[0]) for s in f.out_shapes]
 
 
-def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000) -> list[dict]:
+def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bool = True) -> list[dict]:
     m = load_model(robot)
     rng = np.random.default_rng(0)
     rows = []
@@ -78,21 +83,23 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000) -> list[di
     for name, f in m.functions.items():
         ins = _inputs(m, f, rng)
         f(*ins)
-        raw = [m.time_ns(f.fn_address, *f._args[:4], number * 5) / 1e3 for _ in range(7)]
+        raw = [m.time_ns(f.fn_address, *f._args[:4], 1000) / 1e3 for _ in range(max(number // 200, 10))]
         rows.append({"robot": robot, "function": name, "mode": "c", "median_us": statistics.median(raw),
-                     "n_instructions": f.sig["n_instructions"], "how": f"armguard_time_ns, {number * 5} calls x 7"})
+                     "n_instructions": f.sig["n_instructions"],
+                     "how": f"armguard_time_ns C loop, median of {len(raw)} runs of 1000 calls"})
         call = (lambda f=f, ins=ins: f(*ins)) if name not in API else (lambda name=name: API[name](m, x))
         rows.append({"robot": robot, "function": name, "mode": "python_checked", "median_us": _median_us(call, number),
-                     "how": "Model method (or f(*xs)) from Python, new output arrays; median of 7"})
+                     "how": "Model method (or f(*xs)) from Python, new output arrays; median of 50-call chunks"})
         outs = _out_buffers(f)
         out = outs[0] if len(outs) == 1 else tuple(outs)
         fast = f.fast
         rows.append({"robot": robot, "function": name, "mode": "python_fast",
                      "median_us": _median_us(lambda fast=fast, ins=ins, out=out: fast(*ins, out=out), number),
-                     "how": "f.fast(*xs, out=preallocated) from Python; median of 7"})
+                     "how": "f.fast(*xs, out=preallocated) from Python; median of 50-call chunks"})
         if name in ("regressor", "regressor_sl", "inverse_dynamics", "H", "momentum"):
             rows += _batch_rows(m, robot, name, f, rng, batch_n, max(number // 2000, 3))
-    rows += _casadi_rows(m, robot, rng, number // 4)
+    if casadi:
+        rows += _casadi_rows(m, robot, rng, number // 4)
     rows += _pinocchio_rows(m, robot, rng, number)
     return rows
 
@@ -208,10 +215,10 @@ def _pinocchio_rows(m, robot, rng, number):
     pin.computeJointTorqueRegressor(model, data, q, v, a)
     rows.append({"robot": robot, "function": "regressor", "mode": "pinocchio",
                  "median_us": _median_us(lambda: pin.computeJointTorqueRegressor(model, data, q, v, a), number),
-                 "how": "pinocchio.computeJointTorqueRegressor (10 n columns, no friction); median of 7"})
+                 "how": "pinocchio.computeJointTorqueRegressor (10 n columns, no friction); median of 50-call chunks"})
     rows.append({"robot": robot, "function": "inverse_dynamics", "mode": "pinocchio",
                  "median_us": _median_us(lambda: pin.rnea(model, data, q, v, a), number),
-                 "how": "pinocchio.rnea; median of 7"})
+                 "how": "pinocchio.rnea; median of 50-call chunks"})
     vr, wr = rng.normal(size=m.n), rng.normal(size=m.n)
     out = np.zeros((m.n, 12 * m.n))
     _pinocchio_sl(pin, model, data, q, v, vr, wr, out)
@@ -222,12 +229,12 @@ def _pinocchio_rows(m, robot, rng, number):
     rows.append({"robot": robot, "function": "regressor_sl", "mode": "pinocchio",
                  "median_us": _median_us(lambda: _pinocchio_sl(pin, model, data, q, v, vr, wr, out), number // 2),
                  "how": "3 x computeJointTorqueRegressor + 2 adds + friction columns (n, 12 n), measured; "
-                        "median of 7", "check_max_abs_err_Nm": err})
+                        "median of 50-call chunks", "check_max_abs_err_Nm": err})
     return rows
 
 
-def run(robots, quick=False) -> list[dict]:
+def run(robots, quick=False, casadi=True) -> list[dict]:
     rows = []
     for r in robots:
-        rows += bench_robot(r, quick=quick)
+        rows += bench_robot(r, quick=quick, casadi=casadi)
     return rows

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+_F64 = np.dtype(np.float64)
 ALLOW_INF = frozenset({"a_min", "tau_max"})   # bound arguments: +-inf means "no bound"; NaN is still refused
 
 
@@ -115,6 +116,8 @@ class CFunction:
     # ------------------------------------------------------------------ checked path
     def _as_array(self, i, x) -> np.ndarray:
         nm = self.in_names[i]
+        if type(x) is np.ndarray and x.dtype is _F64:
+            return x
         if x is None:
             raise TypeError(f"{self.name}(): argument '{nm}' is None")
         try:
@@ -135,7 +138,11 @@ class CFunction:
         r, c = self.in_shapes[i]
         buf = self.inputs[i]
         if c == 1:
-            if a.shape == (r,) or a.shape == (r, 1) or (r == 1 and a.shape == ()):
+            sh = a.shape
+            if sh == (r,):
+                buf[:] = a
+                return
+            if sh == (r, 1) or (r == 1 and sh == ()):
                 buf[:] = a.reshape(r)
                 return
         elif a.shape == (r, c):

@@ -134,3 +134,20 @@ def test_bounds_may_be_infinite_but_not_nan(model):
     args[9] = np.inf
     with pytest.raises(ValueError, match="argument 'dt' has non-finite"):
         f(*args)
+
+
+def test_pinocchio_three_call_slotine_li_matches(model):
+    """The bench's Pinocchio Slotine-Li construction (3 regressor calls + friction columns) is an independent
+    reference for the compiled Y_SL: same torque Y_SL a on random states (Pinocchio's own frames)."""
+    pin = pytest.importorskip("pinocchio")
+    from armguard.runtime.bench.kernels import _pinocchio_sl, pinocchio_model
+
+    m = model
+    pm = pinocchio_model(m.spec)
+    data = pm.createData()
+    pi = np.concatenate([np.r_[np.asarray(pm.inertias[i + 1].toDynamicParameters()), lk.Fv, lk.Fc]
+                         for i, lk in enumerate(m.spec.links)])
+    out = np.zeros((m.n, 12 * m.n))
+    for q, qd, _, v, w in states(m.spec, k=5, seed=9):
+        ref = _pinocchio_sl(pin, pm, data, q, qd, v, w, out) @ pi
+        np.testing.assert_allclose(m.regressor_sl(q, qd, v, w) @ m.true_base_params, ref, rtol=1e-9, atol=1e-9)

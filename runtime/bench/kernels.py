@@ -13,7 +13,9 @@ Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; eve
   pinocchio       pinocchio (when importable; `pip install pin`) on the same robot built from the DH spec:
                   computeJointTorqueRegressor, rnea, and the Slotine-Li regressor with friction columns built
                   from 3 regressor calls (see `_pinocchio_sl`), each timed itself
-Medians over repeats; ratios are only meaningful between rows of one run (the machine is noisy).
+Medians over repeats, and the minimum (on an oversubscribed machine the run is preempted for whole scheduler
+slices, which inflates even medians; the minimum is the figure closest to the CPU cost). Ratios are only
+meaningful between rows of one run.
 """
 
 from __future__ import annotations
@@ -37,7 +39,11 @@ API = {
 
 
 def _median_us(fn, number, repeat=7):
-    """Median over short chunks (50 calls each, `number * repeat` calls in all) of the time per call, us.
+    return _time_us(fn, number, repeat)["median_us"]
+
+
+def _time_us(fn, number, repeat=7) -> dict:
+    """{"median_us", "min_us"} of the time per call (us) over short chunks of 50 calls (number * repeat in all).
 
     Short chunks: on a shared machine a long timing loop is usually cut by the scheduler, and a chunk that
     was preempted is an outlier the median drops, while a long loop's mean keeps it."""
@@ -48,7 +54,7 @@ def _median_us(fn, number, repeat=7):
         for _ in range(chunk):
             fn()
         times.append((time.perf_counter() - t) / chunk * 1e6)
-    return statistics.median(times)
+    return {"median_us": statistics.median(times), "min_us": min(times)}
 
 
 def _inputs(m, f, rng):
@@ -85,16 +91,17 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
         f(*ins)
         raw = [m.time_ns(f.fn_address, *f._args[:4], 1000) / 1e3 for _ in range(max(number // 200, 10))]
         rows.append({"robot": robot, "function": name, "mode": "c", "median_us": statistics.median(raw),
+                     "min_us": min(raw),
                      "n_instructions": f.sig["n_instructions"],
                      "how": f"armguard_time_ns C loop, median of {len(raw)} runs of 1000 calls"})
         call = (lambda f=f, ins=ins: f(*ins)) if name not in API else (lambda name=name: API[name](m, x))
-        rows.append({"robot": robot, "function": name, "mode": "python_checked", "median_us": _median_us(call, number),
+        rows.append({"robot": robot, "function": name, "mode": "python_checked", **_time_us(call, number),
                      "how": "Model method (or f(*xs)) from Python, new output arrays; median of 50-call chunks"})
         outs = _out_buffers(f)
         out = outs[0] if len(outs) == 1 else tuple(outs)
         fast = f.fast
         rows.append({"robot": robot, "function": name, "mode": "python_fast",
-                     "median_us": _median_us(lambda fast=fast, ins=ins, out=out: fast(*ins, out=out), number),
+                     **_time_us(lambda fast=fast, ins=ins, out=out: fast(*ins, out=out), number),
                      "how": "f.fast(*xs, out=preallocated) from Python; median of 50-call chunks"})
         if name in ("regressor", "regressor_sl", "inverse_dynamics", "H", "momentum"):
             rows += _batch_rows(m, robot, name, f, rng, batch_n, max(number // 2000, 3))
@@ -109,18 +116,18 @@ def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
     per_state = {"q", "qd", "qdd", "qr_d", "qr_dd"}
     batch_ins = [rng.uniform(-1, 1, (N, x.size)) if nm in per_state else x for nm, x in zip(f.in_names, ins)]
     f.batch(*batch_ins)
-    tb = _median_us(lambda: f.batch(*batch_ins), 1, repeat=max(repeat, 5)) / N
+    tb = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins), 1, repeat=max(repeat, 5)).items()}
     singles = [[b[k] if nm in per_state else b for nm, b in zip(f.in_names, batch_ins)] for k in range(N)]
 
     def loop():
         for xs in singles:
             f(*xs)
 
-    ts = _median_us(loop, 1, repeat=max(repeat, 5)) / N
+    ts = {k: v / N for k, v in _time_us(loop, 1, repeat=max(repeat, 5)).items()}
     how = f"{N} states; median of repeats, per state"
-    return [{"robot": robot, "function": name, "mode": "batch", "median_us": tb, "n_states": N,
+    return [{"robot": robot, "function": name, "mode": "batch", **tb, "n_states": N,
              "how": "f.batch(...) one C loop, " + how},
-            {"robot": robot, "function": name, "mode": "single_loop", "median_us": ts, "n_states": N,
+            {"robot": robot, "function": name, "mode": "single_loop", **ts, "n_states": N,
              "how": "N checked f(...) calls in a Python loop, " + how}]
 
 
@@ -214,10 +221,10 @@ def _pinocchio_rows(m, robot, rng, number):
     rows = []
     pin.computeJointTorqueRegressor(model, data, q, v, a)
     rows.append({"robot": robot, "function": "regressor", "mode": "pinocchio",
-                 "median_us": _median_us(lambda: pin.computeJointTorqueRegressor(model, data, q, v, a), number),
+                 **_time_us(lambda: pin.computeJointTorqueRegressor(model, data, q, v, a), number),
                  "how": "pinocchio.computeJointTorqueRegressor (10 n columns, no friction); median of 50-call chunks"})
     rows.append({"robot": robot, "function": "inverse_dynamics", "mode": "pinocchio",
-                 "median_us": _median_us(lambda: pin.rnea(model, data, q, v, a), number),
+                 **_time_us(lambda: pin.rnea(model, data, q, v, a), number),
                  "how": "pinocchio.rnea; median of 50-call chunks"})
     vr, wr = rng.normal(size=m.n), rng.normal(size=m.n)
     out = np.zeros((m.n, 12 * m.n))
@@ -227,7 +234,7 @@ def _pinocchio_rows(m, robot, rng, number):
                          for i, lk in enumerate(m.spec.links)])
     err = float(np.abs(out @ pi - m.regressor_sl(q, v, vr, wr) @ m.true_base_params).max())
     rows.append({"robot": robot, "function": "regressor_sl", "mode": "pinocchio",
-                 "median_us": _median_us(lambda: _pinocchio_sl(pin, model, data, q, v, vr, wr, out), number // 2),
+                 **_time_us(lambda: _pinocchio_sl(pin, model, data, q, v, vr, wr, out), number // 2),
                  "how": "3 x computeJointTorqueRegressor + 2 adds + friction columns (n, 12 n), measured; "
                         "median of 50-call chunks", "check_max_abs_err_Nm": err})
     return rows

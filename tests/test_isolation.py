@@ -1,0 +1,98 @@
+"""Collision isolation (runtime.control.isolation) on single-link forces: synthetic tau = J^T F + noise."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armguard.derive.spec import load_spec
+from armguard.runtime.control import isolation as I
+from armguard.sim.kinematics import forward_kinematics, joint_axes, joint_torque_of_force
+
+
+def _contact(spec, rng, link, q):
+    """A random point on link's capsule surface (s in 0.3..1 along the segment) and a random direction."""
+    o, z, ends = I.segments(spec, q)
+    a, b = ends[link - 1], ends[link]
+    u = rng.normal(size=3)
+    ax = b - a
+    if np.linalg.norm(ax) > 1e-6:
+        u -= ax * (u @ ax) / (ax @ ax)
+    p = a + rng.uniform(0.3, 1.0) * ax + I.RADIUS * u / np.linalg.norm(u)
+    d = rng.normal(size=3)
+    return o, z, p, d / np.linalg.norm(d)
+
+
+def test_torque_matrix_equals_the_sim_kinematics():
+    spec = load_spec("panda")
+    rng = np.random.default_rng(0)
+    q = rng.uniform(-1, 1, spec.n)
+    o, z = joint_axes(spec, forward_kinematics(spec, q))
+    for link in range(1, spec.n + 1):
+        p, F = rng.normal(size=3), rng.normal(size=3) * 20
+        assert I.torque_matrix(o, z, link, p) @ F == pytest.approx(joint_torque_of_force(o, z, link, p, F),
+                                                                   abs=1e-12)
+
+
+@pytest.mark.parametrize("robot", ["arm3", "panda"])
+def test_isolation_names_the_link_of_a_single_force(robot):
+    """Forces of 30-150 N on a random link, point and direction, noise 1 N m per joint: the named link is
+    right whenever the last loaded joint sees more than 6 sigma; over all trials >= 85 % on arm3. On the Panda
+    distal links (o_5 = o_6; link 7 is 4 cm around joint 7's axis) a force often loads its own joint less than
+    the noise and is then indistinguishable from one on the link below: >= 45 % there."""
+    spec = load_spec(robot)
+    rng = np.random.default_rng(1)
+    sigma = np.full(spec.n, 1.0)
+    right, clear_right, clear = 0, 0, 0
+    trials = 60 if robot == "arm3" else 40
+    for _ in range(trials):
+        q = rng.uniform(-1.2, 1.2, spec.n)
+        link = int(rng.integers(1, spec.n + 1))
+        o, z, p, d = _contact(spec, rng, link, q)
+        F = rng.uniform(30, 150) * d
+        tau = joint_torque_of_force(o, z, link, p, F)
+        r = tau + rng.normal(0.0, sigma)
+        got = I.isolate(r, q, spec, sigma, n_axial=6, n_radial=4)
+        right += got["link"] == link
+        if abs(tau[link - 1]) > 6.0:
+            clear += 1
+            clear_right += got["link"] == link
+    assert clear >= trials // 4
+    assert clear_right == clear
+    assert right >= (0.85 if robot == "arm3" else 0.45) * trials
+
+
+def test_force_magnitude_estimate_on_a_long_link():
+    """Panda link 4 (0.39 m; 4 equations, 3 unknowns): |F| within 15 % for a force normal to the link at its
+    middle, 1 % noise."""
+    spec = load_spec("panda")
+    rng = np.random.default_rng(2)
+    errs = []
+    for _ in range(10):
+        q = rng.uniform(-1.0, 1.0, spec.n)
+        o, z, ends = I.segments(spec, q)
+        p = ends[3] + 0.5 * (ends[4] - ends[3])
+        ax = (ends[4] - ends[3]) / np.linalg.norm(ends[4] - ends[3])
+        d = np.cross(ax, rng.normal(size=3))
+        F = 80.0 * d / np.linalg.norm(d)
+        tau = joint_torque_of_force(o, z, 4, p, F)
+        sigma = np.full(7, 0.01 * np.abs(tau).max())
+        got = I.isolate(tau + rng.normal(0, sigma), q, spec, sigma, n_axial=8, n_radial=0)
+        assert got["link"] == 4
+        errs.append(abs(got["magnitude"] - 80.0) / 80.0)
+    assert np.median(errs) < 0.15
+
+
+def test_lowest_consistent_link_and_floor():
+    assert I.lowest_consistent_link([5.0, 0.1, 0.2], [1.0, 1.0, 1.0]) == 1
+    assert I.lowest_consistent_link([5.0, 3.0, 0.2], [1.0, 1.0, 1.0]) == 2
+    spec = load_spec("arm3")
+    q = np.array([0.3, -0.5, 0.8])
+    o, z, ends = I.segments(spec, q)
+    p = ends[3]
+    n = np.cross(z[2], p - o[2])
+    n /= np.linalg.norm(n)
+    thr = np.array([10.0, 8.0, 3.0])
+    f = I.floor_force(o, z, 3, p, n, thr)
+    tau = joint_torque_of_force(o, z, 3, p, f * n)
+    assert np.max(np.abs(tau) / thr) == pytest.approx(1.0)        # the floor force just reaches a threshold

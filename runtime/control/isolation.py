@@ -10,8 +10,9 @@ has settled) is explained by link i only if its components beyond i are noise.
 between the joint axes, `candidate_points`), the force of least weighted squared error
     F = argmin || W (r - A_p F) ||^2,   A_p (n, 3) = J_p^T,  W = diag(1 / sigma)      (min-norm if rank < 3)
 and names the lowest link whose best cost is within the chi^2_1 quantile at `confidence` of the best cost
-over all links (a lower link is preferred unless a higher one explains the residual clearly better). The force estimate is |F| of that fit (N; a lower
-bound when the fit is underdetermined: force components through the joint axes produce no torque).
+over all links (a lower link is preferred unless a higher one explains the residual clearly better).
+The force estimate is |F| of that fit (N; a lower bound when the fit is underdetermined: force components
+through the joint axes produce no torque).
 """
 
 from __future__ import annotations

@@ -15,10 +15,12 @@ Plant conditions (drawn per seed):
   full      noise + friction + payload (the headline condition)
   cup       scenarios/cup.toml's plant (2^17 counts, finite difference, delay), 0-0.5 quanta noise
 Families: nominal/noise/friction/payload (impacts under that condition), payload_step (collision-free,
-a 0.3-1 x max payload attaches mid-run), cold (impact 1-2.5 s after start from a 50 %-off estimate), impact,
-push (slow ramp, the masking test), rest (contact on a still arm), orthogonal (pulse orthogonal to the
-contact point's velocity), body (an ISO/TS 15066 body region, a compliant box, in the path; closed loop
-with the stop reaction), cup (arm3, closed loop), free (long collision-free runs).
+a 0.3-1 x max payload attaches mid-run), cold (impact 1-2.5 s after start from a 50 %-off estimate),
+impact (the force sweep: PULSES pulses per run, 5-150 N, 20-200 ms, on every link; each pulse is
+scored on its own), push (slow ramp, the masking test), rest (contact on a still arm),
+orthogonal (pulse orthogonal to the contact point's velocity), body (an ISO/TS 15066 body region, a
+compliant box, in the path; closed loop with the stop reaction), cup (arm3, closed loop), free (long
+collision-free runs).
 """
 
 from __future__ import annotations
@@ -44,9 +46,13 @@ ROBOTS = {
               "payload_kg": 1.0},
 }
 DEFAULT = {"arm3": {"nominal": 12, "noise": 12, "friction": 12, "payload": 12, "payload_step": 8, "cold": 12,
-                    "impact": 80, "push": 20, "rest": 12, "orthogonal": 16, "body": 16, "cup": 6, "free": 60},
-           "panda": {"impact": 30, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 8}}
-QUICK = {"arm3": {"impact": 6, "push": 2, "rest": 1, "orthogonal": 1, "cold": 1, "body": 1, "free": 2}}
+                    "impact": 40, "push": 20, "rest": 12, "orthogonal": 16, "body": 16, "cup": 6, "free": 60},
+           "panda": {"impact": 40, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 8}}
+QUICK = {"arm3": {"impact": 3, "push": 2, "rest": 1, "orthogonal": 1, "cold": 1, "body": 1, "free": 2}}
+PULSES = {False: 6, True: 4}          # pulses per impact run (default, quick)
+PULSE_N = (5.0, 150.0)                 # N, peak force range of the impact sweep (log-uniform)
+PULSE_S = (0.02, 0.2)                  # s, pulse width range (log-uniform)
+PULSE_GAP_S = (1.6, 2.0)               # s of free motion between pulses (> grace + refractory)
 FREE_S = {False: 60.0, True: 15.0}     # s per free run (default, quick)
 WARMUP_S = {False: 5.0, True: 3.0}     # s of adaptation on the same task before a run
 REGIONS = ("hand", "lower_arm", "upper_arm", "chest", "belly", "thigh")
@@ -301,7 +307,9 @@ def make_case(robot: str, family: str, index: int, quick: bool = False, role: st
         traj = _traj(robot, spec, seed, dur, tr)
         ev, truth = _force_event(spec, rng, traj, int(rng.integers(2, n + 1)), "pulse",
                                  rng.uniform(*cfg["orth_N"]), onset, width, orthogonal=True)
-    else:                                               # impacts: nominal, noise, friction, payload, cold, impact
+    elif family == "impact":                            # the force sweep: several pulses per run (PULSES)
+        return _impact_case(cid, robot, spec, rng, seed, role, warm, plant, tr, ctrl, quick)
+    else:                                               # impacts: nominal, noise, friction, payload, cold
         lo, hi = cfg["impact_N"]
         onset = rng.uniform(1.0, 2.5) if family == "cold" else rng.uniform(1.0, 3.0)
         width = rng.uniform(0.02, 0.08)
@@ -312,6 +320,30 @@ def make_case(robot: str, family: str, index: int, quick: bool = False, role: st
     events = [ev]
     truth["payload_kg"] = plant.get("payload", {}).get("mass", 0.0)
     return Case(cid, robot, family, seed, role, round(dur, 4), warm, plant, tr, ctrl, tuple(events), (), truth)
+
+
+def _impact_case(cid, robot, spec, rng, seed, role, warm, plant, tr, ctrl, quick) -> Case:
+    """PULSES half-sine pulses, one after the other (each on a random link, point and direction; peak
+    log-uniform in PULSE_N, width log-uniform in PULSE_S), separated by PULSE_GAP_S of free motion so that
+    each is scored in its own window (detection window, refractory time) without its neighbours."""
+    k = PULSES[quick]
+    onsets, widths, t = [], [], float(rng.uniform(1.0, 1.5))
+    for _ in range(k):
+        w = math.exp(rng.uniform(math.log(PULSE_S[0]), math.log(PULSE_S[1])))
+        onsets.append(t)
+        widths.append(w)
+        t += w + float(rng.uniform(*PULSE_GAP_S))
+    dur = float(onsets[-1] + widths[-1] + 0.8)
+    traj = _traj(robot, spec, seed, dur, tr)
+    events, pulses = [], []
+    for on, w in zip(onsets, widths):
+        peak = math.exp(rng.uniform(math.log(PULSE_N[0]), math.log(PULSE_N[1])))
+        ev, tru = _force_event(spec, rng, traj, int(rng.integers(1, spec.n + 1)), "pulse", peak, on, w)
+        tru.update({"width_s": round(w, 4), "point": ev["point"]})
+        events.append(ev)
+        pulses.append(tru)
+    truth = {**pulses[0], "pulses": pulses, "payload_kg": plant.get("payload", {}).get("mass", 0.0)}
+    return Case(cid, robot, "impact", seed, role, round(dur, 4), warm, plant, tr, ctrl, tuple(events), (), truth)
 
 
 def make_cases(quick: bool = False, robots=None, counts=None) -> list[Case]:

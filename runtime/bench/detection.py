@@ -27,10 +27,13 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
     ADAPTIVE_PLUS,
+    ALL_DETECTORS,
     ARM_S,
     DETECTORS,
     FORCE_EDGES,
@@ -107,11 +110,17 @@ class Runner:
             self.client.close()
 
 
-def pool_calibration(parts: list[dict], n: int) -> dict:
-    """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k)."""
+def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
+    """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k); with raw residual
+    streams (stage 1), the sequential detectors' designs (seqdet.design)."""
+    from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
-    return {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0]}
+    out = {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0] if det != "_raw"}
+    if "_raw" in parts[0]:
+        for det, (res, test) in SQ.SEQ.items():
+            out[det] = SQ.design([np.asarray(p["_raw"][res], float) for p in parts], test, dt, MARGIN)
+    return out
 
 
 def prepare(robots, quick, runner, identify_s=None) -> dict:

@@ -14,13 +14,17 @@ import time
 import numpy as np
 
 from armguard.runtime.bench import cases as BC
+from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench import seqdet as SQ
+from armguard.runtime.bench.seqdet import SEQ
 
-DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")
+DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")     # simulated (each its own run or log)
+ALL_DETECTORS = DETECTORS + tuple(SEQ)                        # + sequential tests on logged residuals
 KS = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0)   # ROC grid: k (uniform over joints)
 PS = (1, 3, 5, 10, 20)                                  # ROC grid: persistence, control steps (ms at 1 kHz)
 PERSISTENCE_MS = 5.0                                    # the shared rule's persistence
-ARM_S, GRACE_S, REFRACTORY_S = 0.2, 0.5, 1.0            # s: arming, detection window after a pulse, re-arm
+ARM_S, GRACE_S, REFRACTORY_S = 0.2, 0.1, 1.0            # s: arming, window after a contact's end, re-arm
 REV_V = 0.05                                            # rad/s, reversal band width (detectors.reversal_band)
 MARGIN = 1.4                                            # calibrated k = MARGIN x largest persistent deviation
 ADAPTIVE_PLUS = {"antimasking": True, "k_suspect": 2.0, "freeze_hold_ms": 500.0}
@@ -118,9 +122,13 @@ def calib_job(case, ctx) -> dict:
     P = simulate(sc, model=model, a0=a_id, detector="none", controller="pdff", a_log_every=A_LOG_S)
     qd = _qd_des(sc, model)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    return {det: M.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
-            for det, run, r in (("adaptive", A, A.log["eps"]), ("momentum", A, A.log["r_mom"]),
-                                ("pdff", P, P.log["eps"]))}
+    out = {det: M.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
+           for det, run, r in (("adaptive", A, A.log["eps"]), ("momentum", A, A.log["r_mom"]),
+                               ("pdff", P, P.log["eps"]))}
+    keep = A.t > ARM_S          # raw streams for the sequential tests (whitening, threshold; seqdet.design)
+    out["_raw"] = {"adaptive": A.log["eps"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
+        np.float32)}
+    return out
 
 
 def calib_plus_job(case, ctx) -> dict:
@@ -155,12 +163,11 @@ def eval_job(case, ctx) -> list[dict]:
     cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"]})
     sc = {d: base.replace(detector=_det_table(d == "adaptive+", kplus if d == "adaptive+" else cal[d]["k"], ctx))
           for d in DETECTORS}
-    kw = {"model": model, "a_log_every": A_LOG_S}
+    kw = {"model": model, "a_log_every": A_LOG_S, "record_momentum": True, "momentum_gain": OBSERVER_GAIN}
     t0 = time.perf_counter()
     a0 = _warm(base, model, a_id, case.warmup)
     runs = {}
-    A = simulate(sc["adaptive"], calibration=cals["adaptive"], detector="residual", a0=a0,
-                 record_momentum=not case.closed_loop, momentum_gain=OBSERVER_GAIN, **kw)
+    A = simulate(sc["adaptive"], calibration=cals["adaptive"], detector="residual", a0=a0, **kw)
     runs["adaptive"] = (A, A.log["r"])
     Ap = simulate(sc["adaptive+"], calibration=cals["adaptive+"], detector="residual", a0=a0, **kw)
     runs["adaptive+"] = (Ap, Ap.log["r"])
@@ -169,34 +176,54 @@ def eval_job(case, ctx) -> list[dict]:
         runs["pdff"] = (P, P.log["r"])
     baseline = None
     if case.closed_loop:
-        Mo = simulate(sc["momentum"], calibration=cals["momentum"], detector="momentum", a0=a0, **kw)
+        kwm = {k: v for k, v in kw.items() if k != "record_momentum"}
+        Mo = simulate(sc["momentum"], calibration=cals["momentum"], detector="momentum", a0=a0, **kwm)
         runs["momentum"] = (Mo, Mo.log["r"])
-        baseline = simulate(base, detector="none", a0=a0, **kw)
+        baseline = simulate(base, detector="none", a0=a0, **kwm)
     else:
         runs["momentum"] = (A, A.log["r_mom"])
     wall = time.perf_counter() - t0
     qd = _qd_des(base, model)
-    recs = [evaluate(case, det, run, r, cal[det], _extra(run, model, qd), model, baseline)
-            for det, (run, r) in runs.items()]
+    recs = []
+    for det, (run, r) in runs.items():
+        recs += evaluate(case, det, run, r, cal, _extra(run, model, qd), model, baseline)
+    if not case.closed_loop:                   # sequential tests on the logged residuals of the adaptive run
+        for det, (res, _test) in SEQ.items():
+            if det in cal:
+                recs += evaluate(case, det, A, A.log["r" if res == "adaptive" else "r_mom"], cal, None, model)
     for rec in recs:
         rec["timing"]["case_wall_s"] = wall
     return recs
 
 
-def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> dict:
-    """The record of one detector on one run: detection (calibrated rule; and the paper's k without the
-    band), delay, ROC row, masking, residual statistics, parameter error, closed-loop outcome."""
+def _sources(det, run, r, cal, extra, n, arm, refr, P):
+    """(event source, grid, threshold N m or None, paper-rule source or None) of one detector on one run."""
+    from armguard.runtime.scenarios.build import paper_k
+
+    if det in SEQ:
+        src = EV.SeqGrid(SQ.Source(cal[det], r, arm, refr))
+        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0
+    c = cal[det]
+    z = M.excess(r, c["mu"], c["sigma"], extra)
+    src = EV.RuleSource(z, c["k"], P, arm, refr)
+    paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)
+    thr = np.asarray(c["k"]) * np.asarray(c["sigma"])
+    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0
+
+
+def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
+    """The records of one detector on one run: per contact window (each pulse of an impact run) detection,
+    delay, grid delays, strength against the shared reference, isolation, floor (evaluate.score_contacts);
+    per free run the false alarms (nominal and over the grid); masking, residual statistics, parameter
+    error, closed-loop outcome."""
     from armguard.runtime.scenarios.build import paper_k
 
     dt, r = run.dt, np.asarray(r, float)
     N, n = r.shape
     P = int(round(PERSISTENCE_MS * 1e-3 / dt))
-    kc = np.asarray(cal["k"])
-    z = M.excess(r, cal["mu"], cal["sigma"], extra)        # rule: z > k for P steps
-    zn = z / kc
-    zp = M.deviation(r, cal["mu"], cal["sigma"]) / paper_k(n)    # the paper's rule: fixed k, no band
     arm = int(round(ARM_S / dt))
     refr = int(round(REFRACTORY_S / dt))
+    src, grid, thr, paper, over = _sources(det, run, r, cal, extra, n, arm, refr, P)
     force = np.asarray(run.log["contact_force"]).sum(axis=1)
     t_c = run.t_contact
     rec = {"case": case.id, "robot": case.robot, "scenario": case.family, "condition": case.condition,
@@ -204,61 +231,58 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> dict:
            "duration_s": N * dt, "contact": t_c is not None and case.family not in ("free", "payload_step"),
            "in_loop_t_detect_s": run.t_detect,
            "timing": {"sim_wall_s": run.wall_s, "us_per_step": run.step_us.get("total")}}
-    fa = M.first_alarm(zn, 1.0, P, start=arm, arm=arm)
-    rec["first_alarm_s"] = None if fa is None else (fa + 1) * dt     # = the in-loop rule's (open loop)
+    ev = src.events()
+    rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)
     if case.truth.get("placement_failed"):
         rec["excluded"] = "no body placement"
+    ref = cal["adaptive"]
+    ce = {"dt": dt, "arm": arm, "grace_s": GRACE_S, "thr": thr, "spec": model.spec,
+          "thr_ref": paper_k(n) * np.asarray(ref["sigma"]), "paper": paper,
+          "r_mom": run.log.get("r_mom") if "r_mom" in run.log else (r if det == "momentum" else None),
+          "mom_mu": cal["momentum"]["mu"], "mom_sigma": cal["momentum"]["sigma"]}
+    bodies = []
     if rec["contact"]:
-        k_on = int(round(t_c / dt))
-        end = case.truth.get("end_s")
-        k_end = N if end is None else min(N, int(round((end + GRACE_S) / dt)))
-        pre = M.first_alarm(zn, 1.0, P, start=arm, arm=arm)
-        k_det = M.first_alarm(zn[:k_end], 1.0, P, start=k_on, arm=arm)
-        kp = M.first_alarm(zp[:k_end], 1.0, P, start=k_on, arm=arm)
-        if case.closed_loop:                   # the in-loop detection drove the reaction
-            k_det = pre = None if run.t_detect is None else int(round(run.t_detect / dt)) - 1
-        hit = k_det is not None and k_det >= k_on
-        t_det = (k_det + 1) * dt if hit else None
-        first, _ = M.sweep(z, KS, PS, start=k_on, stop=k_end, arm=arm)
-        thr = kc * np.asarray(cal["sigma"]) + extra
-        rec.update({"t_contact_s": t_c, "detected": hit, "t_detect_s": t_det, "delay_ms": M.delay_ms(t_det, t_c),
-                    "premature": pre is not None and pre < k_on, "paper_detected": kp is not None,
-                    "paper_delay_ms": None if kp is None else M.delay_ms((kp + 1) * dt, t_c),
-                    "strength": M.strength(np.asarray(run.log["tau_ext"])[k_on:k_end], thr[k_on:k_end]),
-                    "roc_delay_ms": np.where(first >= 0, ((first + 1) * dt - t_c) * 1e3, np.nan).round(3).tolist()})
-        if hit:
-            rec["force_at_detect_N"] = float(force[k_det])
-        if case.family in ("push", "rest"):
-            rec["over_s"], rec["over_fraction"] = M.time_over(zn, 1.0, force > 0, dt)
-        mask = (np.arange(N) >= arm) & (np.arange(N) < k_on)
-    else:
+        bodies = EV.score_contacts(case, det, run, src, grid, ce)
+        wins = EV.contact_windows(case, run, GRACE_S)
+        if case.family in ("push", "rest") and bodies:
+            bodies[0]["over_s"], bodies[0]["over_fraction"] = M.time_over(over[:, None], 0.5, force > 0, dt)
+        mask = (np.arange(N) >= arm) & (np.arange(N) < (wins[0]["k_on"] if wins else N))
+        if not bodies:
+            rec["contact"] = False
+    if not rec["contact"]:
         stop = N
         if case.family == "payload_step":
             k_att = int(round(case.truth["attach_s"] / dt))
-            ev = M.alarm_events(M.alarm_steps(zn, 1.0, P, arm), refr)
-            rec["alarms_at_step"] = int(((ev >= k_att) & (ev < k_att + int(3.0 / dt))).sum())
-            rec["alarms_after_3s"] = int((ev >= k_att + int(3.0 / dt)).sum())
-            rec["alarm_after_step"] = bool((ev >= k_att).any())
+            e = np.asarray(ev, int)
+            rec["alarms_at_step"] = int(((e >= k_att) & (e < k_att + int(3.0 / dt))).sum())
+            rec["alarms_after_3s"] = int((e >= k_att + int(3.0 / dt)).sum())
+            rec["alarm_after_step"] = bool((e >= k_att).any())
             stop = k_att
-        ev = M.alarm_events(M.alarm_steps(zn[:stop], 1.0, P, arm), refr)
-        evp = M.alarm_events(M.alarm_steps(zp[:stop], 1.0, P, arm), refr)
-        _, count = M.sweep(z[:stop], KS, PS, start=arm, refractory=refr, arm=arm)
-        rec.update({"alarms": int(len(ev)), "paper_alarms": int(len(evp)), "exposure_s": (stop - arm) * dt,
-                    "roc_alarms": count.tolist()})
+        rec.update(EV.free_counts(src, grid, stop, arm, dt))
+        rec["paper_alarms"] = None if paper is None else len(paper.events(stop))
         if case.closed_loop:                   # stopped by a false alarm before reaching the obstacle
             rec["premature"] = run.t_detect is not None
         mask = (np.arange(N) >= arm) & (np.arange(N) < stop)
     rec["residual_mean"], rec["residual_sigma"] = M.residual_stats(r, mask)
-    if det.startswith("adaptive") and case.family != "payload_step" and len(run.a_log):
+    if det.startswith("adaptive") and det not in SEQ and case.family != "payload_step" and len(run.a_log):
         e = M.param_error(run.a_log, run.a_true)
         rec["param"] = {"initial": float(e[0]), "final": float(e[-1]),
                         "t_conv_s": M.convergence_time(run.a_log_t, e, 0.1)}
     # a run whose adaptive estimate ran away (the residual 20x its calibrated sigma) is flagged
+    sig0 = cal[det if det not in SEQ else SEQ[det][0]]["sigma"]
     rec["diverged"] = bool(not np.all(np.isfinite(r)) or np.nanmax(np.asarray(rec["residual_sigma"], float)
-                                                                      / np.asarray(cal["sigma"])) > 20.0)
+                                                                      / np.asarray(sig0)) > 20.0)
     if case.closed_loop:
         rec["closed"] = _closed(case, run, force, baseline, model)
-    return rec
+    if not bodies:
+        return [rec]
+    out = []
+    for b in bodies:
+        x = {**rec, **b}
+        if "pulse" in b:
+            x["case"], x["run_case"] = f"{case.id}#{b['pulse']}", case.id
+        out.append(x)
+    return out
 
 
 def _closed(case, run, force, baseline, model) -> dict:

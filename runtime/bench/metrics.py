@@ -262,7 +262,7 @@ def summarize(recs: list[dict]) -> dict:
     contact = [r for r in recs if r.get("contact")]
     free = [r for r in recs if r["scenario"] in ("free", "payload_step") and not r.get("excluded")]
     det = [r for r in contact if r.get("detected")]
-    strong = [r for r in contact if (r.get("strength") or 0.0) >= 2.0]
+    strong = [r for r in contact if r.get("strong")]          # one definition for all detectors (evaluate.py)
     row = {"runs": len(recs), "contact_runs": len(contact), "detected": len(det),
            "detection_rate": len(det) / len(contact) if contact else None,
            "missed": len(contact) - len(det), "premature": sum(bool(r.get("premature")) for r in recs),

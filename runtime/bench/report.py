@@ -23,6 +23,7 @@ from armguard.runtime.bench.results import (  # noqa: F401  (re-exported for ben
     _edges,
     _sel,
     build_results,
+    force_tables,
     headline,
     roc_tables,
     write_results,
@@ -40,8 +41,7 @@ def rebuild(out_dir) -> dict:
     robots = sorted({r["robot"] for r in recs})
     res.update({"config": _cfg(), "headline": {rb: headline(recs, rb) for rb in robots},
                 "roc": {rb: roc_tables(recs, rb, KS, PS) for rb in robots},
-                "force": {rb: {d: M.force_table(_sel(recs, rb, d, "impact", HEAD), _edges()) for d in DETS
-                               if _sel(recs, rb, d, "impact", HEAD)} for rb in robots},
+                "force": force_tables(recs, robots),
                 "aggregate": M.aggregate(recs)})
     write_all(out_dir, res)
     return res
@@ -78,53 +78,72 @@ def _vec(v, nd=2):
     return "–" if v is None else "[" + ", ".join(_f(x, nd) for x in v) + "]"
 
 
+def _links(d, nd=0):
+    return "–" if not d else ", ".join(f"{k}: {_f(v, nd)}" for k, v in sorted(d.items(), key=lambda kv: int(kv[0])))
+
+
+def _ci(d):
+    if not d:
+        return "–"
+    return ", ".join(f"{k}: [{_f(v[0], 0)}, {_f(v[1], 0)}]" for k, v in sorted(d.items(), key=lambda kv: int(kv[0])))
+
+
 def _headline_md(rb, h, roc) -> list[str]:
     L = [f"## Headline: {rb}, noise + friction + payload", "",
-         "Calibrated rule (all detectors): |r_i - mu_i| > k_i sigma_i + 2 Fc^_i exp(-(qd_d,i / 0.05)^2) for 5 ms on "
-         "any joint, k_i calibrated on collision-free runs (below). Paper rule: k = (4, 3, 3, ...), no band.", "",
-         "| detector | false alarms in free motion | paper rule: false alarms | impacts >= 2x threshold detected "
-         "| their delay median / p95, ms | all impacts detected | delay median / p95, ms "
-         "| slow push detected (of them >= 2x thr) | push: time over threshold |",
-         "|---|---|---|---|---|---|---|---|---|"]
+         "Threshold rule (adaptive, adaptive+, pdff, momentum): |r_i - mu_i| > k_i sigma_i + 2 Fc^_i "
+         "exp(-(qd_d,i / 0.05)^2) for 5 ms on any joint, k_i calibrated on collision-free runs (below). "
+         "`<residual>+cusum` / `+mahal`: sequential tests on the same logged residual (runtime.bench.seqdet). "
+         "Impacts: every pulse of the force sweep (5-150 N, 20-200 ms, every link). Strong: peak >= 20 N and "
+         "joint torque >= 2 x k_paper sigma of adaptive's eps (one reference for every detector). An alarm up "
+         "at the onset is a false alarm, not a detection.", "",
+         "| detector | false alarms in free motion | impacts detected | strong detected | strong delay median / "
+         "p95, ms | F90 at 100 ms per link, N | its 95 % CI, N | physical floor per link (own threshold / "
+         "reference), N | isolation (correct link) | push detected |",
+         "|---|---|---|---|---|---|---|---|---|---|"]
     for det, x in h.items():
-        fa = (f"{x['false_alarms']} in {x['free_hours']:.2f} h ({x['false_alarms'] / max(x['free_hours'], 1e-9):.1f}/h)"
-              if "free_hours" in x else "–")
-        pa = f"{x['paper_rule_false_alarms']}" if "free_hours" in x else "–"
-        d, ds = x.get("delay_ms", {}), x.get("strong_delay_ms", {})
-        L.append(f"| {det} | {fa} | {pa} | {_frac(x.get('strong_detected', 0), x.get('strong_impacts', 0))} | "
-                 f"{_f(ds.get('median'), 0)} / {_f(ds.get('p95'), 0)} | "
-                 f"{_frac(x.get('impacts_detected', 0), x.get('impacts', 0))} | {_f(d.get('median'), 0)} / "
-                 f"{_f(d.get('p95'), 0)} | {_frac(x.get('push_detected', 0), x.get('push_runs', 0))} "
-                 f"({x.get('push_strong_detected', 0)}/{x.get('push_strong', 0)}) | "
-                 f"{_f(100 * x['push_over_fraction'], 0, ' %') if 'push_over_fraction' in x else '–'} |")
+        fa = (f"{x['false_alarms']} in {x['free_hours']:.2f} h" if "free_hours" in x else "–")
+        ds = x.get("strong_delay_ms", {})
+        fl = x.get("floor_N") or {}
+        flr = x.get("floor_ref_N") or {}
+        floor = ", ".join(f"{k}: {_f(fl.get(k), 0)} / {_f(flr.get(k), 0)}" for k in sorted(flr, key=int)) or "–"
+        iso = x.get("isolation_accuracy")
+        iso_s = "–" if iso is None else f"{100 * iso:.0f} % of {x.get('isolated')}"
+        L.append(f"| {det} | {fa} | {_frac(x.get('impacts_detected', 0), x.get('impacts', 0))} | "
+                 f"{_frac(x.get('strong_detected', 0), x.get('strong_impacts', 0))} | "
+                 f"{_f(ds.get('median'), 0)} / {_f(ds.get('p95'), 0)} | {_links(x.get('min_detectable_N'))} | "
+                 f"{_ci(x.get('F90_ci_N'))} | {floor} | "
+                 f"{iso_s} | "
+                 f"{_frac(x.get('push_detected', 0), x.get('push_runs', 0))} |")
     L += ["", "Targets:"]
     for det, x in h.items():
         bits = []
         if "free_hours" in x:
-            bits.append(("OK" if x["false_alarms"] == 0 else "MISSED") + f" 0 false alarms ({x['false_alarms']} in "
-                        f"{x['free_hours']:.2f} h)")
-        if x.get("strong_impacts"):
-            r = x["strong_detected"] / x["strong_impacts"]
-            bits.append(("OK" if r == 1 else "MISSED") + f" 100 % of impacts >= 2x threshold ({100 * r:.0f} %, "
-                        f"{x['strong_impacts'] - x['strong_detected']} missed)")
-        med = x.get("delay_ms", {}).get("median")
+            bits.append(("OK" if x["false_alarms"] == 0 and x["free_hours"] >= 1.0 else "MISSED")
+                        + f" 0 false alarms in >= 1 h ({x['false_alarms']} in {x['free_hours']:.2f} h)")
+        med = x.get("strong_delay_ms", {}).get("median")
         if med is not None:
-            bits.append(("OK" if med <= 10 else "MISSED") + f" median delay <= 10 ms ({med:.0f} ms)")
+            bits.append(("OK" if med <= 10 else "MISSED") + f" strong-impact median delay <= 10 ms ({med:.0f} ms)")
+        iso = x.get("isolation_accuracy")
+        if iso is not None:
+            bits.append(("OK" if iso >= 0.9 else "MISSED") + f" isolation >= 0.9 ({iso:.2f})")
+        f90 = x.get("min_detectable_N") or {}
+        flr = x.get("floor_N") or {}
+        within = [k for k in f90 if f90[k] is not None and flr.get(k) and f90[k] <= 1.5 * flr[k]]
+        if f90:
+            bits.append(f"F90 within 1.5 x own floor on links {within or 'none'} of {sorted(f90, key=int)}")
         L.append(f"- {det}: " + "; ".join(bits))
     if roc:
-        L += ["", "At an equal false-alarm rate (the most sensitive uniform k with 0 false alarms in the free runs; "
-              "detection rate over all impacts):", "",
-              "| detector | k | P, ms | impacts detected | median delay, ms | same at P = 5 ms: k, rate, delay |",
-              "|---|---|---|---|---|---|"]
+        L += ["", "At equal false alarms per hour (free runs; most sensitive grid point at or below the rate; "
+              "strong impacts; curves: delay_vs_fa.png):", "",
+              "| detector | " + " | ".join(f"<= {lv:g}/h: k or scale, strong detected, delay median ms"
+                                        for lv in (0.0, 1.0, 5.0)) + " |", "|---|---|---|---|"]
         for det, d in roc.items():
-            z, z5 = d.get("zero_fa"), d.get("zero_fa_p5")
-            if z is None:
-                L.append(f"| {det} | no k in the grid gives 0 false alarms | | | | |")
-                continue
-            s5 = "–" if z5 is None else (f"{z5['k']:.1f}, {100 * z5['detection_rate']:.0f} %, "
-                                         f"{_f(z5['median_delay_ms'], 0)}")
-            L.append(f"| {det} | {z['k']:.1f} | {z['persistence_steps']} | {100 * z['detection_rate']:.0f} % | "
-                     f"{_f(z['median_delay_ms'], 0)} | {s5} |")
+            cells = []
+            for lv in ("0.0", "1.0", "5.0"):
+                c = d.get("at_fa", {}).get(lv)
+                cells.append("–" if c is None else f"{c['k']:.2f}, {100 * c['strong_rate']:.0f} %, "
+                             f"{_f(c['strong_median_delay_ms'], 0)}")
+            L.append(f"| {det} | " + " | ".join(cells) + " |")
     return L + [""]
 
 
@@ -134,14 +153,15 @@ def findings(results, rb) -> list[str]:
     cal = results["calibration"].get(f"{rb}/{HEAD}", {})
     for det in DETS:
         imp = _sel(records, rb, det, "impact", HEAD)
-        strong = [r for r in imp if r["strength"] >= 2.0]
+        strong = [r for r in imp if r.get("strong")]
         miss = [r for r in strong if not r["detected"]]
         hit = [r for r in strong if r["detected"]]
         width = lambda rs: [1e3 * (r["truth"]["end_s"] - r["truth"]["onset_s"]) for r in rs]  # noqa: E731
         if miss:
             L.append(f"- {det}: the {len(miss)} missed impacts >= 2x threshold are short pulses (width median "
                      f"{np.median(width(miss)):.0f} ms vs {_f(np.median(width(hit)) if hit else None, 0)} ms for the "
-                     f"detected ones; strength median {np.median([r['strength'] for r in miss]):.1f}): the residual "
+                     f"detected ones; reference strength median {np.median([r['strength_ref'] for r in miss]):.1f}): "
+                     f"the residual "
                      f"follows tau_ext through the closed loop (eps) or the observer's first-order lag (1/K_O).")
         if hit:
             ratio = [r["delay_ms"] / w for r, w in zip(hit, width(hit))]
@@ -156,7 +176,7 @@ def findings(results, rb) -> list[str]:
                      f"{results['config']['margin']} x the largest persistent deviation seen there.")
     pa = {d: _sel(records, rb, d, "push", HEAD) for d in ("adaptive", "adaptive+")}
     if all(pa.values()):
-        o = {d: np.mean([r["over_fraction"] for r in v]) for d, v in pa.items()}
+        o = {d: np.mean([r.get("over_fraction", 0.0) for r in v]) for d, v in pa.items()}
         f = {d: np.median([r["force_at_detect_N"] for r in v if r["detected"]] or [np.nan]) for d, v in pa.items()}
         L.append(f"- slow push: adaptive is over its threshold {100 * o['adaptive']:.0f} % of the contact time "
                  f"(the update law absorbs the push), adaptive+ {100 * o['adaptive+']:.0f} %; force at detection "
@@ -181,17 +201,21 @@ def report(results) -> str:
         fl = findings(results, rb)
         if fl:
             L += ["Why (measured):", ""] + fl + [""]
-    rng = {rb: [v["impact_N"] for k, v in results["config"]["robots"].items() if k == rb][0] for rb in results["force"]}
-    L += ["## Minimum detectable force per link (impacts, headline condition)", "",
-          "Smallest peak force from which on every 10 consecutive impacts (in force order) are detected at >= 90 %; "
-          "'–': not reached within the tested peaks ("
-          + ", ".join(f"{rb} {lo:.0f}-{hi:.0f} N, log-uniform, pulses 20-80 ms" for rb, (lo, hi) in rng.items())
-          + "). Curves: detection_vs_force.png.", "",
-          "| robot | detector | " + " | ".join(f"link {i}" for i in range(1, 8)) + " |", "|---|---|" + "---|" * 7]
+    L += ["## Detection against force per link (impact pulses, headline condition)", "",
+          "F90: the peak force detected with 90 % probability for 100 ms pulses, from a logistic fit of detection "
+          "against ln force and ln width over every pulse of the link (5-150 N, 20-200 ms), 95 % bootstrap "
+          "interval ('–': not reached within 1.5 x the largest force tested). Floor: 90th percentile over the "
+          "link's pulses of min_j thr_j / |J_j^T n| (the force whose joint torque just reaches the threshold; own "
+          "threshold / reference k_paper sigma_eps). Curves: detection_vs_force.png.", "",
+          "| robot | detector | link | pulses | detected | F90, N | 95 % CI, N | floor own / reference, N |",
+          "|---|---|---|---|---|---|---|---|"]
     for rb, tab in results["force"].items():
         for det, t in tab.items():
-            L.append(f"| {rb} | {det} | " + " | ".join(_f(t.get(str(i), {}).get("min_detectable_N"), 0) if str(i) in t
-                                                      else "" for i in range(1, 8)) + " |")
+            for link, v in sorted(t.items(), key=lambda kv: int(kv[0])):
+                f = v["f90"]
+                L.append(f"| {rb} | {det} | {link} | {f['n']} | {f['detected']} | {_f(f['F90_N'], 0)} | "
+                         f"[{_f(f['ci_N'][0], 0)}, {_f(f['ci_N'][1], 0)}] | {_f(v['floor_N'], 0)} / "
+                         f"{_f(v['floor_ref_N'], 0)} |")
     agg = results["aggregate"]
     L += ["", "## Body region in the path (closed loop, stop on detection) against ISO/TS 15066", "",
           "| robot | detector | runs | detected | delay median, ms | peak force median / max, N | within limits "
@@ -250,12 +274,23 @@ def report(results) -> str:
           "| robot/condition | runs | detector | sigma, N m | largest persistent deviation / sigma | k "
           "| threshold k sigma, N m |",
           "|---|---|---|---|---|---|---|"]
+    seq = []
     for key, c in results["calibration"].items():
         for det in DETS:
             e = c.get(det)
-            if e:
+            if e and "sigma" in e:
                 L.append(f"| {key} | {c['runs']} | {det} | {_vec(e['sigma'])} | {_vec(e['max_dev'])} | "
                          f"{_vec(e['k'])} | {_vec(np.asarray(e['k']) * np.asarray(e['sigma']))} |")
+            elif e:
+                ar = [a[0] if a else None for a in e["whitener"]["A"]]
+                seq.append(f"| {key} | {det} | {_vec(e['whitener']['s'], 3)} | {_vec(ar)} | "
+                           f"{_vec(e['h_design'], 1)} | {_vec(e['cal_max'], 1)} | {_vec(e['h'], 1)} |")
+    if seq:
+        L += ["", f"Sequential tests (AR({results['config']['sequential']['ar_order']})-whitened residual; design "
+              f"ARL {results['config']['sequential']['arl_hours']:g} h of the whole detector on white noise; "
+              f"threshold = max(design, margin x the largest statistic on the calibration runs)):", "",
+              "| robot/condition | detector | innovation sigma, N m | AR coefficient | h designed | largest on "
+              "calibration | h used |", "|---|---|---|---|---|---|---|"] + seq
     L += ["", "## Identification and compute time", ""]
     for rb, i in results["identification"].items():
         L.append(f"- {rb}: {i['method']}, {i['duration_s']:.0f} s: final error {100 * i['error_final']:.2f} %, "
@@ -277,11 +312,18 @@ def report(results) -> str:
           "families (reaction none) apply the rule offline to the recorded residual; body and cup run each detector "
           "in the loop with the stop reaction. adaptive and momentum share one run (the observer is recorded "
           "alongside the adaptive controller, on the estimate at the start of monitoring).",
-          "- Delay: first alarm after the true contact onset (ground truth), within the contact + 0.5 s. "
+          "- Delay: first alarm event (rising edge, merged within the 1 s refractory time) at or after the true "
+          "contact onset (ground truth), within the contact + 0.1 s; an alarm already up at the onset is a false "
+          "alarm. "
           "'premature': an alarm before the contact (a false alarm in a contact run).",
-          "- Strength: max over the contact of |tau_ext,i| / threshold_i (true J^T F against the detector's own "
-          "threshold); '>= 2x thr' selects the contacts the rule is required to catch.",
-          "- Plots: roc.png, delays.png, detection_vs_force.png, param_error.png."]
+          "- Strong contacts, one definition for every detector: peak force >= 20 N and max over the contact of "
+          "|tau_ext,i| / (k_paper,i sigma_ref,i) >= 2, sigma_ref the calibration sigma of adaptive's eps on that "
+          "(robot, condition) (the true J^T F against one noise reference; `strength` in the records is the same "
+          "against the detector's own threshold).",
+          "- Isolation: runtime.control.isolation on the momentum residual recorded on the detector's run, read "
+          "within 20 ms after the detection (baseline 50-80 ms before subtracted); correct = the named link is the "
+          "pulse's link.",
+          "- Plots: roc.png, delay_vs_fa.png, delays.png, detection_vs_force.png, param_error.png."]
     return "\n".join(L) + "\n"
 
 

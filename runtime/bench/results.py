@@ -18,19 +18,30 @@ import numpy as np
 
 from armguard.fileio import atomic_write
 from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench import scoring as SC
+from armguard.runtime.bench.seqdet import SEQ  # noqa: E402
 
-DETS = ("adaptive", "adaptive+", "pdff", "momentum")
+DETS = ("adaptive", "adaptive+", "pdff", "momentum") + tuple(SEQ)
 HEAD = "full"                    # the headline condition: noise + friction + payload
+LEVELS_FA = (0.0, 1.0, 5.0)      # false alarms per hour at which detectors are compared
+W_REF = 0.1                      # s, the pulse width at which F90 is reported (the issue's target)
 
 
 def _cfg():
     from armguard.runtime.bench import cases as BC
     from armguard.runtime.bench import detection as B
+    from armguard.runtime.bench import evaluate as EV
+    from armguard.runtime.bench import seqdet as SQ
 
     return {"ks": B.KS, "persistence_steps": B.PS, "persistence_ms": B.PERSISTENCE_MS, "margin": B.MARGIN,
             "reversal_velocity": B.REV_V, "adaptive_plus": B.ADAPTIVE_PLUS, "observer_gain": B.OBSERVER_GAIN,
             "arm_s": B.ARM_S, "grace_s": B.GRACE_S, "refractory_s": B.REFRACTORY_S, "controller": BC.CONTROLLER,
-            "robots": BC.ROBOTS, "force_edges": B.FORCE_EDGES}
+            "robots": BC.ROBOTS, "force_edges": B.FORCE_EDGES, "pulse_N": BC.PULSE_N, "pulse_s": BC.PULSE_S,
+            "pulses_per_run": BC.PULSES, "strong": {"peak_N": EV.STRONG_N, "x_reference_threshold": EV.STRONG_REF,
+                                                   "reference": "k_paper x calibration sigma of adaptive's eps"},
+            "sequential": {"detectors": SQ.SEQ, "ar_order": SQ.AR_ORDER, "shift_sigma": SQ.SHIFT,
+                           "max_window": SQ.MAX_WINDOW, "arl_hours": SQ.ARL_HOURS, "threshold_scales": SQ.HS},
+            "f90_width_s": W_REF}
 
 
 def _sel(records, robot, det, fam=None, cond=None):
@@ -39,19 +50,64 @@ def _sel(records, robot, det, fam=None, cond=None):
             and (cond is None or r["condition"] == cond)]
 
 
+def _grid(det, ks, ps):
+    from armguard.runtime.bench.seqdet import HS
+
+    return (HS, (1,)) if det in SEQ else (ks, ps)
+
+
 def roc_tables(records, robot, ks, ps) -> dict:
-    """Per detector: ROC over (k, P) from the impact runs (detection) and free runs (false alarms)."""
+    """Per detector: ROC over its grid (k x P for the threshold rule, threshold scales for sequential tests)
+    from the impact pulses (detection) and free runs (false alarms), the delay-against-false-alarm curve on the
+    strong pulses (the same denominator for every detector), and the operating points at LEVELS_FA."""
     out = {}
     for det in DETS:
         imp = _sel(records, robot, det, "impact", HEAD)
         free = _sel(records, robot, det, "free", HEAD)
         if not imp or not free:
             continue
-        d = M.roc([np.asarray(r["roc_delay_ms"], float) for r in imp], [r["roc_alarms"] for r in free],
-                  sum(r["exposure_s"] for r in free))
-        d["zero_fa"] = M.operating_point(d, ks, ps, 0.0)
-        d["zero_fa_p5"] = M.operating_point(d, ks, ps, 0.0, persistence=5)
+        gk, gp = _grid(det, ks, ps)
+        expo = sum(r["exposure_s"] for r in free)
+        d = M.roc([np.asarray(r["roc_delay_ms"], float) for r in imp], [r["roc_alarms"] for r in free], expo)
+        strong = [np.asarray(r["roc_delay_ms"], float) for r in imp if r.get("strong")]
+        ds = M.roc(strong, [r["roc_alarms"] for r in free], expo) if strong else None
+        d["grid"] = {"k": list(gk), "persistence_steps": list(gp)}
+        j = list(gp).index(5) if 5 in gp else 0
+        fa, rate = np.asarray(d["fa_per_hour"], float)[:, j], np.asarray(d["detection_rate"], float)[:, j]
+        srate = np.asarray(ds["detection_rate"], float)[:, j] if ds else np.full(len(gk), np.nan)
+        sdel = np.asarray(ds["median_delay_ms"], float)[:, j] if ds else np.full(len(gk), np.nan)
+        d["curve"] = [{"k": float(k), "fa_per_hour": float(f), "detection_rate": float(x), "strong_rate": float(y),
+                       "strong_median_delay_ms": None if not np.isfinite(z) else float(z)}
+                      for k, f, x, y, z in zip(gk, fa, rate, srate, sdel)]
+        d["zero_fa"] = M.operating_point(d, gk, gp, 0.0)
+        d["zero_fa_p5"] = M.operating_point(d, gk, gp, 0.0, persistence=5) if 5 in gp else d["zero_fa"]
+        d["at_fa"] = {}
+        for lv in LEVELS_FA:
+            ok = [c for c in d["curve"] if c["fa_per_hour"] <= lv]
+            d["at_fa"][str(lv)] = min(ok, key=lambda c: c["k"]) if ok else None
+        d["strong_pulses"] = len(strong)
         out[det] = d
+    return out
+
+
+def force_table(imp, edges) -> dict:
+    """Per link of the impact pulses: binned detection rates (Clopper-Pearson), F90 at W_REF with its
+    bootstrap interval (scoring.f90, width as a covariate) and the physical floors (90th percentile over the
+    link's pulses of the force whose torque just reaches the threshold: the detector's own, and the shared
+    reference)."""
+    out = {}
+    for link in sorted({r["truth"]["link"] for r in imp}):
+        rs = [r for r in imp if r["truth"]["link"] == link]
+        F = [r["truth"]["peak_N"] for r in rs]
+        det = [bool(r["detected"]) for r in rs]
+        w = [r["truth"].get("width_s", r["truth"]["end_s"] - r["truth"]["onset_s"]) for r in rs]
+        f9 = SC.f90(F, det, w, W_REF)
+        fl = [r.get("floor_N") for r in rs if r.get("floor_N") is not None]
+        flr = [r.get("floor_ref_N") for r in rs if r.get("floor_ref_N") is not None]
+        p90 = lambda v: float(np.percentile(np.minimum(v, 1e6), 90)) if v else None  # noqa: E731
+        out[str(link)] = {"curve": SC.binned_rates(F, det, edges), "f90": f9, "min_detectable_N": f9["F90_N"],
+                          "floor_N": p90(fl), "floor_ref_N": p90(flr), "runs": len(rs),
+                          "widths_s": [float(min(w)), float(max(w))] if w else None}
     return out
 
 
@@ -63,24 +119,34 @@ def headline(records, robot) -> dict:
         free = _sel(records, robot, det, "free", HEAD)
         if free:
             expo = sum(r["exposure_s"] for r in free)
-            row.update({"free_hours": expo / 3600, "false_alarms": sum(r["alarms"] for r in free),
-                        "paper_rule_false_alarms": sum(r["paper_alarms"] for r in free)})
+            row.update({"free_hours": expo / 3600, "false_alarms": sum(r["alarms"] for r in free)})
+            if all(r.get("paper_alarms") is not None for r in free):
+                row["paper_rule_false_alarms"] = sum(r["paper_alarms"] for r in free)
         imp = _sel(records, robot, det, "impact", HEAD)
         if imp:
-            strong = [r for r in imp if r["strength"] >= 2.0]
+            strong = [r for r in imp if r.get("strong")]
             det_ = [r for r in imp if r["detected"]]
+            iso = [r["isolation"] for r in det_ if r.get("isolation")]
             row.update({"impacts": len(imp), "impacts_detected": len(det_), "strong_impacts": len(strong),
                         "strong_detected": sum(r["detected"] for r in strong),
                         "delay_ms": M.percentiles([r["delay_ms"] for r in det_]),
                         "strong_delay_ms": M.percentiles([r["delay_ms"] for r in strong if r["detected"]]),
-                        "premature": sum(r["premature"] for r in imp)})
-            row["min_detectable_N"] = {k: v["min_detectable_N"] for k, v in M.force_table(imp, _edges()).items()}
+                        "premature": sum(bool(r["premature"]) for r in imp),
+                        "isolation_accuracy": (sum(i["correct"] for i in iso) / len(iso)) if iso else None,
+                        "isolated": len(iso),
+                        "force_estimate_rel_error": M.percentiles(
+                            [abs(i["magnitude_N"] - i["true_N"]) / i["true_N"] for i in iso if i["true_N"] > 0])})
+            ft = force_table(imp, _edges())
+            row["min_detectable_N"] = {k: v["min_detectable_N"] for k, v in ft.items()}
+            row["F90_ci_N"] = {k: v["f90"]["ci_N"] for k, v in ft.items()}
+            row["floor_N"] = {k: v["floor_N"] for k, v in ft.items()}
+            row["floor_ref_N"] = {k: v["floor_ref_N"] for k, v in ft.items()}
         push = _sel(records, robot, det, "push", HEAD)
         if push:
             row.update({"push_runs": len(push), "push_detected": sum(r["detected"] for r in push),
-                        "push_strong": sum(r["strength"] >= 2.0 for r in push),
-                        "push_strong_detected": sum(r["detected"] for r in push if r["strength"] >= 2.0),
-                        "push_over_fraction": float(np.mean([r["over_fraction"] for r in push])),
+                        "push_strong": sum(bool(r.get("strong")) for r in push),
+                        "push_strong_detected": sum(r["detected"] for r in push if r.get("strong")),
+                        "push_over_fraction": float(np.mean([r.get("over_fraction", 0.0) for r in push])),
                         "push_force_at_detect_N": M.percentiles([r.get("force_at_detect_N") for r in push])})
         if row:
             h[det] = row
@@ -91,6 +157,11 @@ def _edges():
     from armguard.runtime.bench.detection import FORCE_EDGES
 
     return FORCE_EDGES
+
+
+def force_tables(records, robots) -> dict:
+    return {rb: {d: force_table(_sel(records, rb, d, "impact", HEAD), _edges()) for d in DETS
+                 if _sel(records, rb, d, "impact", HEAD)} for rb in robots}
 
 
 def build_results(records, ctx, timing, cases, quick, wall_s, executor="") -> dict:
@@ -111,8 +182,7 @@ def build_results(records, ctx, timing, cases, quick, wall_s, executor="") -> di
             "calibration": ctx["calibration"], "compute_us": {t["robot"]: t for t in timing},
             "headline": {rb: headline(records, rb) for rb in robots},
             "roc": {rb: roc_tables(records, rb, KS, PS) for rb in robots},
-            "force": {rb: {d: M.force_table(_sel(records, rb, d, "impact", HEAD), _edges()) for d in DETS
-                           if _sel(records, rb, d, "impact", HEAD)} for rb in robots},
+            "force": force_tables(records, robots),
             "aggregate": M.aggregate(records), "records": records}
 
 

@@ -1,0 +1,195 @@
+"""The records of one detector on one run of the detection benchmark (runtime.bench.jobs.eval_job).
+
+A detector is an *event source* on the run's logged residual: `RuleSource` (the shared rule |r_i - mu_i| >
+k_i sigma_i + reversal band for P steps; its grid: uniform k in KS x persistence in PS) or
+`seqdet.Source` (a sequential test; grid: threshold scales HS). Events are alarms as the loop would raise
+them (rising edges, merged within the refractory time; restarted sequential statistics), so one definition
+counts false alarms in free motion and detections of contacts (runtime.bench.scoring.score_window).
+
+Contacts: every pulse of an impact run (truth["pulses"]) is a contact window of its own, scored and recorded
+on its own (record id "<case>#<pulse>"); other contact families have one window. Per contact: detection,
+delay from the true onset, premature alarms, `strength_ref` = max_i |tau_ext,i| / (k_paper,i sigma_ref,i)
+with ONE noise reference for every detector (sigma_ref: calibration sigma of the paper's residual eps on that
+(robot, condition)); `strong` = peak >= STRONG_N and strength_ref >= 2; isolation (runtime.control.isolation on
+the momentum residual at detection); the physical floor of the contact (min_j thr_j / |J_j^T n|).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench import scoring as SC
+
+STRONG_N = 20.0            # N, strong contact: peak force at least this ...
+STRONG_REF = 2.0           # ... and joint torque >= 2 x the reference threshold (k_paper sigma_ref)
+ISO_WINDOW_S = 0.02        # s after the detection in which the momentum residual is read for isolation
+ISO_BASE_S = (0.08, 0.05)  # s before the detection: the baseline subtracted (slow model error of r)
+
+
+class RuleSource:
+    """Alarm events of the threshold rule on z = (|r - mu| - band) / sigma (N, n): nominal k (n,), P."""
+
+    def __init__(self, z, k, P: int, arm: int, refractory: int):
+        self.z = np.asarray(z, float)
+        self.k = np.asarray(k, float)
+        self.P, self.arm, self.refr = int(P), arm, refractory
+        self.N = len(self.z)
+
+    def _events_of(self, over_rl, P, stop):
+        a = over_rl[:stop] >= max(int(P), 1)
+        return M.alarm_events(a, self.refr).tolist()
+
+    def _rl(self, zz, k):
+        over = zz > k
+        over[:self.arm] = False
+        return M.run_lengths(over).max(axis=1)
+
+    def events(self, stop=None) -> list:
+        return self._events_of(self._rl(self.z / self.k, 1.0), self.P, stop)
+
+    def grid_events(self, ks, ps, stop=None) -> list:
+        """[[events for P in ps] for k in ks] with k uniform over joints."""
+        out = []
+        for k in ks:
+            rl = self._rl(self.z, k)
+            out.append([self._events_of(rl, p, stop) for p in ps])
+        return out
+
+
+class SeqGrid:
+    """seqdet.Source with the grid interface of RuleSource (grid: scales HS x one column)."""
+
+    def __init__(self, src):
+        self.src = src
+        self.N = src.N
+
+    def events(self, stop=None) -> list:
+        return self.src.events(1.0, stop)
+
+    def grid_events(self, hs, _ps=(1,), stop=None) -> list:
+        return [[self.src.events(c, stop)] for c in hs]
+
+
+def contact_windows(case, run, grace_s: float) -> list[dict]:
+    """[{k_on, k_end, truth, index}] of the run's contacts: each pulse of an impact run (onset: its first
+    step with force on its link), else the first ground-truth contact until the event's end + grace."""
+    dt = run.dt
+    N = len(run.t)
+    pulses = case.truth.get("pulses")
+    if pulses:
+        force = np.asarray(run.log["contact_force"])
+        out = []
+        for j, p in enumerate(pulses):
+            k0 = max(int(round(p["onset_s"] / dt)) - 2, 0)
+            f = force[k0:min(N, k0 + 50), p["link"] - 1]
+            hit = np.flatnonzero(f > 0)
+            if not hit.size:
+                continue
+            out.append({"k_on": k0 + int(hit[0]), "k_end": min(N, int(round((p["end_s"] + grace_s) / dt))),
+                        "truth": p, "index": j})
+        return out
+    if run.t_contact is None:
+        return []
+    end = case.truth.get("end_s")
+    return [{"k_on": int(round(run.t_contact / dt)), "k_end": N if end is None else min(N, int(round((end + grace_s)
+                                                                                                     / dt))),
+             "truth": case.truth, "index": None}]
+
+
+def _point_world(spec, truth, q):
+    from armguard.sim.kinematics import forward_kinematics
+
+    T = forward_kinematics(spec, q)[truth["link"]]
+    return T[:3, :3] @ np.asarray(truth["point"], float) + T[:3, 3]
+
+
+def floors(spec, truth, q, thr_by_det: dict) -> dict:
+    """Physical floor (N) of one contact for each threshold vector (n,) N m: min_j thr_j / |J_j^T n|."""
+    from armguard.runtime.control.isolation import floor_force, segments
+
+    if "point" not in truth or "direction" not in truth:
+        return {}
+    o, z, _ = segments(spec, q)
+    p = _point_world(spec, truth, q)
+    return {k: (None if thr is None else floor_force(o, z, truth["link"], p, truth["direction"], thr))
+            for k, thr in thr_by_det.items()}
+
+
+def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
+    """Isolation from the momentum residual (N, n) read within ISO_WINDOW_S after the detection step
+    (the sample of largest |r - base| / sigma), baseline base = its mean ISO_BASE_S before."""
+    from armguard.runtime.control.isolation import isolate
+
+    r = np.asarray(r_mom, float)
+    a, b = max(k_det - int(round(ISO_BASE_S[0] / dt)), 0), max(k_det - int(round(ISO_BASE_S[1] / dt)), 1)
+    base = r[a:b].mean(axis=0) if b > a else np.asarray(mu, float)
+    w = r[k_det:min(len(r), k_det + int(round(ISO_WINDOW_S / dt)) + 1)] - base
+    k = k_det + int(np.argmax(((w / np.asarray(sigma, float)) ** 2).sum(axis=1)))
+    got = isolate(r[k] - base, q[k], spec, sigma, n_axial=6, n_radial=4)
+    return {"link": got["link"], "magnitude_N": got["magnitude"], "k": int(k)}
+
+
+def score_contacts(case, det, run, src, grid, ctx_eval) -> list[dict]:
+    """One record body per contact window of the run (see the module docstring). ctx_eval: dict with
+    dt, arm, grace_s, ks, ps (grid axes), thr (n,) or None (this detector's threshold, N m), thr_ref (n,),
+    spec, r_mom (N, n) or None, mom_mu, mom_sigma, paper (RuleSource of the paper's rule or None)."""
+    c = ctx_eval
+    dt, N = run.dt, len(run.t)
+    wins = contact_windows(case, run, c["grace_s"])
+    if not wins:
+        return []
+    events = src.events()
+    gev = src.grid_events(*grid)
+    pev = c["paper"].events() if c.get("paper") is not None else None
+    force = np.asarray(run.log["contact_force"]).sum(axis=1)
+    tau_ext = np.asarray(run.log["tau_ext"])
+    q = np.asarray(run.log["q"])
+    out, k_prev = [], c["arm"]
+    for w in wins:
+        k_on, k_end, tr = w["k_on"], w["k_end"], w["truth"]
+        if case.closed_loop:                       # the in-loop detection drove the reaction
+            kd = None if run.t_detect is None else int(round(run.t_detect / dt)) - 1
+            s = {"k_detect": kd if kd is not None and k_on <= kd < k_end else None,
+                 "premature": int(kd is not None and kd < k_on)}
+        else:
+            s = SC.score_window(events, k_on, k_end, k_prev)
+        kd = s["k_detect"]
+        t_on = k_on * dt
+        t_det = None if kd is None else (kd + 1) * dt
+        peak = float(tr.get("peak_N") or force[k_on:k_end].max(initial=0.0))
+        sref = M.strength(tau_ext[k_on:k_end], c["thr_ref"])
+        rec = {"t_contact_s": t_on, "detected": kd is not None, "t_detect_s": t_det,
+               "delay_ms": M.delay_ms(t_det, t_on), "premature": s["premature"] > 0,
+               "alarms_before": s["premature"], "peak_N": peak, "strength_ref": sref,
+               "strong": bool(peak >= STRONG_N and sref >= STRONG_REF),
+               "strength": None if c["thr"] is None else M.strength(tau_ext[k_on:k_end], c["thr"]),
+               "roc_delay_ms": [[None if SC.first_event_in(e, k_on, k_end) is None else
+                                 round((SC.first_event_in(e, k_on, k_end) + 1 - k_on) * dt * 1e3, 3) for e in row]
+                                for row in gev]}
+        if pev is not None:
+            kp = SC.first_event_in(pev, k_on, k_end)
+            rec["paper_detected"] = kp is not None
+            rec["paper_delay_ms"] = None if kp is None else (kp + 1 - k_on) * dt * 1e3
+        if kd is not None:
+            rec["force_at_detect_N"] = float(force[kd])
+            if c.get("r_mom") is not None:
+                iso = isolate_at(c["r_mom"], q, kd, c["spec"], c["mom_mu"], c["mom_sigma"], dt)
+                iso["correct"] = iso["link"] == tr["link"]
+                iso["true_N"] = float(force[iso.pop("k")])
+                rec["isolation"] = iso
+        fl = floors(c["spec"], tr, q[min(k_on, N - 1)], {"floor_N": c["thr"], "floor_ref_N": c["thr_ref"]})
+        rec.update(fl)
+        if w["index"] is not None:
+            rec["pulse"] = w["index"]
+            rec["truth"] = tr
+        out.append(rec)
+        k_prev = k_end
+    return out
+
+
+def free_counts(src, grid, stop: int, arm: int, dt: float) -> dict:
+    """Alarms of a collision-free stretch [arm, stop): nominal and over the grid."""
+    ev = src.events(stop)
+    return {"alarms": len(ev), "exposure_s": (stop - arm) * dt, "alarm_steps": ev[:20],
+            "roc_alarms": [[len(e) for e in row] for row in src.grid_events(*grid, stop=stop)]}

@@ -25,16 +25,31 @@ def _key(rec):
 
 def test_quick_suite_end_to_end(quick):
     out, res = quick
-    for name in ("results.json", "report.md", "roc.png", "delays.png", "detection_vs_force.png", "param_error.png"):
+    for name in ("results.json", "report.md", "roc.png", "delay_vs_fa.png", "delays.png", "detection_vs_force.png",
+                 "param_error.png"):
         assert (out / name).stat().st_size > 0, name
     data = json.loads((out / "results.json").read_text())
     assert data["suite"] == "quick" and len(data["records"]) == res["summary"]["records"]
     cases = BC.make_cases(quick=True)
     assert res["summary"]["cases"] == len(cases)
-    assert {r["detector"] for r in data["records"]} == set(B.DETECTORS)
+    assert {r["detector"] for r in data["records"]} == set(B.ALL_DETECTORS)
+    assert {r["detector"] for r in data["records"] if r["closed_loop"]} == set(B.DETECTORS)
     assert {r["scenario"] for r in data["records"]} == {c.family for c in cases}
     head = data["headline"]["arm3"]
-    assert set(head) == set(B.DETECTORS) and "false_alarms" in head["adaptive"]
+    assert set(head) == set(B.ALL_DETECTORS)
+    for row in head.values():
+        for key in ("false_alarms", "free_hours", "impacts", "impacts_detected", "strong_delay_ms",
+                    "min_detectable_N", "isolation_accuracy", "floor_N", "floor_ref_N"):
+            assert key in row, key
+        assert "median" in row["strong_delay_ms"] and set(row["min_detectable_N"]) == set(row["floor_ref_N"])
+    pulses = [r for r in data["records"] if r["scenario"] == "impact" and r["detector"] == "adaptive"]
+    assert len(pulses) == sum(len(c.truth["pulses"]) for c in cases if c.family == "impact")
+    for r in pulses:                   # every pulse scored on its own window; the shared strong definition
+        same = [x for x in data["records"] if x["case"] == r["case"] and x["scenario"] == "impact"]
+        assert len(same) == len(B.ALL_DETECTORS) and len({x["strong"] for x in same}) == 1
+        assert r["detected"] == (r["delay_ms"] is not None) and (r["delay_ms"] or 0) >= 0
+    for det, d in data["roc"]["arm3"].items():
+        assert d["curve"] and all("fa_per_hour" in c for c in d["curve"]), det
     assert (out / "report.md").read_text().startswith("# armguard detection benchmark (quick suite)")
     for a in data["aggregate"]:
         assert a["runs"] >= 1 and a["detector"] in B.DETECTORS
@@ -62,6 +77,6 @@ def test_dask_local_cluster_gives_identical_records(quick):
         got = B.run_suite(cases, ctx, runner)
         runner.close()
     ids = {c.id for c in cases}
-    local = [r for r in res["records"] if r["case"] in ids]
-    assert len(got) == len(local) == 8
+    local = [r for r in res["records"] if r["case"].split("#")[0] in ids]
+    assert len(got) == len(local) == len(B.ALL_DETECTORS) * (1 + len(cases[0].truth["pulses"]))
     assert sorted(map(_key, got)) == sorted(map(_key, local))

@@ -126,3 +126,105 @@ def test_small_helpers():
     assert M.strength(np.array([[0.0, 6.0], [2.0, -9.0]]), np.array([1.0, 3.0])) == 3.0
     s, f = M.time_over(np.array([[2.0], [0.5], [2.0], [2.0]]), 1.0, np.array([True, True, True, False]), DT)
     assert s == pytest.approx(2 * DT) and f == pytest.approx(2 / 3)
+
+
+# --- scoring rules (runtime.bench.scoring, runtime.bench.evaluate) -----------------------------------
+
+def test_an_alarm_up_at_onset_is_a_false_alarm_not_a_detection():
+    """The residual is over threshold from 10 steps before the onset through the contact: the old rule (first
+    alarm step at or after the onset) called it a detection at the onset; the event rule does not, and counts
+    the alarm before the onset as premature. A fresh rise after the onset is detected."""
+    from armguard.runtime.bench import scoring as SC
+    from armguard.runtime.bench.evaluate import RuleSource
+
+    z = np.zeros((4000, 2))
+    k_on = 2000
+    z[k_on - 10:k_on + 50, 0] = 5.0
+    assert M.first_alarm(z, 3.0, 5, start=k_on) == k_on                 # the old scoring: a 1 ms "detection"
+    src = RuleSource(z, [3.0, 3.0], 5, arm=200, refractory=1000)
+    s = SC.score_window(src.events(), k_on, k_on + 200, 200)
+    assert s["k_detect"] is None and s["premature"] == 1
+    z2 = np.zeros((4000, 2))
+    z2[k_on + 3:k_on + 50, 1] = 5.0
+    s2 = SC.score_window(RuleSource(z2, [3.0, 3.0], 5, 200, 1000).events(), k_on, k_on + 200, 200)
+    assert s2 == {"k_detect": k_on + 3 + 4, "premature": 0}
+
+
+def test_rule_source_first_event_equals_the_loop_rule():
+    rng = np.random.default_rng(8)
+    r = rng.normal(0.0, 1.0, (3000, 3))
+    r[2000:2030, 1] += 6.0
+    mu, sigma, k, P = np.zeros(3), np.ones(3), np.array([4.0, 4.0, 4.0]), 5
+    rule = ThresholdRule(mu, sigma, k, P)
+    k_loop = next(i for i in range(3000) if i >= 200 and rule.update(r[i]))
+    from armguard.runtime.bench.evaluate import RuleSource
+
+    ev = RuleSource(M.deviation(r, mu, sigma), k, P, arm=200, refractory=1000).events()
+    assert ev[0] == k_loop
+
+
+def test_f90_recovers_a_known_logistic_law_with_its_interval():
+    """Detection drawn from P = logistic(b0 + b1 ln F + b2 ln(w / 0.1)) with F90(100 ms) = 30 N: the fit finds
+    it and the 95 % bootstrap interval covers it; an all-detected sample has no F90 (below the range)."""
+    from armguard.runtime.bench import scoring as SC
+
+    rng = np.random.default_rng(9)
+    b1, b2 = 4.0, 1.5
+    b0 = math.log(9.0) - b1 * math.log(30.0)
+    F = np.exp(rng.uniform(math.log(5), math.log(150), 600))
+    w = np.exp(rng.uniform(math.log(0.02), math.log(0.2), 600))
+    p = 1 / (1 + np.exp(-(b0 + b1 * np.log(F) + b2 * np.log(w / 0.1))))
+    det = rng.uniform(size=600) < p
+    out = SC.f90(F, det, w, 0.1, boot=100)
+    assert out["F90_N"] == pytest.approx(30.0, rel=0.15)
+    assert out["ci_N"][0] <= 30.0 <= out["ci_N"][1]
+    assert SC.f90(F, np.ones(600, bool), w)["F90_N"] is None
+    never = SC.f90(F, F > 1e4, w)
+    assert never["F90_N"] is None
+
+
+def test_clopper_pearson_known_values():
+    from armguard.runtime.bench import scoring as SC
+
+    lo, hi = SC.clopper_pearson(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(0.3085, abs=1e-4)
+    lo, hi = SC.clopper_pearson(5, 10)
+    assert lo == pytest.approx(0.1871, abs=1e-4) and hi == pytest.approx(0.8129, abs=1e-4)
+    b = SC.binned_rates([1, 2, 12, 15], [False, True, True, True], [0, 10, 20])
+    assert b["n"] == [2, 2] and b["rate"] == [0.5, 1.0]
+
+
+def test_strong_is_one_definition_for_every_detector():
+    """Two detectors with very different thresholds on the same run: the same pulses are 'strong' (shared
+    reference), while each one's own `strength` differs."""
+    from types import SimpleNamespace
+
+    from armguard.derive.spec import load_spec
+    from armguard.runtime.bench.cases import Case
+    from armguard.runtime.bench.evaluate import RuleSource, score_contacts
+
+    spec = load_spec("arm3")
+    N, dt = 6000, 1e-3
+    force = np.zeros((N, 3))
+    tau = np.zeros((N, 3))
+    pulses = []
+    for j, (on, peak) in enumerate(((1.0, 60.0), (3.0, 8.0))):
+        k = int(on / dt)
+        force[k:k + 100, 2] = peak
+        tau[k:k + 100] = [0.5 * peak, 0.4 * peak, 0.2 * peak]
+        pulses.append({"link": 3, "peak_N": peak, "onset_s": on, "end_s": on + 0.1, "point": [0.0, 0.0, 0.0],
+                       "direction": [0.0, 0.0, 1.0]})
+    run = SimpleNamespace(dt=dt, t=(np.arange(N) + 1) * dt, t_detect=None, t_contact=1.0,
+                          log={"contact_force": force, "tau_ext": tau, "q": np.zeros((N, 3))})
+    case = Case("x", "arm3", "impact", 0, truth={**pulses[0], "pulses": pulses})
+    ce = {"dt": dt, "arm": 200, "grace_s": 0.1, "spec": spec, "thr_ref": np.array([4.0, 3.0, 3.0]), "paper": None,
+          "r_mom": None, "mom_mu": np.zeros(3), "mom_sigma": np.ones(3)}
+    z = np.abs(tau) / 1.0
+    out = {}
+    for name, thr in (("low", np.array([1.0, 1.0, 1.0])), ("high", np.array([40.0, 40.0, 40.0]))):
+        src = RuleSource(z, thr, 5, 200, 1000)
+        out[name] = score_contacts(case, name, run, src, ([3.0], [5]), {**ce, "thr": thr})
+    assert [b["strong"] for b in out["low"]] == [b["strong"] for b in out["high"]] == [True, False]
+    assert out["low"][0]["strength"] == pytest.approx(40 * out["high"][0]["strength"])
+    assert out["low"][0]["detected"] and not out["high"][0]["detected"]
+    assert out["low"][0]["delay_ms"] == pytest.approx(5.0)

@@ -106,7 +106,7 @@ def f90(force, detected, width=None, w_ref: float = 0.1, level: float = 0.9, boo
         vals.append(math.inf if v is None else v)
     vals = np.array(vals)
     out["resolved"] = float(np.isfinite(vals).mean())
-    lo, hi = np.percentile(vals, [2.5, 97.5])
+    lo, hi = np.percentile(vals, 2.5, method="lower"), np.percentile(vals, 97.5, method="higher")
     out["ci_N"] = [float(lo) if math.isfinite(lo) else None, float(hi) if math.isfinite(hi) else None]
     return out
 

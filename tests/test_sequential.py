@@ -153,3 +153,20 @@ def test_chi2_sf_closed_form():
     for x, d in ((3.841459, 1), (5.991465, 2), (7.814728, 3), (14.06714, 7)):
         assert S.chi2_sf(x, d) == pytest.approx(0.05, rel=1e-5)
     assert S.chi2_sf(2.0, 2) == pytest.approx(math.exp(-1.0))
+
+
+def test_benchmark_design_keeps_the_arl_threshold_on_white_noise_and_raises_it_on_drift():
+    """seqdet.design: on white calibration noise the ARL design stands (the calibration maximum is far below
+    it); a slow drift that the AR(1) whitening cannot remove raises h to margin x the calibration maximum."""
+    from armguard.runtime.bench import seqdet as SQ
+
+    rng = np.random.default_rng(10)
+    runs = [rng.normal(0, 2.0, (20_000, 3)) for _ in range(3)]
+    d = SQ.design(runs, "cusum", 1e-3, 1.4)
+    assert d["h"] == pytest.approx(d["h_design"])
+    m = SQ.design(runs, "mahal", 1e-3, 1.4)
+    assert m["h"] == pytest.approx(m["h_design"])
+    t = np.arange(20_000)[:, None] * 1e-3
+    bursts = [r + 30.0 * (np.sin(2 * np.pi * 0.5 * t) > 0.999) for r in runs]   # short steps: stick-slip-like
+    d2 = SQ.design(bursts, "cusum", 1e-3, 1.4)
+    assert max(d2["h"]) > max(d2["h_design"]) and max(d2["h"]) == pytest.approx(1.4 * max(d2["cal_max"]))

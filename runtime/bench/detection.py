@@ -15,10 +15,13 @@ case and seed, so the records do not depend on the executor):
      a run without detection
   4. compute time of controller + detector per control step, per robot
 Detection is the shared rule |r_i - mu_i| > k_i sigma_i + 2 Fc^_i exp(-(qd_d,i / REV_V)^2) for 5 ms
-(detectors.ThresholdRule with the reversal band), applied offline (metrics.first_alarm, equal to the
-in-loop latch), armed 0.2 s after the start. ablation() compares adaptive+ variants.
-Outputs in out_dir: results.json, report.md, roc.png, delays.png, detection_vs_force.png,
-param_error.png (runtime.bench_report, runtime.bench_plots).
+(detectors.ThresholdRule with the reversal band), applied offline as alarm events (runtime.bench.evaluate;
+the first one equals the in-loop latch), armed 0.2 s after the start; the sequential tests of
+runtime.bench.seqdet (adaptive+cusum, momentum+cusum, adaptive+mahal, momentum+mahal) run on the logged
+residuals of the adaptive run, calibrated on the same collision-free runs (stage 1). Scoring rules:
+runtime.bench.scoring / evaluate (every impact pulse on its own window). ablation() compares adaptive+ variants.
+Outputs in out_dir: results.json, report.md, roc.png, delay_vs_fa.png, delays.png, detection_vs_force.png,
+param_error.png (runtime.bench.report, runtime.bench.plots).
 """
 
 from __future__ import annotations

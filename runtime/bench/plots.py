@@ -122,9 +122,9 @@ def _force_plot(plt, out_dir, results, robots) -> None:
                 hi = np.array([np.nan if x is None else x[1] for x in c.get("ci", [None] * len(rate))], float)
                 ax.axis("on")
                 ax.errorbar(mid, rate, yerr=[np.nan_to_num(rate - lo), np.nan_to_num(hi - rate)], fmt="o", ms=3,
-                            color=col, alpha=0.7, capsize=2)
+                            color=col, alpha=0.7, capsize=2, label=det)
                 if v["f90"].get("coef"):
-                    ax.plot(ff, logistic_curve(v["f90"]["coef"], ff, 0.1), "-", color=col, label=det)
+                    ax.plot(ff, logistic_curve(v["f90"]["coef"], ff, 0.1), "-", color=col)
                 if v.get("floor_N"):
                     ax.axvline(v["floor_N"], color=col, ls="--", lw=0.8)
                 ax.set(title=f"{rb} link {link}", xscale="log", ylim=(-0.05, 1.05), xlabel="peak force, N")

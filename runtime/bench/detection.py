@@ -215,7 +215,7 @@ def ablation(out_dir, workers: int = 2, pushes: int = 10, frees: int = 6, dask=N
             e = c["calibration"]["arm3/full"]["adaptive+"]
             out[name] = {"settings": v, "push_detected": sum(r["detected"] for r in push), "push_runs": len(push),
                          "push_delay_ms": M.percentiles([r["delay_ms"] for r in push]),
-                         "push_over_fraction": sum(r["over_fraction"] for r in push) / len(push),
+                         "push_over_fraction": sum(r.get("over_fraction", 0.0) for r in push) / len(push),
                          "push_force_at_detect_N": M.percentiles([r.get("force_at_detect_N") for r in push]),
                          "free_alarms": sum(r["alarms"] for r in free),
                          "free_hours": sum(r["exposure_s"] for r in free) / 3600,

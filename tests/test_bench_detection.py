@@ -52,7 +52,7 @@ def test_quick_suite_end_to_end(quick):
         assert d["curve"] and all("fa_per_hour" in c for c in d["curve"]), det
     assert (out / "report.md").read_text().startswith("# armguard detection benchmark (quick suite)")
     for a in data["aggregate"]:
-        assert a["runs"] >= 1 and a["detector"] in B.DETECTORS
+        assert a["runs"] >= 1 and a["detector"] in B.ALL_DETECTORS
 
 
 def test_offline_rule_matches_the_loop(quick):

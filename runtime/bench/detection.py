@@ -15,10 +15,13 @@ case and seed, so the records do not depend on the executor):
      a run without detection
   4. compute time of controller + detector per control step, per robot
 Detection is the shared rule |r_i - mu_i| > k_i sigma_i + 2 Fc^_i exp(-(qd_d,i / REV_V)^2) for 5 ms
-(detectors.ThresholdRule with the reversal band), applied offline (metrics.first_alarm, equal to the
-in-loop latch), armed 0.2 s after the start. ablation() compares adaptive+ variants.
-Outputs in out_dir: results.json, report.md, roc.png, delays.png, detection_vs_force.png,
-param_error.png (runtime.bench_report, runtime.bench_plots).
+(detectors.ThresholdRule with the reversal band), applied offline as alarm events (runtime.bench.evaluate;
+the first one equals the in-loop latch), armed 0.2 s after the start; the sequential tests of
+runtime.bench.seqdet (adaptive+cusum, momentum+cusum, adaptive+mahal, momentum+mahal) run on the logged
+residuals of the adaptive run, calibrated on the same collision-free runs (stage 1). Scoring rules:
+runtime.bench.scoring / evaluate (every impact pulse on its own window). ablation() compares adaptive+ variants.
+Outputs in out_dir: results.json, report.md, roc.png, delay_vs_fa.png, delays.png, detection_vs_force.png,
+param_error.png (runtime.bench.report, runtime.bench.plots).
 """
 
 from __future__ import annotations
@@ -27,10 +30,13 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
     ADAPTIVE_PLUS,
+    ALL_DETECTORS,
     ARM_S,
     DETECTORS,
     FORCE_EDGES,
@@ -107,11 +113,17 @@ class Runner:
             self.client.close()
 
 
-def pool_calibration(parts: list[dict], n: int) -> dict:
-    """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k)."""
+def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
+    """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k); with raw residual
+    streams (stage 1), the sequential detectors' designs (seqdet.design)."""
+    from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
-    return {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0]}
+    out = {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0] if det != "_raw"}
+    if "_raw" in parts[0]:
+        for det, (res, test) in SQ.SEQ.items():
+            out[det] = SQ.design([np.asarray(p["_raw"][res], float) for p in parts], test, dt, MARGIN)
+    return out
 
 
 def prepare(robots, quick, runner, identify_s=None) -> dict:
@@ -203,7 +215,7 @@ def ablation(out_dir, workers: int = 2, pushes: int = 10, frees: int = 6, dask=N
             e = c["calibration"]["arm3/full"]["adaptive+"]
             out[name] = {"settings": v, "push_detected": sum(r["detected"] for r in push), "push_runs": len(push),
                          "push_delay_ms": M.percentiles([r["delay_ms"] for r in push]),
-                         "push_over_fraction": sum(r["over_fraction"] for r in push) / len(push),
+                         "push_over_fraction": sum(r.get("over_fraction", 0.0) for r in push) / len(push),
                          "push_force_at_detect_N": M.percentiles([r.get("force_at_detect_N") for r in push]),
                          "free_alarms": sum(r["alarms"] for r in free),
                          "free_hours": sum(r["exposure_s"] for r in free) / 3600,

@@ -9,6 +9,7 @@ status.freeze (anti-masking) and a detection with a reaction freeze adaptation f
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -66,9 +67,10 @@ def monitor_for(sc, model, ctrl, det_kind, calibration=None, record=True, record
         kd=ctrl.kd if adaptive else None, lam=ctrl.lam if adaptive else None, track_noise_gain=record)
     if not adaptive:
         # PD+FF with constant parameters under an unmodelled payload sticks at reversals while the desired
-        # position moves on (measured: 30 ms frozen over 0.02 rad of travel, 1.4 rad tracking error in 40 s):
-        # the stuck-encoder check is loosened there (0.1 s frozen over 0.25 rad: no false fault in 40 s)
-        opts.stuck_s, opts.stuck_travel = 0.1, 0.25
+        # position moves on (measured: 1.4 rad tracking error in 40 s; frozen readings tripped the stuck check
+        # at 30 ms / 0.02 rad, and even at 0.1 s / 0.25 rad in the Table II run after a 60 s identification):
+        # the stuck-encoder check is off there (NaN, limits and the q-vs-qd consistency check stay on)
+        opts.stuck_travel = math.inf
     return Monitor(model, calibration, opts, a_hat=ctrl.a_hat)
 
 

@@ -115,13 +115,6 @@ class AdaptiveController:
         self._b = b
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
         self.upper = None if bounds is None or np.all(np.isinf(bounds[1])) else np.asarray(bounds[1], float)
-        # Coulomb feed-forward on the reference velocity qr_d instead of the measured qd (numpy term): a joint
-        # stuck in static friction (qd ~ 0) would otherwise get no Coulomb torque and stick-slip (ur5 wrist)
-        names = model.base_param_names
-        self._fc_idx = np.array([names.index(f"Fc{i + 1}") for i in range(model.n)])
-        self._cv = float(model.manifest["coulomb_velocity"])
-        self._lam = np.asarray(lam, float) * np.ones(model.n)
-        self.coulomb_on_reference = True
 
     @property
     def a_hat(self) -> np.ndarray:
@@ -134,13 +127,7 @@ class AdaptiveController:
         fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
         _load_state(b, q, qd, q_des, qd_des, qdd_des)
         b[10][0] = 1.0 if adapt else 0.0
-        fc = b[5][self._fc_idx]
         self.f.raw()
-        if self.coulomb_on_reference:
-            qr = qd_des - self._lam * (q - q_des)
-            self.tau_a += fc * (np.tanh(qr / self._cv) - np.tanh(np.asarray(qd) / self._cv))
-            np.subtract(self.tau_a, self.tau_d, out=self.eps)
-            np.clip(self.tau_a, -b[12], b[12], out=self.tau_cmd)
         ls = self.ls
         if ls is not None and adapt:
             # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound)

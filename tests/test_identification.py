@@ -28,7 +28,8 @@ PLANTS = ROBOTS_DIR / "plants"
 
 def _setup(robot, plant):
     m = load_model(robot)
-    sc = load_scenario("identify", robot_override=robot).replace(duration=5.0, plant=plant)
+    sc = load_scenario("identify", robot_override=robot).replace(duration=5.0, plant=plant,
+                                                                  trajectory={"candidates": 2})
     return m, setup_of(sc, m)
 
 

@@ -194,15 +194,25 @@ class CompositeLS:
     def update(self, W, e, valid=None) -> np.ndarray:
         """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
         P = self.P
-        S0 = self._S0
+        w = 1.0 / self.sigma_e                  # whitened rows: S = I + W~ P W~^T >= I while P >= 0
         if valid is not None and not valid.all():
             if not valid.any():
                 return np.zeros(len(P))
-            W, e, S0 = W[valid], e[valid], S0[np.ix_(valid, valid)]
-        WP = W @ P
-        S = WP @ W.T + S0
-        G = np.linalg.solve(S, WP).T
+            W, e, w = W[valid], e[valid], w[valid]
+        Wt = W * w[:, None]
+        WP = Wt @ P
+        S = WP @ Wt.T
+        S[np.diag_indices_from(S)] += 1.0
+        try:
+            G = np.linalg.solve(S, WP).T
+        except np.linalg.LinAlgError:
+            return np.zeros(len(P))
+        if not np.all(np.isfinite(G)):
+            return np.zeros(len(P))
         P -= G @ WP
+        P += P.T                                # keep P symmetric (round-off in the rank-n downdate)
+        P *= 0.5
+        e = e * w
         if self.beta > 0.0:
             P *= 1.0 + self.beta * self.dt
             d = np.diag(P)

@@ -5,12 +5,12 @@ VPY     := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 ROBOTS  := planar2 arm3 puma560 ur5 panda
 
-.PHONY: help setup derive test bench demo lint clean
+.PHONY: help setup derive test test-fast bench demo lint clean
 
 help:  ## show this help
 	@echo "armguard — sensorless collision detection (Slotine-Li adaptive control)"
 	@echo
-	@grep -E '^[a-z]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-8s %s\n", $$1, $$2}'
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -23,8 +23,11 @@ setup: $(STAMP)  ## create .venv and install armguard editable with every extra 
 derive: $(STAMP)  ## regenerate generated/<robot>/ for every shipped robot (SymPy -> CasADi -> C)
 	$(VPY) -m armguard.cli derive $(ROBOTS)
 
-test: $(STAMP)  ## run the test suite
-	$(VPY) -m pytest
+test: $(STAMP)  ## run the whole test suite (parallel over the cores; CI runs this)
+	$(VPY) -m pytest -n auto
+
+test-fast: $(STAMP)  ## the quick subset for development (no long closed-loop runs)
+	$(VPY) -m pytest -n auto -m "not slow"
 
 bench: $(STAMP)  ## run the benchmarks, writing bench/*.json
 	$(VPY) -m armguard.cli bench all --out bench

@@ -271,6 +271,10 @@ def test_bad_environment(tmp_path, monkeypatch, capsys, case_id, env, code, word
         if os.geteuid() == 0:     # root writes anywhere: make access() report what a user would see
             real = os.access
             monkeypatch.setattr(validate.os, "access", lambda p, m: False if Path(p) == ro else real(p, m))
+    from armguard.runtime.model import compiled
+
+    monkeypatch.setattr(compiled, "_CACHE", {})    # a library loaded by an earlier test would need no compiler
+    monkeypatch.setattr(compiled, "_FILES", {})
     assert main(["summary", "planar2"]) == code
     err = capsys.readouterr().err.strip()
     assert word in err and err.startswith("armguard: error:") and "Traceback" not in err, err

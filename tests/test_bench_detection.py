@@ -46,7 +46,8 @@ def test_quick_suite_end_to_end(quick):
     assert len(pulses) == sum(len(c.truth["pulses"]) for c in cases if c.family == "impact")
     for r in pulses:                   # every pulse scored on its own window; the shared strong definition
         same = [x for x in data["records"] if x["case"] == r["case"] and x["scenario"] == "impact"]
-        assert len(same) == len(B.ALL_DETECTORS) and len({x["strong"] for x in same}) == 1
+        scored = [x for x in same if not x.get("excluded")]    # excluded: a run that never reached the pulse
+        assert len(same) == len(B.ALL_DETECTORS) and len({x["strong"] for x in scored}) <= 1
         assert r["detected"] == (r["delay_ms"] is not None) and (r["delay_ms"] or 0) >= 0
     for det, d in data["roc"]["arm3"].items():
         assert d["curve"] and all("fa_per_hour" in c for c in d["curve"]), det

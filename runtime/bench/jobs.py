@@ -282,6 +282,18 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
         if "pulse" in b:
             x["case"], x["run_case"] = f"{case.id}#{b['pulse']}", case.id
         out.append(x)
+    # pulses this run never reached (it ended early: a fault stop) get an excluded record, so that every
+    # detector has the same records and the metrics leave them out for all
+    seen = {b.get("pulse") for b in bodies}
+    fault = getattr(run, "fault", None)
+    for j, p in enumerate(case.truth.get("pulses") or ()):
+        if j in seen:
+            continue
+        why = ("run ended before the pulse" if p["onset_s"] >= N * dt else "no contact force in the pulse window")
+        if fault is not None:
+            why += f" (fault {fault['kind']} on joint {fault['joint']} at {fault['t_s']:.3f} s)"
+        out.append({**rec, "case": f"{case.id}#{j}", "run_case": case.id, "pulse": j, "detected": False,
+                    "delay_ms": None, "strong": False, "excluded": why})
     return out
 
 

@@ -6,7 +6,7 @@ with 0.02 rad/s noise, stamps 1 ms apart with 20 us jitter and a 2-9 ms gap ever
 `repeats` passes, all measured in this run):
   {"mode": "replay_<detector>", "samples", "log_s", "wall_s", "realtime_factor", "us_per_sample"}
   {"mode": "replay_momentum_no_fault_checks", ...}     the same with check_faults off
-  {"mode": "fault_check_cost", "us_per_sample"}         the difference (hot-path cost of the fault checks)
+  (the fault checks' hot-path cost is read as the difference of those two measured rows; no row is computed)
   {"mode": "machine", "np_add_us"}                      a 7-vector np.add, to read the figures on a loaded host
 Target (issue 11): momentum replay of the 20 s log in <= 1 s of wall time (>= 20x real time).
 """
@@ -61,15 +61,11 @@ def run(robot="panda", quick=False, repeats=3) -> list[dict]:
     seconds = 5.0 if quick else 20.0
     log = synthetic_log(model, seconds)
     rows = [{"robot": robot, "mode": "machine", "np_add_us": _np_add_us()}]
-    walls = {}
     for det, checks in (("momentum", True), ("momentum", False), ("id", True)):
         opts = MonitorOptions(detector=det, k=5.0, dt0=1e-3, check_faults=checks)
         w = statistics.median(run_monitor(log, model, opts)[4] for _ in range(repeats))
         mode = f"replay_{det}" + ("" if checks else "_no_fault_checks")
-        walls[mode] = w
         rows.append({"robot": robot, "mode": mode, "samples": len(log.t), "log_s": seconds, "wall_s": w,
                      "realtime_factor": seconds / w, "us_per_sample": w / len(log.t) * 1e6,
                      "target_wall_s": 1.0 if (det == "momentum" and checks and not quick) else None})
-    rows.append({"robot": robot, "mode": "fault_check_cost", "us_per_sample":
-                 (walls["replay_momentum"] - walls["replay_momentum_no_fault_checks"]) / len(log.t) * 1e6})
     return rows

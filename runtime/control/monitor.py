@@ -150,7 +150,7 @@ class Monitor:
             raise ValueError(f"detector must be residual, momentum, id or none, got {o.detector!r}")
         if a_hat is None:
             a_hat = (np.array(calibration.a_hat, float) if calibration is not None and calibration.a_hat is not None
-                     else model.true_base_params.copy())
+                     else model.nominal_base_params.copy())
         a_hat = np.asarray(a_hat, float)
         if a_hat.shape != (model.p_b,):
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")

@@ -57,7 +57,7 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int = 5, holdout
     # 5 Hz, 4 % at 10 Hz, 1 % at 20 Hz with every row); the rows (sample, joint i) with |qd_i| < min_speed
     # are left out of the fit and of the validation (friction is per joint: only row i carries it)
     m_fit, m_val = np.abs(qdf[fit]) >= min_speed, np.abs(qdf[val]) >= min_speed
-    a_nom = model.true_base_params.copy()          # the nominal spec's values (what the integrator believes)
+    a_nom = model.nominal_base_params.copy()          # the nominal spec's values (what the integrator believes)
     w = np.ones(n)
     a = a_nom
     for it in range(2 if weighted else 1):

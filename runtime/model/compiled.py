@@ -31,8 +31,10 @@ class StaleModelError(RuntimeError):
 class Model:
     """A robot's compiled dynamics on base parameters a_b (p_b,). SI units: rad, rad/s, rad/s^2, N m.
 
-    Attributes: n, name, spec, manifest, param_names (p,), base_param_names (p_b,), true_params (p,),
-    true_base_params (p_b,), friction_mask (p_b,) bool (True on Fv/Fc entries), functions (dict).
+    Attributes: n, name, spec, manifest, param_names (p,), base_param_names (p_b,), nominal_params (p,) and
+    nominal_base_params (p_b,) (the spec's values: the nominal model, never the simulated plant's; the old
+    names true_params / true_base_params are aliases kept for compatibility), friction_mask (p_b,) bool (True
+    on Fv/Fc entries), functions (dict).
     """
 
     def __init__(self, spec: RobotSpec, manifest: dict, lib_path: Path, lib=None):
@@ -45,8 +47,9 @@ class Model:
         self.K_d = np.array(manifest["K_d"], float).reshape(len(self._base_idx), len(self._dep_idx))
         self._lib = lib if lib is not None else ctypes.CDLL(str(lib_path))
         self.functions = {s["name"]: CFunction(self._lib, s, k) for k, s in enumerate(manifest["functions"])}
-        self.true_params = spec.true_params()
-        self.true_base_params = self.base_params(self.true_params)
+        self.nominal_params = spec.true_params()
+        self.nominal_base_params = self.base_params(self.nominal_params)
+        self.true_params, self.true_base_params = self.nominal_params, self.nominal_base_params   # old names
         self.friction_mask = np.array([nm[:2] in ("Fv", "Fc") for nm in self.base_param_names])
         f = self.functions
         self._Y, self._Ysl, self._id = f["regressor"], f["regressor_sl"], f["inverse_dynamics"]
@@ -71,7 +74,7 @@ class Model:
         return full[self._base_idx] + self.K_d @ full[self._dep_idx]
 
     def _a(self, a_b):
-        return self.true_base_params if a_b is None else a_b
+        return self.nominal_base_params if a_b is None else a_b
 
     @staticmethod
     def _call(f, xs, out):

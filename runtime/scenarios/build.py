@@ -62,7 +62,7 @@ def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
 
 def nominal_base_params(model) -> np.ndarray:
     """(p_b,) base parameters of the nominal spec (the model's own values; never the plant's)."""
-    return np.array(model.true_base_params, float)   # Model names it "true": it is the spec's = nominal
+    return np.array(model.nominal_base_params, float)
 
 
 def plant_spec(sc, spec):

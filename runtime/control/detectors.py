@@ -83,18 +83,7 @@ class ThresholdRule:
         each consecutive over-threshold sample adds its dt (equal to the step count on a uniform grid)."""
         if dt is not None and self.persistence_s is not None:
             return self._update_timed(r, extra, scale, dt)
-        dev = self._dev
-        np.subtract(r, self.mu, out=dev)
-        np.abs(dev, out=dev)
-        if extra is None and scale is None:
-            thr = self.thr
-        else:
-            thr = self._thr
-            np.multiply(self.thr, 1.0 if scale is None else scale, out=thr)
-            if extra is not None:
-                thr += extra
-        over = self.over
-        np.greater(dev, thr, out=over)
+        dev, thr, over = self._compare(r, extra, scale)
         count = self.count
         count += 1
         count *= over
@@ -108,7 +97,8 @@ class ThresholdRule:
             self.detected = True
         return self.detected
 
-    def _update_timed(self, r, extra, scale, dt) -> bool:
+    def _compare(self, r, extra, scale):
+        """|r - mu| against this step's thresholds k sigma * scale + extra, into the preallocated buffers."""
         dev = self._dev
         np.subtract(r, self.mu, out=dev)
         np.abs(dev, out=dev)
@@ -121,6 +111,10 @@ class ThresholdRule:
                 thr += extra
         over = self.over
         np.greater(dev, thr, out=over)
+        return dev, thr, over
+
+    def _update_timed(self, r, extra, scale, dt) -> bool:
+        dev, thr, over = self._compare(r, extra, scale)
         held = self.held
         held += dt
         held *= over

@@ -71,6 +71,21 @@ def test_reversal_band_only_near_zero_velocity_while_moving():
     assert moving == pytest.approx(6.0) and held == 0.0                 # a held joint keeps the plain band
 
 
+def test_stick_band_opens_only_for_a_joint_measured_still_near_a_reversal():
+    fc = np.array([2.0, 2.0, 2.0])
+    qd_des = np.array([0.02, 1.5, 0.02])          # near a reversal, fast (a clamp), near a reversal
+    qd_meas = np.array([0.0, 0.0, 0.5])           # stuck, stopped by a clamp, moving
+    plain = reversal_band(fc, qd_des, 0.05)
+    band = reversal_band(fc, qd_des, 0.05, qd_meas=qd_meas, stick=2.0)
+    # stuck near a reversal: + stick Fc exp(-(qd_d / v_stick)^2) on top of the plain band
+    assert band[0] - plain[0] == pytest.approx(2.0 * 2.0 * np.exp(-(0.02 / 0.5) ** 2))
+    assert band[1] - plain[1] < 1e-3 * fc[1]       # a joint stopped while it should move fast: ~no extra band
+    assert band[2] - plain[2] < 1e-9               # a joint measured moving (10 x the width): no static term
+    assert np.array_equal(reversal_band(fc, qd_des, 0.05, qd_meas=qd_meas), plain)     # stick = 0: off
+    held = reversal_band(fc, qd_des, 0.05, held=np.array([True, False, False]), qd_meas=qd_meas, stick=2.0)
+    assert held[0] == 0.0                          # a held joint keeps no band at all
+
+
 def test_momentum_observer_is_first_order_low_pass_of_external_torque():
     """De Luca: r_dot = K_O (tau_ext - r). Exact model (no adaptation), a step force on link 3."""
     K = 50.0

@@ -28,9 +28,11 @@ steps behind the newest measurement so that window is centred (identification to
 
 from __future__ import annotations
 
-from collections import deque
+import math
 
 import numpy as np
+
+_sum, _any, _all = np.add.reduce, np.logical_or.reduce, np.logical_and.reduce
 
 
 class FilteredPrediction:
@@ -52,8 +54,6 @@ class FilteredPrediction:
         self.n, self.p_b = n, pb
         self.alpha = 1.0 - np.exp(-self.f * self.dt)
         self._Y = model.functions["regressor"]
-        self._in = self._Y.inputs
-        self._out = self._Y._views[0]
         self.p1 = np.zeros((n, pb))     # F1[Y_p]
         self.w2 = np.zeros((n, pb))     # F1[d/dt F1[Y_p]]
         self.n1 = np.zeros((n, pb))
@@ -69,8 +69,16 @@ class FilteredPrediction:
         self.s2 = np.zeros(n)
         self.valid = np.ones(n, dtype=bool)
         self.e = np.zeros(n)
-        self._qs: deque = deque(maxlen=self.E + 2 * self.m + 1)
-        self._taus: deque = deque(maxlen=int(delay_steps) + self.m + self.E)
+        # ring buffers of the newest measurements and applied torques (row tick % L holds sample tick)
+        self._Lq = self.E + 2 * self.m + 1
+        self._Lt = int(delay_steps) + self.m + self.E
+        self._qbuf = np.zeros((self._Lq, n))
+        self._tbuf = np.zeros((self._Lt, n))
+        # the seven regressor states of one sample, in one batched C call:
+        #   (qm, 0, v), (qm, 0, 0), (qm + dq, 0, v), (qm + dq, 0, 0), (qm - dq, 0, v), (qm - dq, 0, 0), (qm, v, 0)
+        self._plan = self._Y.plan(7)
+        self._pq, self._pqd, self._pqdd = self._plan.inputs
+        self._R = self._plan.outputs[0]          # (7, n, p_b)
         names = model.base_param_names
         self._fv = np.array([names.index(f"Fv{i + 1}") for i in range(n)])
         self._fc = np.array([names.index(f"Fc{i + 1}") for i in range(n)])
@@ -80,40 +88,39 @@ class FilteredPrediction:
         self._tick = 0
         self._warm = int(round(warmup_s / self.dt))
         self._first = True
-        self._zero = np.zeros(n)
 
     @property
     def ready(self) -> bool:
         return self._k > self._warm
 
-    def _reg(self, q, qd, qdd) -> np.ndarray:
-        b = self._in
-        b[0][:] = q
-        b[1][:] = qd
-        b[2][:] = qdd
-        self._Y.raw()
-        return self._out.copy()
-
-    def _Yp(self, q, v):
-        return self._reg(q, self._zero, v) - self._reg(q, self._zero, self._zero)
-
     def update(self, q_meas, tau_prev) -> bool:
         """Advance by one control period; returns True when a new filtered sample was made."""
-        self._qs.append(np.array(q_meas, float))
-        self._taus.append(np.array(tau_prev, float))
-        self._tick += 1
-        if self._tick % self.E or len(self._qs) < self._qs.maxlen or len(self._taus) < self._taus.maxlen:
+        tick = self._tick
+        self._qbuf[tick % self._Lq] = q_meas
+        self._tbuf[tick % self._Lt] = tau_prev
+        self._tick = tick = tick + 1
+        if tick % self.E or tick < self._Lq or tick < self._Lt:
             return False
-        qs, E, m, dt = self._qs, self.E, self.m, self.dt
-        tau = np.mean([self._taus[j] for j in range(E)], axis=0)   # applied over the segment
-        qc, qc0 = qs[-1 - m], qs[m]                                  # segment ends
+        E, m, dt, Lq = self.E, self.m, self.dt, self._Lq
+        qb, tb = self._qbuf, self._tbuf
+        # oldest-first: qs[j] = qb[(tick - Lq + j) % Lq]; the applied torque over the segment: the oldest E
+        tau = np.mean(tb[(tick - self._Lt + np.arange(E)) % self._Lt], axis=0)
+        qc, qc0 = qb[(tick - 1 - m) % Lq], qb[(tick - Lq + m) % Lq]       # segment ends
         qm = 0.5 * (qc + qc0)
         v = (qc - qc0) / dt
-        vs = (qs[-1] - qs[0]) / ((E + 2 * m) * dt / E)               # wider centred window (friction)
-        Yp = self._Yp(qm, v)
+        vs = (qb[(tick - 1) % Lq] - qb[tick % Lq]) / ((E + 2 * m) * dt / E)  # wider centred window (friction)
         dq = self.h * v
-        Hdot_v = (self._Yp(qm + dq, v) - self._Yp(qm - dq, v)) / (2.0 * self.h)
-        Yn = self._reg(qm, v, self._zero) - Hdot_v
+        Q, QD, QDD = self._pq, self._pqd, self._pqdd
+        Q[:] = qm
+        Q[2:4] += dq
+        Q[4:6] -= dq
+        QDD[0:5:2] = v
+        QD[6] = v
+        self._plan.run()
+        R = self._R
+        Yp = R[0] - R[1]
+        Hdot_v = ((R[2] - R[3]) - (R[4] - R[5])) / (2.0 * self.h)
+        Yn = R[6] - Hdot_v
         Yn[self._rows, self._fv] = vs
         Yn[self._rows, self._fc] = np.tanh(vs / self._cv)
         a = self.alpha
@@ -190,24 +197,25 @@ class CompositeLS:
         self.track_gain = float(track_weight * np.mean(kd / self.sigma_e**2)) * dt / dt
         self.beta, self.dt = float(forgetting), float(dt)
         self._p0_diag = np.diag(self.P0).copy()
+        self._w = 1.0 / self.sigma_e
 
     def update(self, W, e, valid=None) -> np.ndarray:
         """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
         P = self.P
-        w = 1.0 / self.sigma_e                  # whitened rows: S = I + W~ P W~^T >= I while P >= 0
-        if valid is not None and not valid.all():
-            if not valid.any():
+        w = self._w                              # whitened rows: S = I + W~ P W~^T >= I while P >= 0
+        if valid is not None and not _all(valid):
+            if not _any(valid):
                 return np.zeros(len(P))
             W, e, w = W[valid], e[valid], w[valid]
         Wt = W * w[:, None]
         WP = Wt @ P
         S = WP @ Wt.T
-        S[np.diag_indices_from(S)] += 1.0
+        S.flat[::len(S) + 1] += 1.0
         try:
             G = np.linalg.solve(S, WP).T
         except np.linalg.LinAlgError:
             return np.zeros(len(P))
-        if not np.all(np.isfinite(G)):
+        if not math.isfinite(_sum(G, axis=None)):
             return np.zeros(len(P))
         P -= G @ WP
         P += P.T                                # keep P symmetric (round-off in the rank-n downdate)
@@ -215,9 +223,9 @@ class CompositeLS:
         e = e * w
         if self.beta > 0.0:
             P *= 1.0 + self.beta * self.dt
-            d = np.diag(P)
+            d = P.diagonal()
             over = d > self._p0_diag
-            if over.any():          # bounded gain: no direction more uncertain than the prior
+            if _any(over):          # bounded gain: no direction more uncertain than the prior
                 s = np.sqrt(np.where(over, self._p0_diag / d, 1.0))
                 P *= np.outer(s, s)
         return G @ e

@@ -139,8 +139,11 @@ class ThresholdRule:
         return float((self._dev / self._last_thr).max())
 
 
-def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None) -> np.ndarray:
-    """Extra threshold (n,) N m near velocity reversals: 2 Fc^_i exp(-(qd_d,i / v_w)^2), 0 where `held`.
+def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, stick: float = 0.0,
+                  v_stick: float = 0.5) -> np.ndarray:
+    """Extra threshold (n,) N m near velocity reversals: 2 Fc^_i exp(-(qd_d,i / v_w)^2), 0 where `held`;
+    plus, with stick > 0 and the measured velocity qd_meas (n,) rad/s, a static-friction term
+    stick Fc^_i exp(-(qd_i / (2 v_w))^2) exp(-(qd_d,i / v_stick)^2).
 
     While the desired velocity of joint i passes through zero the joint sticks and slips (Coulomb and
     static friction), and no smooth friction model predicts the torque within +-Fc there; the residual
@@ -148,8 +151,19 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None) -> np.ndarray:
     the band by the estimated Coulomb level for the ~2 v_w / |qdd_d| s around each reversal removes them.
     `held` (n,) bool marks joints kept still (the loop: |qd_d| < 1e-3 rad/s throughout +-0.25 s of the
     desired trajectory): nothing slips there, so they keep the plain band and a push on a still arm stays visible.
+
+    The static term covers a plant whose breakaway torque Fs exceeds the model's Coulomb level (Stribeck):
+    a joint that is *measured* stuck near a reversal holds any torque up to Fs, so the torque swings by
+    Fc + Fs instead of 2 Fc (measured on arm3 with friction +30 % and Fs = 1.5 Fc: 23 sigma on the waist at
+    every reversal; on the Panda's wrist a joint stuck while the desired velocity is 0.25 rad/s, and the
+    stick-slip lag after breakaway). It opens only where the joint is measured (near) still *and* the desired
+    velocity is below about v_stick: a clamp that stops a joint moving faster does not open it, and the band
+    it can add is bounded by stick Fc^ (the masking this costs is measured in scripts/changed_plant.py).
     """
-    band = 2.0 * np.abs(fc_hat) * np.exp(-(np.asarray(qd_des) / v_w) ** 2)
+    fc = np.abs(fc_hat)
+    band = 2.0 * fc * np.exp(-(np.asarray(qd_des) / v_w) ** 2)
+    if stick > 0.0 and qd_meas is not None:
+        band += stick * fc * np.exp(-(np.asarray(qd_meas) / (2.0 * v_w)) ** 2 - (np.asarray(qd_des) / v_stick) ** 2)
     if held is not None:
         band = np.where(held, 0.0, band)
     return band

@@ -14,6 +14,8 @@ themselves and call `raw()`). Three ways in:
   by the next call. NaN passes through (the runtime's fault check sees it downstream).
 - ``f.batch(*xs, out=None)``: N states in one C loop. An argument is either (N, *shape) or one state's
   shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
+- ``f.plan(N)``: a BatchPlan, the batch path on fixed buffers for a hot loop: fill ``plan.inputs[i]``
+  ((N, *shape) arrays), call ``plan.run()`` (unchecked), read ``plan.outputs[j]`` ((N, *shape) views).
 
 Not thread-safe: one set of buffers per function (per loaded library).
 """
@@ -236,6 +238,10 @@ class CFunction:
         return out
 
     # ------------------------------------------------------------------ batch path
+    def plan(self, N: int) -> "BatchPlan":
+        """The batch path bound once to fixed buffers of N states (see BatchPlan)."""
+        return BatchPlan(self, N)
+
     def batch(self, *xs, out=None, check=True):
         """N states in one C loop: each argument (N, *shape) or one state's shape; returns (N, *out shape)."""
         if len(xs) != self.n_in:
@@ -291,3 +297,39 @@ class CFunction:
         if out is not None:
             return out
         return views[0] if self.n_out == 1 else tuple(views)
+
+
+class BatchPlan:
+    """N states of one generated function in one C loop, on buffers allocated once (no per-call checks or
+    allocations: the hot-loop form of ``CFunction.batch``).
+
+    inputs[i]: (N, rows) for vectors, (N, rows, cols) for matrices (written by the caller, float64);
+    outputs[j]: (N, rows) or (N, rows, cols) views of C-written column-major buffers; run() -> None, raises
+    RuntimeError if the generated code reports a failure. NaN passes through (unchecked path).
+    """
+
+    def __init__(self, f: CFunction, N: int):
+        self.f, self.N = f, int(N)
+        N = self.N
+        self._in_raw = [np.zeros((N, c, r)) for r, c in f.in_shapes]
+        self.inputs = [a.reshape(N, r) if c == 1 else a.transpose(0, 2, 1)
+                       for a, (r, c) in zip(self._in_raw, f.in_shapes)]
+        self._out_raw = [np.zeros((N, c, r)) for r, c in f.out_shapes]
+        self.outputs = [o.reshape(N, r) if c == 1 else o.transpose(0, 2, 1)
+                        for o, (r, c) in zip(self._out_raw, f.out_shapes)]
+        self._in_base = (ctypes.c_void_p * f.n_in)(*[_addr(a) for a in self._in_raw])
+        self._in_step = (ctypes.c_longlong * f.n_in)(*[r * c for r, c in f.in_shapes])
+        self._out_base = (ctypes.c_void_p * f.n_out)(*[_addr(o) for o in self._out_raw])
+        self._out_step = (ctypes.c_longlong * f.n_out)(*[r * c for r, c in f.out_shapes])
+        self._b_arg = (ctypes.c_void_p * f._sz_arg)()
+        self._b_res = (ctypes.c_void_p * f._sz_res)()
+        self._iw = np.zeros_like(f._iw)
+        self._w = np.zeros_like(f._w)
+        self._call = f._batch
+        self._args = (f.fn_address, f.n_in, f.n_out, self._in_base, self._in_step, self._out_base, self._out_step,
+                      self._b_arg, self._b_res, _addr(self._iw), _addr(self._w), N)
+
+    def run(self) -> None:
+        rc = self._call(*self._args)
+        if rc:
+            raise RuntimeError(f"{self.f.name}: the generated code failed on state {rc - 1}")

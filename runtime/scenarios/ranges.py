@@ -48,6 +48,8 @@ RANGES = {
     ("detector", "observer_gain"): (0.0, None, True, "1/s"),
     ("detector", "arm_after_s"): (0.0, None, False, "s"),
     ("detector", "reversal_velocity"): (0.0, 1e3, True, "rad/s"),
+    ("detector", "stick_band"): (0.0, 10.0, False, "x Fc"),
+    ("detector", "stick_velocity"): (0.0, 1e3, True, "rad/s"),
     ("detector", "reference_lag_s"): (0.0, 1e4, True, "s"),
     ("detector", "suspect_ms"): (0.0, 1e6, False, "ms"),
     ("reaction", "delay_ms"): (0.0, 1e5, False, "ms"),

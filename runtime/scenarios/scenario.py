@@ -39,6 +39,7 @@ SCHEMA = {
     "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
                  "momentum_model": str, "arm_after_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
+                 "stick_band": NUM, "stick_velocity": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool},
     "reaction": {"kind": str, "delay_ms": NUM},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,

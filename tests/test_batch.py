@@ -151,3 +151,17 @@ def test_pinocchio_three_call_slotine_li_matches(model):
     for q, qd, _, v, w in states(m.spec, k=5, seed=9):
         ref = _pinocchio_sl(pin, pm, data, q, qd, v, w, out) @ pi
         np.testing.assert_allclose(m.regressor_sl(q, qd, v, w) @ m.true_base_params, ref, rtol=1e-9, atol=1e-9)
+
+
+def test_batch_plan_equals_single_calls(model):
+    """BatchPlan (fixed buffers, one C loop) gives the checked single call's numbers bit for bit, also when
+    the plan is re-run on new inputs."""
+    m = model
+    f = m.functions["regressor"]
+    plan = f.plan(7)
+    for seed in (3, 4):
+        q, qd, qdd, _, _ = _batch_states(m, k=7, seed=seed)
+        plan.inputs[0][:], plan.inputs[1][:], plan.inputs[2][:] = q, qd, qdd
+        plan.run()
+        for k in range(7):
+            assert np.array_equal(plan.outputs[0][k], m.regressor(q[k], qd[k], qdd[k]))

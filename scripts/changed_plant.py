@@ -6,9 +6,11 @@ PULSE_EVERY s) measure detection (masking) alongside the false alarms.
 Usage: python scripts/changed_plant.py ROBOT EVAL_SECONDS OUT.json [--ident S] [--variants a,b,...]
 Variants (the remedies, each measured with the same identification, calibration and evaluation seeds):
   none    the calibrated rule as it is (k sigma + 5 ms persistence + reversal band + inertia scaling)
-  stick   + the static-friction term of the reversal band (detector.stick_band = 2 Fc^, measured velocity)
-  warm    + arming 1 s after the start (the adaptive estimate absorbs the unknown payload first)
-  both    stick + warm
+  stick   + the static-friction term of the reversal band (detector.stick_band = 2 Fc^ where the joint is
+          measured below ~0.3 rad/s and the desired velocity below ~0.5 rad/s: Stribeck / stick-slip)
+  warm    + arming 2 s after the start (the adaptive estimate absorbs the unknown payload first)
+  margin  + 0.3 Fc^ on every joint's threshold (friction drift after calibration)
+  all     stick + warm + margin
 An alarm episode (rising edge of the threshold rule) starting within [onset, onset + 0.25 s] of a pulse is a
 detection; every other episode is a false alarm. Thresholds: the paper's k (4 sigma joint 1, 3 others);
 reaction none (the run goes on after an alarm). Calibration sees only the unchanged plant.
@@ -27,8 +29,9 @@ from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 
 PULSE_EVERY = 20.0
-VARIANTS = {"none": {}, "stick": {"stick_band": 2.0}, "warm": {"arm_after_s": 1.0},
-            "both": {"stick_band": 2.0, "arm_after_s": 1.0}}
+STICK = {"stick_band": 2.0, "stick_width": 0.3}
+VARIANTS = {"none": {}, "stick": STICK, "warm": {"arm_after_s": 2.0}, "margin": {"friction_margin": 0.3},
+            "all": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3}}
 CHANGE = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
           "payload": {"mass": 1.0, "com": [0.0, 0.0, 0.05], "attach_time": 0.0}}
 
@@ -53,7 +56,8 @@ def main():
     ap.add_argument("eval_s", type=float)
     ap.add_argument("out")
     ap.add_argument("--ident", type=float, default=60.0)
-    ap.add_argument("--variants", default="none,stick,warm,both")
+    ap.add_argument("--variants", default="none,stick,warm,margin,all")
+    ap.add_argument("--force", type=float, default=60.0, help="pulse force, N")
     a = ap.parse_args()
     m = load_model(a.robot)
     t0 = time.time()
@@ -67,12 +71,12 @@ def main():
     cal = calibrate_scenario(base.replace(duration=20.0), m, a_hat, repeats=2)
     rng = np.random.default_rng(5)
     starts = np.arange(10.0, a.eval_s - 1.0, PULSE_EVERY)
-    events = [{"shape": "pulse", "link": int(rng.integers(2, m.n + 1)), "magnitude": 60.0,
+    events = [{"shape": "pulse", "link": int(rng.integers(2, m.n + 1)), "magnitude": a.force,
                "direction": rng.normal(size=3).round(3).tolist(), "point": [0.0, 0.0, 0.0], "start": float(s),
                "duration": 0.06} for s in starts]
     res = {"robot": a.robot, "eval_s": a.eval_s, "ident_s": a.ident, "identification_converged": ident["converged"],
            "relative_error_vs_plant_at_identification": ident["relative_error_vs_plant"], "change": CHANGE,
-           "pulses": int(len(starts)), "pulse": "60 N, 60 ms, random link 2..n and direction, every 20 s",
+           "pulses": int(len(starts)), "pulse": f"{a.force:g} N, 60 ms, random link 2..n and direction, every 20 s",
            "sigma_Nm": list(cal.sigma), "variants": {},
            "how": "scripts/changed_plant.py: identify 60 s + calibrate 2 x 20 s on the unchanged perturbed plant "
                   "(seed 11), evaluate on the changed plant (seed 12), reaction none"}

@@ -140,10 +140,11 @@ class ThresholdRule:
 
 
 def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, stick: float = 0.0,
-                  v_stick: float = 0.5) -> np.ndarray:
+                  v_stick: float = 0.5, w_stick: float = 0.1, margin: float = 0.0) -> np.ndarray:
     """Extra threshold (n,) N m near velocity reversals: 2 Fc^_i exp(-(qd_d,i / v_w)^2), 0 where `held`;
     plus, with stick > 0 and the measured velocity qd_meas (n,) rad/s, a static-friction term
-    stick Fc^_i exp(-(qd_i / (2 v_w))^2) exp(-(qd_d,i / v_stick)^2).
+    stick Fc^_i exp(-(qd_i / w_stick)^2) exp(-(qd_d,i / v_stick)^2); plus margin Fc^_i everywhere (the
+    friction's own uncertainty: a plant whose Coulomb level drifts by a fraction `margin` after calibration).
 
     While the desired velocity of joint i passes through zero the joint sticks and slips (Coulomb and
     static friction), and no smooth friction model predicts the torque within +-Fc there; the residual
@@ -163,7 +164,9 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, st
     fc = np.abs(fc_hat)
     band = 2.0 * fc * np.exp(-(np.asarray(qd_des) / v_w) ** 2)
     if stick > 0.0 and qd_meas is not None:
-        band += stick * fc * np.exp(-(np.asarray(qd_meas) / (2.0 * v_w)) ** 2 - (np.asarray(qd_des) / v_stick) ** 2)
+        band += stick * fc * np.exp(-(np.asarray(qd_meas) / w_stick) ** 2 - (np.asarray(qd_des) / v_stick) ** 2)
+    if margin > 0.0:
+        band += margin * fc
     if held is not None:
         band = np.where(held, 0.0, band)
     return band

@@ -61,6 +61,8 @@ class MonitorOptions:
     reversal_velocity: float = 0.05       # rad/s, v_w of the band
     stick_band: float = 0.0               # x Fc^: static-friction term of the band (joint measured stuck)
     stick_velocity: float = 0.5           # rad/s, |qd_d| width of that term
+    stick_width: float = 0.1              # rad/s, |qd| (measured) width of that term
+    friction_margin: float = 0.0          # x Fc^ added to the band everywhere (friction drift after calibration)
     held_window_s: float = 0.5            # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = None  # lagged reference a_ref (residual detector)
     inertia_scaling: bool = False         # needs kd, lam and calibration.noise_gain
@@ -101,6 +103,7 @@ class MonitorOptions:
                    reversal_band=bool(d.get("reversal_band", False)),
                    reversal_velocity=d.get("reversal_velocity", 0.05), reference_lag_s=lag,
                    stick_band=d.get("stick_band", 0.0), stick_velocity=d.get("stick_velocity", 0.5),
+                   stick_width=d.get("stick_width", 0.1), friction_margin=d.get("friction_margin", 0.0),
                    inertia_scaling=bool(d.get("inertia_scaling", False)),
                    observer_gain=d.get("observer_gain", 50.0),
                    observer_model=d.get("momentum_model", "identified"), dt0=dt)
@@ -288,7 +291,8 @@ class Monitor:
                 if held is None:
                     held = self._held(t, qdd)
                 band = reversal_band(self.a_hat[self._fc_idx], qdd, o.reversal_velocity, held,
-                                     qd_meas=qd, stick=o.stick_band, v_stick=o.stick_velocity)
+                                     qd_meas=qd, stick=o.stick_band, v_stick=o.stick_velocity,
+                                     w_stick=o.stick_width, margin=o.friction_margin)
             was = rule.detected
             rule.update(r, band, self._scale, dt)
             st.active = rule.active

@@ -50,6 +50,8 @@ RANGES = {
     ("detector", "reversal_velocity"): (0.0, 1e3, True, "rad/s"),
     ("detector", "stick_band"): (0.0, 10.0, False, "x Fc"),
     ("detector", "stick_velocity"): (0.0, 1e3, True, "rad/s"),
+    ("detector", "stick_width"): (0.0, 1e3, True, "rad/s"),
+    ("detector", "friction_margin"): (0.0, 10.0, False, "x Fc"),
     ("detector", "reference_lag_s"): (0.0, 1e4, True, "s"),
     ("detector", "suspect_ms"): (0.0, 1e6, False, "ms"),
     ("reaction", "delay_ms"): (0.0, 1e5, False, "ms"),

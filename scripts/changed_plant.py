@@ -10,7 +10,8 @@ Variants (the remedies, each measured with the same identification, calibration 
           measured below ~0.3 rad/s and the desired velocity below ~0.5 rad/s: Stribeck / stick-slip)
   warm    + arming 2 s after the start (the adaptive estimate absorbs the unknown payload first)
   margin  + 0.3 Fc^ on every joint's threshold (friction drift after calibration)
-  all     stick + warm + margin
+  stick+warm
+  all     stick + warm + margin (the monitor's defaults are stick and margin; warm is a per-task choice)
 An alarm episode (rising edge of the threshold rule) starting within [onset, onset + 0.25 s] of a pulse is a
 detection; every other episode is a false alarm. Thresholds: the paper's k (4 sigma joint 1, 3 others);
 reaction none (the run goes on after an alarm). Calibration sees only the unchanged plant.
@@ -29,8 +30,10 @@ from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 
 PULSE_EVERY = 20.0
+OFF = {"stick_band": 0.0, "friction_margin": 0.0}           # the band's friction terms off (defaults: 2.0, 0.3)
 STICK = {"stick_band": 2.0, "stick_width": 0.3}
-VARIANTS = {"none": {}, "stick": STICK, "warm": {"arm_after_s": 2.0}, "margin": {"friction_margin": 0.3},
+VARIANTS = {"none": OFF, "stick": {**OFF, **STICK}, "warm": {**OFF, "arm_after_s": 2.0},
+            "margin": {**OFF, "friction_margin": 0.3}, "stick+warm": {**OFF, **STICK, "arm_after_s": 2.0},
             "all": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3}}
 CHANGE = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
           "payload": {"mass": 1.0, "com": [0.0, 0.0, 0.05], "attach_time": 0.0}}
@@ -56,7 +59,7 @@ def main():
     ap.add_argument("eval_s", type=float)
     ap.add_argument("out")
     ap.add_argument("--ident", type=float, default=60.0)
-    ap.add_argument("--variants", default="none,stick,warm,margin,all")
+    ap.add_argument("--variants", default="none,stick,warm,margin,stick+warm,all")
     ap.add_argument("--force", type=float, default=60.0, help="pulse force, N")
     a = ap.parse_args()
     m = load_model(a.robot)

@@ -18,7 +18,10 @@ Residuals (options.detector):
 
 Threshold rule (eq. 13-14 + persistence, `detectors.ThresholdRule`): |r_i - mu_i| > k_i sigma_i s_i + b_i for
 persistence_s of consecutive samples, where s_i is the noise-model scaling (inertia_scaling: (K_D + Lambda
-H^_ii(q)) / its calibration mean) and b_i the reversal band (2 Fc^_i exp(-(qd_d,i / v_w)^2)). Time is taken
+H^_ii(q)) / its calibration mean) and b_i the friction band (reversal_band: 2 Fc^_i exp(-(qd_d,i / v_w)^2)
++ the static-friction term stick_band Fc^_i where the joint is measured near still at a low desired speed
++ friction_margin Fc^_i; `detectors.reversal_band`). The last two keep a plant whose friction rose with a
+Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
 Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
@@ -59,10 +62,10 @@ class MonitorOptions:
     freeze_hold_s: float = 0.2
     reversal_band: bool = False
     reversal_velocity: float = 0.05       # rad/s, v_w of the band
-    stick_band: float = 0.0               # x Fc^: static-friction term of the band (joint measured stuck)
+    stick_band: float = 2.0               # x Fc^: static-friction term of the band (joint measured stuck)
     stick_velocity: float = 0.5           # rad/s, |qd_d| width of that term
-    stick_width: float = 0.1              # rad/s, |qd| (measured) width of that term
-    friction_margin: float = 0.0          # x Fc^ added to the band everywhere (friction drift after calibration)
+    stick_width: float = 0.3              # rad/s, |qd| (measured) width of that term
+    friction_margin: float = 0.3          # x Fc^ added to the band everywhere (friction drift after calibration)
     held_window_s: float = 0.5            # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = None  # lagged reference a_ref (residual detector)
     inertia_scaling: bool = False         # needs kd, lam and calibration.noise_gain
@@ -102,8 +105,8 @@ class MonitorOptions:
                    freeze_hold_s=int(round(d.get("freeze_hold_ms", 200.0) * 1e-3 / dt)) * dt,
                    reversal_band=bool(d.get("reversal_band", False)),
                    reversal_velocity=d.get("reversal_velocity", 0.05), reference_lag_s=lag,
-                   stick_band=d.get("stick_band", 0.0), stick_velocity=d.get("stick_velocity", 0.5),
-                   stick_width=d.get("stick_width", 0.1), friction_margin=d.get("friction_margin", 0.0),
+                   stick_band=d.get("stick_band", 2.0), stick_velocity=d.get("stick_velocity", 0.5),
+                   stick_width=d.get("stick_width", 0.3), friction_margin=d.get("friction_margin", 0.3),
                    inertia_scaling=bool(d.get("inertia_scaling", False)),
                    observer_gain=d.get("observer_gain", 50.0),
                    observer_model=d.get("momentum_model", "identified"), dt0=dt)

@@ -1,4 +1,5 @@
-"""Obstacles in the arm's workspace: a paper cup on a stand, a rigid wall, a soft (body-like) object.
+"""Obstacles in the arm's workspace: a paper cup on a stand, a rigid wall, a soft (body-like) object, fixed or
+free-standing (free to recoil: FreeObject).
 
 Each obstacle is added with ``plant.add(obstacle)`` and reports what it does to the arm to the plant's
 ground truth as (name, link (1-based), force on the arm (3,) N, world point (3,) m).
@@ -38,6 +39,12 @@ from armguard.sim.urdf import DEFAULT_RADIUS
 ISO_TS_15066_K = {
     "skull": 150.0, "face": 75.0, "neck": 50.0, "back": 35.0, "chest": 25.0, "belly": 10.0,
     "pelvis": 25.0, "upper_arm": 30.0, "lower_arm": 40.0, "hand": 75.0, "thigh": 50.0, "lower_leg": 60.0,
+}
+
+# ISO/TS 15066:2016 Annex A, Table A.3: effective masses of body regions for transient contact, kg.
+ISO_TS_15066_MASS = {
+    "skull": 4.4, "face": 4.4, "neck": 1.2, "back": 40.0, "chest": 40.0, "belly": 40.0, "pelvis": 40.0,
+    "upper_arm": 3.0, "lower_arm": 2.0, "hand": 0.6, "thigh": 75.0, "lower_leg": 75.0,
 }
 
 # Crush force of an empty single-wall paper cup, N. A side-wall crush test (platen moved across the
@@ -278,6 +285,64 @@ class SoftObject(RigidWall):
 
     def after_substep(self, plant, t_start: float) -> list:
         return []
+
+
+@dataclass
+class FreeObject(SoftObject):
+    """A free-standing (unsupported, free to recoil) box of ``mass`` kg with a penalty contact of stiffness N/m:
+    ISO/TS 15066's transient-contact model of a body region (effective mass and spring constant, Annex A).
+
+    Gravity on it is cancelled each substep (it hangs in the air, like a hand held there: an arm's own muscles
+    do that); once hit it moves off freely (no damping, no support), so the force on the arm is the transient
+    of the two-body impact. mass: default ISO_TS_15066_MASS['hand'] (0.6 kg).
+    """
+
+    mass: float = 0.6
+    name: str = "free"
+
+    @classmethod
+    def body_region(cls, region: str, center, half_extents=(0.05, 0.05, 0.05), damping: float = 30.0,
+                    name: str = "", mass: float | None = None) -> FreeObject:
+        """A FreeObject with the ISO/TS 15066 spring constant and effective mass of region."""
+        return cls(center=tuple(center), half_extents=tuple(half_extents), stiffness=ISO_TS_15066_K[region] * 1e3,
+                   damping=damping, name=name or region,
+                   mass=ISO_TS_15066_MASS[region] if mass is None else float(mass))
+
+    def _make(self, plant) -> int:
+        cid = {"physicsClientId": plant.client}
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=list(self.half_extents), **cid)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=list(self.half_extents), rgbaColor=list(self.colour),
+                                  **cid)
+        body = p.createMultiBody(self.mass, shape, vis, list(self.center), **cid)
+        p.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0,
+                         activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, **cid)
+        return body
+
+    def attach(self, plant) -> None:
+        self.body = self._make(plant)
+        self._plant = plant
+        self._contact = _Penalty(plant, self.body, self.stiffness, self.damping, movable=True)
+        self._g = [0.0, 0.0, self.mass * 9.81]
+
+    def reset(self, plant) -> None:
+        cid = {"physicsClientId": plant.client}
+        p.resetBasePositionAndOrientation(self.body, list(self.center), [0, 0, 0, 1], **cid)
+        p.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0], **cid)
+        super().reset(plant)
+
+    def before_substep(self, plant, t_start: float) -> list:
+        cid = {"physicsClientId": plant.client}
+        pos, _ = p.getBasePositionAndOrientation(self.body, **cid)
+        p.applyExternalForce(self.body, -1, self._g, list(pos), p.WORLD_FRAME, **cid)
+        return super().before_substep(plant, t_start)
+
+    def displacement(self) -> float:
+        """Distance the object has moved from where it stood, m."""
+        pos, _ = p.getBasePositionAndOrientation(self.body, physicsClientId=self._plant.client)
+        return float(np.linalg.norm(np.asarray(pos) - np.asarray(self.center)))
+
+    def outcome(self) -> dict:
+        return {"peak_force": self.peak_force, "displacement": self.displacement(), "mass": self.mass}
 
 
 @dataclass(frozen=True)

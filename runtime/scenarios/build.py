@@ -110,7 +110,7 @@ def build_plant(sc, spec, gui=False):
     from armguard.sim.friction import Friction
     from armguard.sim.plant import Plant
     from armguard.sim.urdf import Payload
-    from armguard.sim.world import PaperCup, RigidWall, SoftObject, default_cup_placement
+    from armguard.sim.world import FreeObject, PaperCup, RigidWall, SoftObject, default_cup_placement
 
     pl = sc.plant
     spec = plant_spec(sc, spec)
@@ -146,6 +146,12 @@ def build_plant(sc, spec, gui=False):
                 thing = default_cup_placement(spec).cup(name=f"cup{i}", **kw)
         elif kind == "wall":
             thing = RigidWall(center=tuple(ob["center"]), half_extents=tuple(ob["half_extents"]), name=f"wall{i}")
+        elif kind == "free":
+            thing = FreeObject.body_region(ob.get("region", "hand"), ob["center"],
+                                           tuple(ob.get("half_extents", (0.05,) * 3)), name=f"free{i}",
+                                           mass=ob.get("mass"))
+            if "stiffness" in ob:
+                thing.stiffness = float(ob["stiffness"])
         elif "region" in ob:
             thing = SoftObject.body_region(ob["region"], ob["center"], tuple(ob.get("half_extents", (0.05,) * 3)),
                                            name=f"soft{i}")

@@ -51,6 +51,7 @@ RANGES = {
     ("detector", "reference_lag_s"): (0.0, 1e4, True, "s"),
     ("detector", "suspect_ms"): (0.0, 1e6, False, "ms"),
     ("reaction", "delay_ms"): (0.0, 1e5, False, "ms"),
+    ("reaction", "gain"): (0.0, 1e3, False, "(K_R of the reflex, dimensionless)"),
     ("plant", "friction_scale_v"): (0.0, 100.0, False, ""),
     ("plant", "friction_scale_c"): (0.0, 100.0, False, ""),
     ("plant", "stribeck"): (0.0, 10.0, False, "(Fs/Fc)"),
@@ -64,6 +65,7 @@ RANGES = {
     ("event", "hold"): (0.0, 1e6, False, "s"),
     ("obstacle", "crush_force"): (0.0, 1e5, True, "N"),
     ("obstacle", "stiffness"): (0.0, 1e9, True, "N/m"),
+    ("obstacle", "mass"): (0.0, 1e3, True, "kg"),
     ("obstacle", "stand_top"): (-100.0, 100.0, False, "m"),
     ("calibration", "skip"): (0.0, None, False, "s"),
 }
@@ -152,7 +154,8 @@ def check_ranges(path, data: dict) -> None:
             raise ScenarioError(path, f"event[{i}].direction", "must be non-zero")
     for i, ob in enumerate(data.get("obstacle", []), 1):
         need = {"cup": ("stand_top",) if "position" in ob else (), "wall": ("center", "half_extents"),
-                "soft": ("center",) if "region" in ob else ("center", "half_extents")}[ob["kind"]]
+                "soft": ("center",) if "region" in ob else ("center", "half_extents"),
+                "free": ("center",)}[ob["kind"]]
         for key in need:
             if key not in ob:
                 raise ScenarioError(path, f"obstacle[{i}].{key}", f"missing (needed by a {ob['kind']})")

@@ -40,7 +40,7 @@ SCHEMA = {
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
                  "momentum_model": str, "arm_after_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool},
-    "reaction": {"kind": str, "delay_ms": NUM},
+    "reaction": {"kind": str, "delay_ms": NUM, "gain": (list, *NUM)},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
               "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,
               "seed": int},
@@ -50,7 +50,7 @@ SCHEMA = {
     "event": {"shape": str, "link": int, "magnitude": NUM, "direction": list, "point": list, "start": NUM,
               "duration": NUM, "hold": NUM},
     "obstacle": {"kind": str, "position": list, "stand_top": NUM, "crush_force": NUM, "stiffness": NUM,
-                 "center": list, "half_extents": list, "region": str, "placement": str},
+                 "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM},
     "calibration": {"skip": NUM},
     "fault": {"kind": str, "joint": int, "start": NUM, "duration": NUM, "magnitude": NUM},
 }
@@ -59,11 +59,11 @@ CHOICES = {
     "controller.kind": ("adaptive", "pdff"),
     "controller.gamma_mode": ("matrix", "uniform", "column"),
     "detector.kind": ("residual", "momentum", "none"),
-    "reaction.kind": ("stop", "float", "none"),
+    "reaction.kind": ("stop", "brake", "float", "reflex", "none"),   # runtime.simulation.reaction.KINDS
     "detector.momentum_model": ("identified", "live"),
     "plant.sensors.velocity": ("true", "fd"),
     "event.shape": ("pulse", "step", "ramp"),
-    "obstacle.kind": ("cup", "wall", "soft"),
+    "obstacle.kind": ("cup", "wall", "soft", "free"),
     "fault.kind": ("nan", "stuck", "dropout", "spike", "delay"),
     "obstacle.region": ("skull", "face", "neck", "back", "chest", "belly", "pelvis", "upper_arm", "lower_arm",
                         "hand", "thigh", "lower_leg"),   # sim.world.ISO_TS_15066_K (importing it pulls in PyBullet)
@@ -262,7 +262,8 @@ def _check_against_robot(sc: Scenario):
     spec = load_spec(sc.robot)
     n = spec.n
     _check_memory(sc, n)
-    per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain")]
+    per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain"),
+                                                                   ("reaction", "gain")]
     per_joint += [("plant", "friction_scale_v"), ("plant", "friction_scale_c"), ("trajectory", "center")]
     for table, key in per_joint:
         v = getattr(sc, table).get(key)

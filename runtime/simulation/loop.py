@@ -3,7 +3,8 @@
 Per step k (period dt, stamp t_k = k dt): measure (q, qd) -> controller (tau_a, tau_d; eq. 3/16, 15) ->
 `Monitor.update` (the same streaming object a real arm or a replayed log uses: residual, threshold rule,
 reversal band, noise-model scaling, anti-masking, lagged reference, fault checks) -> reaction (stop: hold at
-the measured position; float: gravity compensation; on a fault: brake) -> plant.step(tau). The monitor's
+the measured position; brake: velocity motors to zero; float: gravity compensation; reflex: gravity + K_R r
+with the momentum residual; on a fault: brake; simulation/reaction.py) -> plant.step(tau). The monitor's
 status.freeze (anti-masking) and a detection with a reaction freeze adaptation from the next step.
 """
 
@@ -92,6 +93,8 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     traj = trajectory_for(sc, spec, model=model)
     ctrl = build_controller(sc, model, traj, kind=controller, calibration=calibration, a0=a0)
     det_kind = detector or sc.detector.get("kind", "residual")
+    react = Reaction.from_scenario(sc, n, spec.limits()["tau_max"], det_kind)
+    record_momentum = record_momentum or (react.needs_momentum and det_kind != "momentum")
     mon = monitor_for(sc, model, ctrl, det_kind, calibration, record, record_momentum, momentum_gain)
     plant = build_plant(sc, spec, gui=gui)
     _add_faults(plant, sc)
@@ -101,8 +104,6 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     # the controller's own tau_d is the residual's reference (bit-identical eps); the lagged one is the monitor's
     pass_ref = mon.a_ref is None
     tau_max = spec.limits()["tau_max"]
-    react = Reaction(sc.reaction.get("kind", "stop") if det_kind != "none" else "none",
-                     sc.reaction.get("delay_ms", 0.0) * 1e-3, dt, n, tau_max)
     rec = Recorder(N, n, record, momentum=det_kind == "momentum" or record_momentum, noise_gain=True)
     adaptive = ctrl.kind == "adaptive"
     has_cmd = hasattr(ctrl, "tau_cmd")
@@ -118,7 +119,8 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
         qdes, qddes, qdddes = react.desired(k, traj.q, traj.qd, traj.qdd)
         tau_a, tau_d, s = ctrl.step(qm, qdm, qdes, qddes, qdddes, adapt)
         hk = None if held is None else (held[k] if react.hold is None else True)
-        st = mon.update(t, qm, qdm, tau_a, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
+        tau_m = react.monitor_torque(tau_a)     # tau_a, or the torque float/reflex applied (reaction.py)
+        st = mon.update(t, qm, qdm, tau_m, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
         if st.fault is not None:
             fault = st.fault
             react.fault(k)
@@ -131,13 +133,14 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
             if stop_on_detect:
                 N = k + 1
         adapt = not (st.freeze or (st.alarm and react.kind != "none"))
-        react.after_monitor(k, qm)
+        react.after_monitor(k, qm, st)
         cmd = react.command(k, qm, model, ctrl.a_hat)
+        reacted = cmd is not None
         if cmd is None:
             cmd = ctrl.tau_cmd if has_cmd else np.clip(tau_a, -tau_max, tau_max)  # tau_cmd: clipped in C
-        plant.step(cmd)
+        react.apply(k, plant, cmd, reacted)     # plant.step(cmd), or plant.brake() once 'brake' reacts
         ng = st.noise_gain if adaptive else zeros
-        rec.step(k, t, qm, qdm, tau_a, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng)
+        rec.step(k, t, qm, qdm, tau_m, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng)
         rec.adapt[k] = adapt
         if k in snaps:
             plant.render(snaps[k])

@@ -1,0 +1,339 @@
+"""Contact force after each reaction (issue 12): clamp and impact on arm3 and panda, and the cup against speed.
+
+`python -m armguard.runtime.experiments.reactions [--quick]` writes bench/reactions.json, bench/cup_speed.json
+and bench/reactions.png.
+
+Setup (the honest defaults): every run starts from the nominal model (never the plant's parameters) against the
+default perturbed plant (sim/perturb.py) with the default sensors (2^18 counts/rev, 0.5 quanta noise, finite-
+difference velocity, one-step delay). A joint-space quintic move (waypoints q_start -> q_end in T s) brings a
+point of one link down onto a box that the link's capsule reaches at 80 % of the path (CLAMP_FRAC): the rest of
+the move would press on (~4-5 cm further), so without a reaction the arm pushes up to its torque limits.
+Thresholds: RUNS_CAL collision-free runs of the same move (no box; seeds of their own), chained from the nominal
+estimate (the adaptation carries over); mu, sigma pooled; k_i = max(paper k_i, 1.4 x the largest 5 ms-persistent
+|eps_i - mu_i| / sigma_i), the detection benchmark's rule (runtime.bench.metrics.pool_stats). The evaluation run
+starts from the estimate at the end of calibration, detector 'residual' (eps = tau_a - tau_d, the paper's),
+5 ms persistence.
+
+  clamp   the box is fixed (a hand against a rigid surface: SoftObject, ISO/TS 15066 hand 75 N/mm), T = T_CLAMP
+  impact  the box is free-standing (FreeObject: hand, 0.6 kg effective mass, 75 N/mm, gravity cancelled, free to
+          recoil), T = T_IMPACT (faster)
+Force = the ground truth's contact force on the arm (sum over links, N, per 1 ms control step). peak_N = its
+maximum; held_N = its mean over the last 0.2 s of the contact window [t_contact, t_contact + WINDOW_S]. Limits:
+ISO/TS 15066 hand, 140 N quasi-static (held), 280 N transient (peak).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench.run import write_json
+
+REACTIONS = ("none", "stop", "brake", "float", "reflex")
+ISO_HAND = {"quasi_static_N": 140.0, "transient_N": 280.0}
+HELD_S = 0.2                     # s: held force = mean over the last HELD_S of the contact window
+RUNS_CAL = 3
+PERSISTENCE_MS = 5.0
+START_S = 0.4                    # s at rest before the move
+HALF = 0.04                      # m, half extent of the box
+HOLD_S = 0.5                     # s at q_end after the move
+# robot -> (q_start, q_end, link, s along the link's capsule axis, path fraction at contact, T clamp s, T impact s).
+# The path goes on well past the contact (the Slotine-Li servo is soft: K_D Lambda = 39 N m/rad on arm3's
+# elbow, 79 on panda's joint 4, so the quasi-static push is K_D Lambda x overtravel / lever; a 4 cm overtravel
+# gave 18 N). Impact T: the fastest move within qd_max.
+MOVES = {
+    "arm3": ((0.0, -0.4, -0.65), (0.0, -0.4, -2.3), 3, 0.4, 0.315, 4.0, 1.6),
+    "panda": ((0.0, -0.785, 0.0, -1.8, 0.0, 1.571, 0.785), (0.0, -0.785, 0.0, -3.0, 0.0, 1.571, 0.785), 4, 0.8,
+              0.333, 4.0, 1.6),
+}
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    return v / max(float(np.linalg.norm(v)), 1e-12)
+
+
+def quintic_time(frac) -> float:
+    """tau in [0, 1] at which the quintic 10 tau^3 - 15 tau^4 + 6 tau^5 reaches frac (bisection)."""
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if 10 * mid**3 - 15 * mid**4 + 6 * mid**5 < frac else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def placement(spec, q_start, q_end, link, s, frac, half=HALF, radius=0.04):
+    """Where the box goes so that `link`'s capsule meets it at q_touch = q_start + frac (q_end - q_start).
+
+    The axis point a + s (b - a) of the link (a, b: the joint origins it spans) moves with velocity v along the
+    path; the capsule's surface point p = axis point + radius u (u: v's unit component across the axis); the box
+    (axis-aligned, half extent `half`) has its face through p, normal the world axis e nearest to v.
+    Returns (center (3,), local (3,) the contact point in DH frame `link`, q_touch (n,))."""
+    from armguard.sim.kinematics import forward_kinematics, joint_axes
+
+    q0, q1 = np.asarray(q_start, float), np.asarray(q_end, float)
+
+    def axis_point(lam):
+        q = q0 + lam * (q1 - q0)
+        fr = forward_kinematics(spec, q)
+        o, _ = joint_axes(spec, fr)
+        b = o[link] if link < spec.n else fr[spec.n][:3, 3]
+        return o[link - 1] + s * (b - o[link - 1]), o[link - 1], b, fr[link]
+
+    c, a, b, T = axis_point(frac)
+    v = axis_point(frac + 1e-4)[0] - axis_point(frac - 1e-4)[0]
+    ax = _unit(b - a)
+    u = _unit(v - ax * (v @ ax))
+    p = c + radius * u
+    j = int(np.argmax(np.abs(v)))
+    e = np.zeros(3)
+    e[j] = math.copysign(1.0, v[j])
+    center = p + e * half
+    local = T[:3, :3].T @ (p - T[:3, 3])
+    return center, local, q0 + frac * (q1 - q0)
+
+
+def move_scenario(robot, T, obstacles=(), seed=0):
+    """The move of MOVES[robot] in T s after START_S at rest, then HOLD_S at q_end."""
+    from armguard.runtime.scenarios.scenario import Scenario
+
+    q0, q1 = MOVES[robot][:2]
+    return Scenario(name=f"reaction_{robot}", robot=robot, duration=round(START_S + T + HOLD_S, 3), control_dt=1e-3,
+                    seed=seed, trajectory={"kind": "waypoints", "points": [list(q0), list(q1)], "segment_time": T,
+                                           "start_delay": START_S},
+                    controller={"kind": "adaptive"}, detector={"kind": "residual", "persistence_ms": PERSISTENCE_MS},
+                    reaction={"kind": "none"}, plant={}, obstacles=tuple(obstacles))
+
+
+def calibrate_move(sc, model, runs=RUNS_CAL):
+    """(Calibration, a_hat, k (n,)) from collision-free runs of sc (obstacles removed), chained from nominal."""
+    from armguard.runtime.control.calibration import Calibration
+    from armguard.runtime.scenarios.build import nominal_base_params, paper_k
+    from armguard.runtime.simulation.loop import simulate
+
+    free = sc.replace(obstacles=(), events=())
+    a = nominal_base_params(model)
+    parts = []
+    p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
+    for i in range(runs):
+        r = simulate(free.replace(seed=100 + i), model=model, a0=a, detector="none")
+        parts.append(M.calib_stats(r.log["eps"], 0.0, r.t > 0.2, p))
+        a = r.a_hat
+    st = M.pool_stats(parts, paper_k(model.n), 1.4)
+    cal = Calibration(robot=model.name, detector="residual", mu=tuple(st["mu"]), sigma=tuple(st["sigma"]),
+                      a_hat=tuple(a), base_param_names=tuple(model.base_param_names), samples=st["samples"],
+                      skip_s=0.2, scenario=sc.name)
+    return cal, a, np.asarray(st["k"])
+
+
+def force_figures(res, window=None, held=HELD_S) -> dict:
+    """peak_N, held_N, contact onset and link of one RunResult (see the module docstring); window (s) from the
+    onset, default: to the end of the run."""
+    f = np.asarray(res.log["contact_force"]).sum(axis=1)
+    tc = res.t_contact
+    out = {"t_contact_s": tc, "peak_N": float(f.max()) if len(f) else 0.0}
+    if tc is None:
+        return {**out, "held_N": 0.0, "window_s": None}
+    t = res.t
+    window = float(t[-1]) - tc if window is None else window
+    w = (t > tc + window - held) & (t <= tc + window)
+    out["held_N"] = float(f[w].mean()) if w.any() else None
+    out["window_s"] = [round(tc, 4), round(min(tc + window, float(t[-1])), 4)]
+    out["window_complete"] = bool(t[-1] >= tc + window - 1e-9)
+    k = int(np.searchsorted(t, tc))
+    out["link_in_contact"] = [int(i + 1) for i in np.flatnonzero(res.log["contact_force"][min(k + 2, len(f) - 1)] > 0)]
+    return out
+
+
+def point_speed(spec, link, local, q, t, tc, half_window=5):
+    """Speed (m/s) of a point fixed in DH frame `link` at time tc, from the true joint positions q (N, n)."""
+    from armguard.runtime.bench.cases import point_path
+
+    if tc is None:
+        return None
+    k = int(np.clip(np.searchsorted(t, tc), half_window, len(t) - half_window - 1))
+    pp = point_path(spec, link, local, q[[k - half_window, k + half_window]])
+    return float(np.linalg.norm(pp[1] - pp[0]) / (t[k + half_window] - t[k - half_window]))
+
+
+def _row(robot, reaction, case, res, figs, speed, how):
+    fa = res.detected and res.t_contact is not None and res.t_detect <= res.t_contact
+    peak, held = figs["peak_N"], figs["held_N"]
+    return {"robot": robot, "reaction": reaction, "case": case, "peak_N": round(peak, 2),
+            "held_N": None if held is None else round(held, 2),
+            "delay_ms": None if (not res.detected or fa) else round(res.delay_ms, 1), "detected": res.detected,
+            "false_alarm": bool(fa), "fault": res.fault,
+            "approach_speed_mps": None if speed is None else round(speed, 3),
+            "iso_hand_ok": bool(peak <= ISO_HAND["transient_N"] and (held or 0.0) <= ISO_HAND["quasi_static_N"]),
+            "t_contact_s": figs["t_contact_s"], "link_in_contact": figs.get("link_in_contact"),
+            "window_complete": figs.get("window_complete"), "how": how}
+
+
+def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
+    """The rows of bench/reactions.json for one robot, and the force traces for the figure."""
+    from armguard.runtime.model import load_model
+    from armguard.runtime.simulation.loop import simulate
+
+    model = load_model(robot)
+    q0, q1, link, s, frac, t_clamp, t_impact = MOVES[robot]
+    center, local, _ = placement(model.spec, q0, q1, link, s, frac)
+    rows, traces = [], {}
+    for case, T in (("clamp", t_clamp), ("impact", t_impact)):
+        kind = "soft" if case == "clamp" else "free"
+        ob = {"kind": kind, "region": "hand", "center": [float(x) for x in center], "half_extents": [HALF] * 3}
+        sc = move_scenario(robot, T, obstacles=(ob,))
+        t0 = time.perf_counter()
+        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL)
+        det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+        log(f"{robot} {case}: calibrated k = {np.round(k, 2).tolist()} sigma = {np.round(cal.sigma, 3).tolist()} "
+            f"({time.perf_counter() - t0:.1f} s)")
+        target = "fixed ISO hand box (75 N/mm)" if case == "clamp" else "free ISO hand box (75 N/mm, 0.6 kg)"
+        how = (f"{robot}, nominal start -> {1 if quick else RUNS_CAL} calibration runs -> eval from their estimate; "
+               f"perturbed plant, default sensors; quintic move in {T} s onto a {target} on link {link}; residual "
+               f"detector, k = {np.round(k, 2).tolist()}, 5 ms; force = ground-truth contact force")
+        for rk in REACTIONS:
+            res = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": rk}), model=model,
+                           calibration=cal, a0=np.array(a_cal))
+            figs = force_figures(res)
+            speed = point_speed(model.spec, link, local, res.log["q"], res.t, res.t_contact)
+            rows.append(_row(robot, rk, case, res, figs, speed, how))
+            traces[(robot, case, rk)] = (res.t - (res.t_contact or 0.0), res.log["contact_force"].sum(axis=1),
+                                         res.delay_ms)
+            r = rows[-1]
+            log(f"  {rk:7s} peak {r['peak_N']:7.1f} N  held {r['held_N'] if r['held_N'] is not None else '-':>7} N  "
+                f"delay {r['delay_ms']} ms  speed {r['approach_speed_mps']} m/s  fault {r['fault']}")
+    return rows, traces
+
+
+CUP_Q_END = (0.0, -0.4, -2.0)    # rad: the cup path pressed on past the cup (cup.toml's path ends at -1.30)
+
+
+def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print) -> list:
+    """The cup scenario (arm3, cup at its default placement: forearm horizontal at q3 = -1.17 rad) with the
+    forearm's move q_start -> CUP_Q_END in T s (T varied). cup.toml's own path (to q3 = -1.30) presses too
+    little: measured, the soft servo leaves the cup at 19.5 N (spared) at 0.14 m/s with no reaction at all.
+    Returns rows: crushed or spared per reaction and speed."""
+    from armguard.runtime.model import load_model
+    from armguard.runtime.scenarios.scenario import load_scenario
+    from armguard.runtime.simulation.loop import simulate
+    from armguard.sim.kinematics import forward_kinematics
+    from armguard.sim.world import default_cup_placement
+
+    model = load_model("arm3")
+    base = load_scenario("cup")
+    pl = default_cup_placement(model.spec)
+    fr = forward_kinematics(model.spec, np.array(pl.q_touch))
+    pt = fr[2][:3, 3] + 0.30 / 0.48 * (fr[3][:3, 3] - fr[2][:3, 3])     # the forearm point above the cup's axis
+    local = fr[3][:3, :3].T @ (pt - fr[3][:3, 3])
+    q0 = np.array(pl.q_start)
+    frac = float((np.array(pl.q_touch) - q0)[2] / (np.array(CUP_Q_END) - q0)[2])
+    out = []
+    for T in T_list:
+        start = base.trajectory.get("start_delay", 0.5)
+        tr = {"kind": "waypoints", "points": [list(pl.q_start), list(CUP_Q_END)], "segment_time": float(T),
+              "start_delay": start}
+        sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
+                                 duration=round(start + quintic_time(frac) * T + 0.8, 3))
+        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL)
+        det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+        log(f"cup T {T:4.2f} s: calibrated k = {np.round(k, 2).tolist()} sigma = {np.round(cal.sigma, 3).tolist()}")
+        for rk in reactions:
+            res = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": rk}), model=model,
+                           calibration=cal, a0=np.array(a_cal))
+            cup = res.obstacles.get("cup1", {})
+            fa = res.detected and res.t_contact is not None and res.t_detect <= res.t_contact
+            tc = res.t_contact
+            row = {"segment_time_s": T, "reaction": rk, "approach_speed_mps": point_speed(model.spec, 3, local,
+                                                                                             res.log["q"], res.t, tc),
+                   "crushed": bool(cup.get("crushed")), "peak_N": round(float(cup.get("peak_force", 0.0)), 2),
+                   "crush_force_N": cup.get("crush_force"), "detected": res.detected, "false_alarm": bool(fa),
+                   "delay_ms": None if (not res.detected or fa) else round(res.delay_ms, 1),
+                   "time_to_crush_ms": None if cup.get("crush_time") is None or tc is None
+                   else round((cup["crush_time"] - tc) * 1e3, 1), "k": np.round(k, 2).tolist(), "fault": res.fault}
+            out.append(row)
+            sp = row["approach_speed_mps"]
+            log(f"cup T {T:4.2f} s ({sp and round(sp, 3)} m/s) {rk:7s} {'CRUSHED' if row['crushed'] else 'spared '} "
+                f"peak {row['peak_N']:6.1f} N delay {row['delay_ms']} ms crush after {row['time_to_crush_ms']} ms")
+    return out
+
+
+def cup_boundary(rows, reaction) -> dict:
+    """Highest approach speed up to which the cup is spared at every speed tried with `reaction`, and the
+    lowest speed at which it is crushed."""
+    rs = sorted((r for r in rows if r["reaction"] == reaction and r["approach_speed_mps"] is not None),
+                key=lambda r: r["approach_speed_mps"])
+    spared_up_to, crushed_from = None, None
+    for r in rs:
+        if r["crushed"] or r["false_alarm"]:
+            crushed_from = r["approach_speed_mps"] if r["crushed"] else crushed_from
+            break
+        spared_up_to = r["approach_speed_mps"]
+    return {"reaction": reaction, "spared_up_to_mps": spared_up_to, "first_crushed_mps": crushed_from}
+
+
+def figure(traces, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = sorted({(rb, c) for rb, c, _ in traces})
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.6), squeeze=False)
+    for ax, (rb, c) in zip(axes[0], keys):
+        for rk in REACTIONS:
+            if (rb, c, rk) in traces:
+                t, f, d = traces[(rb, c, rk)]
+                ax.plot(t * 1e3, f, label=f"{rk}" + (f" ({d:.0f} ms)" if d is not None else ""), lw=1.2)
+        ax.axhline(ISO_HAND["transient_N"], color="r", ls="--", lw=0.8)
+        ax.axhline(ISO_HAND["quasi_static_N"], color="r", ls=":", lw=0.8)
+        ax.set_xlim(-50, None)
+        ax.set_title(f"{rb} {c}")
+        ax.set_xlabel("ms after contact")
+        ax.set_ylabel("contact force, N")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="1 calibration run, fewer cup speeds")
+    ap.add_argument("--robots", default="arm3,panda")
+    ap.add_argument("--out", default="bench")
+    ap.add_argument("--skip-cup", action="store_true")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    rows, traces = [], {}
+    for robot in a.robots.split(","):
+        r, tr = reaction_rows(robot, a.quick)
+        rows += r
+        traces.update(tr)
+    write_json(out / "reactions.json", {"rows": rows, "iso_ts_15066_hand": ISO_HAND, "doc": __doc__,
+                                        "wall_s": round(time.perf_counter() - t0, 1)})
+    figure(traces, out / "reactions.png")
+    if not a.skip_cup:
+        Ts = (5.0, 2.5, 1.6) if a.quick else (8.0, 6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.6)
+        t1 = time.perf_counter()
+        cr = cup_rows(Ts, quick=a.quick)
+        write_json(out / "cup_speed.json", {
+            "rows": cr, "boundary": [cup_boundary(cr, rk) for rk in REACTIONS if rk != "none"],
+            "how": "scenarios/cup.toml (arm3: default cup, plant, sensors) from the nominal estimate, the forearm "
+                   f"moved to q = {list(CUP_Q_END)} (past the cup) in segment_time s (varied); calibrated as "
+                   "bench/reactions.json (collision-free runs of the same path); speed of the forearm point above "
+                   "the cup at the true contact onset, from the true joint state", "wall_s": round(
+                time.perf_counter() - t1, 1)})
+    print(f"wrote {out}/reactions.json, reactions.png" + ("" if a.skip_cup else ", cup_speed.json"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -71,10 +71,11 @@ def quintic_time(frac) -> float:
 def placement(spec, q_start, q_end, link, s, frac, half=HALF, radius=0.04):
     """Where the box goes so that `link`'s capsule meets it at q_touch = q_start + frac (q_end - q_start).
 
-    The axis point a + s (b - a) of the link (a, b: the joint origins it spans) moves with velocity v along the
-    path; the capsule's surface point p = axis point + radius u (u: v's unit component across the axis); the box
-    (axis-aligned, half extent `half`) has its face through p, normal the world axis e nearest to v.
-    Returns (center (3,), local (3,) the contact point in DH frame `link`, q_touch (n,))."""
+    The axis point c = a + s (b - a) of the link (a, b: the joint origins it spans) moves with velocity v along
+    the path; the box (axis-aligned, half extent `half`) faces the world axis e nearest to v, centred on c across
+    e, as close along e as the capsule (radius about the sampled axis) allows: it just touches at q_touch.
+    Returns (center (3,), local (3,) the capsule's surface point radius e from c in DH frame `link`, q_touch (n,)).
+    """
     from armguard.sim.kinematics import forward_kinematics, joint_axes
 
     q0, q1 = np.asarray(q_start, float), np.asarray(q_end, float)
@@ -88,13 +89,17 @@ def placement(spec, q_start, q_end, link, s, frac, half=HALF, radius=0.04):
 
     c, a, b, T = axis_point(frac)
     v = axis_point(frac + 1e-4)[0] - axis_point(frac - 1e-4)[0]
-    ax = _unit(b - a)
-    u = _unit(v - ax * (v @ ax))
-    p = c + radius * u
     j = int(np.argmax(np.abs(v)))
     e = np.zeros(3)
     e[j] = math.copysign(1.0, v[j])
-    center = p + e * half
+    pts = a + np.linspace(0.0, 1.0, 401)[:, None] * (b - a)
+    lo, hi = 0.0, radius + half + float(np.linalg.norm(b - a))       # offset of the centre from c along e, m
+    for _ in range(50):                                              # the capsule's axis stays radius away
+        mid = 0.5 * (lo + hi)
+        d = np.linalg.norm(np.maximum(np.abs(pts - (c + e * mid)) - half, 0.0), axis=1).min()
+        lo, hi = (mid, hi) if d < radius else (lo, mid)
+    center = c + e * hi
+    p = c + radius * e
     local = T[:3, :3].T @ (p - T[:3, 3])
     return center, local, q0 + frac * (q1 - q0)
 
@@ -142,8 +147,9 @@ def force_figures(res, window=None, held=HELD_S) -> dict:
         return {**out, "held_N": 0.0, "window_s": None}
     t = res.t
     window = float(t[-1]) - tc if window is None else window
-    w = (t > tc + window - held) & (t <= tc + window)
-    out["held_N"] = float(f[w].mean()) if w.any() else None
+    end = int(np.searchsorted(t, tc + window + 1e-9, side="right"))       # steps with stamps <= the window end
+    n_held = max(int(round(held / (t[1] - t[0]))), 1)
+    out["held_N"] = float(f[max(end - n_held, 0):end].mean()) if end > 0 else None
     out["window_s"] = [round(tc, 4), round(min(tc + window, float(t[-1])), 4)]
     out["window_complete"] = bool(t[-1] >= tc + window - 1e-9)
     k = int(np.searchsorted(t, tc))

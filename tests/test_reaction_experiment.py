@@ -1,0 +1,49 @@
+"""Geometry and scoring helpers of runtime/experiments/reactions.py (no simulation)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armguard.derive.spec import load_spec
+from armguard.runtime.experiments.reactions import HALF, MOVES, force_figures, placement, quintic_time
+from armguard.sim.kinematics import forward_kinematics, joint_axes
+
+
+def _capsule_to_box(spec, q, link, center):
+    """Distance (m) from link's capsule axis (sampled) to the axis-aligned box of half extent HALF."""
+    fr = forward_kinematics(spec, q)
+    o, _ = joint_axes(spec, fr)
+    b = o[link] if link < spec.n else fr[spec.n][:3, 3]
+    pts = o[link - 1] + np.linspace(0, 1, 201)[:, None] * (b - o[link - 1])
+    return float(np.linalg.norm(np.maximum(np.abs(pts - center) - HALF, 0.0), axis=1).min())
+
+
+@pytest.mark.parametrize("robot", sorted(MOVES))
+def test_box_is_met_at_the_planned_point_of_the_path(robot):
+    spec = load_spec(robot)
+    q0, q1, link, s, frac = MOVES[robot][:5]
+    center, _, q_touch = placement(spec, q0, q1, link, s, frac)
+    q0, q1 = np.array(q0), np.array(q1)
+    assert _capsule_to_box(spec, q_touch, link, center) == pytest.approx(0.04, abs=2e-3)     # capsule radius
+    assert _capsule_to_box(spec, q0 + (frac - 0.1) * (q1 - q0), link, center) > 0.045        # clear before
+    assert _capsule_to_box(spec, q0 + (frac + 0.1) * (q1 - q0), link, center) < 0.035        # pressed in after
+
+
+def test_quintic_time():
+    for f in (0.1, 0.315, 0.5, 0.8):
+        tau = quintic_time(f)
+        assert 10 * tau**3 - 15 * tau**4 + 6 * tau**5 == pytest.approx(f, abs=1e-9)
+
+
+def test_force_figures_peak_and_held_window():
+    class R:
+        t = np.arange(1, 3001) * 1e-3
+        t_contact = 1.0
+        log = {"contact_force": np.zeros((3000, 2))}
+    R.log["contact_force"][1000:1100, 1] = 300.0             # a 300 N peak right after contact
+    R.log["contact_force"][2800:, 0] = 50.0                 # 50 N over the last 0.2 s
+    f = force_figures(R)
+    assert f["peak_N"] == 300.0
+    assert f["held_N"] == pytest.approx(50.0)
+    assert force_figures(R, window=1.0)["held_N"] == pytest.approx(0.0)   # last 0.2 s of [1.0, 2.0] s

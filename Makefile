@@ -5,7 +5,7 @@ VPY     := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 ROBOTS  := planar2 arm3 puma560 ur5 panda
 
-.PHONY: help setup derive test test-fast bench demo lint clean
+.PHONY: help setup derive test test-fast bench demo reactions lint clean
 
 help:  ## show this help
 	@echo "armguard — sensorless collision detection (Slotine-Li adaptive control)"
@@ -34,6 +34,9 @@ bench: $(STAMP)  ## run the benchmarks, writing bench/*.json
 
 demo: $(STAMP)  ## the paper-cup experiment on the default arm (arm3), written to runs/demo
 	$(VPY) -m armguard.cli demo
+
+reactions: $(STAMP)  ## contact force per reaction (clamp, impact; arm3, panda) and the cup against speed -> bench/
+	$(VPY) -m armguard.runtime.experiments.reactions --out bench
 
 lint: $(STAMP)  ## ruff
 	$(VPY) -m ruff check armguard derive runtime sim tests

@@ -1,25 +1,27 @@
 """Contact force after each reaction (issue 12): clamp and impact on arm3 and panda, and the cup against speed.
 
-`python -m armguard.runtime.experiments.reactions [--quick]` writes bench/reactions.json, bench/cup_speed.json
-and bench/reactions.png.
+`python -m armguard.runtime.experiments.reactions [--quick]` (`make reactions`) writes bench/reactions.json,
+bench/cup_speed.json and bench/reactions.png.
 
 Setup (the honest defaults): every run starts from the nominal model (never the plant's parameters) against the
 default perturbed plant (sim/perturb.py) with the default sensors (2^18 counts/rev, 0.5 quanta noise, finite-
-difference velocity, one-step delay). A joint-space quintic move (waypoints q_start -> q_end in T s) brings a
-point of one link down onto a box that the link's capsule reaches at 80 % of the path (CLAMP_FRAC): the rest of
-the move would press on (~4-5 cm further), so without a reaction the arm pushes up to its torque limits.
+difference velocity, one-step delay). A joint-space quintic move (waypoints q_start -> q_end in T s, MOVES)
+brings a point of one link onto a box that the link's capsule just touches at a chosen fraction of the path;
+the path goes on well past it, so without a reaction the arm keeps pushing (a clamp).
 Thresholds: RUNS_CAL collision-free runs of the same move (no box; seeds of their own), chained from the nominal
 estimate (the adaptation carries over); mu, sigma pooled; k_i = max(paper k_i, 1.4 x the largest 5 ms-persistent
 |eps_i - mu_i| / sigma_i), the detection benchmark's rule (runtime.bench.metrics.pool_stats). The evaluation run
 starts from the estimate at the end of calibration, detector 'residual' (eps = tau_a - tau_d, the paper's),
-5 ms persistence.
+5 ms persistence; the reflex's momentum residual is the observer the monitor runs alongside (K_O = 50 1/s).
 
-  clamp   the box is fixed (a hand against a rigid surface: SoftObject, ISO/TS 15066 hand 75 N/mm), T = T_CLAMP
+  clamp   the box is fixed (a hand against a rigid surface: SoftObject, ISO/TS 15066 hand 75 N/mm), slow move
   impact  the box is free-standing (FreeObject: hand, 0.6 kg effective mass, 75 N/mm, gravity cancelled, free to
-          recoil), T = T_IMPACT (faster)
+          recoil), the fastest move within the joint speed limits
 Force = the ground truth's contact force on the arm (sum over links, N, per 1 ms control step). peak_N = its
-maximum; held_N = its mean over the last 0.2 s of the contact window [t_contact, t_contact + WINDOW_S]. Limits:
-ISO/TS 15066 hand, 140 N quasi-static (held), 280 N transient (peak).
+maximum; held_N = its mean over the last HELD_S = 0.2 s of the contact window [t_contact, end of the run]
+(the move ends HOLD_S = 0.5 s before the run). Limits: ISO/TS 15066 hand, 140 N quasi-static (held), 280 N
+transient (peak). A monitor fault (velocity or position limit) brakes the arm and ends the run 0.5 s later
+(loop.py): such rows say so in `fault`.
 """
 
 from __future__ import annotations
@@ -116,8 +118,9 @@ def move_scenario(robot, T, obstacles=(), seed=0):
                     reaction={"kind": "none"}, plant={}, obstacles=tuple(obstacles))
 
 
-def calibrate_move(sc, model, runs=RUNS_CAL):
-    """(Calibration, a_hat, k (n,)) from collision-free runs of sc (obstacles removed), chained from nominal."""
+def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual"):
+    """(Calibration, a_hat, k (n,)) from collision-free runs of sc (obstacles removed), chained from nominal.
+    detector: 'residual' (eps) or 'momentum' (the observer run alongside, K_O from sc's detector table)."""
     from armguard.runtime.control.calibration import Calibration
     from armguard.runtime.scenarios.build import nominal_base_params, paper_k
     from armguard.runtime.simulation.loop import simulate
@@ -127,11 +130,12 @@ def calibrate_move(sc, model, runs=RUNS_CAL):
     parts = []
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
     for i in range(runs):
-        r = simulate(free.replace(seed=100 + i), model=model, a0=a, detector="none")
-        parts.append(M.calib_stats(r.log["eps"], 0.0, r.t > 0.2, p))
+        r = simulate(free.replace(seed=100 + i), model=model, a0=a, detector="none",
+                     record_momentum=detector == "momentum")
+        parts.append(M.calib_stats(r.log["r_mom" if detector == "momentum" else "eps"], 0.0, r.t > 0.2, p))
         a = r.a_hat
     st = M.pool_stats(parts, paper_k(model.n), 1.4)
-    cal = Calibration(robot=model.name, detector="residual", mu=tuple(st["mu"]), sigma=tuple(st["sigma"]),
+    cal = Calibration(robot=model.name, detector=detector, mu=tuple(st["mu"]), sigma=tuple(st["sigma"]),
                       a_hat=tuple(a), base_param_names=tuple(model.base_param_names), samples=st["samples"],
                       skip_s=0.2, scenario=sc.name)
     return cal, a, np.asarray(st["k"])
@@ -220,7 +224,7 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
 CUP_Q_END = (0.0, -0.4, -2.0)    # rad: the cup path pressed on past the cup (cup.toml's path ends at -1.30)
 
 
-def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print) -> list:
+def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="residual") -> list:
     """The cup scenario (arm3, cup at its default placement: forearm horizontal at q3 = -1.17 rad) with the
     forearm's move q_start -> CUP_Q_END in T s (T varied). cup.toml's own path (to q3 = -1.30) presses too
     little: measured, the soft servo leaves the cup at 19.5 N (spared) at 0.14 m/s with no reaction at all.
@@ -246,17 +250,18 @@ def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print) -> list:
               "start_delay": start}
         sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
                                  duration=round(start + quintic_time(frac) * T + 0.8, 3))
-        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL)
-        det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
-        log(f"cup T {T:4.2f} s: calibrated k = {np.round(k, 2).tolist()} sigma = {np.round(cal.sigma, 3).tolist()}")
+        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL, detector=detector)
+        det = {"kind": detector, "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+        log(f"cup {detector} T {T:4.2f} s: calibrated k = {np.round(k, 2).tolist()} "
+            f"sigma = {np.round(cal.sigma, 3).tolist()}")
         for rk in reactions:
             res = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": rk}), model=model,
                            calibration=cal, a0=np.array(a_cal))
             cup = res.obstacles.get("cup1", {})
             fa = res.detected and res.t_contact is not None and res.t_detect <= res.t_contact
             tc = res.t_contact
-            row = {"segment_time_s": T, "reaction": rk, "approach_speed_mps": point_speed(model.spec, 3, local,
-                                                                                             res.log["q"], res.t, tc),
+            speed = point_speed(model.spec, 3, local, res.log["q"], res.t, tc)
+            row = {"segment_time_s": T, "detector": detector, "reaction": rk, "approach_speed_mps": speed,
                    "crushed": bool(cup.get("crushed")), "peak_N": round(float(cup.get("peak_force", 0.0)), 2),
                    "crush_force_N": cup.get("crush_force"), "detected": res.detected, "false_alarm": bool(fa),
                    "delay_ms": None if (not res.detected or fa) else round(res.delay_ms, 1),
@@ -264,15 +269,17 @@ def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print) -> list:
                    else round((cup["crush_time"] - tc) * 1e3, 1), "k": np.round(k, 2).tolist(), "fault": res.fault}
             out.append(row)
             sp = row["approach_speed_mps"]
-            log(f"cup T {T:4.2f} s ({sp and round(sp, 3)} m/s) {rk:7s} {'CRUSHED' if row['crushed'] else 'spared '} "
-                f"peak {row['peak_N']:6.1f} N delay {row['delay_ms']} ms crush after {row['time_to_crush_ms']} ms")
+            log(f"cup {detector} T {T:4.2f} s ({sp and round(sp, 3)} m/s) {rk:7s} "
+                f"{'CRUSHED' if row['crushed'] else 'spared '} peak {row['peak_N']:6.1f} N "
+                f"delay {row['delay_ms']} ms crush after {row['time_to_crush_ms']} ms")
     return out
 
 
-def cup_boundary(rows, reaction) -> dict:
-    """Highest approach speed up to which the cup is spared at every speed tried with `reaction`, and the
-    lowest speed at which it is crushed."""
-    rs = sorted((r for r in rows if r["reaction"] == reaction and r["approach_speed_mps"] is not None),
+def cup_boundary(rows, reaction, detector="residual") -> dict:
+    """Highest approach speed up to which the cup is spared at every speed tried with `reaction` and `detector`,
+    and the lowest speed at which it is crushed."""
+    rs = sorted((r for r in rows if r["reaction"] == reaction and r["detector"] == detector
+                 and r["approach_speed_mps"] is not None),
                 key=lambda r: r["approach_speed_mps"])
     spared_up_to, crushed_from = None, None
     for r in rs:
@@ -280,7 +287,8 @@ def cup_boundary(rows, reaction) -> dict:
             crushed_from = r["approach_speed_mps"] if r["crushed"] else crushed_from
             break
         spared_up_to = r["approach_speed_mps"]
-    return {"reaction": reaction, "spared_up_to_mps": spared_up_to, "first_crushed_mps": crushed_from}
+    return {"detector": detector, "reaction": reaction, "spared_up_to_mps": spared_up_to,
+            "first_crushed_mps": crushed_from}
 
 
 def figure(traces, path):
@@ -310,34 +318,41 @@ def figure(traces, path):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="1 calibration run, fewer cup speeds")
+    ap.add_argument("--quick", action="store_true", help="1 calibration run, 3 cup speeds")
     ap.add_argument("--robots", default="arm3,panda")
     ap.add_argument("--out", default="bench")
-    ap.add_argument("--skip-cup", action="store_true")
+    ap.add_argument("--only", choices=("all", "reactions", "cup"), default="all")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    rows, traces = [], {}
-    for robot in a.robots.split(","):
-        r, tr = reaction_rows(robot, a.quick)
-        rows += r
-        traces.update(tr)
-    write_json(out / "reactions.json", {"rows": rows, "iso_ts_15066_hand": ISO_HAND, "doc": __doc__,
-                                        "wall_s": round(time.perf_counter() - t0, 1)})
-    figure(traces, out / "reactions.png")
-    if not a.skip_cup:
+    if a.only in ("all", "reactions"):
+        t0 = time.perf_counter()
+        rows, traces = [], {}
+        for robot in a.robots.split(","):
+            r, tr = reaction_rows(robot, a.quick)
+            rows += r
+            traces.update(tr)
+        write_json(out / "reactions.json", {"rows": rows, "iso_ts_15066_hand": ISO_HAND, "doc": __doc__,
+                                            "wall_s": round(time.perf_counter() - t0, 1)})
+        figure(traces, out / "reactions.png")
+        print(f"wrote {out}/reactions.json, reactions.png")
+    if a.only in ("all", "cup"):
         Ts = (5.0, 2.5, 1.6) if a.quick else (8.0, 6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.6)
         t1 = time.perf_counter()
-        cr = cup_rows(Ts, quick=a.quick)
+        cr = []
+        for det in ("residual", "momentum"):
+            cr += cup_rows(Ts, quick=a.quick, detector=det)
         write_json(out / "cup_speed.json", {
-            "rows": cr, "boundary": [cup_boundary(cr, rk) for rk in REACTIONS if rk != "none"],
+            "rows": cr,
+            "boundary": [cup_boundary(cr, rk, det) for det in ("residual", "momentum") for rk in REACTIONS
+                         if rk != "none"],
             "how": "scenarios/cup.toml (arm3: default cup, plant, sensors) from the nominal estimate, the forearm "
                    f"moved to q = {list(CUP_Q_END)} (past the cup) in segment_time s (varied); calibrated as "
-                   "bench/reactions.json (collision-free runs of the same path); speed of the forearm point above "
-                   "the cup at the true contact onset, from the true joint state", "wall_s": round(
-                time.perf_counter() - t1, 1)})
-    print(f"wrote {out}/reactions.json, reactions.png" + ("" if a.skip_cup else ", cup_speed.json"))
+                   "bench/reactions.json (collision-free runs of the same path), for the paper's residual and for "
+                   "the momentum observer (K_O = 50 1/s) as the detector; speed of the forearm point above "
+                   "the cup at the true contact onset, from the true joint state",
+            "wall_s": round(time.perf_counter() - t1, 1)})
+        print(f"wrote {out}/cup_speed.json")
     return 0
 
 

@@ -101,3 +101,22 @@ def test_unknown_kind_and_bad_gain_are_input_errors(setup):
         Reaction("reflex", 0.0, 1e-3, 3, [10.0] * 3, gain=[1.0, 1.0])
     with pytest.raises(InputError, match="reaction.delay_ms"):
         Reaction("stop", -1e-3, 1e-3, 3, [10.0] * 3)
+
+
+def test_damping_of_float_and_reflex_and_its_validation():
+    class Model:
+        def G(self, q, a):
+            return np.array([1.0, 2.0, 3.0])
+
+    class Status:
+        r_mom, residual = np.array([0.5, 0.0, -0.5]), None
+
+    qd = np.array([1.0, -2.0, 0.5])
+    for kind, push in (("float", 0.0), ("reflex", 2.0)):
+        re = Reaction(kind, 0.0, 1e-3, 3, [100.0] * 3, gain=2.0, damping=[0.1, 0.2, 0.4])
+        re.detected(0)
+        re.after_monitor(0, np.zeros(3), Status(), qd)
+        tau = re.command(0, np.zeros(3), Model(), None)
+        assert tau == pytest.approx(np.array([1.0, 2.0, 3.0]) + push * Status.r_mom - np.array([0.1, 0.2, 0.4]) * qd)
+    with pytest.raises(InputError, match="reaction.damping"):
+        Reaction("float", 0.0, 1e-3, 3, [10.0] * 3, damping=-1.0)

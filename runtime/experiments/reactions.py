@@ -38,6 +38,7 @@ from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.run import write_json
 
 REACTIONS = ("none", "stop", "brake", "float", "reflex")
+DAMPED = ("float+D", "reflex+D")     # the same laws with joint damping D = the controller's K_D (nominal gains)
 ISO_HAND = {"quasi_static_N": 140.0, "transient_N": 280.0}
 HELD_S = 0.2                     # s: held force = mean over the last HELD_S of the contact window
 RUNS_CAL = 3
@@ -141,6 +142,14 @@ def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual"):
     return cal, a, np.asarray(st["k"])
 
 
+def controller_kd(sc, model) -> list:
+    """The controller's K_D (n,) N m s/rad for scenario sc (from the nominal model: build_controller)."""
+    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+
+    ctrl = build_controller(sc, model, trajectory_for(sc, model.spec, model=model))
+    return [round(float(x), 4) for x in np.broadcast_to(ctrl.kd, (model.n,))]
+
+
 def force_figures(res, window=None, held=HELD_S) -> dict:
     """peak_N, held_N, contact onset and link of one RunResult (see the module docstring); window (s) from the
     onset, default: to the end of the run."""
@@ -194,6 +203,7 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
     q0, q1, link, s, frac, t_clamp, t_impact = MOVES[robot]
     center, local, _ = placement(model.spec, q0, q1, link, s, frac)
     rows, traces = [], {}
+    kd = controller_kd(move_scenario(robot, t_clamp), model)
     for case, T in (("clamp", t_clamp), ("impact", t_impact)):
         kind = "soft" if case == "clamp" else "free"
         ob = {"kind": kind, "region": "hand", "center": [float(x) for x in center], "half_extents": [HALF] * 3}
@@ -207,12 +217,14 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
         how = (f"{robot}, nominal start -> {1 if quick else RUNS_CAL} calibration runs -> eval from their estimate; "
                f"perturbed plant, default sensors; quintic move in {T} s onto a {target} on link {link}; residual "
                f"detector, k = {np.round(k, 2).tolist()}, 5 ms; force = ground-truth contact force")
-        for rk in REACTIONS:
-            res = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": rk}), model=model,
+        for rk in REACTIONS + DAMPED:
+            table = {"kind": rk.split("+")[0], **({"damping": kd} if rk.endswith("+D") else {})}
+            res = simulate(dataclasses.replace(sc, detector=det, reaction=table), model=model,
                            calibration=cal, a0=np.array(a_cal))
             figs = force_figures(res)
             speed = point_speed(model.spec, link, local, res.log["q"], res.t, res.t_contact)
-            rows.append(_row(robot, rk, case, res, figs, speed, how))
+            rows.append(_row(robot, rk, case, res, figs, speed, how + (f"; damping D = K_D = {kd}" if
+                                                                       rk.endswith("+D") else "")))
             traces[(robot, case, rk)] = (res.t - (res.t_contact or 0.0), res.log["contact_force"].sum(axis=1),
                                          res.delay_ms)
             r = rows[-1]
@@ -300,10 +312,11 @@ def figure(traces, path):
     keys = sorted({(rb, c) for rb, c, _ in traces})
     fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.6), squeeze=False)
     for ax, (rb, c) in zip(axes[0], keys):
-        for rk in REACTIONS:
+        for rk in REACTIONS + DAMPED:
             if (rb, c, rk) in traces:
                 t, f, d = traces[(rb, c, rk)]
-                ax.plot(t * 1e3, f, label=f"{rk}" + (f" ({d:.0f} ms)" if d is not None else ""), lw=1.2)
+                ax.plot(t * 1e3, f, label=f"{rk}" + (f" ({d:.0f} ms)" if d is not None else ""), lw=1.2,
+                        ls="--" if rk.endswith("+D") else "-")
         ax.axhline(ISO_HAND["transient_N"], color="r", ls="--", lw=0.8)
         ax.axhline(ISO_HAND["quasi_static_N"], color="r", ls=":", lw=0.8)
         ax.set_xlim(-50, None)

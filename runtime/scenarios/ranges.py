@@ -52,6 +52,7 @@ RANGES = {
     ("detector", "suspect_ms"): (0.0, 1e6, False, "ms"),
     ("reaction", "delay_ms"): (0.0, 1e5, False, "ms"),
     ("reaction", "gain"): (0.0, 1e3, False, "(K_R of the reflex, dimensionless)"),
+    ("reaction", "damping"): (0.0, 1e5, False, "N m s/rad"),
     ("plant", "friction_scale_v"): (0.0, 100.0, False, ""),
     ("plant", "friction_scale_c"): (0.0, 100.0, False, ""),
     ("plant", "stribeck"): (0.0, 10.0, False, "(Fs/Fc)"),

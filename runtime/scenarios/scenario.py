@@ -40,7 +40,7 @@ SCHEMA = {
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
                  "momentum_model": str, "arm_after_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool},
-    "reaction": {"kind": str, "delay_ms": NUM, "gain": (list, *NUM)},
+    "reaction": {"kind": str, "delay_ms": NUM, "gain": (list, *NUM), "damping": (list, *NUM)},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
               "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,
               "seed": int},
@@ -263,7 +263,7 @@ def _check_against_robot(sc: Scenario):
     n = spec.n
     _check_memory(sc, n)
     per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain"),
-                                                                   ("reaction", "gain")]
+                                                                   ("reaction", "gain"), ("reaction", "damping")]
     per_joint += [("plant", "friction_scale_v"), ("plant", "friction_scale_c"), ("trajectory", "center")]
     for table, key in per_joint:
         v = getattr(sc, table).get(key)

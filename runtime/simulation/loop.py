@@ -133,7 +133,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
             if stop_on_detect:
                 N = k + 1
         adapt = not (st.freeze or (st.alarm and react.kind != "none"))
-        react.after_monitor(k, qm, st)
+        react.after_monitor(k, qm, st, qdm)
         cmd = react.command(k, qm, model, ctrl.a_hat)
         reacted = cmd is not None
         if cmd is None:

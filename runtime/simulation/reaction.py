@@ -13,6 +13,9 @@
           default REFLEX_GAIN): the arm is pushed along the external torque, away from the contact.
           float is the K_R = 0 case (control.reactions.reflex_torque).
   none    keep tracking (open-loop evaluation)
+float and reflex take an optional joint damping `[reaction] damping` D (scalar or (n,), N m s/rad, >= 0; default
+0, the pure laws): tau = G^(q) + K_R r - D qd_meas. Measured on the panda (bench/reactions.json): without it the
+light wrist joints run into their velocity limits, and the gravity error of the estimate lets the arm sink back.
 On a fault, whatever the kind: brake (the sensors can no longer be trusted); the run ends BRAKE_S later.
 
 The residual of the reflex is the monitor's: status.residual when the detector is the momentum observer, else
@@ -36,16 +39,17 @@ KINDS = ("stop", "brake", "float", "reflex", "none")
 REFLEX_GAIN = 1.0      # K_R, dimensionless: commanded torque K_R r on top of gravity compensation
 
 
-def reaction_gain(table: dict, n: int, where="<scenario>") -> np.ndarray:
-    """(n,) K_R of a [reaction] table: scalar or n numbers, finite and >= 0, else InputError (path, field)."""
-    g = table.get("gain", REFLEX_GAIN)
+def reaction_gain(table: dict, n: int, where="<scenario>", key="gain", default=REFLEX_GAIN) -> np.ndarray:
+    """(n,) K_R (key 'gain') or D (key 'damping') of a [reaction] table: scalar or n numbers, finite and >= 0,
+    else InputError (path, field)."""
+    g = table.get(key, default)
     vals = g if isinstance(g, (list, tuple)) else [g]
     for i, x in enumerate(vals):
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
-            fld = "reaction.gain" + (f"[{i}]" if isinstance(g, (list, tuple)) else "")
+            fld = f"reaction.{key}" + (f"[{i}]" if isinstance(g, (list, tuple)) else "")
             raise InputError(where, fld, f"must be a finite number >= 0, got {x!r}")
     if isinstance(g, (list, tuple)) and len(g) != n:
-        raise InputError(where, "reaction.gain", f"needs 1 or {n} entries, got {len(g)}")
+        raise InputError(where, f"reaction.{key}", f"needs 1 or {n} entries, got {len(g)}")
     return np.broadcast_to(np.asarray(g, float), (n,)).copy()
 
 
@@ -53,7 +57,7 @@ class Reaction:
     """State machine of the reaction. desired(k, traj) -> (q_d, qd_d, qdd_d); command(...) -> tau or None;
     apply(plant, cmd) steps the plant (or brakes it)."""
 
-    def __init__(self, kind: str, delay_s: float, dt: float, n: int, tau_max, gain=REFLEX_GAIN,
+    def __init__(self, kind: str, delay_s: float, dt: float, n: int, tau_max, gain=REFLEX_GAIN, damping=0.0,
                  where="<scenario>"):
         if kind not in KINDS:
             raise InputError(where, "reaction.kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -63,6 +67,10 @@ class Reaction:
         self.delay_steps = int(round(delay_s / dt))
         self.tau_max = np.asarray(tau_max, float)
         self.gain = reaction_gain({"gain": gain if np.ndim(gain) == 0 else list(gain)}, n, where)
+        self.damping = reaction_gain({"damping": damping if np.ndim(damping) == 0 else list(damping)}, n, where,
+                                     "damping", 0.0)
+        self._damped = bool(np.any(self.damping > 0))
+        self.qd = np.zeros(n)         # the latest measured velocity, rad/s (damping)
         self.k_detect = None          # step of the detection
         self.k_fault = None           # step of the fault
         self.hold = None              # (n,) hold position of 'stop'
@@ -77,7 +85,8 @@ class Reaction:
         kind = t.get("kind", "stop") if detector != "none" else "none"
         d = t.get("delay_ms", 0.0)
         delay_s = d * 1e-3 if isinstance(d, (int, float)) and not isinstance(d, bool) else d
-        return cls(kind, delay_s, sc.control_dt, n, tau_max, reaction_gain(t, n, where), where=where)
+        return cls(kind, delay_s, sc.control_dt, n, tau_max, reaction_gain(t, n, where),
+                   reaction_gain(t, n, where, "damping", 0.0), where=where)
 
     @property
     def needs_momentum(self) -> bool:
@@ -110,23 +119,27 @@ class Reaction:
         period (the controller's tau_a is no longer what the motors do)."""
         return tau_a if self.applied is None else self.applied
 
-    def after_monitor(self, k, qm, status=None) -> None:
+    def after_monitor(self, k, qm, status=None, qdm=None) -> None:
         """Engage the hold at the measured position once the reaction is due (same step as detection when delay
         is 0: the next step tracks the hold); keep the reflex's residual from the status. Under brake, float and
         reflex the hold is only the desired state the controller and the monitor see (the arm no longer tracks
         the trajectory: the monitor's stuck-encoder check must not compare a braked arm with a moving q_d)."""
         if self.kind != "none" and self.hold is None and self._reacting(k):
             self.hold = qm.copy()
+        if qdm is not None and self._damped:
+            self.qd[:] = qdm
         if self.kind == "reflex" and status is not None:
             r = status.r_mom if status.r_mom is not None else status.residual
             if r is not None:
                 self.r[:] = r
 
     def command(self, k, qm, model, a_hat):
-        """float's / reflex's torque (gravity compensation on the estimate a_hat, + K_R r) once due, else None
-        (use the controller's). brake and stop: None (brake acts in `apply`)."""
+        """float's / reflex's torque (gravity compensation on the estimate a_hat, + K_R r, - D qd) once due, else
+        None (use the controller's). brake and stop: None (brake acts in `apply`)."""
         if self.kind in ("float", "reflex") and self._reacting(k):
             g = model.G(qm, a_hat)
+            if self._damped:
+                g = g - self.damping * self.qd
             if self.kind == "float":
                 return float_torque(g, self.tau_max)
             return reflex_torque(self.r, g, self.gain, self.tau_max)

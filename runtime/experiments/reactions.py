@@ -18,7 +18,9 @@ starts from the estimate at the end of calibration, detector 'residual' (eps = t
   impact  the box is free-standing (FreeObject: hand, 0.6 kg effective mass, 75 N/mm, gravity cancelled, free to
           recoil), the fastest move within the joint speed limits
 Force = the ground truth's contact force on the arm (sum over links, N, per 1 ms control step). peak_N = its
-maximum; held_N = its mean over the last HELD_S = 0.2 s of the contact window [t_contact, end of the run]
+maximum (peak_after_detect_N: from the detection on); release_ms: contact onset to the first step without
+contact force after the detection; held_N = its mean over the last HELD_S = 0.2 s of the contact window
+[t_contact, end of the run]
 (the move ends HOLD_S = 0.5 s before the run). Limits: ISO/TS 15066 hand, 140 N quasi-static (held), 280 N
 transient (peak). A monitor fault (velocity or position limit) brakes the arm and ends the run 0.5 s later
 (loop.py): such rows say so in `fault`.
@@ -165,6 +167,12 @@ def force_figures(res, window=None, held=HELD_S) -> dict:
     out["held_N"] = float(f[max(end - n_held, 0):end].mean()) if end > 0 else None
     out["window_s"] = [round(tc, 4), round(min(tc + window, float(t[-1])), 4)]
     out["window_complete"] = bool(t[-1] >= tc + window - 1e-9)
+    td = getattr(res, "t_detect", None)
+    if td is not None and td > tc:
+        after = t >= td
+        out["peak_after_detect_N"] = float(f[after].max()) if after.any() else None
+        free = np.flatnonzero(after & (f <= 0.0))
+        out["release_ms"] = round(float(t[free[0]] - tc) * 1e3, 1) if free.size else None
     k = int(np.searchsorted(t, tc))
     out["link_in_contact"] = [int(i + 1) for i in np.flatnonzero(res.log["contact_force"][min(k + 2, len(f) - 1)] > 0)]
     return out
@@ -190,6 +198,8 @@ def _row(robot, reaction, case, res, figs, speed, how):
             "false_alarm": bool(fa), "fault": res.fault,
             "approach_speed_mps": None if speed is None else round(speed, 3),
             "iso_hand_ok": bool(peak <= ISO_HAND["transient_N"] and (held or 0.0) <= ISO_HAND["quasi_static_N"]),
+            "peak_after_detect_N": None if figs.get("peak_after_detect_N") is None
+            else round(figs["peak_after_detect_N"], 2), "release_ms": figs.get("release_ms"),
             "t_contact_s": figs["t_contact_s"], "link_in_contact": figs.get("link_in_contact"),
             "window_complete": figs.get("window_complete"), "how": how}
 
@@ -229,7 +239,8 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
                                          res.delay_ms)
             r = rows[-1]
             log(f"  {rk:7s} peak {r['peak_N']:7.1f} N  held {r['held_N'] if r['held_N'] is not None else '-':>7} N  "
-                f"delay {r['delay_ms']} ms  speed {r['approach_speed_mps']} m/s  fault {r['fault']}")
+                f"delay {r['delay_ms']} ms  after detection {r['peak_after_detect_N']} N  released "
+                f"{r['release_ms']} ms  speed {r['approach_speed_mps']} m/s  fault {r['fault']}")
     return rows, traces
 
 

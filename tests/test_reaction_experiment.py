@@ -47,3 +47,13 @@ def test_force_figures_peak_and_held_window():
     assert f["peak_N"] == 300.0
     assert f["held_N"] == pytest.approx(50.0)
     assert force_figures(R, window=1.0)["held_N"] == pytest.approx(0.0)   # last 0.2 s of [1.0, 2.0] s
+
+
+def test_cup_boundary_is_the_last_speed_spared_before_the_first_crush():
+    from armguard.runtime.experiments.cup_speed import cup_boundary
+
+    rows = [{"detector": "residual", "reaction": "stop", "approach_speed_mps": v, "crushed": c, "false_alarm": False}
+            for v, c in ((0.3, True), (0.1, False), (0.2, False), (0.25, True), (0.35, False))]
+    b = cup_boundary(rows, "stop")
+    assert (b["spared_up_to_mps"], b["first_crushed_mps"]) == (0.2, 0.25)     # 0.35 spared again: not counted
+    assert cup_boundary(rows, "float")["spared_up_to_mps"] is None

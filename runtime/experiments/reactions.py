@@ -244,76 +244,6 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
     return rows, traces
 
 
-CUP_Q_END = (0.0, -0.4, -2.0)    # rad: the cup path pressed on past the cup (cup.toml's path ends at -1.30)
-
-
-def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="residual") -> list:
-    """The cup scenario (arm3, cup at its default placement: forearm horizontal at q3 = -1.17 rad) with the
-    forearm's move q_start -> CUP_Q_END in T s (T varied). cup.toml's own path (to q3 = -1.30) presses too
-    little: measured, the soft servo leaves the cup at 19.5 N (spared) at 0.14 m/s with no reaction at all.
-    Returns rows: crushed or spared per reaction and speed."""
-    from armguard.runtime.model import load_model
-    from armguard.runtime.scenarios.scenario import load_scenario
-    from armguard.runtime.simulation.loop import simulate
-    from armguard.sim.kinematics import forward_kinematics
-    from armguard.sim.world import default_cup_placement
-
-    model = load_model("arm3")
-    base = load_scenario("cup")
-    pl = default_cup_placement(model.spec)
-    fr = forward_kinematics(model.spec, np.array(pl.q_touch))
-    pt = fr[2][:3, 3] + 0.30 / 0.48 * (fr[3][:3, 3] - fr[2][:3, 3])     # the forearm point above the cup's axis
-    local = fr[3][:3, :3].T @ (pt - fr[3][:3, 3])
-    q0 = np.array(pl.q_start)
-    frac = float((np.array(pl.q_touch) - q0)[2] / (np.array(CUP_Q_END) - q0)[2])
-    out = []
-    for T in T_list:
-        start = base.trajectory.get("start_delay", 0.5)
-        tr = {"kind": "waypoints", "points": [list(pl.q_start), list(CUP_Q_END)], "segment_time": float(T),
-              "start_delay": start}
-        sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
-                                 duration=round(start + quintic_time(frac) * T + 0.8, 3))
-        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL, detector=detector)
-        det = {"kind": detector, "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
-        log(f"cup {detector} T {T:4.2f} s: calibrated k = {np.round(k, 2).tolist()} "
-            f"sigma = {np.round(cal.sigma, 3).tolist()}")
-        for rk in reactions:
-            res = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": rk}), model=model,
-                           calibration=cal, a0=np.array(a_cal))
-            cup = res.obstacles.get("cup1", {})
-            fa = res.detected and res.t_contact is not None and res.t_detect <= res.t_contact
-            tc = res.t_contact
-            speed = point_speed(model.spec, 3, local, res.log["q"], res.t, tc)
-            row = {"segment_time_s": T, "detector": detector, "reaction": rk, "approach_speed_mps": speed,
-                   "crushed": bool(cup.get("crushed")), "peak_N": round(float(cup.get("peak_force", 0.0)), 2),
-                   "crush_force_N": cup.get("crush_force"), "detected": res.detected, "false_alarm": bool(fa),
-                   "delay_ms": None if (not res.detected or fa) else round(res.delay_ms, 1),
-                   "time_to_crush_ms": None if cup.get("crush_time") is None or tc is None
-                   else round((cup["crush_time"] - tc) * 1e3, 1), "k": np.round(k, 2).tolist(), "fault": res.fault}
-            out.append(row)
-            sp = row["approach_speed_mps"]
-            log(f"cup {detector} T {T:4.2f} s ({sp and round(sp, 3)} m/s) {rk:7s} "
-                f"{'CRUSHED' if row['crushed'] else 'spared '} peak {row['peak_N']:6.1f} N "
-                f"delay {row['delay_ms']} ms crush after {row['time_to_crush_ms']} ms")
-    return out
-
-
-def cup_boundary(rows, reaction, detector="residual") -> dict:
-    """Highest approach speed up to which the cup is spared at every speed tried with `reaction` and `detector`,
-    and the lowest speed at which it is crushed."""
-    rs = sorted((r for r in rows if r["reaction"] == reaction and r["detector"] == detector
-                 and r["approach_speed_mps"] is not None),
-                key=lambda r: r["approach_speed_mps"])
-    spared_up_to, crushed_from = None, None
-    for r in rs:
-        if r["crushed"] or r["false_alarm"]:
-            crushed_from = r["approach_speed_mps"] if r["crushed"] else crushed_from
-            break
-        spared_up_to = r["approach_speed_mps"]
-    return {"detector": detector, "reaction": reaction, "spared_up_to_mps": spared_up_to,
-            "first_crushed_mps": crushed_from}
-
-
 def figure(traces, path):
     import matplotlib
 
@@ -345,7 +275,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="1 calibration run, 3 cup speeds")
     ap.add_argument("--robots", default="arm3,panda")
     ap.add_argument("--out", default="bench")
-    ap.add_argument("--only", choices=("all", "reactions", "cup"), default="all")
+    ap.add_argument("--only", choices=("all", "reactions", "cup", "why"), default="all")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -360,6 +290,8 @@ def main(argv=None) -> int:
                                             "wall_s": round(time.perf_counter() - t0, 1)})
         figure(traces, out / "reactions.png")
         print(f"wrote {out}/reactions.json, reactions.png")
+    from armguard.runtime.experiments.cup_speed import CUP_Q_END, cup_boundary, cup_rows, cup_why
+
     if a.only in ("all", "cup"):
         Ts = (5.0, 2.5, 1.6) if a.quick else (8.0, 6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.6)
         t1 = time.perf_counter()
@@ -377,6 +309,13 @@ def main(argv=None) -> int:
                    "the cup at the true contact onset, from the true joint state",
             "wall_s": round(time.perf_counter() - t1, 1)})
         print(f"wrote {out}/cup_speed.json")
+    if a.only in ("all", "why"):
+        import json
+
+        path = out / "cup_speed.json"
+        data = json.loads(path.read_text())
+        data["why_crushed"] = [cup_why(T) for T in ((2.5,) if a.quick else (5.0, 2.5))]
+        write_json(path, data)
     return 0
 
 

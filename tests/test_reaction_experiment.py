@@ -57,3 +57,33 @@ def test_cup_boundary_is_the_last_speed_spared_before_the_first_crush():
     b = cup_boundary(rows, "stop")
     assert (b["spared_up_to_mps"], b["first_crushed_mps"]) == (0.2, 0.25)     # 0.35 spared again: not counted
     assert cup_boundary(rows, "float")["spared_up_to_mps"] is None
+
+
+def test_shipped_clamp_scenario_matches_the_experiment():
+    from armguard.runtime.scenarios.scenario import load_scenario
+
+    sc = load_scenario("clamp")
+    q0, q1, link, s, frac, t_clamp = MOVES["arm3"][:6]
+    center, _, _ = placement(load_spec("arm3"), q0, q1, link, s, frac)
+    assert sc.obstacles[0]["center"] == pytest.approx(center, abs=1e-5)
+    assert sc.trajectory["points"] == [list(q0), list(q1)] and sc.trajectory["segment_time"] == t_clamp
+
+
+def test_free_standing_hand_recoils_after_the_hit():
+    """The impact case's obstacle: a 0.6 kg hand hanging free (gravity cancelled) is pushed away by the hit."""
+    from armguard.runtime.experiments.reactions import move_scenario
+    from armguard.runtime.model import load_model
+    from armguard.runtime.simulation.loop import simulate
+
+    model = load_model("arm3")
+    q0, q1, link, s, frac, _, t_impact = MOVES["arm3"]
+    center, _, _ = placement(model.spec, q0, q1, link, s, frac)
+    ob = {"kind": "free", "region": "hand", "center": [float(x) for x in center], "half_extents": [HALF] * 3}
+    sc = move_scenario("arm3", t_impact, obstacles=(ob,)).replace(duration=1.6)
+    r = simulate(sc, model=model, detector="none")
+    out = r.obstacles["free1"]
+    assert r.t_contact is not None and out["mass"] == pytest.approx(0.6)
+    assert 20.0 < out["peak_force"] < 280.0
+    f = r.log["contact_force"].sum(axis=1)
+    assert f[-100:].max() == 0.0                  # it has flown off: no contact at the end
+    assert out["displacement"] > 0.05             # m

@@ -204,8 +204,9 @@ def _row(robot, reaction, case, res, figs, speed, how):
             "window_complete": figs.get("window_complete"), "how": how}
 
 
-def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
-    """The rows of bench/reactions.json for one robot, and the force traces for the figure."""
+def reaction_rows(robot, quick=False, log=print, seeds=(0,)) -> tuple[list, dict]:
+    """The rows of bench/reactions.json for one robot (one per case, reaction and evaluation seed: the sensor
+    noise of the run), and the force traces of the first seed for the figure."""
     from armguard.runtime.model import load_model
     from armguard.runtime.simulation.loop import simulate
 
@@ -227,18 +228,21 @@ def reaction_rows(robot, quick=False, log=print) -> tuple[list, dict]:
         how = (f"{robot}, nominal start -> {1 if quick else RUNS_CAL} calibration runs -> eval from their estimate; "
                f"perturbed plant, default sensors; quintic move in {T} s onto a {target} on link {link}; residual "
                f"detector, k = {np.round(k, 2).tolist()}, 5 ms; force = ground-truth contact force")
-        for rk in REACTIONS + DAMPED:
+        for rk, seed in ((rk, seed) for rk in REACTIONS + DAMPED for seed in seeds):
             table = {"kind": rk.split("+")[0], **({"damping": kd} if rk.endswith("+D") else {})}
-            res = simulate(dataclasses.replace(sc, detector=det, reaction=table), model=model,
+            res = simulate(dataclasses.replace(sc, detector=det, reaction=table, seed=seed), model=model,
                            calibration=cal, a0=np.array(a_cal))
             figs = force_figures(res)
             speed = point_speed(model.spec, link, local, res.log["q"], res.t, res.t_contact)
             rows.append(_row(robot, rk, case, res, figs, speed, how + (f"; damping D = K_D = {kd}" if
                                                                        rk.endswith("+D") else "")))
-            traces[(robot, case, rk)] = (res.t - (res.t_contact or 0.0), res.log["contact_force"].sum(axis=1),
-                                         res.delay_ms)
+            rows[-1]["seed"] = seed
+            if seed == seeds[0]:
+                traces[(robot, case, rk)] = (res.t - (res.t_contact or 0.0), res.log["contact_force"].sum(axis=1),
+                                             res.delay_ms)
             r = rows[-1]
-            log(f"  {rk:7s} peak {r['peak_N']:7.1f} N  held {r['held_N'] if r['held_N'] is not None else '-':>7} N  "
+            held = r["held_N"] if r["held_N"] is not None else "-"
+            log(f"  {rk:8s} seed {seed} peak {r['peak_N']:7.1f} N  held {held:>7} N  "
                 f"delay {r['delay_ms']} ms  after detection {r['peak_after_detect_N']} N  released "
                 f"{r['release_ms']} ms  speed {r['approach_speed_mps']} m/s  fault {r['fault']}")
     return rows, traces
@@ -275,6 +279,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="1 calibration run, 3 cup speeds")
     ap.add_argument("--robots", default="arm3,panda")
     ap.add_argument("--out", default="bench")
+    ap.add_argument("--seeds", type=int, default=3, help="evaluation seeds (sensor noise) per reaction row")
     ap.add_argument("--only", choices=("all", "reactions", "cup", "why"), default="all")
     a = ap.parse_args(argv)
     out = Path(a.out)
@@ -283,7 +288,7 @@ def main(argv=None) -> int:
         t0 = time.perf_counter()
         rows, traces = [], {}
         for robot in a.robots.split(","):
-            r, tr = reaction_rows(robot, a.quick)
+            r, tr = reaction_rows(robot, a.quick, seeds=tuple(range(1 if a.quick else a.seeds)))
             rows += r
             traces.update(tr)
         write_json(out / "reactions.json", {"rows": rows, "iso_ts_15066_hand": ISO_HAND, "doc": __doc__,

@@ -63,7 +63,9 @@ def _extra(run, model, qd_des) -> np.ndarray:
     fc_idx = [model.base_param_names.index(f"Fc{i + 1}") for i in range(model.n)]
     N = len(run.t)
     k = np.minimum(np.arange(N) // max(int(round(A_LOG_S / run.dt)), 1), len(run.a_log) - 1)
-    return M.reversal_extra(np.asarray(qd_des)[:N], run.a_log[k][:, fc_idx], REV_V)
+    qd_meas = run.log.get("qd_meas")
+    return M.reversal_extra(np.asarray(qd_des)[:N], run.a_log[k][:, fc_idx], REV_V,
+                            qd_meas=None if qd_meas is None else np.asarray(qd_meas)[:N])
 
 
 # --- jobs (run in workers) -------------------------------------------------------------------------
@@ -349,7 +351,8 @@ def timing_job(robot: str, ctx) -> dict:
             for k in range(len(q)):
                 tau_a, tau_d, _ = ctrl.step(q[k], qd[k], tr.q[k], tr.qd[k], tr.qdd[k], True)
                 r = obs.update(q[k], qd[k], tau_a, ctrl.a_hat) if obs is not None else tau_a - tau_d
-                rule.update(r, reversal_band(ctrl.a_hat[fc_idx], tr.qd[k], REV_V))
+                rule.update(r, reversal_band(ctrl.a_hat[fc_idx], tr.qd[k], REV_V, qd_meas=qd[k], stick=2.0,
+                                             w_stick=0.3, margin=0.3))
             best = min(best, (time.perf_counter() - t0) / len(q) * 1e6)
         out[det] = best
     return {"robot": robot, "us_per_step": out, "steps": int(len(q))}

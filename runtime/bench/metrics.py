@@ -334,10 +334,18 @@ def force_table(records: list[dict], edges, level: float = 0.9) -> dict:
 
 # --- calibration with the reversal band ----------------------------------------------------------
 
-def reversal_extra(qd_des, fc_hat, v_w: float) -> np.ndarray:
-    """(N, n) N m threshold widening near velocity reversals, as detectors.reversal_band:
-    2 |Fc^_i| exp(-(qd_d,i / v_w)^2); fc_hat (n,) or (N, n) the estimated Coulomb levels."""
-    return 2.0 * np.abs(np.asarray(fc_hat, float)) * np.exp(-(np.asarray(qd_des, float) / v_w) ** 2)
+def reversal_extra(qd_des, fc_hat, v_w: float, qd_meas=None) -> np.ndarray:
+    """(N, n) N m threshold widening of the friction band, exactly detectors.reversal_band with the monitor's
+    defaults (MonitorOptions: stick_band, stick_velocity, stick_width, friction_margin): 2 |Fc^_i|
+    exp(-(qd_d,i / v_w)^2) + the static-friction term on the measured velocity qd_meas (N, n) + the friction
+    margin; fc_hat (n,) or (N, n) the estimated Coulomb levels."""
+    from armguard.runtime.control.detectors import reversal_band
+    from armguard.runtime.control.monitor import MonitorOptions
+
+    o = MonitorOptions()
+    return reversal_band(np.asarray(fc_hat, float), np.asarray(qd_des, float), v_w, qd_meas=qd_meas,
+                         stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
+                         margin=o.friction_margin)
 
 
 def persistent_max(x, persistence: int) -> np.ndarray:

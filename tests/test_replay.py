@@ -140,3 +140,43 @@ def test_replay_cli_and_bad_logs(arm3, tmp_path, capsys):
     assert "strictly increasing" in capsys.readouterr().err
     (tmp_path / "bad2.csv").write_text("t,q1,q2,tau1,tau2,tau3\n0,0,0,0,0,0\n")
     assert main(["replay", str(tmp_path / "bad2.csv"), "--robot", "arm3", "--out", str(tmp_path / "x")]) == 2
+
+
+@pytest.mark.parametrize("fault", ["none", "nan", "limit", "jump", "stamp"])
+def test_batched_replay_equals_sample_by_sample_monitor(arm3, fault):
+    """run_monitor's batch path (vectorised stateless checks, the observer's terms in one C loop) gives the
+    streaming Monitor's residuals, thresholds, alarms and fault bit for bit, also when a fault stops it."""
+    from armguard.runtime.control.monitor import Monitor
+
+    rng = np.random.default_rng(4)
+    N, n = 1500, arm3.n
+    t = np.arange(N) * 1e-3 + rng.normal(0, 2e-5, N)
+    q = 0.3 * np.sin(np.outer(t, [0.7, 1.1, 1.6]))
+    qd = 0.3 * np.array([0.7, 1.1, 1.6]) * np.cos(np.outer(t, [0.7, 1.1, 1.6])) + rng.normal(0, 0.01, (N, n))
+    tau = rng.normal(0, 0.5, (N, n)) + 2.0
+    tau[900:950, 1] += 30.0                         # a contact, so alarms happen
+    if fault == "nan":
+        q[1000, 2] = np.nan
+    elif fault == "limit":
+        qd[1000, 0] = 1e3
+    elif fault == "jump":
+        q[1000:, 1] += 0.05
+    elif fault == "stamp":
+        t[1000] = t[999]
+    log = RobotLog(t=t, q=q, qd=qd, tau=tau, path="<test>")
+    opts = MonitorOptions(detector="momentum", dt0=1e-3, k=3.0)
+    R, T, A, mon, _ = run_monitor(log, arm3, opts)
+    ref = Monitor(arm3, None, opts)
+    rows = []
+    for k in range(N):
+        st = ref.update(t[k], q[k], qd[k], tau[k])
+        if st.fault is not None:
+            break
+        rows.append((st.residual.copy(), st.threshold.copy(), st.active))
+    assert len(R) == len(rows)
+    assert np.array_equal(R, np.array([r[0] for r in rows]))
+    assert np.array_equal(T, np.array([r[1] for r in rows]))
+    assert np.array_equal(A, np.array([r[2] for r in rows]))
+    assert mon.status.fault == ref.status.fault
+    assert (fault == "none") == (mon.status.fault is None)
+    assert A.any()

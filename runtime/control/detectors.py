@@ -193,16 +193,25 @@ class MomentumObserver:
         self.integral[:] = 0.0
         self.p0 = None
 
-    def update(self, q, qd, tau, a_hat, dt=None) -> np.ndarray:
+    def terms_batch(self, q, qd, a_hat):
+        """(p, beta), each (N, n), of N samples q, qd (N, n) on a fixed estimate a_hat (p_b,), in one C loop
+        (unchecked: a non-finite sample gives non-finite terms; the monitor's fault check stops there)."""
+        return self.f.batch(q, qd, a_hat, check=False)
+
+    def update(self, q, qd, tau, a_hat, dt=None, terms=None) -> np.ndarray:
         """One sample; dt (s) is the time since the previous sample (default: the constructor's dt).
+        terms: (p, beta) (n,) each, precomputed by `terms_batch` for this sample (then q, qd, a_hat are unused).
         Returns self.r, updated in place (copy it to keep it)."""
-        f = self.f
-        b = f.inputs
-        b[0][:] = q
-        b[1][:] = qd
-        b[2][:] = a_hat
-        f.raw()
-        p, beta = f.outputs[0], f.outputs[1]
+        if terms is None:
+            f = self.f
+            b = f.inputs
+            b[0][:] = q
+            b[1][:] = qd
+            b[2][:] = a_hat
+            f.raw()
+            p, beta = f.outputs[0], f.outputs[1]
+        else:
+            p, beta = terms
         if self.p0 is None:
             self.p0 = p.copy()
         tmp = self._tmp

@@ -237,11 +237,14 @@ class Monitor:
         st.threshold[:] = self.rule.thr
 
     # ------------------------------------------------------------------ the hot path
-    def update(self, t, q, qd, tau, q_des=None, qd_des=None, qdd_des=None, tau_ref=None, held=None) -> Status:
+    def update(self, t, q, qd, tau, q_des=None, qd_des=None, qdd_des=None, tau_ref=None, held=None,
+               prechecked=False, momentum_terms=None) -> Status:
         """One sample at stamp t (s): measured q (n,) rad, qd (n,) rad/s (None: backward difference),
         torque tau (n,) N m (commanded or measured joint torque), optional desired q_d, qd_d, qdd_d (n,).
         tau_ref: the reference torque tau_d of the residual detector if the caller has it. held: (n,) bool
-        joints held still (reversal band off there); default: |qd_d| small over the last held_window_s."""
+        joints held still (reversal band off there); default: |qd_d| small over the last held_window_s.
+        A batch caller (replay) that has run `stateless_ok` over its samples passes prechecked=True for the
+        samples it cleared, and the observer's (p, beta) from `momentum_terms_batch` (same numbers)."""
         st, o = self.status, self.opt
         st.t = t
         st.detected_now = False
@@ -251,7 +254,7 @@ class Monitor:
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
-        if o.check_faults and self._check(t, dt, q, qd, tau, q_des, qd_des):
+        if o.check_faults and self._check(t, dt, q, qd, tau, q_des, qd_des, not prechecked):
             return st
         self._t_prev = t
         if self._q_prev is None:
@@ -263,7 +266,7 @@ class Monitor:
         kind = o.detector
         r = self._r
         if kind == "momentum":
-            self.observer.update(q, qd, tau, self._a_obs, dt)      # writes status.residual (its r) in place
+            self.observer.update(q, qd, tau, self._a_obs, dt, momentum_terms)   # writes status.residual in place
         elif kind == "id":
             r[:] = self._id_residual(q, qd, tau, dt)
         elif q_des is not None:                       # residual (or none: eps for the record)
@@ -331,11 +334,45 @@ class Monitor:
         tf += dt * tfd
         return tf - self._id(q, v, a, self.a_hat)
 
-    def _check(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
+    def stateless_ok(self, t, q, qd, tau, q_des=None, qd_des=None) -> int:
+        """How many leading samples (arrays (N,) and (N, n)) pass the checks that need no history (stamps
+        increasing, finite q, qd, tau, estimate and desired state, position and velocity limits), vectorised;
+        the first sample's step is taken from the monitor's last stamp (dt0 if none). Those samples may be
+        fed with update(..., prechecked=True); the sample at the returned index then faults in update()."""
+        t = np.asarray(t, float)
+        N = len(t)
+        if N == 0:
+            return 0
+        prev = (t[0] - self.opt.dt0) if self._t_prev is None else self._t_prev
+        bad = ~(np.diff(t, prepend=prev) > 0.0)
+        x = np.hstack([np.asarray(q, float), np.asarray(qd, float)])
+        bad |= ~np.isfinite(np.asarray(tau, float)).all(axis=1)
+        bad |= ~(np.abs(x - self._mid) - self._half <= 0.0).all(axis=1)      # NaN fails too
+        if q_des is not None:
+            bad |= ~(np.isfinite(np.asarray(q_des, float)).all(axis=1) & np.isfinite(np.asarray(qd_des, float)).all(axis=1))
+        if not np.all(np.isfinite(self.a_hat)):
+            return 0
+        first = np.flatnonzero(bad)
+        return int(first[0]) if len(first) else N
+
+    def momentum_terms_batch(self, q, qd):
+        """The momentum observer's (p, beta) (N, n) for N samples on its fixed estimate, or None when the
+        detector is not the momentum observer or its estimate follows a live one (observer_model 'live')."""
+        if self.observer is None or self._a_obs is self.a_hat:
+            return None
+        return self.observer.terms_batch(q, qd, self._a_obs)
+
+    def _check(self, t, dt, q, qd, tau, q_des, qd_des, stateless=True) -> bool:
         """Fault checks; True (and status.fault set) on a fault. Cheap on the hot path: one sum over q, qd,
         tau and the estimate (NaN and inf propagate through a sum); one max of |(q, qd) - mid| - half, which
-        is NaN-propagating too (`not m <= 0` catches both); the culprit is located only when one fails."""
-        o, n = self.opt, self.n
+        is NaN-propagating too (`not m <= 0` catches both); the culprit is located only when one fails.
+        stateless=False skips the checks `stateless_ok` has already made for this sample."""
+        if stateless and self._check_stateless(t, dt, q, qd, tau, q_des, qd_des):
+            return True
+        return self._check_stateful(t, dt, q, qd, q_des)
+
+    def _check_stateless(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
+        n = self.n
         if not dt > 0.0:
             return self._fault("timestamp", None, t) is not None
         buf = self._fin
@@ -356,6 +393,10 @@ class Monitor:
         if q_des is not None and not math.isfinite(_sum(q_des) + _sum(qd_des)):
             bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
             return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
+        return False
+
+    def _check_stateful(self, t, dt, q, qd, q_des) -> bool:
+        o = self.opt
         # q against the integral of qd since the last anchor (re-anchored every consistency_window_s):
         # a jump, or a position reading that disagrees with the velocity reading
         acc, t1 = self._integral_qd, self._t1

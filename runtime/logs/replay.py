@@ -50,12 +50,20 @@ def run_monitor(log, model, options: MonitorOptions, calibration=None, a_hat=Non
     ref = log.tau_ref if (options.detector in ("residual", "none") and options.reference_lag_s is None) else None
     upd = mon.update
     t0 = time.perf_counter()
+    # the checks that need no history, vectorised over the log (the samples before the first failure skip
+    # them in update(); that sample runs the full check and faults as it would streaming), and the momentum
+    # observer's model terms in one C loop: the same numbers as sample by sample, measured in make bench
+    ok = (mon.stateless_ok(t, q, qd, tau, log.q_des if des else None, log.qd_des if des else None)
+          if options.check_faults else N)
+    terms = mon.momentum_terms_batch(q, qd)
+    P, B = (None, None) if terms is None else terms
     for k in range(N):
+        mt = None if P is None else (P[k], B[k])
         if des:
             st = upd(t[k], q[k], qd[k], tau[k], log.q_des[k], log.qd_des[k], log.qdd_des[k],
-                     None if ref is None else ref[k], None if held is None else held[k])
+                     None if ref is None else ref[k], None if held is None else held[k], k < ok, mt)
         else:
-            st = upd(t[k], q[k], qd[k], tau[k])
+            st = upd(t[k], q[k], qd[k], tau[k], prechecked=k < ok, momentum_terms=mt)
         if st.fault is not None:
             R, T, A = R[:k], T[:k], A[:k]
             break

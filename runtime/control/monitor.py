@@ -349,7 +349,8 @@ class Monitor:
         bad |= ~np.isfinite(np.asarray(tau, float)).all(axis=1)
         bad |= ~(np.abs(x - self._mid) - self._half <= 0.0).all(axis=1)      # NaN fails too
         if q_des is not None:
-            bad |= ~(np.isfinite(np.asarray(q_des, float)).all(axis=1) & np.isfinite(np.asarray(qd_des, float)).all(axis=1))
+            des = np.hstack([np.asarray(q_des, float), np.asarray(qd_des, float)])
+            bad |= ~np.isfinite(des).all(axis=1)
         if not np.all(np.isfinite(self.a_hat)):
             return 0
         first = np.flatnonzero(bad)

@@ -61,6 +61,7 @@ def main():
     ap.add_argument("--ident", type=float, default=60.0)
     ap.add_argument("--variants", default="none,stick,warm,margin,stick+warm,all")
     ap.add_argument("--force", type=float, default=60.0, help="pulse force, N")
+    ap.add_argument("--pulse-every", type=float, default=PULSE_EVERY, help="s between pulses")
     a = ap.parse_args()
     m = load_model(a.robot)
     t0 = time.time()
@@ -73,13 +74,14 @@ def main():
         trajectory=task, detector=det, controller=ctrl, reaction={"kind": "none"}, seed=11)
     cal = calibrate_scenario(base.replace(duration=20.0), m, a_hat, repeats=2)
     rng = np.random.default_rng(5)
-    starts = np.arange(10.0, a.eval_s - 1.0, PULSE_EVERY)
+    starts = np.arange(10.0, a.eval_s - 1.0, a.pulse_every)
     events = [{"shape": "pulse", "link": int(rng.integers(2, m.n + 1)), "magnitude": a.force,
                "direction": rng.normal(size=3).round(3).tolist(), "point": [0.0, 0.0, 0.0], "start": float(s),
                "duration": 0.06} for s in starts]
     res = {"robot": a.robot, "eval_s": a.eval_s, "ident_s": a.ident, "identification_converged": ident["converged"],
            "relative_error_vs_plant_at_identification": ident["relative_error_vs_plant"], "change": CHANGE,
-           "pulses": int(len(starts)), "pulse": f"{a.force:g} N, 60 ms, random link 2..n and direction, every 20 s",
+           "pulses": int(len(starts)),
+           "pulse": f"{a.force:g} N, 60 ms, random link 2..n and direction, every {a.pulse_every:g} s from 10 s",
            "sigma_Nm": list(cal.sigma), "variants": {},
            "how": "scripts/changed_plant.py: identify 60 s + calibrate 2 x 20 s on the unchanged perturbed plant "
                   "(seed 11), evaluate on the changed plant (seed 12), reaction none"}

@@ -28,12 +28,15 @@ def _cmd_derive(args) -> int:
 
 
 def _cmd_summary(args) -> int:
+    from armguard.console import LOG, grid_table
     from armguard.runtime import load_model
 
     m = load_model(args.robot)
-    print(f"{m.name}: n = {m.n}, {m.p} full -> {m.p_b} base parameters ({m.spec.convention} DH)")
-    for nm, expr, val in zip(m.base_param_names, m.manifest["base_expressions"], m.true_base_params):
-        print(f"  {nm:>5s} = {val:+11.5f}   ({expr})")
+    LOG.info(f"{m.name}: n = {m.n}, {m.p} full -> {m.p_b} base parameters ({m.spec.convention} DH); values of "
+             "the nominal spec (SI units: kg m, kg m^2, N m s/rad, N m)")
+    rows = [[nm, f"{val:+.5f}", expr] for nm, expr, val in zip(m.base_param_names, m.manifest["base_expressions"],
+                                                                m.nominal_base_params)]
+    LOG.info(grid_table(["param", "value", "expression (full parameters)"], rows))
     return 0
 
 
@@ -49,8 +52,39 @@ def _cmd_bench(args) -> int:
     return run_bench(args.what, args.out, quick=args.quick, dask=args.dask, workers=args.workers)
 
 
+def version() -> str:
+    """The installed package's version (package metadata), or 'unknown' when armguard is not installed."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as _v
+
+    try:
+        return _v("armguard")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
+
+def _verbosity(p: argparse.ArgumentParser, top: bool) -> None:
+    """-q/--quiet and -v/--verbose, on the main parser and on every subcommand (`armguard -q run` and
+    `armguard run -q` both work: the subcommand's copies default to SUPPRESS so they never reset the main one)."""
+    d = {} if top else {"default": argparse.SUPPRESS}
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("-q", "--quiet", action="store_true", help="warnings and errors only (no tables, no progress)",
+                   **d)
+    g.add_argument("-v", "--verbose", action="store_true", help="also debug lines", **d)
+
+
+class _SubParsers(argparse._SubParsersAction):
+    def add_parser(self, name, **kw):
+        p = super().add_parser(name, **kw)
+        _verbosity(p, top=False)
+        return p
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="armguard", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"armguard {version()}")
+    _verbosity(ap, top=True)
+    ap.register("action", "parsers", _SubParsers)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("derive", help="derive the model and write generated/<robot>/ (SymPy -> CasADi -> C)")
     p.add_argument("robots", nargs="*", help="shipped robot names or spec TOML paths (default: all shipped)")
@@ -91,9 +125,11 @@ def _one_line(e: BaseException) -> str:
 def main(argv=None) -> int:
     import os
 
+    from armguard.console import setup_logging
     from armguard.errors import InputError
 
     args = build_parser().parse_args(argv)
+    setup_logging(quiet=args.quiet, verbose=args.verbose)
     try:
         if args.cmd in COMPILING:
             from armguard.validate import check_environment

@@ -83,11 +83,15 @@ def write_derived(out: Path, files: dict[str, str]) -> Path:
     return out
 
 
-def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False) -> dict:
-    """Run the chain for `robot` (name or spec path); returns the manifest dict it wrote."""
+def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False, timings: dict | None = None) -> dict:
+    """Run the chain for `robot` (name or spec path); returns the manifest dict it wrote.
+
+    The manifest holds nothing that changes from one derive to the next (a clean re-derive is byte-identical,
+    no git diff): the stage times (s) go into `timings` when given (`armguard bench derive` writes them to
+    bench/derive.json). verbose: one info line on the "armguard" logger."""
     t0 = time.perf_counter()
     spec = load_spec(robot)
-    out = Path(out_dir) if out_dir else generated_dir_for(spec)
+    out = Path(out_dir) if out_dir else generated_dir_for(spec, for_write=True)
     check_out_dir(out, "--out", allowed=DERIVE_FILES)
     d = derive(spec)
     t1 = time.perf_counter()
@@ -119,12 +123,15 @@ def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False) -> d
         "base_fit_residual": bp.residual,
         "coulomb_velocity": COULOMB_VELOCITY,
         "functions": sigs,
-        "timings_s": {"regressors": t1 - t0, "base_params": t2 - t1, "casadi": t3 - t2,
-                      "codegen": t4 - t3, "total": t4 - t0, **{f"sympy_{k}": v for k, v in d.timings.items()}},
         "versions": {"sympy": sp.__version__, "casadi": ca.__version__},
     }
+    if timings is not None:
+        timings.update({"regressors": t1 - t0, "base_params": t2 - t1, "casadi": t3 - t2, "codegen": t4 - t3,
+                        "total": t4 - t0, **{f"sympy_{k}": v for k, v in d.timings.items()}})
     write_derived(out, {"model.c": source, "manifest.json": json.dumps(manifest, indent=1) + "\n"})
     if verbose:
-        print(f"{spec.name}: n={spec.n}, {len(spec.param_names())} full -> {len(bp.names)} base parameters, "
+        from armguard.console import LOG
+
+        LOG.info(f"{spec.name}: n={spec.n}, {len(spec.param_names())} full -> {len(bp.names)} base parameters, "
               f"{len(d.prog.assigns)} SymPy assignments, derive {t4 - t0:.2f} s -> {out}")
     return manifest

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -276,14 +277,38 @@ def _check_link_ranges(path, where, tab, vals, com):
         V.number(path, f"{where}com[{k}]", c, -LIMITS["length"], LIMITS["length"], unit="m")
 
 
-def generated_dir_for(spec: RobotSpec) -> Path:
+def source_tree() -> bool:
+    """True when armguard runs from its source tree (a clone, or an editable install) and generated/ is writable
+    there; False in a normal (non-editable) install, where generated/ lies in site-packages."""
+    root = GENERATED_DIR.parent
+    return (root / "pyproject.toml").is_file() and GENERATED_DIR.is_dir() and os.access(GENERATED_DIR, os.W_OK)
+
+
+def user_generated_dir(name: str) -> Path:
+    """generated/<name>/ in the user cache ($ARMGUARD_CACHE, else ~/.cache/armguard): where `armguard derive`
+    writes a shipped robot when the package is installed (never into site-packages)."""
+    from armguard.runtime.model.compile import cache_dir
+
+    return cache_dir() / "generated" / name
+
+
+def generated_dir_for(spec: RobotSpec, for_write: bool = False) -> Path:
     """Where a spec's generated code lives: generated/<name>/ for a shipped spec (robots/<name>.toml);
     `<spec folder>/<spec stem>.generated/` for any other spec, so a user spec never writes into (or is
-    mistaken for) the shipped generated/ -- not even one that reuses a shipped robot's name."""
+    mistaken for) the shipped generated/ -- not even one that reuses a shipped robot's name.
+
+    A shipped spec outside the source tree (a non-editable install, `source_tree()` False): derive writes
+    (`for_write`) into the user cache (`user_generated_dir`); loading reads the installed generated/<name>/
+    when it holds the files, else the user cache."""
     sp = Path(spec.path).resolve()
     shipped = ROBOTS_DIR / f"{spec.name}.toml"
     if spec.name in SHIPPED and shipped.exists() and sp == shipped.resolve():
-        return GENERATED_DIR / spec.name
+        pkg = GENERATED_DIR / spec.name
+        if source_tree():
+            return pkg
+        if not for_write and (pkg / "model.c").is_file() and (pkg / "manifest.json").is_file():
+            return pkg
+        return user_generated_dir(spec.name)
     return sp.parent / f"{sp.stem}.generated"
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.console import LOG, fixed, grid_table, kv_table, num
 from armguard.errors import InputError
 from armguard.fileio import atomic_write
 from armguard.runtime.bench.run import write_json
@@ -38,6 +39,36 @@ def run_summary(res, model, calibration=None) -> dict:
     if res.log.get("contact_force") is not None and len(res.log["contact_force"]):
         out["peak_contact_force_N"] = float(np.asarray(res.log["contact_force"]).max())
     return out
+
+
+def run_table(s: dict, out) -> str:
+    """The result of `armguard run` as an aligned table (from its summary.json dict)."""
+    wall = s.get("wall_s")
+    rt = s["duration_s"] / wall if wall else None
+    rows = [("simulated", fixed(s["duration_s"], 2), "s"),
+            ("wall time (loop)", fixed(wall, 2), "s" + (f"  ({num(rt, 3)}x real time)" if rt else "")),
+            ("time per step", fixed(s.get("us_per_step"), 1), "us"),
+            ("contact", fixed(s["t_contact_s"], 3) if s["t_contact_s"] is not None else "none", "s"
+             if s["t_contact_s"] is not None else ""),
+            ("detected", (f"yes at {s['t_detect_s']:.3f} s" if s["detected"] else "no"), ""),
+            ("delay after contact", fixed(s["delay_ms"], 1) if s["delay_ms"] is not None else None, "ms"),
+            ("peak contact force", fixed(s.get("peak_contact_force_N"), 2) if "peak_contact_force_N" in s else None,
+             "N"),
+            ("parameter error", fixed(100 * s["param_relative_error"], 2), "% (||a_hat - a|| / ||a||, a read back "
+                                                                          "from PyBullet)")]
+    if s.get("residual_sigma_Nm") is not None:
+        rows.append(("residual sigma", "[" + ", ".join(num(x, 3) for x in s["residual_sigma_Nm"]) + "]",
+                     "N m per joint"))
+    for name, o in (s.get("obstacles") or {}).items():
+        state = "CRUSHED" if o.get("crushed") else "spared" if "crushed" in o else ""
+        peak = f"peak {num(o['peak_force'], 3)} N" if o.get("peak_force") is not None else ""
+        rows.append((f"obstacle {name}", ", ".join(x for x in (state, peak) if x) or "-", ""))
+    if s.get("fault"):
+        f = s["fault"]
+        rows.append(("fault", f"{f['kind']} on joint {f['joint']} at {f['t_s']:.3f} s", ""))
+    rows.append(("written to", str(out), ""))
+    title = f"{s['scenario']} on {s['robot']}: {s['controller']} controller, {s['detector']} detector"
+    return kv_table(rows, title)
 
 
 RUN_MARKER = "summary.json"
@@ -131,12 +162,9 @@ def _cmd_run(args) -> int:
         s = write_run(res, model, out, csv=args.csv, calibration=cal, lock=lock)
     finally:
         lock.release()
-    print(f"{sc.name} on {model.name}: {res.controller} + {res.detector}, {s['duration_s']:.2f} s simulated in "
-          f"{res.wall_s:.2f} s; detected={res.detected} delay_ms={res.delay_ms}; "
-          f"param error {s['param_relative_error']:.3%}; obstacles {res.obstacles} -> {out}")
+    LOG.info(run_table(s, out))
     if res.fault is not None:
-        print(f"armguard: fault: {res.fault['kind']} on joint {res.fault['joint']} at {res.fault['t_s']:.3f} s; "
-              "braked", flush=True)
+        LOG.warning(f"fault: {res.fault['kind']} on joint {res.fault['joint']} at {res.fault['t_s']:.3f} s; braked")
         return 4
     return 0
 
@@ -166,7 +194,6 @@ def _plant_arg(args, model):
 
 def _cmd_calibrate(args) -> int:
     import dataclasses
-    import sys
 
     from armguard.runtime.experiments.identify import identification_scenario, identify_robot
     from armguard.runtime.experiments.runs import calibrate_scenario
@@ -180,8 +207,8 @@ def _cmd_calibrate(args) -> int:
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
     res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=True)
     if not ident["converged"]:
-        print(f"armguard: identification of {model.name} did not converge after {args.identify:g} s: "
-              + "; ".join(ident["reasons"]) + f". No thresholds written to {args.out}.", file=sys.stderr)
+        LOG.error(f"identification of {model.name} did not converge after {args.identify:g} s: "
+                  + "; ".join(ident["reasons"]) + f". No thresholds written to {args.out}.")
         return 3
     if sc is None:
         sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant)
@@ -190,12 +217,22 @@ def _cmd_calibrate(args) -> int:
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
                               controller="adaptive")     # calibrate_scenario's controller
     cal.save(out)
-    print(f"identified {model.name} in {args.identify:g} s: held-out residual "
-          f"{ident['heldout_prediction_residual']:.2%}, drift {ident['drift_rate_per_s']:.2g}/s, error vs plant "
-          f"{ident['relative_error_vs_plant']:.2%} (report only)")
-    print(f"calibrated {model.name} on '{sc.name}' ({cal.samples} samples): mu = {np.round(cal.mu, 4).tolist()}, "
-          f"sigma = {np.round(cal.sigma, 4).tolist()} N m -> {args.out}")
+    LOG.info(calibrate_table(model, sc.name, args.identify, ident, cal, args.out))
     return 0
+
+
+def calibrate_table(model, scenario, identify_s, ident, cal, out) -> str:
+    """The result of `armguard calibrate`: identification figures, then mu / sigma per joint."""
+    head = kv_table([
+        ("identification", fixed(identify_s, 0), "s of exciting motion (Slotine-Li adaptive)"),
+        ("held-out residual", fixed(100 * ident["heldout_prediction_residual"], 2), "%"),
+        ("drift", num(ident["drift_rate_per_s"], 2), "1/s"),
+        ("error vs plant", fixed(100 * ident["relative_error_vs_plant"], 2), "% (report only: the method never "
+                                                                               "sees the plant)"),
+        ("calibrated on", f"'{scenario}'", f"({cal.samples} samples)"),
+        ("written to", str(out), "")], f"calibrated {model.name}")
+    rows = [[str(i + 1), num(m, 3), num(sg, 3)] for i, (m, sg) in enumerate(zip(cal.mu, cal.sigma))]
+    return head + "\n" + grid_table(["joint", "mu, N m", "sigma, N m"], rows)
 
 
 def _cmd_params(args) -> int:
@@ -204,11 +241,12 @@ def _cmd_params(args) -> int:
         s = json.loads((run / "summary.json").read_text())
     except (OSError, json.JSONDecodeError) as e:
         raise InputError(run / "summary.json", "<file>", f"cannot read a run summary ({e})") from None
-    print(f"{'param':>6s} {'a_hat':>11s} {'true (PyBullet)':>16s} {'error':>12s}")
+    rows = []
     for nm, a, t in zip(s["base_param_names"], s["a_hat"], s["a_true_readback"]):
-        err = f"{abs(a - t) / abs(t):10.2%}" if abs(t) > 1e-9 else f"{abs(a - t):.1e} abs"
-        print(f"{nm:>6s} {a:+11.5f} {t:+16.5f} {err:>12s}")
-    print(f"||a_hat - a|| / ||a|| = {s['param_relative_error']:.3%}")
+        err = f"{100 * abs(a - t) / abs(t):.2f}" if abs(t) > 1e-9 else f"{abs(a - t):.1e} abs"
+        rows.append([nm, f"{a:+.5f}", f"{t:+.5f}", err])
+    LOG.info(grid_table(["param", "a_hat", "true (PyBullet)", "error, %"], rows))
+    LOG.info(f"  ||a_hat - a|| / ||a|| = {100 * s['param_relative_error']:.3f} %")
     return 0
 
 

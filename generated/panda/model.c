@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): 8f18c8f0bd77c4e163339807ad2627129e54dfcf61f61c74bc95c644808291f1
+ * input hash (sha256 of spec + derivation source): 22720c504b81a392ad30a4f68117846453f65c8cf43a158d8899158df7176258
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

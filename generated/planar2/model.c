@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 5b70c2cd6483b7d7c9b24bb142191fc1d49d9961296ac325f7a392049e74bc52
+ * input hash (sha256 of spec + derivation source): ea6dbc4c4219fbdec90ccb3f1c26af7dd6ad834988a6897afaed4db6e9a679d2
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): fc69bf2ca51a9ffb5af871f8841df14a6cbe0bd3044a3634e39298acc0aac444
+ * input hash (sha256 of spec + derivation source): e2db225031758b5917bd1d9abcd0da0d88a80e2e7fdf09a6cca2cb29fbd2e796
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

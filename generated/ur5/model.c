@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 89a604e3529a91e758d516d8d37c8da945491506446ccbeba9944c271453c117
+ * input hash (sha256 of spec + derivation source): 1f82b1ea2959d59f9e02164c7264552aa00b2421fe9d7195e73bcd788ef0bd5e
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

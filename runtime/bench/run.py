@@ -37,11 +37,11 @@ def bench_derive(robots) -> list[dict]:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for r in robots:
-            t = time.perf_counter()
-            mf = derive_robot(r, out_dir=Path(tmp) / r)
+            t, stages = time.perf_counter(), {}
+            mf = derive_robot(r, out_dir=Path(tmp) / r, timings=stages)
             rows.append({"robot": r, "derive_s": time.perf_counter() - t, "n": mf["n"],
                          "base_params": len(mf["base_param_names"]),
-                         "stages_s": {k: round(v, 4) for k, v in mf["timings_s"].items()}})
+                         "stages_s": {k: round(v, 4) for k, v in stages.items()}})
     return rows
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.console import LOG, fixed, grid_table, kv_table, num
 from armguard.errors import InputError
 
 DEFAULT_DETECTOR = "momentum"   # chosen by measurement on a realistic Panda log (README "Logs"): see there
@@ -24,6 +25,44 @@ def _options(args, model, log):
     return MonitorOptions(detector=det, k=k, persistence_s=args.persistence_ms * 1e-3,
                           observer_gain=args.observer_gain, dt0=float(np.median(np.diff(log.t))),
                           arm_after_s=args.arm_after)
+
+
+def replay_table(s: dict, out) -> str:
+    """The result of `armguard replay` (from its summary dict) as aligned tables."""
+    wall, dur = s.get("wall_s"), s["duration_s"]
+    head = kv_table([
+        ("log", f"{s['samples']} samples, {fixed(dur, 2)} s", f"(median step {num(s['median_step_ms'], 3)} ms)"),
+        ("detector", s["detector"], ""),
+        ("calibrated on", f"first {fixed(s['calibrated_until_s'], 2)} s" if s.get("calibrated_until_s") else
+         "thresholds file", ""),
+        ("false alarms", str(s["false_alarms"]), f"({num(s['false_alarms_per_hour'], 3)} per hour of quiet log)"),
+        ("time per sample", fixed(s["us_per_sample"], 1), "us" + (f"  ({num(dur / wall, 3)}x real time)"
+                                                                  if wall else "")),
+        ("written to", str(out), "")], f"replay of {s['log']} on {s['robot']}")
+    n = len(s["mu_Nm"])
+    sig = s.get("residual_sigma_Nm") or [None] * n
+    rows = [[str(i + 1), num(s["mu_Nm"][i], 3), num(s["sigma_cal_Nm"][i], 3), num(s["k"][i], 3), num(sig[i], 3)]
+            for i in range(n)]
+    text = head + "\n" + grid_table(["joint", "mu, N m", "sigma (cal.), N m", "k", "sigma (quiet log), N m"], rows)
+    inj = s["injections"]
+    if inj:
+        rows = [[str(j + 1), str(i.get("link")), num(i.get("force_N"), 3), fixed(i.get("start"), 3),
+                 "yes" if i["detected"] else "no", fixed(i["delay_ms"], 1)] for j, i in enumerate(inj)]
+        text += "\n" + grid_table(["injection", "link", "force, N", "start, s", "detected", "delay, ms"], rows)
+    return text
+
+
+def identify_table(r: dict, model, log, out) -> str:
+    """The result of `armguard identify`: fit figures, then validation RMS per joint against the nominal spec."""
+    head = kv_table([
+        ("base parameters", str(model.p_b), ""),
+        ("fit / validation", f"{r['samples_fit']} / {r['samples_validation']}", "samples"),
+        ("condition number", num(r["condition_number"], 3), ""),
+        ("low-pass cutoff", num(r["cutoff_hz"], 3), "Hz (zero-phase)"),
+        ("written to", str(out), "")], f"identified {model.name} from {log}")
+    rows = [[str(i + 1), num(v, 3), num(nm, 3)]
+            for i, (v, nm) in enumerate(zip(r["validation_rms_Nm"], r["nominal_rms_Nm"]))]
+    return head + "\n" + grid_table(["joint", "validation RMS, N m", "nominal spec RMS, N m"], rows)
 
 
 def _cmd_replay(args) -> int:
@@ -60,12 +99,9 @@ def _cmd_replay(args) -> int:
     write_json(out / "summary.json", s)
     if not args.no_plots:
         plot(res, injections, out / "residuals.png", f"{Path(args.log).name}: {opts.detector} residual vs threshold")
-    det = sum(i["detected"] for i in s["injections"])
-    print(f"replay {args.log} ({s['samples']} samples, {s['duration_s']:.1f} s) with {opts.detector}: "
-          f"{s['false_alarms']} false alarms, {det}/{len(injections)} injections detected, "
-          f"{s['us_per_sample']:.1f} us/sample -> {out}")
+    LOG.info(replay_table(s, out))
     if s["fault"] is not None:
-        print(f"armguard: fault in the log: {s['fault']}")
+        LOG.warning(f"fault in the log: {s['fault']}")
         return 4
     return 0
 
@@ -82,10 +118,7 @@ def _cmd_identify(args) -> int:
         raise InputError(args.log, "q/tau", "non-finite samples; cut them out before identification")
     r = identify_log(log, model, cutoff_hz=args.cutoff, holdout=args.holdout)
     atomic_write_text(Path(args.out), json.dumps(r, indent=1) + "\n")
-    v, nom = np.array(r["validation_rms_Nm"]), np.array(r["nominal_rms_Nm"])
-    print(f"identified {model.p_b} base parameters of {model.name} from {args.log}: validation RMS "
-          f"{np.round(v, 3).tolist()} N m (nominal spec {np.round(nom, 3).tolist()}), cond {r['condition_number']:.3g}"
-          f" -> {args.out}")
+    LOG.info(identify_table(r, model, args.log, args.out))
     return 0
 
 

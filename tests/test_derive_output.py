@@ -1,0 +1,50 @@
+"""`armguard derive` output is deterministic (no timings in the manifest: a clean re-derive shows no git diff)
+and never lands in site-packages: outside the source tree a shipped robot is derived into the user cache."""
+
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("sympy")
+pytest.importorskip("casadi")
+
+from armguard.derive import spec as S  # noqa: E402
+from armguard.derive.pipeline import derive_robot  # noqa: E402
+
+SHIPPED_GEN = Path(S.GENERATED_DIR)
+
+
+def test_derive_is_byte_identical_and_goes_to_the_user_cache_when_installed(tmp_path, monkeypatch):
+    # 1. source tree: an explicit --out, twice -> the same bytes, and the same bytes as the checked-in files
+    stages = {}
+    a = derive_robot("planar2", out_dir=tmp_path / "a", timings=stages)
+    assert "timings_s" not in a and stages["total"] > 0           # the times are handed back, not written
+    b = derive_robot("planar2", out_dir=tmp_path / "b")
+    for f in ("manifest.json", "model.c"):
+        assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
+        assert (tmp_path / "a" / f).read_bytes() == (SHIPPED_GEN / "planar2" / f).read_bytes(), \
+            f"generated/planar2/{f} differs from a fresh derive: run `make derive`"
+    assert a == b
+
+    # 2. an installed package: generated/ without a pyproject.toml beside it (site-packages layout)
+    site = tmp_path / "site" / "armguard" / "generated"
+    site.mkdir(parents=True)
+    monkeypatch.setattr(S, "GENERATED_DIR", site)
+    monkeypatch.setenv("ARMGUARD_CACHE", str(tmp_path / "cache"))
+    assert not S.source_tree()
+    spec = S.load_spec("planar2")
+    user = tmp_path / "cache" / "generated" / "planar2"
+    assert S.generated_dir_for(spec, for_write=True) == user
+    assert S.generated_dir_for(spec) == user                      # nothing installed: read the user cache
+    derive_robot("planar2")                                       # the default target, as `armguard derive`
+    assert (user / "manifest.json").read_bytes() == (tmp_path / "a" / "manifest.json").read_bytes()
+    assert list(site.iterdir()) == []                             # nothing written into "site-packages"
+    (site / "planar2").mkdir()
+    for f in ("manifest.json", "model.c"):
+        (site / "planar2" / f).write_bytes((tmp_path / "a" / f).read_bytes())
+    assert S.generated_dir_for(spec) == site / "planar2"          # installed files are read when present
+    assert S.generated_dir_for(spec, for_write=True) == user      # ... but never written
+
+
+def test_source_tree_is_recognised():
+    assert S.source_tree() == (SHIPPED_GEN.parent / "pyproject.toml").is_file()

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.console import LOG, fixed, grid_table, kv_table, num
+from armguard.console import LOG, fixed, grid_table, kv_table, num, progress_enabled
 from armguard.errors import InputError
 from armguard.fileio import atomic_write
 from armguard.runtime.bench.run import write_json
@@ -92,7 +92,7 @@ def lock_run_out(out: Path):
                                        f"or choose another --out (lock {e.path})") from None
 
 
-def write_run(res, model, out: Path, csv=False, calibration=None, plots=True, lock=True):
+def write_run(res, model, out: Path, csv=False, calibration=None, plots=False, lock=True):
     """Write a run's folder whole: staged beside `out`, then swapped in (lock: True, or a held DirLock)."""
     from armguard.fileio import Locked, staged_dir
 
@@ -104,7 +104,7 @@ def write_run(res, model, out: Path, csv=False, calibration=None, plots=True, lo
         raise InputError(out, "--out", f"another run (pid {e.pid}) is writing this folder") from None
 
 
-def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=True):
+def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=False):
     summary = run_summary(res, model, calibration)
     write_json(out / "summary.json", summary)
     arrays = {k: v for k, v in res.log.items() if v is not None}
@@ -158,8 +158,11 @@ def _cmd_run(args) -> int:
     lock = lock_run_out(out)
     try:
         res = simulate(sc, model=model, calibration=cal, controller=args.controller, detector=args.detector,
-                       gui=args.gui, progress=sc.duration > 3.0)
-        s = write_run(res, model, out, csv=args.csv, calibration=cal, lock=lock)
+                       gui=args.gui, progress=sc.duration > 3.0 and progress_enabled())
+        if args.plots:
+            LOG.info(f"{sc.name}: simulated {res.t[-1] if len(res.t) else 0.0:.2f} s in {res.wall_s:.2f} s; "
+                     "writing the figures ...")
+        s = write_run(res, model, out, csv=args.csv, calibration=cal, plots=args.plots, lock=lock)
     finally:
         lock.release()
     LOG.info(run_table(s, out))
@@ -205,7 +208,9 @@ def _cmd_calibrate(args) -> int:
     model = load_model(args.robot)
     plant = _plant_arg(args, model)
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
-    res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=True)
+    LOG.info(f"calibrate {model.name}: identification on {args.identify:g} s of exciting motion, then "
+             f"{args.repeats} collision-free calibration runs ...")
+    res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=progress_enabled())
     if not ident["converged"]:
         LOG.error(f"identification of {model.name} did not converge after {args.identify:g} s: "
                   + "; ".join(ident["reasons"]) + f". No thresholds written to {args.out}.")
@@ -257,7 +262,8 @@ def _cmd_demo(args) -> int:
 
 
 def add_run_commands(sub) -> None:
-    p = sub.add_parser("run", help="simulate a scenario (writes summary.json, log.npz, plots)")
+    p = sub.add_parser("run", help="simulate a scenario (writes summary.json, log.npz, armlog.npz; figures "
+                                   "with --plots)")
     p.add_argument("robot", nargs="?", default=None, help="shipped robot or spec path (default: the scenario's)")
     p.add_argument("--scenario", required=True, help="shipped scenario name or TOML path")
     p.add_argument("--controller", choices=["adaptive", "pdff"])
@@ -265,6 +271,8 @@ def add_run_commands(sub) -> None:
     p.add_argument("--thresholds", help="calibration JSON from `armguard calibrate`")
     p.add_argument("--out", help="output folder (default runs/<scenario>)")
     p.add_argument("--csv", action="store_true", help="also write log.csv")
+    p.add_argument("--plots", action="store_true", help="also write the figures (eps_hist.png, tau_a_vs_tau_d.png, "
+                   "params.png, collision.png with --thresholds; matplotlib: most of a short run's wall time)")
     p.add_argument("--gui", action="store_true", help="open the PyBullet GUI (needs a display)")
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot); default: the nominal spec "
                                    "perturbed (sim/perturb.py)")

@@ -142,7 +142,7 @@ def test_cli_run_writes_summary_log_and_plots(tmp_path):
     path = tmp_path / "short.toml"
     path.write_text(text)
     out = tmp_path / "run"
-    assert main(["run", "--scenario", str(path), "--out", str(out), "--csv"]) == 0
+    assert main(["run", "--scenario", str(path), "--out", str(out), "--csv", "--plots"]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["robot"] == "arm3" and len(s["a_hat"]) == len(s["base_param_names"])
     log = np.load(out / "log.npz")

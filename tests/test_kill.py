@@ -147,7 +147,7 @@ def test_sigkill_during_first_derive_leaves_nothing(tmp_path):
     assert not out.exists()          # no half-written folder where a model is looked for
 
 
-RUN_FILES = {"summary.json", "log.npz", "armlog.npz", "eps_hist.png", "tau_a_vs_tau_d.png", "params.png"}
+RUN_FILES = {"summary.json", "log.npz", "armlog.npz"}   # figures only with --plots
 
 
 def _run_state(out: Path):

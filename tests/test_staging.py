@@ -15,7 +15,7 @@ from badinputs import SCENARIO, deep, toml_dumps
 from armguard.errors import InputError
 from armguard.fileio import DirLock, Locked, clean_staging, replace_dir, staged_dir
 
-RUN_FILES = {"summary.json", "log.npz", "armlog.npz", "eps_hist.png", "tau_a_vs_tau_d.png", "params.png"}
+RUN_FILES = {"summary.json", "log.npz", "armlog.npz"}   # figures only with --plots
 
 
 def _holder(lock_target: Path) -> subprocess.Popen:

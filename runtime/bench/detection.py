@@ -168,7 +168,10 @@ def main(out_dir, quick: bool = False, dask=None, workers: int | None = None, ro
     out_dir = Path(out_dir)
     dask = dask or os.environ.get("ARMGUARD_DASK") or None
     workers = workers or int(os.environ.get("ARMGUARD_WORKERS", 2))
-    progress = (os.isatty(2) if progress is None else progress)
+    if progress is None:
+        from armguard.console import progress_enabled
+
+        progress = progress_enabled()
     cases = BC.make_cases(quick=quick, robots=robots, counts=counts)
     robots_used = sorted({c.robot for c in cases})
     runner = Runner(workers, dask, progress)

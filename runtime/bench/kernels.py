@@ -241,7 +241,9 @@ def _pinocchio_rows(m, robot, rng, number):
 
 
 def run(robots, quick=False, casadi=True) -> list[dict]:
+    from armguard.console import progress
+
     rows = []
-    for r in robots:
+    for r in progress(list(robots), desc="bench kernels", unit="robot"):
         rows += bench_robot(r, quick=quick, casadi=casadi)
     return rows

@@ -45,13 +45,28 @@ def bench_derive(robots) -> list[dict]:
     return rows
 
 
+WHAT = {   # what each benchmark does, said before it starts (some take minutes)
+    "derive": "wall time of the derivation chain (SymPy -> base parameters -> CasADi -> C) per robot",
+    "kernels": "microseconds per call of every generated function (C, checked/fast Python API, batch, CasADi) "
+               "per robot",
+    "loop": "closed-loop speed (controller + monitor + plant) per step",
+    "compile": "cold derive and cold compile time against joint count",
+    "replay": "the monitor over recorded logs, microseconds per sample",
+    "detection": "the detection benchmark (calibrate, then push / free / payload cases, every detector)",
+}
+
+
 def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None, workers: int | None = None) -> int:
+    from armguard.console import LOG
+
     out = Path(out)
     folder = out if out.suffix != ".json" else out.parent
     robots = list(SHIPPED)
     todo = ["derive", "kernels", "loop", "compile", "replay", "detection"] if what == "all" else [what]
     for item in todo:
         path = out if (out.suffix == ".json" and what != "all") else folder / f"{item}.json"
+        t_item = time.perf_counter()
+        LOG.info(f"bench {item}{' (quick)' if quick else ''}: {WHAT[item]} ...")
         if item == "derive":
             rows = bench_derive(robots)
         elif item == "kernels":
@@ -63,7 +78,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
 
             rows = run(quick=quick)
             write_json(path, {"machine": _machine(), "rows": rows, "ratios": ratios(rows)})
-            print(f"wrote {path} ({len(rows)} rows)")
+            LOG.info(f"bench {item}: wrote {path} ({len(rows)} rows, {time.perf_counter() - t_item:.0f} s)")
             continue
         elif item == "compile":
             from armguard.runtime.bench.compiletime import bench_compile
@@ -77,8 +92,10 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
         else:
             from armguard.runtime.bench.detection import main as detection
 
-            detection(folder / "detection", quick=quick, dask=dask, workers=workers)
+            res = detection(folder / "detection", quick=quick, dask=dask, workers=workers)
+            LOG.info(f"bench {item}: wrote {folder / 'detection'}/ (results.json, report.md, figures): "
+                     f"{res['summary']['records']} records in {time.perf_counter() - t_item:.0f} s")
             continue
         write_json(path, {"machine": _machine(), "rows": rows})
-        print(f"wrote {path} ({len(rows)} rows)")
+        LOG.info(f"bench {item}: wrote {path} ({len(rows)} rows, {time.perf_counter() - t_item:.0f} s)")
     return 0

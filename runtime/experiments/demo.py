@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.console import LOG
 from armguard.runtime.bench.run import write_json
 
 
@@ -18,8 +19,8 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
     t0 = time.perf_counter()
     out.mkdir(parents=True, exist_ok=True)
     model = load_model("arm3")
-    print(f"armguard demo: arm3, identify {identify_s:.0f} s (Slotine-Li adaptive), calibrate, then the cup "
-          "experiment twice ...", flush=True)
+    LOG.info(f"armguard demo: arm3, identify {identify_s:.0f} s (Slotine-Li adaptive), calibrate, then the cup "
+          "experiment twice ...")
     summary, runs, cal = cup_experiment("arm3", identify_s=identify_s, model=model, snapshot_dir=out)
     summary["wall_s"] = time.perf_counter() - t0
     write_json(out / "summary.json", summary)
@@ -41,20 +42,20 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
     ident = runs["identify"]
     P.fig_params(ident.a_log_t, ident.a_log, ident.a_true, model.base_param_names, out / "params_convergence.png")
     a, b = summary["without_detection"], summary["with_detection"]
-    print()
-    print(f"{'':24s}{'cup':>10s}{'peak force':>13s}{'detected':>10s}{'delay':>10s}")
-    print(f"{'without detection':24s}{'CRUSHED' if a['cup_crushed'] else 'spared':>10s}"
+    LOG.info("")
+    LOG.info(f"{'':24s}{'cup':>10s}{'peak force':>13s}{'detected':>10s}{'delay':>10s}")
+    LOG.info(f"{'without detection':24s}{'CRUSHED' if a['cup_crushed'] else 'spared':>10s}"
           f"{a['peak_contact_force_N']:>11.1f} N{'-':>10s}{'-':>10s}")
     dl = f"{b['delay_ms']:.0f} ms" if b["delay_ms"] is not None else "-"
-    print(f"{'with detection (stop)':24s}{'CRUSHED' if b['cup_crushed'] else 'spared':>10s}"
+    LOG.info(f"{'with detection (stop)':24s}{'CRUSHED' if b['cup_crushed'] else 'spared':>10s}"
           f"{b['peak_contact_force_N']:>11.1f} N{str(b['detected']):>10s}{dl:>10s}")
-    print(f"crush force {summary['crush_force_N']:.0f} N; thresholds {np.round(thr, 2).tolist()} N m "
+    LOG.info(f"crush force {summary['crush_force_N']:.0f} N; thresholds {np.round(thr, 2).tolist()} N m "
           f"(k = 4, 3, 3 sigma); parameter error after identification "
           f"{summary['identification']['relative_error_final']:.1%}")
     t = summary["residual_table"]
-    print("residual mean / sigma per joint, N m (paper Tables I-II):")
+    LOG.info("residual mean / sigma per joint, N m (paper Tables I-II):")
     for ctrl in ("adaptive", "pdff"):
-        print(f"  {ctrl:9s} mu = {np.round(t[ctrl]['mean_Nm'], 4).tolist()}  sigma = "
+        LOG.info(f"  {ctrl:9s} mu = {np.round(t[ctrl]['mean_Nm'], 4).tolist()}  sigma = "
               f"{np.round(t[ctrl]['sigma_Nm'], 4).tolist()}")
-    print(f"wrote {out}/summary.json, snapshots and figures ({summary['wall_s']:.1f} s)")
+    LOG.info(f"wrote {out}/summary.json, snapshots and figures ({summary['wall_s']:.1f} s)")
     return 0

@@ -1,0 +1,112 @@
+"""Docs checked from the code (issue 14): the scenario field table against the schema, summary.json's fields in
+the README, no committed file that .gitignore ignores."""
+
+import re
+import subprocess
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from armguard.runtime.scenarios.ranges import INTS, RANGES, VEC3
+from armguard.runtime.scenarios.scenario import SCHEMA
+from support import ROOT
+
+# Fields the README documents ahead of the schema on this branch: the lead adds detector.stick_band on main.
+# Tolerated only while the schema lacks them; once the schema has them this set has no effect.
+AHEAD_OF_SCHEMA = {("detector", "stick_band")}
+
+
+def _strip_parens(text: str) -> str:
+    out, depth = [], 0
+    for ch in text:
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth = max(depth - 1, 0)
+        elif depth == 0:
+            out.append(ch)
+    return "".join(out)
+
+
+def readme_fields(text: str) -> set[tuple[str, str]]:
+    """(table, field) named in the first column of scenarios/README.md's table ("" = top level): a `[table]`
+    or `[[table]]` opens a table for that row and the rows after it; values in parentheses are not fields."""
+    fields, table = set(), ""
+    for line in text.splitlines():
+        if not line.startswith("| `"):
+            continue
+        cell = _strip_parens(line.split(" | ")[0].lstrip("| "))
+        for tok in re.findall(r"`([^`]+)`", cell):
+            m = re.fullmatch(r"\[\[?([a-z_.]+)\]\]?\s*([a-z_0-9]*)", tok)
+            if m:
+                table = m.group(1)
+                tok = m.group(2)
+            if re.fullmatch(r"[a-z_][a-z_0-9]*", tok or ""):
+                fields.add((table, tok))
+    return fields
+
+
+def schema_fields() -> set[tuple[str, str]]:
+    out = set()
+    for table, fields in SCHEMA.items():
+        for name, typ in fields.items():
+            if typ in (dict, list) and (f"{table}.{name}".strip(".") in SCHEMA):
+                continue                                   # a sub-table ([plant.sensors], [[event]], ...)
+            out.add((table, name))
+    return out
+
+
+def test_scenario_table_matches_the_schema():
+    doc = readme_fields((ROOT / "scenarios" / "README.md").read_text())
+    schema = schema_fields()
+    missing = sorted(schema - doc)
+    unknown = sorted(doc - schema - AHEAD_OF_SCHEMA)
+    assert not missing, f"scenarios/README.md lacks the schema fields {missing}"
+    assert not unknown, f"scenarios/README.md names fields the schema lacks: {unknown}"
+
+
+def test_readme_parser_sees_what_it_should():
+    """The check above is only as good as the parser: a table row's fields, not its values, are read."""
+    text = ("| `name`, `seed` | x |\n| `[detector] kind` (`residual`, `momentum`) | y |\n"
+            "| `k` (per joint, `4`), `persistence_ms` | z |\n| `[[event]] shape` (`pulse`) | w |\n")
+    assert readme_fields(text) == {("", "name"), ("", "seed"), ("detector", "kind"), ("detector", "k"),
+                                   ("detector", "persistence_ms"), ("event", "shape")}
+
+
+def test_ranges_name_only_schema_fields():
+    schema = {(t, f) for t, fs in SCHEMA.items() for f in fs}
+    for key in list(RANGES) + list(INTS) + list(VEC3):
+        assert key in schema, key
+
+
+def _fake_run():
+    n, steps = 2, 5
+    log = {"r": np.zeros((steps, n)), "contact_force": np.zeros((steps, 1))}
+    return SimpleNamespace(log=log, a_hat=np.ones(3), a_true=np.ones(3) * 1.1, scenario="s", robot="planar2",
+                           controller="adaptive", detector="residual", t=np.arange(1, steps + 1) * 1e-3,
+                           detected=False, t_detect=None, t_contact=None, delay_ms=None, obstacles={}, wall_s=0.1,
+                           step_us={"total": 1.0}, fault=None)
+
+
+def test_readme_documents_every_summary_field():
+    from armguard.runtime.cli import run_summary
+
+    s = run_summary(_fake_run(), SimpleNamespace(base_param_names=["a", "b", "c"]))
+    readme = (ROOT / "README.md").read_text()
+    sec = readme[readme.index("### summary.json"):]
+    sec = sec[:sec.index("\n## ", 1)] if "\n## " in sec[1:] else sec
+    documented = {tok for line in sec.splitlines() if line.startswith("| `")
+                  for tok in re.findall(r"`([a-zA-Z_0-9]+)`", line.split(" | ")[0])}
+    assert set(s) <= documented, f"README's summary.json table lacks {sorted(set(s) - documented)}"
+    assert documented <= set(s), f"README's summary.json table names fields run_summary lacks: " \
+                                 f"{sorted(documented - set(s))}"
+
+
+def test_no_committed_file_is_ignored():
+    try:
+        out = subprocess.run(["git", "ls-files", "-ci", "--exclude-standard"], cwd=ROOT, capture_output=True,
+                             text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        pytest.skip("not a git checkout")
+    assert out.strip() == "", f"committed and also in .gitignore: {out.split()}"

@@ -92,19 +92,20 @@ def lock_run_out(out: Path):
                                        f"or choose another --out (lock {e.path})") from None
 
 
-def write_run(res, model, out: Path, csv=False, calibration=None, plots=False, lock=True):
-    """Write a run's folder whole: staged beside `out`, then swapped in (lock: True, or a held DirLock)."""
+def write_run(res, model, out: Path, csv=False, calibration=None, plots=False, lock=True, t_stop=None):
+    """Write a run's folder whole: staged beside `out`, then swapped in (lock: True, or a held DirLock).
+    plots: also the figures (t_stop, s: the stop reaction's start, marked on them)."""
     from armguard.fileio import Locked, staged_dir
 
     out = Path(out)
     try:
         with staged_dir(out, lock=lock) as tmp:
-            return _write_run_files(res, model, tmp, csv, calibration, plots)
+            return _write_run_files(res, model, tmp, csv, calibration, plots, t_stop)
     except Locked as e:
         raise InputError(out, "--out", f"another run (pid {e.pid}) is writing this folder") from None
 
 
-def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=False):
+def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=False, t_stop=None):
     summary = run_summary(res, model, calibration)
     write_json(out / "summary.json", summary)
     arrays = {k: v for k, v in res.log.items() if v is not None}
@@ -124,17 +125,29 @@ def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=F
         from armguard.runtime.experiments import plots as P
 
         if "r" in res.log and len(res.log["r"]):
-            P.fig_histograms(res.log["r"], out / "eps_hist.png")
-            P.fig_torques(res.t, res.log["tau_a"], res.log["tau_d"], out / "tau_a_vs_tau_d.png")
-            if calibration is not None:
-                k = np.asarray(summary.get("k", 3.0))
-                thr = np.asarray(calibration.sigma) * (k if k.shape else np.full(model.n, float(k)))
-                P.fig_collision(res.t, res.log["r"], np.asarray(calibration.mu), thr, out / "collision.png",
-                                res.t_detect, res.t_contact, np.asarray(res.log["contact_force"]).sum(axis=1)
-                                if res.log.get("contact_force") is not None else None)
+            force = (np.asarray(res.log["contact_force"]).sum(axis=1) if res.log.get("contact_force") is not None
+                     else None)
+            P.fig_histograms(res.log["r"], out / "eps_hist.png", f"{res.detector} residual, {res.scenario}")
+            P.fig_torques(res.t, res.log["tau_a"], res.log["tau_d"], out / "tau_a_vs_tau_d.png", res.t_contact,
+                          res.t_detect, t_stop, title=f"tau_a against tau_d, {res.scenario} on {res.robot}")
+            thr = res.log.get("threshold")
+            mu = np.zeros(model.n) if calibration is None else np.asarray(calibration.mu)
+            if thr is None and calibration is not None:     # the loop kept no threshold: the constant k sigma
+                k = np.broadcast_to(np.asarray(getattr(res.monitor_options, "k", 3.0), float), (model.n,))
+                thr = np.asarray(calibration.sigma) * k
+            if thr is not None:
+                P.fig_collision(res.t, res.log["r"], mu, thr, out / "collision.png", res.t_detect, res.t_contact,
+                                force, t_stop, title=f"{res.detector} residual against the threshold, {res.scenario}")
         if len(res.a_log):
             P.fig_params(res.a_log_t, res.a_log, res.a_true, model.base_param_names, out / "params.png")
     return summary
+
+
+def stop_time(sc, res):
+    """When the stop reaction began (s): detection plus the scenario's reaction delay; None without a stop."""
+    if res.t_detect is None or res.detector == "none" or sc.reaction.get("kind", "stop") != "stop":
+        return None
+    return res.t_detect + float(sc.reaction.get("delay_ms", 0.0)) * 1e-3
 
 
 def _cmd_run(args) -> int:
@@ -162,7 +175,8 @@ def _cmd_run(args) -> int:
         if args.plots:
             LOG.info(f"{sc.name}: simulated {res.t[-1] if len(res.t) else 0.0:.2f} s in {res.wall_s:.2f} s; "
                      "writing the figures ...")
-        s = write_run(res, model, out, csv=args.csv, calibration=cal, plots=args.plots, lock=lock)
+        s = write_run(res, model, out, csv=args.csv, calibration=cal, plots=args.plots, lock=lock,
+                      t_stop=stop_time(sc, res))
     finally:
         lock.release()
     LOG.info(run_table(s, out))

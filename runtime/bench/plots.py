@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.runtime.bench.results import DETS, _atomic, _sel
+from armguard.runtime.bench.results import DETS, HEAD, _atomic, _sel
 
 COLORS = {"adaptive": "tab:blue", "adaptive+": "tab:green", "pdff": "tab:orange", "momentum": "tab:red",
           "adaptive+cusum": "tab:cyan", "momentum+cusum": "tab:pink", "adaptive+mahal": "tab:purple",
@@ -98,40 +98,78 @@ def _delay_vs_fa(plt, out_dir, results, robots) -> None:
 
 
 def _force_plot(plt, out_dir, results, robots) -> None:
-    """detection_vs_force.png: per robot and link, binned detection rate (95 % Clopper-Pearson bars), the
-    logistic fit at 100 ms pulses, and the physical floor (dashed) per detector."""
+    """detection_vs_force.png, readable at page width (8 in): top, per robot, the detection rate of the impact
+    pulses against their peak force, pooled over the links (binned, 95 % Clopper-Pearson bars); bottom, per
+    link, F90 = the force detected with 90 % probability at 100 ms pulses (logistic fit, scoring.f90), a
+    triangle at the top where the tested forces never reach 90 %."""
     from matplotlib.ticker import NullFormatter
 
-    from armguard.runtime.bench.scoring import logistic_curve
+    from armguard.runtime.bench.scoring import binned_rates
 
-    links = max((len(v) for f in results["force"].values() for v in f.values()), default=1)
-    fig, axs = plt.subplots(len(robots), links, figsize=(3.2 * links, 3.2 * len(robots)), squeeze=False)
-    for ax in axs.flat:
-        ax.axis("off")
-    ff = np.geomspace(3.0, 200.0, 80)
+    recs = results.get("records") or []
+    edges = np.array([0.0, 10.0, 20.0, 40.0, 80.0, 160.0, 400.0, 1e9])
+    fig, axs = plt.subplots(2, len(robots), figsize=(8, 6.2), squeeze=False, layout="constrained")
     for i, rb in enumerate(robots):
-        for det, tab in results["force"].get(rb, {}).items():
-            if det not in FORCE_DETS:
+        ax = axs[0][i]
+        dets = [d for d in FORCE_DETS if d in results["force"].get(rb, {})]
+        for k, det in enumerate(dets):
+            imp = [r for r in _sel(recs, rb, det, "impact", HEAD) if r.get("truth", {}).get("peak_N") is not None]
+            if not imp:
                 continue
-            for j, (link, v) in enumerate(sorted(tab.items(), key=lambda kv: int(kv[0]))):
-                c, col, ax = v["curve"], COLORS.get(det), axs[i][j]
-                e = np.asarray(c["edges"], float)
-                mid = np.sqrt(np.maximum(e[:-1], 1.0) * np.minimum(e[1:], 2 * e[-2]))
-                rate = np.array([np.nan if x is None else x for x in c["rate"]], float)
-                lo = np.array([np.nan if x is None else x[0] for x in c.get("ci", [None] * len(rate))], float)
-                hi = np.array([np.nan if x is None else x[1] for x in c.get("ci", [None] * len(rate))], float)
-                ax.axis("on")
-                ax.errorbar(mid, rate, yerr=[np.nan_to_num(rate - lo), np.nan_to_num(hi - rate)], fmt="o", ms=3,
-                            color=col, alpha=0.7, capsize=2, label=det)
-                if v["f90"].get("coef"):
-                    ax.plot(ff, logistic_curve(v["f90"]["coef"], ff, 0.1), "-", color=col)
-                if v.get("floor_N"):
-                    ax.axvline(v["floor_N"], color=col, ls="--", lw=0.8)
-                ax.set(title=f"{rb} link {link}", xscale="log", ylim=(-0.05, 1.05), xlabel="peak force, N")
-                ax.xaxis.set_minor_formatter(NullFormatter())
-                ax.grid(alpha=0.3)
-        axs[i][0].set_ylabel("detection probability")
-        axs[i][0].legend(fontsize=6)
-    fig.tight_layout()
+            c = binned_rates([r["truth"]["peak_N"] for r in imp], [bool(r["detected"]) for r in imp], edges)
+            mid = np.sqrt(np.maximum(edges[:-1], 5.0) * np.minimum(edges[1:], 2 * edges[-2]))
+            mid = mid * (1.0 + 0.04 * (k - (len(dets) - 1) / 2))          # side by side, not on top of each other
+            rate = np.array([np.nan if x is None else x for x in c["rate"]], float)
+            lo = np.array([np.nan if x is None else x[0] for x in c["ci"]], float)
+            hi = np.array([np.nan if x is None else x[1] for x in c["ci"]], float)
+            ax.errorbar(mid, rate, yerr=[np.nan_to_num(rate - lo), np.nan_to_num(hi - rate)], fmt="-o", ms=3,
+                        lw=0.8, color=COLORS.get(det), capsize=2, label=det)
+        n_imp = len(_sel(recs, rb, "adaptive", "impact", HEAD))
+        ax.set(title=f"{rb}: impacts on every link ({n_imp} per detector)",
+               xscale="log", ylim=(-0.05, 1.05), xlabel="peak contact force, N", ylabel="detected (share of pulses)")
+        ax.title.set_fontsize(8)
+        ax.set_xticks([5, 10, 20, 50, 100, 200], ["5", "10", "20", "50", "100", "200"])
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, loc="upper left")
+        ax = axs[1][i]
+        tab = results["force"].get(rb, {})
+        links = sorted({int(lk) for d in tab.values() for lk in d})
+        top = 1000.0
+        for k, det in enumerate(dets):
+            x = np.array(links, float) + 0.12 * (k - (len(dets) - 1) / 2)
+            f9 = [tab[det].get(str(lk), {}).get("f90", {}) for lk in links]
+            y = np.array([np.nan if v.get("F90_N") is None else v["F90_N"] for v in f9], float)
+            low = np.array([v.get("F90_N") is None and str(v.get("note", "")).startswith("all detected")
+                            for v in f9])
+            high = np.isnan(y) & ~low
+            ax.plot(x[~np.isnan(y)], y[~np.isnan(y)], "o", ms=4, color=COLORS.get(det), label=det)
+            ax.plot(x[high], np.full(high.sum(), top), "^", ms=4, color=COLORS.get(det), alpha=0.6)
+            ax.plot(x[low], np.full(low.sum(), 4.0), "v", ms=4, color=COLORS.get(det), alpha=0.6)
+        ax.set(yscale="log", ylim=(3.0, top * 1.5), xlabel="link (contact on)", ylabel="F90, N",
+               title=f"{rb}: F90 per link (up: never 90 %; down: all detected)")
+        ax.title.set_fontsize(8)
+        ax.set_xticks(links)
+        ax.grid(alpha=0.3, which="both")
     _save(fig, Path(out_dir) / "detection_vs_force.png")
     plt.close(fig)
+
+
+def force_figure(out_dir) -> Path:
+    """Redraw detection_vs_force.png of out_dir from its results.json (force tables recomputed from the stored
+    records with the current code; results.json and report.md are left as they are)."""
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from armguard.runtime.bench.results import force_tables
+
+    out_dir = Path(out_dir)
+    res = json.loads((out_dir / "results.json").read_text())
+    robots = sorted({r["robot"] for r in res["records"]})
+    res["force"] = force_tables(res["records"], robots)
+    _force_plot(plt, out_dir, res, robots)
+    return out_dir / "detection_vs_force.png"

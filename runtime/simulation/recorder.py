@@ -4,7 +4,9 @@ Arrays (N, n) unless noted: q, qd (true state after the step), q_des (the desire
 controller), tau_a (the command sent to the plant), tau_d, r (the detector's residual), eps (tau_a - tau_d),
 r_mom (momentum observer, when run), noise_gain; and for the log format (runtime.logs.io): the monitor's
 inputs t_meas (N,), q_meas, qd_meas, tau_mon (the torque the monitor saw), qd_des, qdd_des.
-adapt, alarm (N,) bool. Units: rad, rad/s, N m, s.
+adapt, alarm (N,) bool. threshold (N, n): the threshold the monitor applied about mu at each step (N m: k sigma
+with the inertia scaling and the reversal band, `Monitor.update`'s status.threshold), when the loop passes it
+(`step(..., thr=st.threshold)`); absent from the log otherwise. Units: rad, rad/s, N m, s.
 """
 
 from __future__ import annotations
@@ -25,10 +27,15 @@ class Recorder:
         self.adapt = np.zeros(N, dtype=bool)
         self.alarm = np.zeros(N, dtype=bool)
         self.a_t, self.a_log = [], []
+        self.threshold = np.full((N, n), np.nan) if record else None
+        self._thr_seen = False
 
-    def step(self, k, t, qm, qdm, tau_mon, qdes, qddes, qdddes, plant, cmd, tau_d, r, eps, r_mom, ng):
+    def step(self, k, t, qm, qdm, tau_mon, qdes, qddes, qdddes, plant, cmd, tau_d, r, eps, r_mom, ng, thr=None):
         if not self.record:
             return
+        if thr is not None:
+            self.threshold[k] = thr
+            self._thr_seen = True
         v = self.v
         q, qd = plant.state()
         v["q"][k], v["qd"][k], v["q_des"][k] = q, qd, qdes
@@ -63,4 +70,6 @@ class Recorder:
             log["noise_gain"] = self.noise_gain[:steps]
         if self.t_meas is not None:
             log["t_meas"] = self.t_meas[:steps]
+        if self._thr_seen:
+            log["threshold"] = self.threshold[:steps]
         return log

@@ -1,0 +1,56 @@
+"""Figures (issue 14): the recorder keeps the threshold the monitor applied; thinning for drawing keeps peaks."""
+
+import numpy as np
+import pytest
+
+from armguard.runtime.experiments.plots import thin
+from armguard.runtime.simulation.recorder import Recorder
+
+
+class _Plant:
+    def state(self):
+        return np.zeros(2), np.zeros(2)
+
+
+def _step(rec, k, **kw):
+    z = np.zeros(2)
+    rec.step(k, k * 1e-3, z, z, z, z, z, z, _Plant(), z, z, z, z, None, None, **kw)
+
+
+def test_recorder_keeps_the_applied_threshold_only_when_given():
+    rec = Recorder(4, 2, record=True, momentum=False, noise_gain=False)
+    for k in range(3):
+        _step(rec, k, thr=np.array([1.0, 2.0]) * (k + 1))
+    log = rec.arrays(3)
+    np.testing.assert_array_equal(log["threshold"], [[1, 2], [2, 4], [3, 6]])
+    rec = Recorder(4, 2, record=True, momentum=False, noise_gain=False)
+    _step(rec, 0)
+    assert "threshold" not in rec.arrays(1)              # never passed: absent, not zeros or NaN
+
+
+def test_thin_keeps_extremes_and_order():
+    rng = np.random.default_rng(0)
+    t = np.arange(20000) * 1e-3
+    y = rng.normal(size=20000)
+    y[12345], y[777] = 50.0, -40.0
+    tt, yy = thin(t, y, max_points=1000)
+    assert len(tt) <= 1000 and np.all(np.diff(tt) > 0)
+    assert yy.max() == 50.0 and yy.min() == -40.0
+    short_t, short_y = thin(t[:10], y[:10])
+    assert len(short_t) == 10
+
+
+def test_figures_write(tmp_path):
+    pytest.importorskip("matplotlib")
+    from armguard.runtime.experiments import plots as P
+
+    t = np.arange(1, 501) * 1e-3
+    r = np.random.default_rng(1).normal(size=(500, 2))
+    thr = np.full((500, 2), 3.0)
+    for path in (P.fig_collision(t, r, np.zeros(2), thr, tmp_path / "c.png", 0.3, 0.28, np.zeros(500), 0.31),
+                 P.fig_collision(t, r, np.zeros(2), np.array([3.0, 3.0]), tmp_path / "k.png"),
+                 P.fig_histograms(r, tmp_path / "h.png"),
+                 P.fig_torques(t, r, r, tmp_path / "t.png", 0.28, 0.3),
+                 P.fig_params(t[::50], np.ones((10, 3)) + 1 / np.arange(1, 11)[:, None], np.ones(3),
+                              ["a", "b", "c"], tmp_path / "p.png")):
+        assert path.stat().st_size > 1000 and path.read_bytes()[:4] == b"\x89PNG"

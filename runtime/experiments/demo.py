@@ -47,7 +47,8 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
                         out / f"fig7_collision_{tag}_detection.png",
                         r.t_detect if tag == "with" else None, r.t_contact, r.log["contact_force"].sum(axis=1),
                         t_stop if tag == "with" else None,
-                        title=f"cup {tag} detection: eps - mu against the threshold (paper Fig. 7)")
+                        title=f"cup {tag} detection: eps - mu against the threshold (paper Fig. 7)",
+                        band_label="+-k sigma (the rule is off in this run)" if tag == "without" else None)
     ident = runs["identify"]
     P.fig_params(ident.a_log_t, ident.a_log, ident.a_true, model.base_param_names, out / "params_convergence.png",
                  f"identification ({identify_s:.0f} s, adaptive from the nominal model): parameter convergence")

@@ -106,7 +106,8 @@ def fig_torques(t, tau_a, tau_d, path, t_contact=None, t_detect=None, t_stop=Non
     return _save(fig, path)
 
 
-def fig_collision(t, r, mu, thr, path, t_detect=None, t_contact=None, force=None, t_stop=None, title=None):
+def fig_collision(t, r, mu, thr, path, t_detect=None, t_contact=None, force=None, t_stop=None, title=None,
+                  band_label=None):
     """eps - mu (N, n) N m against +-threshold: thr (N, n) is the threshold the monitor applied at each step
     (drawn as it is); thr (n,) a constant k sigma (labelled so: the run did not record its threshold).
     force (N,) N: the total contact force read back from PyBullet (scoring only)."""
@@ -125,7 +126,8 @@ def fig_collision(t, r, mu, thr, path, t_detect=None, t_contact=None, force=None
             tt, th = thin(t, thr[:, i])
             ax.fill_between(tt, -th, th, color="0.85", step="post", label="+-threshold applied (k sigma s + band)")
         else:
-            ax.axhspan(-thr[i], thr[i], color="0.85", label="+-k sigma (constant: the run kept no threshold)")
+            ax.axhspan(-thr[i], thr[i], color="0.85",
+                       label=band_label or "+-k sigma (constant: the run kept no threshold)")
         _marks(ax, t_contact, t_detect, t_stop, label=i == 0)
         ax.set_ylabel(f"eps{i + 1} - mu{i + 1}, N m", fontsize=8)
         ax.tick_params(labelsize=7)

@@ -40,17 +40,14 @@ def test_thin_keeps_extremes_and_order():
     assert len(short_t) == 10
 
 
-def test_figures_write(tmp_path):
+def test_collision_figure_with_the_applied_threshold(tmp_path):
+    """The other figures are written by test_experiments (armguard run --plots) and `make demo`."""
     pytest.importorskip("matplotlib")
     from armguard.runtime.experiments import plots as P
 
     t = np.arange(1, 501) * 1e-3
     r = np.random.default_rng(1).normal(size=(500, 2))
     thr = np.full((500, 2), 3.0)
-    for path in (P.fig_collision(t, r, np.zeros(2), thr, tmp_path / "c.png", 0.3, 0.28, np.zeros(500), 0.31),
-                 P.fig_collision(t, r, np.zeros(2), np.array([3.0, 3.0]), tmp_path / "k.png"),
-                 P.fig_histograms(r, tmp_path / "h.png"),
-                 P.fig_torques(t, r, r, tmp_path / "t.png", 0.28, 0.3),
-                 P.fig_params(t[::50], np.ones((10, 3)) + 1 / np.arange(1, 11)[:, None], np.ones(3),
-                              ["a", "b", "c"], tmp_path / "p.png")):
-        assert path.stat().st_size > 1000 and path.read_bytes()[:4] == b"\x89PNG"
+    thr[200:260] += 2.0                                              # a band: the threshold is not constant
+    path = P.fig_collision(t, r, np.zeros(2), thr, tmp_path / "c.png", 0.3, 0.28, np.zeros(500), 0.31)
+    assert path.stat().st_size > 1000 and path.read_bytes()[:4] == b"\x89PNG"

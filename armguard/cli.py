@@ -22,7 +22,10 @@ def _cmd_derive(args) -> int:
         from armguard.errors import InputError
 
         raise InputError(args.out, "--out", f"needs exactly one robot, got {len(robots)}")
+    from armguard.console import LOG
+
     for r in robots:
+        LOG.info(f"derive {r}: SymPy regressors -> base parameters -> CasADi -> C ...")
         derive_robot(r, out_dir=args.out if len(robots) == 1 else None, verbose=True)
     return 0
 

@@ -107,17 +107,18 @@ def vector(xs, digits: int = 4) -> str:
 def kv_table(rows, title: str | None = None, indent: int = 2) -> str:
     """Key / value / unit rows, aligned: [(label, value_text, unit), ...] -> text (no trailing newline).
 
-    Values are right-aligned when they are numbers, left-aligned otherwise; rows whose value is None are left out.
+    Numbers are right-aligned among themselves (decimal points line up when the decimals agree) with their unit
+    right after; text values are left-aligned; rows whose value is None are left out.
     """
     rows = [(str(k), str(v), u or "") for k, v, u in rows if v is not None]
     if not rows:
         return title or ""
     wk = max(len(k) for k, _, _ in rows)
-    wv = max(len(v) for _, v, _ in rows)
+    wn = max([len(v) for _, v, _ in rows if _numeric(v)], default=0)    # numbers align among themselves
     pad = " " * indent
     lines = [title] if title else []
     for k, v, u in rows:
-        vv = v.rjust(wv) if _numeric(v) else v.ljust(wv)
+        vv = v.rjust(wn) if _numeric(v) else v
         lines.append(f"{pad}{k.ljust(wk)}  {vv}  {u}".rstrip())
     return "\n".join(lines)
 

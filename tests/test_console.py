@@ -24,7 +24,7 @@ def test_kv_table_aligns_values_and_units():
     # numbers right-aligned in one column, units after them in one column
     ends = {ln.index(v) + len(v) for ln, v in zip(lines[1:3], ("20.00", "22.0"))}
     assert len(ends) == 1
-    assert lines[1].rindex(" s") == lines[2].rindex(" ms")
+    assert lines[1].rindex(" s") == lines[2].rindex(" ms")          # equal-width numbers: units line up too
     assert lines[3].split() == ["detected", "yes"] and lines[3].index("yes") == lines[1].index("20.00")
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.console import LOG, vector
+from armguard.console import LOG, progress_enabled, vector
 from armguard.runtime.bench.run import write_json
 
 
@@ -21,7 +21,8 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
     model = load_model("arm3")
     LOG.info(f"armguard demo: arm3, identify {identify_s:.0f} s (Slotine-Li adaptive), calibrate, then the cup "
           "experiment twice ...")
-    summary, runs, cal = cup_experiment("arm3", identify_s=identify_s, model=model, snapshot_dir=out)
+    summary, runs, cal = cup_experiment("arm3", identify_s=identify_s, model=model, snapshot_dir=out,
+                                        progress=progress_enabled())
     summary["wall_s"] = time.perf_counter() - t0
     write_json(out / "summary.json", summary)
     cal.save(out / "thresholds.json")

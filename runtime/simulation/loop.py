@@ -140,7 +140,8 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
             cmd = ctrl.tau_cmd if has_cmd else np.clip(tau_a, -tau_max, tau_max)  # tau_cmd: clipped in C
         react.apply(k, plant, cmd, reacted)     # plant.step(cmd), or plant.brake() once 'brake' reacts
         ng = st.noise_gain if adaptive else zeros
-        rec.step(k, t, qm, qdm, tau_m, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng)
+        rec.step(k, t, qm, qdm, tau_m, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng,
+                 thr=st.threshold)
         rec.adapt[k] = adapt
         if k in snaps:
             plant.render(snaps[k])

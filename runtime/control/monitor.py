@@ -31,6 +31,7 @@ more than stuck_travel since it last changed; a tracking error |q - q_d| > track
 inconsistent with the integral of qd (|q - q_anchor - sum qd dt| beyond consistency_max, re-anchored every
 consistency_window_s: a jump or a reading that disagrees with the velocity). A fault latches: status.fault =
 {"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).
+The checks themselves live in `faultcheck.FaultCheck`.
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
 """
@@ -43,9 +44,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule, reversal_band
+from armguard.runtime.control.faultcheck import TOL, FaultCheck
 
-TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
-_sum, _max, _any = np.add.reduce, np.maximum.reduce, np.logical_or.reduce   # without ndarray-method wrappers
+_sum = np.add.reduce   # without the ndarray-method wrapper
 
 
 @dataclass
@@ -185,18 +186,7 @@ class Monitor:
             self._ng_cal = np.asarray(calibration.noise_gain, float)
         self._track_ng = self._kd is not None and self._lam is not None and (self._ng_cal is not None
                                                                                or o.track_noise_gain)
-        lim = model.spec.limits()
-        self._q_lo = np.asarray(lim["q_min"], float) - o.q_margin
-        self._q_hi = np.asarray(lim["q_max"], float) + o.q_margin
-        self._qd_max = o.qd_factor * np.asarray(lim["qd_max"], float)
-        # |x - mid| > half on x = (q, qd): the position and velocity limits in one comparison
-        self._mid = np.concatenate([(self._q_lo + self._q_hi) / 2, np.zeros(n)])
-        self._half = np.concatenate([(self._q_hi - self._q_lo) / 2, self._qd_max])
-        self._fin = np.zeros(3 * n + model.p_b)
-        self._tmp2n = np.zeros(2 * n)
-        self._b2n = np.zeros(2 * n, bool)
-        self._bn = np.zeros(n, bool)
-        self._t1 = np.zeros(n)
+        self.faults = FaultCheck(model, o)
         self.status = Status(n)
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
@@ -225,10 +215,7 @@ class Monitor:
         self._samples = 0
         self._svf = None
         self._q_prev = None
-        self._integral_qd = np.zeros(n)
-        self._anchor_t = None
-        self._changed_at = np.zeros(n)
-        self._qdes_at_change = np.zeros(n)
+        self.faults.reset()
         self._fast_until = np.full(n, -math.inf)
         st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = False
         st.t_detect, st.fault = None, None
@@ -335,26 +322,11 @@ class Monitor:
         return tf - self._id(q, v, a, self.a_hat)
 
     def stateless_ok(self, t, q, qd, tau, q_des=None, qd_des=None) -> int:
-        """How many leading samples (arrays (N,) and (N, n)) pass the checks that need no history (stamps
-        increasing, finite q, qd, tau, estimate and desired state, position and velocity limits), vectorised;
-        the first sample's step is taken from the monitor's last stamp (dt0 if none). Those samples may be
-        fed with update(..., prechecked=True); the sample at the returned index then faults in update()."""
-        t = np.asarray(t, float)
-        N = len(t)
-        if N == 0:
-            return 0
-        prev = (t[0] - self.opt.dt0) if self._t_prev is None else self._t_prev
-        bad = ~(np.diff(t, prepend=prev) > 0.0)
-        x = np.hstack([np.asarray(q, float), np.asarray(qd, float)])
-        bad |= ~np.isfinite(np.asarray(tau, float)).all(axis=1)
-        bad |= ~(np.abs(x - self._mid) - self._half <= 0.0).all(axis=1)      # NaN fails too
-        if q_des is not None:
-            des = np.hstack([np.asarray(q_des, float), np.asarray(qd_des, float)])
-            bad |= ~np.isfinite(des).all(axis=1)
-        if not np.all(np.isfinite(self.a_hat)):
-            return 0
-        first = np.flatnonzero(bad)
-        return int(first[0]) if len(first) else N
+        """How many leading samples (arrays (N,) and (N, n)) pass the checks that need no history, vectorised
+        (`FaultCheck.stateless_ok`); those may be fed with update(..., prechecked=True)."""
+        prev = self._t_prev
+        return self.faults.stateless_ok(t, q, qd, tau, self.a_hat, q_des, qd_des,
+                                        None if prev is None else prev)
 
     def momentum_terms_batch(self, q, qd):
         """The momentum observer's (p, beta) (N, n) for N samples on its fixed estimate, or None when the
@@ -364,76 +336,12 @@ class Monitor:
         return self.observer.terms_batch(q, qd, self._a_obs)
 
     def _check(self, t, dt, q, qd, tau, q_des, qd_des, stateless=True) -> bool:
-        """Fault checks; True (and status.fault set) on a fault. Cheap on the hot path: one sum over q, qd,
-        tau and the estimate (NaN and inf propagate through a sum); one max of |(q, qd) - mid| - half, which
-        is NaN-propagating too (`not m <= 0` catches both); the culprit is located only when one fails.
-        stateless=False skips the checks `stateless_ok` has already made for this sample."""
-        if stateless and self._check_stateless(t, dt, q, qd, tau, q_des, qd_des):
-            return True
-        return self._check_stateful(t, dt, q, qd, q_des)
-
-    def _check_stateless(self, t, dt, q, qd, tau, q_des, qd_des) -> bool:
-        n = self.n
-        if not dt > 0.0:
-            return self._fault("timestamp", None, t) is not None
-        buf = self._fin
-        np.concatenate((q, qd, tau, self.a_hat), out=buf)
-        if not math.isfinite(_sum(buf)):
-            for name, x in (("q", q), ("qd", qd), ("tau", tau)):
-                bad = ~np.isfinite(np.asarray(x, float))
-                if bad.any():
-                    return self._fault(f"nonfinite_{name}", int(np.flatnonzero(bad)[0]), t) is not None
-            return self._fault("nonfinite_estimate", None, t) is not None
-        z = self._tmp2n
-        np.subtract(buf[:2 * n], self._mid, out=z)
-        np.abs(z, out=z)
-        z -= self._half
-        if _max(z) > 0.0:
-            j = int(np.argmax(z))
-            return self._fault("position_limit" if j < n else "velocity_limit", j % n, t) is not None
-        if q_des is not None and not math.isfinite(_sum(q_des) + _sum(qd_des)):
-            bad = ~np.isfinite(q_des) | ~np.isfinite(qd_des)
-            return self._fault("nonfinite_desired", int(np.flatnonzero(bad)[0]), t) is not None
-        return False
-
-    def _check_stateful(self, t, dt, q, qd, q_des) -> bool:
-        o = self.opt
-        # q against the integral of qd since the last anchor (re-anchored every consistency_window_s):
-        # a jump, or a position reading that disagrees with the velocity reading
-        acc, t1 = self._integral_qd, self._t1
-        if self._anchor_t is None or t - self._anchor_t >= o.consistency_window_s:
-            acc[:] = q
-            self._anchor_t = t
-        else:
-            np.multiply(qd, dt, out=t1)
-            acc += t1
-            np.subtract(q, acc, out=t1)
-            np.abs(t1, out=t1)
-            if _max(t1) > o.consistency_max:
-                return self._fault("consistency", int(np.argmax(t1)), t) is not None
-        qp = self._q_prev
-        if q_des is not None:
-            if qp is not None:
-                # a reading frozen bit for bit while the desired position moved on: a stuck encoder
-                same = np.equal(q, qp, out=self._bn)
-                if not _any(same):                      # every reading changed: the common case, 4 calls
-                    self._changed_at[:] = t
-                    self._qdes_at_change[:] = q_des
-                else:
-                    moved = ~same
-                    self._changed_at[moved] = t
-                    self._qdes_at_change[moved] = q_des[moved]
-                    stuck = ((t - self._changed_at >= o.stuck_s - TOL)
-                             & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
-                    if stuck.any():
-                        return self._fault("stuck", int(np.flatnonzero(stuck)[0]), t) is not None
-                err = None if o.tracking_max is None else np.abs(q - q_des)
-                if err is not None and (err > o.tracking_max).any():
-                    return self._fault("tracking", int(np.argmax(err)), t) is not None
-            else:
-                self._changed_at[:] = t
-                self._qdes_at_change[:] = q_des
-        return False
+        """Fault checks (`faultcheck.FaultCheck`); True (and status.fault set) on a fault."""
+        f = self.faults.check(t, dt, q, qd, tau, self.a_hat, q_des, qd_des, self._q_prev, stateless)
+        if f is None:
+            return False
+        self._fault(f[0], f[1], t)
+        return True
 
     def _fault(self, kind, joint, t):
         st = self.status

@@ -336,7 +336,9 @@ def timing_job(robot: str, ctx) -> dict:
                                                             if k.startswith(robot + "/"))
     cal = _cal(robot, "adaptive", entry["adaptive"])
     from armguard.runtime.control.detectors import reversal_band
+    from armguard.runtime.control.monitor import MonitorOptions
 
+    mo = MonitorOptions()                          # the band's defaults, as the monitor applies them
     q, qd = run.log["q"], run.log["qd"]
     fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(model.n)])
     out = {}
@@ -351,8 +353,9 @@ def timing_job(robot: str, ctx) -> dict:
             for k in range(len(q)):
                 tau_a, tau_d, _ = ctrl.step(q[k], qd[k], tr.q[k], tr.qd[k], tr.qdd[k], True)
                 r = obs.update(q[k], qd[k], tau_a, ctrl.a_hat) if obs is not None else tau_a - tau_d
-                rule.update(r, reversal_band(ctrl.a_hat[fc_idx], tr.qd[k], REV_V, qd_meas=qd[k], stick=2.0,
-                                             w_stick=0.3, margin=0.3))
+                rule.update(r, reversal_band(ctrl.a_hat[fc_idx], tr.qd[k], REV_V, qd_meas=qd[k],
+                                             stick=mo.stick_band, v_stick=mo.stick_velocity,
+                                             w_stick=mo.stick_width, margin=mo.friction_margin))
             best = min(best, (time.perf_counter() - t0) / len(q) * 1e6)
         out[det] = best
     return {"robot": robot, "us_per_step": out, "steps": int(len(q))}

@@ -251,13 +251,17 @@ class Plant:
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
         tl = tau.tolist()
+        self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))])
+
+    def _advance(self, t0, forces) -> None:
+        """The substeps of one control period from t0 (s): joint torques forces() (a list, N m, called once
+        per substep), events, penalty obstacles, the physics step, the obstacles' contacts, the truth log;
+        then the step count, the log's step end and the sensor sample. Shared by step and brake."""
         body, joints, cid = self.body, self.joints, self._cid
         events, penalty, obstacles = self.events, self._penalty, self.obstacles
         for k in range(self.substeps):
             ts = t0 + k * self.physics_dt
-            f = self._friction_torque(tau)
-            p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL,
-                                        forces=[a - b for a, b in zip(tl, f)], **cid)
+            p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=forces(), **cid)
             contrib = []
             for ev in events:
                 c = ev.apply(self, ts)
@@ -288,30 +292,7 @@ class Plant:
             p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                         forces=lim, **self._cid)
             self._motor = lim
-        t0 = self.t
-        for k in range(self.substeps):
-            ts = t0 + k * self.physics_dt
-            p.setJointMotorControlArray(self.body, self.joints, p.TORQUE_CONTROL,
-                                        forces=(-self.friction.torque(self._qd)).tolist(), **self._cid)
-            contrib = []
-            for ev in self.events:
-                c = ev.apply(self, ts)
-                if c is not None:
-                    contrib.append(c)
-            for ob in self._penalty:
-                contrib.extend(ob.before_substep(self, ts))
-            axes = self.axes() if contrib else None
-            p.stepSimulation(**self._cid)
-            self._read()
-            for ob in self.obstacles:
-                contrib_ob = ob.after_substep(self, ts)
-                if contrib_ob:
-                    axes = axes if axes is not None else self.axes()
-                    contrib.extend(contrib_ob)
-            self.log.add_substep(ts, contrib, axes)
-        self.steps += 1
-        self.log.end_step(self.t)
-        self.sensors.sample(self._q, self._qd)
+        self._advance(self.t, lambda: (-self.friction.torque(self._qd)).tolist())
 
     def release_brake(self) -> None:
         """Disengage the brake motors (torque control again from the next ``step``)."""

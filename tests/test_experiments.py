@@ -137,15 +137,26 @@ def test_bad_scenario_names_field(tmp_path, old, new, field):
     assert err.value.field == field and str(path) in str(err.value)
 
 
-def test_cli_run_writes_summary_log_and_plots(tmp_path):
+def _short_converge_run(tmp_path, *flags):
     text = (ROOT / "scenarios" / "converge.toml").read_text().replace("duration = 60.0", "duration = 1.5")
     path = tmp_path / "short.toml"
     path.write_text(text)
     out = tmp_path / "run"
-    assert main(["run", "--scenario", str(path), "--out", str(out), "--csv", "--plots"]) == 0
+    assert main(["run", "--scenario", str(path), "--out", str(out), "--csv", *flags]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["robot"] == "arm3" and len(s["a_hat"]) == len(s["base_param_names"])
     log = np.load(out / "log.npz")
     assert log["q"].shape == (1500, 3) and (out / "log.csv").exists()
-    assert (out / "params.png").exists() and (out / "eps_hist.png").exists()
     assert main(["params", str(out)]) == 0
+    return out
+
+
+def test_cli_run_writes_summary_and_log(tmp_path):
+    out = _short_converge_run(tmp_path)
+    assert not (out / "params.png").exists()  # plots only when asked
+
+
+@pytest.mark.slow  # matplotlib draws 21 panels: ~8 s; the figures' own tests stay in the fast subset
+def test_cli_run_writes_summary_log_and_plots(tmp_path):
+    out = _short_converge_run(tmp_path, "--plots")
+    assert (out / "params.png").exists() and (out / "eps_hist.png").exists()

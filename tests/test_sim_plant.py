@@ -84,7 +84,13 @@ def test_one_millisecond_suffices(robot):
         assert plant.control_dt == 1e-3
 
 
-@pytest.mark.parametrize("robot", ROBOTS)
+# The pure-Python reference dynamics make the 6- and 7-joint arms cost 3-4 s each: they run in `make test`;
+# the fast subset keeps the two small arms.
+_HOLD_SLOW = {"panda", "puma560", "ur5", "panda_with_hand"}
+
+
+@pytest.mark.parametrize(
+    "robot", [pytest.param(r, marks=pytest.mark.slow) if r in _HOLD_SLOW else r for r in ROBOTS])
 def test_holding_still_is_stable(robot):
     """Gravity-compensated arm at rest with the smooth Coulomb friction: no chatter, no blow-up (the
     stiff-friction joints are integrated implicitly)."""

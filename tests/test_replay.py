@@ -142,7 +142,9 @@ def test_replay_cli_and_bad_logs(arm3, tmp_path, capsys):
     assert main(["replay", str(tmp_path / "bad2.csv"), "--robot", "arm3", "--out", str(tmp_path / "x")]) == 2
 
 
-@pytest.mark.parametrize("fault", ["none", "nan", "limit", "jump", "stamp"])
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")   # the overflow cases, on purpose
+@pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")
+@pytest.mark.parametrize("fault", ["none", "nan", "limit", "jump", "stamp", "overflow", "overflow_unchecked"])
 def test_batched_replay_equals_sample_by_sample_monitor(arm3, fault):
     """run_monitor's batch path (vectorised stateless checks, the observer's terms in one C loop) gives the
     streaming Monitor's residuals, thresholds, alarms and fault bit for bit, also when a fault stops it."""
@@ -163,8 +165,12 @@ def test_batched_replay_equals_sample_by_sample_monitor(arm3, fault):
         q[1000:, 1] += 0.05
     elif fault == "stamp":
         t[1000] = t[999]
+    elif fault.startswith("overflow"):             # finite inputs, an observer residual that overflows to inf
+        tau[1000, 1] = 1e12
     log = RobotLog(t=t, q=q, qd=qd, tau=tau, path="<test>")
-    opts = MonitorOptions(detector="momentum", dt0=1e-3, k=3.0)
+    opts = MonitorOptions(detector="momentum", dt0=1e-3, k=3.0,
+                          observer_gain=1e298 if fault.startswith("overflow") else 50.0,
+                          check_faults=fault != "overflow_unchecked")
     R, T, A, mon, _ = run_monitor(log, arm3, opts)
     ref = Monitor(arm3, None, opts)
     rows = []
@@ -174,9 +180,100 @@ def test_batched_replay_equals_sample_by_sample_monitor(arm3, fault):
             break
         rows.append((st.residual.copy(), st.threshold.copy(), st.active))
     assert len(R) == len(rows)
-    assert np.array_equal(R, np.array([r[0] for r in rows]))
+    assert np.array_equal(R, np.array([r[0] for r in rows]), equal_nan=True)
     assert np.array_equal(T, np.array([r[1] for r in rows]))
     assert np.array_equal(A, np.array([r[2] for r in rows]))
     assert mon.status.fault == ref.status.fault
-    assert (fault == "none") == (mon.status.fault is None)
-    assert A.any()
+    assert (fault in ("none", "overflow_unchecked")) == (mon.status.fault is None)
+    assert fault != "overflow" or mon.status.fault["kind"] == "residual"
+    assert A.any() or fault.startswith("overflow")
+    _same_state(mon, ref)
+
+
+def _same_state(mon, ref):
+    """The monitor after the batch path is in the streaming monitor's state (so a caller can go on)."""
+    a, b = mon.status.as_dict(), ref.status.as_dict()
+    assert np.array_equal(a.pop("residual"), b.pop("residual"), equal_nan=True) and a == b
+    assert mon.status.armed == ref.status.armed and mon.status.detected_now == ref.status.detected_now
+    for a, b in ((mon.observer.integral, ref.observer.integral), (mon.observer.p0, ref.observer.p0),
+                 (mon.rule.held, ref.rule.held), (mon.rule.over, ref.rule.over), (mon._q_prev, ref._q_prev),
+                 (mon.faults._integral_qd, ref.faults._integral_qd)):
+        assert np.array_equal(a, b, equal_nan=True), (a, b)
+    assert (mon._t_prev, mon._t0, mon.rule._hmax, mon.rule.detected, mon._samples) == \
+        (ref._t_prev, ref._t0, ref.rule._hmax, ref.rule.detected, ref._samples)
+
+
+@pytest.mark.parametrize("case", ["none", "drift", "jump_before_anchor", "jump_after_anchor", "stuck", "gap"])
+def test_batched_consistency_and_stuck_checks_equal_streaming(arm3, case):
+    """The consistency integral run ahead over the log (`FaultCheck.batch_ok`) and the stuck check kept per
+    sample give the streaming Monitor's fault (kind, joint, stamp) and residuals bit for bit, with a desired
+    trajectory given, gaps in the stamps and faults at and between the integral's re-anchors."""
+    from armguard.runtime.control.monitor import Monitor
+
+    rng = np.random.default_rng(11)
+    N, n = 2500, arm3.n
+    t = np.arange(N) * 1e-3 + rng.normal(0, 2e-5, N)
+    w = np.array([0.7, 1.1, 1.6])
+    q = 0.3 * np.sin(np.outer(t, w))
+    qd = 0.3 * w * np.cos(np.outer(t, w)) + rng.normal(0, 0.01, (N, n))
+    q_des, qd_des, qdd_des = q.copy(), 0.3 * w * np.cos(np.outer(t, w)), -0.3 * w**2 * np.sin(np.outer(t, w))
+    tau = rng.normal(0, 0.5, (N, n)) + 2.0
+    if case == "drift":                          # a slow disagreement: fails inside a window, not at a jump
+        q[1300:, 2] += np.linspace(0.0, 0.2, N - 1300)
+    elif case.startswith("jump"):
+        t = np.arange(N) * 1e-3                  # the 0.2 s windows re-anchor at sample 1402 (1.402 s)
+        q[1401 if case == "jump_before_anchor" else 1403:, 0] += 0.05
+    elif case == "stuck":
+        q[1200:, 1] = q[1200, 1]
+        qd[1200:, 1] = 0.0
+    elif case == "gap":
+        keep = np.ones(N, bool)
+        keep[700:760] = False                    # 60 ms without samples
+        t, q, qd, tau = t[keep], q[keep], qd[keep], tau[keep]
+        q_des, qd_des, qdd_des = q_des[keep], qd_des[keep], qdd_des[keep]
+    log = RobotLog(t=t, q=q, qd=qd, tau=tau, q_des=q_des, qd_des=qd_des, qdd_des=qdd_des, path="<test>")
+    opts = MonitorOptions(detector="momentum", dt0=1e-3, k=3.0)
+    R, T, A, mon, _ = run_monitor(log, arm3, opts)
+    ref = Monitor(arm3, None, opts)
+    rows = []
+    for k in range(len(t)):
+        st = ref.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], qdd_des[k])
+        if st.fault is not None:
+            break
+        rows.append(st.residual.copy())
+    assert mon.status.fault == ref.status.fault
+    expect = {"none": None, "gap": None, "drift": "consistency", "jump_before_anchor": "consistency",
+              "jump_after_anchor": "consistency", "stuck": "stuck"}[case]
+    assert (None if mon.status.fault is None else mon.status.fault["kind"]) == expect
+    assert len(R) == len(rows) and np.array_equal(R, np.array(rows))
+    _same_state(mon, ref)
+
+
+@pytest.mark.parametrize("split", [1, 150, 1401, 1402, 1403, 1700, 1720])
+def test_consistency_state_after_a_batch_continues_streaming(arm3, split):
+    """batch_ok over the first `split` samples leaves the integral's state as streaming would: checking the
+    rest sample by sample then finds the same fault at the same sample as checking all of them streaming."""
+    from armguard.runtime.control.faultcheck import FaultCheck
+
+    rng = np.random.default_rng(5)
+    N, n = 2000, arm3.n
+    t = np.arange(N) * 1e-3
+    qd = rng.normal(0, 0.3, (N, n))
+    q = np.cumsum(qd * 1e-3, axis=0)
+    q[1650:, 2] += np.linspace(0.0, 0.1, N - 1650)   # a ramp: crosses consistency_max mid-window (~1.75 s)
+    tau, a_hat = np.zeros((N, n)), arm3.nominal_base_params
+
+    def stream(fc, ks):
+        for k in ks:
+            dt = 1e-3 if k == 0 else t[k] - t[k - 1]
+            f = fc.check(t[k], dt, q[k], qd[k], tau[k], a_hat, None, None, q[k - 1] if k else None)
+            if f is not None:
+                return k, f
+        return None
+
+    opts = MonitorOptions()
+    whole = stream(FaultCheck(arm3, opts), range(N))
+    fc = FaultCheck(arm3, opts)
+    assert fc.batch_ok(t[:split], q[:split], qd[:split], tau[:split], a_hat) == split
+    assert stream(fc, range(split, N)) == whole
+    assert whole is not None and whole[1][0] == "consistency" and whole[0] > 1720

@@ -6,7 +6,10 @@ with 0.02 rad/s noise, stamps 1 ms apart with 20 us jitter and a 2-9 ms gap ever
 `repeats` passes, all measured in this run):
   {"mode": "replay_<detector>", "samples", "log_s", "wall_s", "realtime_factor", "us_per_sample"}
   {"mode": "replay_momentum_no_fault_checks", ...}     the same with check_faults off
-  (the fault checks' hot-path cost is read as the difference of those two measured rows; no row is computed)
+  {"mode": "replay_momentum[_no_fault_checks]_per_sample", ...}  a plain loop of Monitor.update(t, q, qd, tau),
+                                                        nothing precomputed: what a user's own loop costs
+  (the fault checks' cost is read as the difference of two measured rows; no row is computed)
+The momentum rows take the C fast path (runtime.logs.fastreplay), bit-identical to the streaming Monitor.
   {"mode": "machine", "np_add_us"}                      a 7-vector np.add, to read the figures on a loaded host
 Target (issue 11): momentum replay of the 20 s log in <= 1 s of wall time (>= 20x real time).
 """
@@ -19,7 +22,7 @@ import time
 
 import numpy as np
 
-from armguard.runtime.control.monitor import MonitorOptions
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.logs.io import RobotLog
 from armguard.runtime.logs.replay import run_monitor
 from armguard.runtime.model import load_model
@@ -61,11 +64,28 @@ def run(robot="panda", quick=False, repeats=3) -> list[dict]:
     seconds = 5.0 if quick else 20.0
     log = synthetic_log(model, seconds)
     rows = [{"robot": robot, "mode": "machine", "np_add_us": _np_add_us()}]
-    for det, checks in (("momentum", True), ("momentum", False), ("id", True)):
+    for det, checks, mode in (("momentum", True, "batch"), ("momentum", False, "batch"),
+                              ("momentum", True, "per_sample"), ("momentum", False, "per_sample"),
+                              ("id", True, "batch")):
         opts = MonitorOptions(detector=det, k=5.0, dt0=1e-3, check_faults=checks)
-        w = statistics.median(run_monitor(log, model, opts)[4] for _ in range(repeats))
-        mode = f"replay_{det}" + ("" if checks else "_no_fault_checks")
-        rows.append({"robot": robot, "mode": mode, "samples": len(log.t), "log_s": seconds, "wall_s": w,
+        run_once = (lambda: run_monitor(log, model, opts)[4]) if mode == "batch" else (lambda: _user_loop(log, model, opts))
+        w = statistics.median(run_once() for _ in range(repeats))
+        name = f"replay_{det}" + ("" if checks else "_no_fault_checks") + ("" if mode == "batch" else "_per_sample")
+        how = ("run_monitor: C fast path (runtime.logs.fastreplay)" if det == "momentum" and mode == "batch" else
+               "run_monitor: checks run ahead, Monitor.update per sample" if mode == "batch" else
+               "Monitor.update(t, q, qd, tau) per sample, nothing precomputed (a user's own loop)")
+        rows.append({"robot": robot, "mode": name, "samples": len(log.t), "log_s": seconds, "wall_s": w,
                      "realtime_factor": seconds / w, "us_per_sample": w / len(log.t) * 1e6,
-                     "target_wall_s": 1.0 if (det == "momentum" and checks and not quick) else None})
+                     "target_wall_s": 1.0 if (name == "replay_momentum" and not quick) else None, "how": how})
     return rows
+
+
+def _user_loop(log, model, opts) -> float:
+    """Wall time of a plain per-sample loop over the log, as a user's own 1 kHz loop would call the monitor."""
+    mon = Monitor(model, None, opts)
+    t, q, qd, tau = log.t, log.q, log.qd, log.tau
+    upd = mon.update
+    t0 = time.perf_counter()
+    for k in range(len(t)):
+        upd(t[k], q[k], qd[k], tau[k])
+    return time.perf_counter() - t0

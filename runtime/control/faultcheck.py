@@ -10,25 +10,47 @@ A fault is (kind, joint) with joint 0-based or None:
   stuck                a reading frozen bit for bit for stuck_s while the desired position moved by more than
                        stuck_travel since it last changed (stiction holds a joint still far less far)
   tracking             |q - q_d| > tracking_max (when set)
-The first five are stateless (`stateless_ok` runs them over a whole log at once); the rest need history.
+The first five are stateless; the consistency integral depends only on the samples themselves. `batch_ok` runs
+both over a whole log at once (a replay); stuck and tracking stay sample by sample.
 NaN never passes silently (`NaN > thr` is False, so the comparisons are written to fail on NaN).
 Units: s, rad, rad/s, N m. Options: the Monitor's MonitorOptions (q_margin, qd_factor, ...).
 """
 
 from __future__ import annotations
 
+import ctypes
 import math
 
 import numpy as np
 
 TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
 _sum, _max, _any = np.add.reduce, np.maximum.reduce, np.logical_or.reduce   # without ndarray-method wrappers
+_D = ctypes.POINTER(ctypes.c_double)
+
+
+def _ptr(a):
+    return a.ctypes.data_as(_D)
+
+
+KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau", 5: "nonfinite_estimate",
+         6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency"}   # C codes
+
+
+class _CState(ctypes.Structure):
+    """runtime.model.ckernels.FAULTCHECK's armguard_fc."""
+    _fields_ = [("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
+                ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
+                ("cmax", ctypes.c_double)]
 
 
 class FaultCheck:
-    """Fault checks of one Monitor (model: limits and sizes; opt: MonitorOptions). check() -> fault or None."""
+    """Fault checks of one Monitor (model: limits and sizes; opt: MonitorOptions). check() -> fault or None.
 
-    def __init__(self, model, opt):
+    The hot path is one C call (`armguard_faultcheck` in the model's library: the stateless checks and the
+    consistency integral) after one copy of the sample into a bound buffer; use_c=False runs the Python
+    reference implementation (`_stateless`, `_consistency`), which the C is tested against."""
+
+    def __init__(self, model, opt, use_c: bool = True):
         self.opt, n = opt, model.n
         self.n = n
         lim = model.spec.limits()
@@ -39,22 +61,49 @@ class FaultCheck:
         self._mid = np.concatenate([(q_lo + q_hi) / 2, np.zeros(n)])
         self._half = np.concatenate([(q_hi - q_lo) / 2, qd_max])
         self._fin = np.zeros(3 * n + model.p_b)
+        self._fin_des = np.zeros(5 * n + model.p_b)
         self._tmp2n = np.zeros(2 * n)
         self._bn = np.zeros(n, bool)
         self._t1 = np.zeros(n)
+        self._integral_qd = np.zeros(n)
+        fn = getattr(getattr(model, "_lib", None), "armguard_faultcheck", None) if use_c else None
+        self._c = None
+        if fn is not None:
+            fn.restype, fn.argtypes = ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+            st = _CState(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half), acc=_ptr(self._integral_qd),
+                         anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
+                         cmax=float(opt.consistency_max))
+            self._cst = st
+            self._c = fn
+            self._c_plain = ctypes.addressof(st), _ptr(self._fin)
+            self._c_des = ctypes.addressof(st), _ptr(self._fin_des)
         self.reset()
 
     def reset(self) -> None:
         n = self.n
-        self._integral_qd = np.zeros(n)
+        self._integral_qd[:] = 0.0       # in place: the C state points at it
         self._anchor_t = None
         self._changed_at = np.zeros(n)
         self._qdes_at_change = np.zeros(n)
 
+    @property
+    def _anchor_t(self):
+        """Stamp of the consistency integral's anchor (None before the first sample)."""
+        if self._c is None:
+            return self._anchor
+        return self._cst.anchor if self._cst.anchored else None
+
+    @_anchor_t.setter
+    def _anchor_t(self, value):
+        self._anchor = value
+        if self._c is not None:
+            self._cst.anchored = value is not None
+            self._cst.anchor = 0.0 if value is None else float(value)
+
     def stateless_ok(self, t, q, qd, tau, a_hat, q_des=None, qd_des=None, t_prev=None) -> int:
         """How many leading samples (t (N,), the others (N, n)) pass the stateless checks, vectorised; the first
         sample's step is taken from t_prev (the monitor's last stamp; dt0 before it if None). Those samples
-        may skip them in check(stateless=False); the sample at the returned index then faults in check()."""
+        are then fed to check(prechecked=True) after `batch_ok`; the sample at the returned index faults in check()."""
         t = np.asarray(t, float)
         N = len(t)
         if N == 0:
@@ -72,16 +121,81 @@ class FaultCheck:
         first = np.flatnonzero(bad)
         return int(first[0]) if len(first) else N
 
-    def check(self, t, dt, q, qd, tau, a_hat, q_des, qd_des, q_prev, stateless=True):
-        """(kind, joint) of the first fault of this sample, or None. Cheap on the hot path: one sum over q, qd,
-        tau and the estimate (NaN and inf propagate through a sum); one max of |(q, qd) - mid| - half; the
-        culprit is located only when one fails. stateless=False skips what `stateless_ok` already checked.
+    def batch_ok(self, t, q, qd, tau, a_hat, q_des=None, qd_des=None, t_prev=None) -> int:
+        """How many leading samples pass the stateless checks and the consistency integral, vectorised (a
+        replay). The integral's state is left as it is after the last of them, so those samples are fed with
+        check(prechecked=True) (stuck and tracking only) and the sample at the returned index runs the full
+        check, as it would streaming: the same faults at the same samples (tested)."""
+        m = self.stateless_ok(t, q, qd, tau, a_hat, q_des, qd_des, t_prev)
+        if m == 0:
+            return 0
+        t = np.asarray(t, float)[:m]
+        q, qd = np.asarray(q, float)[:m], np.asarray(qd, float)[:m]
+        dt = np.diff(t, prepend=(t[0] - self.opt.dt0) if t_prev is None else t_prev)
+        W, cmax = self.opt.consistency_window_s, self.opt.consistency_max
+        k, acc, anchor = 0, self._integral_qd, self._anchor_t
+        while k < m:
+            if anchor is None or t[k] - anchor >= W:          # sample k anchors a new window (as streaming)
+                anchor, a, first = t[k], k, q[k]
+                b = self._window_end(t, a, anchor, W)
+                if b == a + 1:
+                    acc[:] = first
+                    k = b
+                    continue
+                run = np.add.accumulate(np.vstack([first, qd[a + 1:b] * dt[a + 1:b, None]]), axis=0)
+                lo = a + 1
+            else:                                             # continue the window the state is in
+                b = self._window_end(t, k - 1, anchor, W)
+                run = np.add.accumulate(np.vstack([acc, qd[k:b] * dt[k:b, None]]), axis=0)
+                lo = k                                        # row 0 of run: the state before sample k
+            bad = np.flatnonzero((np.abs(q[lo:b] - run[1:]) > cmax).any(axis=1))
+            if len(bad):                                      # fault at lo + bad[0]: state before it
+                acc[:] = run[bad[0]]
+                self._anchor_t = anchor
+                return lo + int(bad[0])
+            acc[:] = run[-1]
+            k = b
+        self._anchor_t = anchor
+        return m
+
+    @staticmethod
+    def _window_end(t, a, anchor, W) -> int:
+        """First index after a whose stamp re-anchors (t[k] - anchor >= W, the streaming test), or len(t)."""
+        b = int(np.searchsorted(t, anchor + W, side="left"))
+        b = max(b, a + 1)
+        while b > a + 1 and t[b - 1] - anchor >= W:
+            b -= 1
+        while b < len(t) and not t[b] - anchor >= W:
+            b += 1
+        return b
+
+    def check(self, t, dt, q, qd, tau, a_hat, q_des, qd_des, q_prev, prechecked=False):
+        """(kind, joint) of the first fault of this sample, or None. The stateless checks (stamp, finite
+        values, the (q, qd) box) and the consistency integral in one C call; the stuck/tracking check with a
+        desired position. prechecked=True skips the first two (`batch_ok` ran them).
         q_prev: the previous sample's q (None at the first)."""
-        if stateless:
-            f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des)
-            if f is not None:
-                return f
-        return self._stateful(t, dt, q, qd, q_des, q_prev)
+        if not prechecked:
+            if self._c is not None:
+                des = q_des is not None
+                if des:
+                    np.concatenate((q, qd, tau, a_hat, q_des, qd_des), out=self._fin_des)
+                    st, buf = self._c_des
+                else:
+                    np.concatenate((q, qd, tau, a_hat), out=self._fin)
+                    st, buf = self._c_plain
+                self._cst.buf = buf
+                code = self._c(st, t, dt, des)
+                if code:
+                    j = code % 1024
+                    return KINDS[code // 1024], None if j == 1023 else j
+            else:
+                f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des)
+                if f is not None:
+                    return f
+                f = self._consistency(t, dt, q, qd)
+                if f is not None:
+                    return f
+        return None if q_des is None else self._stuck(t, q, q_des, q_prev)
 
     def _stateless(self, dt, q, qd, tau, a_hat, q_des, qd_des):
         n = self.n
@@ -94,7 +208,9 @@ class FaultCheck:
                 bad = ~np.isfinite(np.asarray(x, float))
                 if bad.any():
                     return f"nonfinite_{name}", int(np.flatnonzero(bad)[0])
-            return "nonfinite_estimate", None
+            if not np.all(np.isfinite(a_hat)):
+                return "nonfinite_estimate", None
+            # else finite values whose sum overflowed: the box below decides
         z = self._tmp2n
         np.subtract(buf[:2 * n], self._mid, out=z)
         np.abs(z, out=z)
@@ -107,7 +223,7 @@ class FaultCheck:
             return "nonfinite_desired", int(np.flatnonzero(bad)[0])
         return None
 
-    def _stateful(self, t, dt, q, qd, q_des, qp):
+    def _consistency(self, t, dt, q, qd):
         o = self.opt
         # q against the integral of qd since the last anchor (re-anchored every consistency_window_s)
         acc, t1 = self._integral_qd, self._t1
@@ -121,25 +237,30 @@ class FaultCheck:
             np.abs(t1, out=t1)
             if _max(t1) > o.consistency_max:
                 return "consistency", int(np.argmax(t1))
-        if q_des is not None:
-            if qp is not None:
-                # a reading frozen bit for bit while the desired position moved on: a stuck encoder
-                same = np.equal(q, qp, out=self._bn)
-                if not _any(same):                      # every reading changed: the common case, 4 calls
-                    self._changed_at[:] = t
-                    self._qdes_at_change[:] = q_des
-                else:
-                    moved = ~same
-                    self._changed_at[moved] = t
-                    self._qdes_at_change[moved] = q_des[moved]
-                    stuck = ((t - self._changed_at >= o.stuck_s - TOL)
-                             & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
-                    if stuck.any():
-                        return "stuck", int(np.flatnonzero(stuck)[0])
-                err = None if o.tracking_max is None else np.abs(q - q_des)
-                if err is not None and (err > o.tracking_max).any():
-                    return "tracking", int(np.argmax(err))
-            else:
-                self._changed_at[:] = t
-                self._qdes_at_change[:] = q_des
+        return None
+
+    def _stuck(self, t, q, q_des, qp):
+        """Stuck encoder and tracking error (need the desired position q_des)."""
+        o = self.opt
+        if qp is None:
+            self._changed_at[:] = t
+            self._qdes_at_change[:] = q_des
+            return None
+        # a reading frozen bit for bit while the desired position moved on: a stuck encoder
+        same = np.equal(q, qp, out=self._bn)
+        if not _any(same):                      # every reading changed: the common case, 4 calls
+            self._changed_at[:] = t
+            self._qdes_at_change[:] = q_des
+        else:
+            moved = ~same
+            self._changed_at[moved] = t
+            self._qdes_at_change[moved] = q_des[moved]
+            stuck = ((t - self._changed_at >= o.stuck_s - TOL)
+                     & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
+            if stuck.any():
+                return "stuck", int(np.flatnonzero(stuck)[0])
+        if o.tracking_max is not None:
+            err = np.abs(q - q_des)
+            if (err > o.tracking_max).any():
+                return "tracking", int(np.argmax(err))
         return None

@@ -230,7 +230,7 @@ class Monitor:
         torque tau (n,) N m (commanded or measured joint torque), optional desired q_d, qd_d, qdd_d (n,).
         tau_ref: the reference torque tau_d of the residual detector if the caller has it. held: (n,) bool
         joints held still (reversal band off there); default: |qd_d| small over the last held_window_s.
-        A batch caller (replay) that has run `stateless_ok` over its samples passes prechecked=True for the
+        A batch caller (replay) that has run `batch_ok` over its samples passes prechecked=True for the
         samples it cleared, and the observer's (p, beta) from `momentum_terms_batch` (same numbers)."""
         st, o = self.status, self.opt
         st.t = t
@@ -241,7 +241,8 @@ class Monitor:
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
-        if o.check_faults and self._check(t, dt, q, qd, tau, q_des, qd_des, not prechecked):
+        if o.check_faults and not (prechecked and q_des is None) and self._check(t, dt, q, qd, tau, q_des,
+                                                                                 qd_des, prechecked):
             return st
         self._t_prev = t
         if self._q_prev is None:
@@ -274,7 +275,8 @@ class Monitor:
         st.noise_gain = self._ng
         self._samples += 1
         if o.check_faults and not math.isfinite(_sum(r)):
-            return self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
+            self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
+            return st
         rule = self.rule
         if self.detect and t - self._t0 >= o.arm_after_s - TOL:
             st.armed = True
@@ -321,12 +323,12 @@ class Monitor:
         tf += dt * tfd
         return tf - self._id(q, v, a, self.a_hat)
 
-    def stateless_ok(self, t, q, qd, tau, q_des=None, qd_des=None) -> int:
-        """How many leading samples (arrays (N,) and (N, n)) pass the checks that need no history, vectorised
-        (`FaultCheck.stateless_ok`); those may be fed with update(..., prechecked=True)."""
-        prev = self._t_prev
-        return self.faults.stateless_ok(t, q, qd, tau, self.a_hat, q_des, qd_des,
-                                        None if prev is None else prev)
+    def batch_ok(self, t, q, qd, tau, q_des=None, qd_des=None) -> int:
+        """How many leading samples (arrays (N,) and (N, n)) pass the checks that a batch can run ahead,
+        vectorised: the stateless ones and the consistency integral (`FaultCheck.batch_ok`). Feed exactly
+        those samples next, with update(..., prechecked=True); the sample at the returned index with
+        prechecked=False (it runs the full check and faults as it would streaming)."""
+        return self.faults.batch_ok(t, q, qd, tau, self.a_hat, q_des, qd_des, self._t_prev)
 
     def momentum_terms_batch(self, q, qd):
         """The momentum observer's (p, beta) (N, n) for N samples on its fixed estimate, or None when the
@@ -335,9 +337,9 @@ class Monitor:
             return None
         return self.observer.terms_batch(q, qd, self._a_obs)
 
-    def _check(self, t, dt, q, qd, tau, q_des, qd_des, stateless=True) -> bool:
+    def _check(self, t, dt, q, qd, tau, q_des, qd_des, prechecked=False) -> bool:
         """Fault checks (`faultcheck.FaultCheck`); True (and status.fault set) on a fault."""
-        f = self.faults.check(t, dt, q, qd, tau, self.a_hat, q_des, qd_des, self._q_prev, stateless)
+        f = self.faults.check(t, dt, q, qd, tau, self.a_hat, q_des, qd_des, self._q_prev, prechecked=prechecked)
         if f is None:
             return False
         self._fault(f[0], f[1], t)

@@ -19,6 +19,7 @@ import numpy as np
 
 from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
+from armguard.runtime.logs import fastreplay
 
 GRACE_S = 0.2
 
@@ -38,9 +39,11 @@ class ReplayResult:
     summary: dict = field(default_factory=dict)
 
 
-def run_monitor(log, model, options: MonitorOptions, calibration=None, a_hat=None, tau=None, held=None):
+def run_monitor(log, model, options: MonitorOptions, calibration=None, a_hat=None, tau=None, held=None,
+                fast=True):
     """Feed every sample of `log` to one Monitor; returns (residual, threshold, active, monitor, wall_s).
-    tau: torques to use instead of log.tau (injections); held: (N, n) bool for the reversal band."""
+    tau: torques to use instead of log.tau (injections); held: (N, n) bool for the reversal band.
+    fast: take the C fast path where the options allow it (`fastreplay`; the same numbers bit for bit)."""
     mon = Monitor(model, calibration, options, a_hat=a_hat)
     N, n = len(log.t), model.n
     R, T, A = np.zeros((N, n)), np.zeros((N, n)), np.zeros(N, bool)
@@ -50,14 +53,23 @@ def run_monitor(log, model, options: MonitorOptions, calibration=None, a_hat=Non
     ref = log.tau_ref if (options.detector in ("residual", "none") and options.reference_lag_s is None) else None
     upd = mon.update
     t0 = time.perf_counter()
-    # the checks that need no history, vectorised over the log (the samples before the first failure skip
-    # them in update(); that sample runs the full check and faults as it would streaming), and the momentum
-    # observer's model terms in one C loop: the same numbers as sample by sample, measured in make bench
-    ok = (mon.stateless_ok(t, q, qd, tau, log.q_des if des else None, log.qd_des if des else None)
-          if options.check_faults else N)
+    # the momentum observer's model terms in one C loop (the same numbers as sample by sample)
     terms = mon.momentum_terms_batch(q, qd)
     P, B = (None, None) if terms is None else terms
-    for k in range(N):
+    start, ok = 0, N
+    if fast and P is not None and held is None and fastreplay.eligible(mon):
+        r0, t0_, a0, start = fastreplay.run_fast(mon, t, q, qd, tau, P, B, log.q_des if des else None,
+                                                 log.qd_des if des else None)
+        R[:start], T[:start], A[:start] = r0, t0_, a0
+        if mon.status.fault is not None:
+            return R[:start], T[:start], A[:start], mon, time.perf_counter() - t0
+        ok = start       # the next sample runs the full check
+    elif options.check_faults:
+        # the stateless checks and the consistency integral, vectorised over the log (the samples before
+        # the first failure skip them in update(); that sample runs the full check and faults as it would
+        # streaming)
+        ok = mon.batch_ok(t, q, qd, tau, log.q_des if des else None, log.qd_des if des else None)
+    for k in range(start, N):
         mt = None if P is None else (P[k], B[k])
         if des:
             st = upd(t[k], q[k], qd[k], tau[k], log.q_des[k], log.qd_des[k], log.qdd_des[k],

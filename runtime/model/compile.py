@@ -31,6 +31,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from armguard.runtime.model.ckernels import FAULTCHECK, MOMENTUM_RULE
+
 # Per-function optimisation: the per-control-step kernels at -O2; the bulky matrix functions (H, C, G and
 # the momentum observer's terms, most of the compile time) at -O1, which GCC compiles about 2x faster on this
 # straight-line code (register allocation dominates) with kernels as fast within the noise (measured:
@@ -41,6 +43,7 @@ HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step
 CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
+SHIM_OPT = ("-ffp-contract=off",)   # the hand-written kernels repeat numpy's operations exactly (no FMA)
 
 # A tight timing loop in C, compiled into every library: raw cost of one generated call.
 BENCH_SHIM = r"""
@@ -252,7 +255,8 @@ def clean_orphans(out_dir: Path, max_age_s: float = ORPHAN_AGE_S) -> list[Path]:
 def cache_key(src: bytes, cc: list[str]) -> str:
     flags = " ".join(cc + list(OPT) + list(OPT_HOT) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
     flags += f" split{SPLIT_FORMAT}"
-    return hashlib.sha256(src + BENCH_SHIM.encode() + flags.encode()).hexdigest()[:24]
+    flags += " " + " ".join(SHIM_OPT)
+    return hashlib.sha256(src + (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK).encode() + flags.encode()).hexdigest()[:24]
 
 
 def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None = None) -> None:
@@ -304,7 +308,8 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         tmp = Path(tmp)
         # relative names, run in the build folder: the library's bytes do not depend on the folder's
         # name, so concurrent builds of one key are identical
-        (tmp / "armguard_shim.c").write_text(BENCH_SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
+        (tmp / "armguard_shim.c").write_text(BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK
+                                             + f'\nconst char armguard_build_key[] = "{key}";\n')
         sources = [str(Path(c_source).resolve())] if units is None else []
         opts = [OPT_HOT] if units is None else []
         for i, (name, u) in enumerate(units or []):
@@ -312,7 +317,7 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
             sources.append(f"unit{i}.c")
             opts.append(OPT_HOT if name in HOT else OPT)
         sources.append("armguard_shim.c")
-        opts.append(OPT_HOT)
+        opts.append(OPT_HOT + SHIM_OPT)
         objs = [f"obj{i}.o" for i in range(len(sources))]
         cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
         # biggest unit first, so the longest job starts at once

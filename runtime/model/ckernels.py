@@ -1,0 +1,132 @@
+"""Hand-written C compiled into every model library beside the generated code (stdlib only).
+
+`armguard_faultcheck`: one sample's fault checks (`control.faultcheck.FaultCheck`: stateless checks and the
+consistency integral) in one call, the monitor's hot path; the Python implementation stays as the
+reference it is tested against.
+
+`armguard_momentum_rule`: De Luca's momentum observer (`detectors.MomentumObserver.update`) and the
+time-based threshold rule (`detectors.ThresholdRule._update_timed` with no band, no scaling and no
+suspicion band) over N samples in one C loop: the replay's fast path (`runtime.logs.fastreplay`). Every
+floating-point operation is the Python's, in the same order (compiled with -ffp-contract=off: no fused
+multiply-add), so the results are bit-identical to the streaming Monitor (tested).
+"""
+
+MOMENTUM_RULE = r"""
+#include <math.h>
+/* N samples of n joints; arrays (N, n) row-major unless noted.
+   dt (N,) s; tau, p, beta (N, n); K, mu, thr (n,); armed (N,) 0/1; pers = persistence_s (1 - tol).
+   State in/out: p0 (n,) (valid when *have_p0), integral (n,), r (n,), held (n,), *hmax, *detected.
+   Out: r_out (N, n), active (N,) 0/1, joints (n,) 0/1 at the detecting sample, *k_detect (-1: none).
+   Returns N, or (check != 0) k < N when r is non-finite at sample k: r_out row k and the observer's state
+   then hold sample k's values (as the streaming observer's do) and the caller faults there. */
+long armguard_momentum_rule(long N, int n, const double* dt, const double* tau, const double* p,
+                            const double* beta, const double* K, const double* mu, const double* thr,
+                            const unsigned char* armed, double pers, double* p0, int* have_p0,
+                            double* integral, double* r, double* held, double* hmax, int* detected,
+                            double* r_out, unsigned char* active, unsigned char* joints, long* k_detect,
+                            int check) {
+  for (long k = 0; k < N; ++k) {
+    const double* pk = p + k * n;
+    const double* bk = beta + k * n;
+    const double* tk = tau + k * n;
+    double* rk = r_out + k * n;
+    double h = dt[k];
+    if (!*have_p0) {
+      for (int i = 0; i < n; ++i) p0[i] = pk[i];
+      *have_p0 = 1;
+    }
+    int finite = 1;
+    for (int i = 0; i < n; ++i) {
+      double tmp = tk[i] - bk[i];
+      tmp = tmp + r[i];
+      tmp = tmp * h;
+      integral[i] = integral[i] + tmp;
+      double ri = pk[i] - p0[i];
+      ri = ri - integral[i];
+      ri = ri * K[i];
+      r[i] = ri;
+      rk[i] = ri;
+      if (!isfinite(ri)) finite = 0;
+    }
+    if (!finite && check) return k;
+    active[k] = 0;
+    if (armed[k]) {
+      double m = 0.0;
+      int first = 1;
+      for (int i = 0; i < n; ++i) {
+        double dev = fabs(rk[i] - mu[i]);
+        double hi = held[i] + h;
+        hi = hi * (dev > thr[i] ? 1.0 : 0.0);
+        held[i] = hi;
+        if (first || hi > m) m = hi;
+        first = 0;
+      }
+      *hmax = m;
+      active[k] = m >= pers;
+      if (!*detected && m >= pers) {
+        *detected = 1;
+        *k_detect = k;
+        for (int i = 0; i < n; ++i) joints[i] = held[i] >= pers;
+      }
+    }
+  }
+  return N;
+}
+"""
+
+FAULTCHECK = r"""
+#include <math.h>
+/* One sample's fault checks (faultcheck.FaultCheck._stateless then the consistency part of _stateful), the
+   same comparisons on the same floating-point values. buf: q, qd, tau (n each), a_hat (pb), then with has_des
+   q_des, qd_des (n each). Returns 0, or kind * 1024 + joint (1023: no joint); kinds 1 timestamp,
+   2 nonfinite_q, 3 nonfinite_qd, 4 nonfinite_tau, 5 nonfinite_estimate, 6 position_limit, 7 velocity_limit,
+   8 nonfinite_desired, 9 consistency. */
+typedef struct {
+  int n, pb;
+  double* buf;
+  const double* mid;     /* (2n): the centre of the (q, qd) box */
+  const double* half;    /* (2n): its half-widths */
+  double* acc;           /* (n): q_anchor + sum qd dt */
+  double anchor;
+  int anchored;
+  double window, cmax;
+} armguard_fc;
+
+int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des) {
+  int n = s->n, i;
+  const double* b = s->buf;
+  if (!(dt > 0.0)) return 1 * 1024 + 1023;
+  for (int g = 0; g < 3; ++g)
+    for (i = 0; i < n; ++i)
+      if (!isfinite(b[g * n + i])) return (2 + g) * 1024 + i;
+  for (i = 0; i < s->pb; ++i)
+    if (!isfinite(b[3 * n + i])) return 5 * 1024 + 1023;
+  double zmax = 0.0; int jmax = -1;
+  for (i = 0; i < 2 * n; ++i) {
+    double z = fabs(b[i] - s->mid[i]) - s->half[i];
+    if (jmax < 0 || z > zmax) { zmax = z; jmax = i; }
+  }
+  if (zmax > 0.0) return (jmax < n ? 6 : 7) * 1024 + jmax % n;
+  if (has_des) {
+    const double* d = b + 3 * n + s->pb;
+    for (i = 0; i < n; ++i)
+      if (!isfinite(d[i]) || !isfinite(d[n + i])) return 8 * 1024 + i;
+  }
+  double* acc = s->acc;
+  if (!s->anchored || t - s->anchor >= s->window) {
+    for (i = 0; i < n; ++i) acc[i] = b[i];
+    s->anchor = t;
+    s->anchored = 1;
+    return 0;
+  }
+  double emax = 0.0; int emj = -1;
+  for (i = 0; i < n; ++i) {
+    double step = b[n + i] * dt;
+    acc[i] = acc[i] + step;
+    double e = fabs(b[i] - acc[i]);
+    if (emj < 0 || e > emax) { emax = e; emj = i; }
+  }
+  if (emax > s->cmax) return 9 * 1024 + emj;
+  return 0;
+}
+"""

@@ -1,0 +1,89 @@
+"""The monitor's fault checks in C (`armguard_faultcheck`) against the Python reference implementation.
+
+Random streams of samples with every kind of fault injected at random places (NaN and inf in each input,
+the (q, qd) box, non-increasing stamps, position jumps and drifts, huge finite values): both give the
+same (kind, joint) at the same sample and the same consistency state.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armguard.runtime.control.faultcheck import FaultCheck
+from armguard.runtime.control.monitor import MonitorOptions
+from armguard.runtime.model import load_model
+
+FAULTS = ["none", "nan_q", "inf_qd", "nan_tau", "nan_a", "nan_qdes", "q_box", "qd_box", "stamp", "jump",
+          "drift", "huge"]
+ROBOTS = ["arm3", "panda"]
+
+
+def _stream(model, rng, fault, N=700):
+    n = model.n
+    lim = model.spec.limits()
+    mid = (lim["q_min"] + lim["q_max"]) / 2
+    t = np.cumsum(rng.uniform(0.5e-3, 1.5e-3, N))
+    if rng.random() < 0.3:
+        t[rng.integers(1, N):] += rng.uniform(0.005, 0.3)           # a gap
+    qd = rng.normal(0, 0.5, (N, n))
+    q = mid + np.cumsum(qd * np.diff(t, prepend=t[0] - 1e-3)[:, None], axis=0) + rng.normal(0, 1e-4, (N, n))
+    tau = rng.normal(0, 5, (N, n))
+    q_des, qd_des = q + rng.normal(0, 1e-3, (N, n)), qd.copy()
+    a = np.tile(model.nominal_base_params, (N, 1))
+    k, j = int(rng.integers(5, N)), int(rng.integers(n))
+    if fault == "nan_q":
+        q[k, j] = np.nan
+    elif fault == "inf_qd":
+        qd[k, j] = -np.inf
+    elif fault == "nan_tau":
+        tau[k, j] = np.nan
+    elif fault == "nan_a":
+        a[k, int(rng.integers(a.shape[1]))] = np.nan
+    elif fault == "nan_qdes":
+        q_des[k, j] = np.nan
+    elif fault == "q_box":
+        q[k:, j] = lim["q_max"][j] + rng.uniform(0.05, 0.3)
+    elif fault == "qd_box":
+        qd[k, j] = rng.choice([-1, 1]) * lim["qd_max"][j] * rng.uniform(1.4, 3.0)
+    elif fault == "stamp":
+        t[k] = t[k - 1] - rng.uniform(0, 1e-3) * rng.integers(0, 2)
+    elif fault == "jump":
+        q[k:, j] += rng.choice([-1, 1]) * rng.uniform(0.01, 0.1)
+    elif fault == "drift":
+        q[k:, j] += np.linspace(0, rng.uniform(0.01, 0.2), N - k)
+    elif fault == "huge":
+        tau[k, :] = 1.5e308                            # finite (no fault), but a sum over the sample overflows
+    return t, q, qd, tau, a, q_des, qd_des
+
+
+@pytest.mark.parametrize("fault", FAULTS)
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_c_fault_check_equals_the_python_reference(robot, fault):
+    model = load_model(robot)
+    rng = np.random.default_rng([ROBOTS.index(robot), FAULTS.index(fault)])
+    kinds = set()
+    for trial in range(12):
+        opts = MonitorOptions(consistency_max=float(rng.choice([0.005, 0.03])),
+                              consistency_window_s=float(rng.choice([0.05, 0.2])))
+        fc, ref = FaultCheck(model, opts), FaultCheck(model, opts, use_c=False)
+        assert fc._c is not None and ref._c is None
+        t, q, qd, tau, a, q_des, qd_des = _stream(model, rng, fault)
+        des = trial % 2 == 0
+        got = want = None
+        for k in range(len(t)):
+            dt = 1e-3 if k == 0 else t[k] - t[k - 1]
+            args = (t[k], dt, q[k], qd[k], tau[k], a[k], q_des[k] if des else None, qd_des[k] if des else None,
+                    q[k - 1] if k else None)
+            got, want = fc.check(*args), ref.check(*args)
+            assert got == want, (k, got, want)
+            assert np.array_equal(fc._integral_qd, ref._integral_qd) and fc._anchor_t == ref._anchor_t
+            if want is not None:
+                break
+        kinds.add(None if want is None else want[0])
+    expect = {"none": {None}, "nan_q": {"nonfinite_q"}, "inf_qd": {"nonfinite_qd"}, "nan_tau": {"nonfinite_tau"},
+              "nan_a": {"nonfinite_estimate"}, "nan_qdes": {"nonfinite_desired"}, "q_box": {"position_limit"},
+              "qd_box": {"velocity_limit"}, "stamp": {"timestamp"}, "jump": {"consistency"},
+              "drift": {"consistency"}, "huge": {None}}[fault]
+    assert expect <= kinds | {None}, kinds
+    assert kinds - {None, "consistency", "velocity_limit", "position_limit"} <= expect, kinds

@@ -15,7 +15,7 @@ from armguard.runtime.control.monitor import MonitorOptions
 from armguard.runtime.model import load_model
 
 FAULTS = ["none", "nan_q", "inf_qd", "nan_tau", "nan_a", "nan_qdes", "q_box", "qd_box", "stamp", "jump",
-          "drift", "huge"]
+          "drift", "huge", "stuck", "tracking"]
 ROBOTS = ["arm3", "panda"]
 
 
@@ -52,11 +52,17 @@ def _stream(model, rng, fault, N=700):
         q[k:, j] += rng.choice([-1, 1]) * rng.uniform(0.01, 0.1)
     elif fault == "drift":
         q[k:, j] += np.linspace(0, rng.uniform(0.01, 0.2), N - k)
+    elif fault == "stuck":                         # frozen reading while the desired position moves on
+        q[k:, j] = q[k, j]
+        q_des[k:, j] += np.linspace(0, rng.uniform(0.1, 0.5), N - k)
+    elif fault == "tracking":
+        q_des[k:, j] += rng.choice([-1, 1]) * rng.uniform(0.06, 0.2)
     elif fault == "huge":
         tau[k, :] = 1.5e308                            # finite (no fault), but a sum over the sample overflows
     return t, q, qd, tau, a, q_des, qd_des
 
 
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")   # "huge": the reference's sum
 @pytest.mark.parametrize("fault", FAULTS)
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_c_fault_check_equals_the_python_reference(robot, fault):
@@ -65,11 +71,13 @@ def test_c_fault_check_equals_the_python_reference(robot, fault):
     kinds = set()
     for trial in range(12):
         opts = MonitorOptions(consistency_max=float(rng.choice([0.005, 0.03])),
-                              consistency_window_s=float(rng.choice([0.05, 0.2])))
+                              consistency_window_s=float(rng.choice([0.05, 0.2])),
+                              tracking_max=0.05 if fault == "tracking" else rng.choice([None, 0.5]),
+                              stuck_s=float(rng.choice([0.01, 0.03])))
         fc, ref = FaultCheck(model, opts), FaultCheck(model, opts, use_c=False)
         assert fc._c is not None and ref._c is None
         t, q, qd, tau, a, q_des, qd_des = _stream(model, rng, fault)
-        des = trial % 2 == 0
+        des = trial % 2 == 0 or fault in ("stuck", "tracking", "nan_qdes")
         got = want = None
         for k in range(len(t)):
             dt = 1e-3 if k == 0 else t[k] - t[k - 1]
@@ -78,12 +86,14 @@ def test_c_fault_check_equals_the_python_reference(robot, fault):
             got, want = fc.check(*args), ref.check(*args)
             assert got == want, (k, got, want)
             assert np.array_equal(fc._integral_qd, ref._integral_qd) and fc._anchor_t == ref._anchor_t
+            assert np.array_equal(fc._changed_at, ref._changed_at)
+            assert np.array_equal(fc._qdes_at_change, ref._qdes_at_change)
             if want is not None:
                 break
         kinds.add(None if want is None else want[0])
     expect = {"none": {None}, "nan_q": {"nonfinite_q"}, "inf_qd": {"nonfinite_qd"}, "nan_tau": {"nonfinite_tau"},
               "nan_a": {"nonfinite_estimate"}, "nan_qdes": {"nonfinite_desired"}, "q_box": {"position_limit"},
               "qd_box": {"velocity_limit"}, "stamp": {"timestamp"}, "jump": {"consistency"},
-              "drift": {"consistency"}, "huge": {None}}[fault]
+              "drift": {"consistency"}, "huge": {None}, "stuck": {"stuck"}, "tracking": {"tracking"}}[fault]
     assert expect <= kinds | {None}, kinds
     assert kinds - {None, "consistency", "velocity_limit", "position_limit"} <= expect, kinds

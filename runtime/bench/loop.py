@@ -7,6 +7,8 @@ Rows (medians of `repeats` runs, each figure measured in this run; none computed
   {"robot", "mode": "closed_loop", ...}    plant + Slotine-Li controller + residual detector (+ reversal band)
   {"robot", "mode": "momentum", ...}       closed loop with the momentum observer as detector
   {"robot", "mode": "python_overhead", "us_per_step"}  controller + detector per step without the plant
+  {"robot", "mode": "monitor_step[_no_fault_checks]", "us_per_step"}  Monitor.update as the loop calls it, with
+                                            and without the fault checks (their hot-path cost: the difference)
 The ratios (closed_loop / bare_pybullet etc.) go to the JSON's "ratios" with the rows they divide.
 Targets (issue 13): closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda.
 """
@@ -53,6 +55,37 @@ def python_overhead_us(model, steps=20000) -> float:
             rule.update(tau_a - tau_d)
         out.append((time.perf_counter() - t0) / steps * 1e6)
     return statistics.median(out)
+
+
+def monitor_step_us(model, steps=20000, repeats=5) -> dict:
+    """Monitor.update per control step as the closed loop calls it (residual detector with the reversal band,
+    the controller's tau_d as reference, desired trajectory given), with and without the fault checks,
+    alternated in one run: {True: us, False: us}, medians of `repeats`. The inputs are the controller's
+    outputs along the trajectory, computed beforehand."""
+    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+    from armguard.runtime.simulation.loop import monitor_for
+
+    sc = _scenario(model.name, steps * 1e-3)
+    traj = trajectory_for(sc, model.spec, model=model)
+    ctrl = build_controller(sc, model, traj)
+    q, qd = traj.q + 1e-3, traj.qd
+    tau_a, tau_d = np.zeros((steps, model.n)), np.zeros((steps, model.n))
+    for k in range(steps):
+        a, d, _ = ctrl.step(q[k], qd[k], traj.q[k], traj.qd[k], traj.qdd[k], True)
+        tau_a[k], tau_d[k] = a, d
+    out = {True: [], False: []}
+    for _ in range(repeats):
+        for checks in (True, False):
+            mon = monitor_for(sc, model, ctrl, "residual", _fake_calibration(model), record=False)
+            mon.opt.check_faults = checks
+            upd, tq, tqd, tqdd = mon.update, traj.q, traj.qd, traj.qdd
+            t0 = time.perf_counter()
+            for k in range(steps):
+                st = upd(k * 1e-3, q[k], qd[k], tau_a[k], tq[k], tqd[k], tqdd[k], tau_ref=tau_d[k])
+            out[checks].append((time.perf_counter() - t0) / steps * 1e6)
+            if st.fault is not None:
+                raise RuntimeError(f"monitor_step_us: the benchmark's own run faulted: {st.fault}")
+    return {c: statistics.median(v) for c, v in out.items()}
 
 
 def bare_pybullet_us(robot, seconds: float = 2.0) -> float:
@@ -103,6 +136,13 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
             rows.append({"robot": robot, "mode": mode, "realtime_factor": statistics.median(rtf),
                          "us_per_step": statistics.median(us),
                          "how": f"simulate(record=False), {det} detector, {seconds} s, median of {repeats}"})
+        mon_us = monitor_step_us(model, 5000 if quick else 20000)
+        for checks in (True, False):
+            rows.append({"robot": robot, "mode": "monitor_step" + ("" if checks else "_no_fault_checks"),
+                         "us_per_step": mon_us[checks],
+                         "how": "Monitor.update per control step as the loop calls it (residual + reversal band, "
+                                "desired given), fault checks " + ("on" if checks else "off") +
+                                ", alternated with the other row in this run, median of 5"})
         rows.append({"robot": robot, "mode": "python_overhead",
                      "us_per_step": python_overhead_us(model, 5000 if quick else 20000),
                      "how": "controller step + residual rule per step without the plant, median of 5"})

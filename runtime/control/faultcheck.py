@@ -33,22 +33,24 @@ def _ptr(a):
 
 
 KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau", 5: "nonfinite_estimate",
-         6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency"}   # C codes
+         6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency", 10: "stuck",
+         11: "tracking"}   # the C kernel's codes
 
 
 class _CState(ctypes.Structure):
     """runtime.model.ckernels.FAULTCHECK's armguard_fc."""
     _fields_ = [("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
                 ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
-                ("cmax", ctypes.c_double)]
+                ("cmax", ctypes.c_double), ("changed_at", _D), ("qdes_at", _D), ("stuck_lim", ctypes.c_double),
+                ("stuck_travel", ctypes.c_double), ("tracking_max", ctypes.c_double)]
 
 
 class FaultCheck:
     """Fault checks of one Monitor (model: limits and sizes; opt: MonitorOptions). check() -> fault or None.
 
-    The hot path is one C call (`armguard_faultcheck` in the model's library: the stateless checks and the
-    consistency integral) after one copy of the sample into a bound buffer; use_c=False runs the Python
-    reference implementation (`_stateless`, `_consistency`), which the C is tested against."""
+    The hot path is one C call (`armguard_faultcheck` in the model's library: every check) after one copy of
+    the sample into a bound buffer; use_c=False runs the Python reference implementation (`_stateless`,
+    `_consistency`, `_stuck`), which the C is tested against. The options are read at construction."""
 
     def __init__(self, model, opt, use_c: bool = True):
         self.opt, n = opt, model.n
@@ -61,30 +63,36 @@ class FaultCheck:
         self._mid = np.concatenate([(q_lo + q_hi) / 2, np.zeros(n)])
         self._half = np.concatenate([(q_hi - q_lo) / 2, qd_max])
         self._fin = np.zeros(3 * n + model.p_b)
-        self._fin_des = np.zeros(5 * n + model.p_b)
+        self._fin_des = np.zeros(6 * n + model.p_b)
+        self._zn = np.zeros(n)
         self._tmp2n = np.zeros(2 * n)
         self._bn = np.zeros(n, bool)
         self._t1 = np.zeros(n)
         self._integral_qd = np.zeros(n)
+        self._changed_at = np.zeros(n)
+        self._qdes_at_change = np.zeros(n)
         fn = getattr(getattr(model, "_lib", None), "armguard_faultcheck", None) if use_c else None
         self._c = None
         if fn is not None:
-            fn.restype, fn.argtypes = ctypes.c_int, [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+            fn.restype = ctypes.c_int
+            fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int, ctypes.c_int]
+            tmax = math.inf if opt.tracking_max is None else float(opt.tracking_max)
             st = _CState(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half), acc=_ptr(self._integral_qd),
                          anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
-                         cmax=float(opt.consistency_max))
-            self._cst = st
-            self._c = fn
-            self._c_plain = ctypes.addressof(st), _ptr(self._fin)
-            self._c_des = ctypes.addressof(st), _ptr(self._fin_des)
+                         cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
+                         qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
+                         stuck_travel=float(opt.stuck_travel), tracking_max=tmax)
+            st.buf = _ptr(self._fin_des)          # one buffer: without a desired state only its head is used
+            self._cst, self._c, self._c_st = st, fn, ctypes.addressof(st)
+            self._fin_head = self._fin_des[:3 * n + model.p_b]
         self.reset()
 
     def reset(self) -> None:
         n = self.n
         self._integral_qd[:] = 0.0       # in place: the C state points at it
         self._anchor_t = None
-        self._changed_at = np.zeros(n)
-        self._qdes_at_change = np.zeros(n)
+        self._changed_at[:] = 0.0
+        self._qdes_at_change[:] = 0.0
 
     @property
     def _anchor_t(self):
@@ -170,32 +178,27 @@ class FaultCheck:
         return b
 
     def check(self, t, dt, q, qd, tau, a_hat, q_des, qd_des, q_prev, prechecked=False):
-        """(kind, joint) of the first fault of this sample, or None. The stateless checks (stamp, finite
-        values, the (q, qd) box) and the consistency integral in one C call; the stuck/tracking check with a
-        desired position. prechecked=True skips the first two (`batch_ok` ran them).
-        q_prev: the previous sample's q (None at the first)."""
-        if not prechecked:
-            if self._c is not None:
-                des = q_des is not None
-                if des:
-                    np.concatenate((q, qd, tau, a_hat, q_des, qd_des), out=self._fin_des)
-                    st, buf = self._c_des
-                else:
-                    np.concatenate((q, qd, tau, a_hat), out=self._fin)
-                    st, buf = self._c_plain
-                self._cst.buf = buf
-                code = self._c(st, t, dt, des)
-                if code:
-                    j = code % 1024
-                    return KINDS[code // 1024], None if j == 1023 else j
-            else:
-                f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des)
-                if f is not None:
-                    return f
-                f = self._consistency(t, dt, q, qd)
-                if f is not None:
-                    return f
-        return None if q_des is None else self._stuck(t, q, q_des, q_prev)
+        """(kind, joint) of the first fault of this sample, or None: the stateless checks (stamp, finite values,
+        the (q, qd) box), the consistency integral and, with a desired position, stuck/tracking, in one C
+        call. prechecked=True skips the first two (`batch_ok` ran them). q_prev: the previous sample's q
+        (None at the first)."""
+        if prechecked:
+            return None if q_des is None else self._stuck(t, q, q_des, q_prev)
+        if self._c is None:
+            f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des) or self._consistency(t, dt, q, qd)
+            if f is not None or q_des is None:
+                return f
+            return self._stuck(t, q, q_des, q_prev)
+        if q_des is not None:
+            np.concatenate((q, qd, tau, a_hat, q_des, qd_des, self._zn if q_prev is None else q_prev),
+                           out=self._fin_des)
+        else:
+            np.concatenate((q, qd, tau, a_hat), out=self._fin_head)
+        code = self._c(self._c_st, t, dt, q_des is not None, q_prev is not None)
+        if not code:
+            return None
+        j = code % 1024
+        return KINDS[code // 1024], None if j == 1023 else j
 
     def _stateless(self, dt, q, qd, tau, a_hat, q_des, qd_des):
         n = self.n

@@ -76,11 +76,11 @@ long armguard_momentum_rule(long N, int n, const double* dt, const double* tau, 
 
 FAULTCHECK = r"""
 #include <math.h>
-/* One sample's fault checks (faultcheck.FaultCheck._stateless then the consistency part of _stateful), the
-   same comparisons on the same floating-point values. buf: q, qd, tau (n each), a_hat (pb), then with has_des
-   q_des, qd_des (n each). Returns 0, or kind * 1024 + joint (1023: no joint); kinds 1 timestamp,
-   2 nonfinite_q, 3 nonfinite_qd, 4 nonfinite_tau, 5 nonfinite_estimate, 6 position_limit, 7 velocity_limit,
-   8 nonfinite_desired, 9 consistency. */
+/* One sample's fault checks (faultcheck.FaultCheck: _stateless, _consistency, then _stuck), the same
+   comparisons on the same floating-point values. buf: q, qd, tau (n each), a_hat (pb), then with has_des
+   q_des, qd_des, q_prev (n each; q_prev valid when has_prev). Returns 0, or kind * 1024 + joint (1023: no
+   joint); kinds 1 timestamp, 2 nonfinite_q, 3 nonfinite_qd, 4 nonfinite_tau, 5 nonfinite_estimate,
+   6 position_limit, 7 velocity_limit, 8 nonfinite_desired, 9 consistency, 10 stuck, 11 tracking. */
 typedef struct {
   int n, pb;
   double* buf;
@@ -90,9 +90,13 @@ typedef struct {
   double anchor;
   int anchored;
   double window, cmax;
+  double* changed_at;    /* (n): stamp of each reading's last change */
+  double* qdes_at;       /* (n): the desired position then */
+  double stuck_lim;      /* stuck_s - TOL */
+  double stuck_travel, tracking_max;   /* tracking_max: INFINITY when off */
 } armguard_fc;
 
-int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des) {
+int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int has_prev) {
   int n = s->n, i;
   const double* b = s->buf;
   if (!(dt > 0.0)) return 1 * 1024 + 1023;
@@ -107,26 +111,46 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des) {
     if (jmax < 0 || z > zmax) { zmax = z; jmax = i; }
   }
   if (zmax > 0.0) return (jmax < n ? 6 : 7) * 1024 + jmax % n;
-  if (has_des) {
-    const double* d = b + 3 * n + s->pb;
+  const double* qdes = b + 3 * n + s->pb;
+  if (has_des)
     for (i = 0; i < n; ++i)
-      if (!isfinite(d[i]) || !isfinite(d[n + i])) return 8 * 1024 + i;
-  }
+      if (!isfinite(qdes[i]) || !isfinite(qdes[n + i])) return 8 * 1024 + i;
   double* acc = s->acc;
   if (!s->anchored || t - s->anchor >= s->window) {
     for (i = 0; i < n; ++i) acc[i] = b[i];
     s->anchor = t;
     s->anchored = 1;
+  } else {
+    double emax = 0.0; int emj = -1;
+    for (i = 0; i < n; ++i) {
+      double step = b[n + i] * dt;
+      acc[i] = acc[i] + step;
+      double e = fabs(b[i] - acc[i]);
+      if (emj < 0 || e > emax) { emax = e; emj = i; }
+    }
+    if (emax > s->cmax) return 9 * 1024 + emj;
+  }
+  if (!has_des) return 0;
+  if (!has_prev) {
+    for (i = 0; i < n; ++i) { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; }
     return 0;
   }
+  const double* qp = qdes + 2 * n;
+  int any_same = 0;
+  for (i = 0; i < n; ++i) {
+    if (b[i] == qp[i]) any_same = 1;
+    else { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; }
+  }
+  if (any_same)
+    for (i = 0; i < n; ++i)
+      if (t - s->changed_at[i] >= s->stuck_lim && fabs(qdes[i] - s->qdes_at[i]) > s->stuck_travel)
+        return 10 * 1024 + i;
   double emax = 0.0; int emj = -1;
   for (i = 0; i < n; ++i) {
-    double step = b[n + i] * dt;
-    acc[i] = acc[i] + step;
-    double e = fabs(b[i] - acc[i]);
+    double e = fabs(b[i] - qdes[i]);
     if (emj < 0 || e > emax) { emax = e; emj = i; }
   }
-  if (emax > s->cmax) return 9 * 1024 + emj;
+  if (emax > s->tracking_max) return 11 * 1024 + emj;
   return 0;
 }
 """

@@ -203,7 +203,8 @@ def _same_state(mon, ref):
         (ref._t_prev, ref._t0, ref.rule._hmax, ref.rule.detected, ref._samples)
 
 
-@pytest.mark.parametrize("case", ["none", "drift", "jump_before_anchor", "jump_after_anchor", "stuck", "gap"])
+@pytest.mark.parametrize("case", ["none", "drift", "jump_before_anchor", "jump_at_anchor", "jump_after_anchor",
+                                  "stuck", "gap"])
 def test_batched_consistency_and_stuck_checks_equal_streaming(arm3, case):
     """The consistency integral run ahead over the log (`FaultCheck.batch_ok`) and the stuck check kept per
     sample give the streaming Monitor's fault (kind, joint, stamp) and residuals bit for bit, with a desired
@@ -222,7 +223,7 @@ def test_batched_consistency_and_stuck_checks_equal_streaming(arm3, case):
         q[1300:, 2] += np.linspace(0.0, 0.2, N - 1300)
     elif case.startswith("jump"):
         t = np.arange(N) * 1e-3                  # the 0.2 s windows re-anchor at sample 1402 (1.402 s)
-        q[1401 if case == "jump_before_anchor" else 1403:, 0] += 0.05
+        q[{"jump_before_anchor": 1401, "jump_at_anchor": 1402, "jump_after_anchor": 1403}[case]:, 0] += 0.05
     elif case == "stuck":
         q[1200:, 1] = q[1200, 1]
         qd[1200:, 1] = 0.0
@@ -243,7 +244,7 @@ def test_batched_consistency_and_stuck_checks_equal_streaming(arm3, case):
         rows.append(st.residual.copy())
     assert mon.status.fault == ref.status.fault
     expect = {"none": None, "gap": None, "drift": "consistency", "jump_before_anchor": "consistency",
-              "jump_after_anchor": "consistency", "stuck": "stuck"}[case]
+              "jump_at_anchor": "consistency", "jump_after_anchor": "consistency", "stuck": "stuck"}[case]
     assert (None if mon.status.fault is None else mon.status.fault["kind"]) == expect
     assert len(R) == len(rows) and np.array_equal(R, np.array(rows))
     _same_state(mon, ref)

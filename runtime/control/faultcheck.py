@@ -142,27 +142,25 @@ class FaultCheck:
         dt = np.diff(t, prepend=(t[0] - self.opt.dt0) if t_prev is None else t_prev)
         W, cmax = self.opt.consistency_window_s, self.opt.consistency_max
         k, acc, anchor = 0, self._integral_qd, self._anchor_t
+        if anchor is None:                                    # the first sample anchors (no check)
+            acc[:] = q[0]
+            anchor, k = t[0], 1
         while k < m:
-            if anchor is None or t[k] - anchor >= W:          # sample k anchors a new window (as streaming)
-                anchor, a, first = t[k], k, q[k]
-                b = self._window_end(t, a, anchor, W)
-                if b == a + 1:
-                    acc[:] = first
-                    k = b
-                    continue
-                run = np.add.accumulate(np.vstack([first, qd[a + 1:b] * dt[a + 1:b, None]]), axis=0)
-                lo = a + 1
-            else:                                             # continue the window the state is in
-                b = self._window_end(t, k - 1, anchor, W)
-                run = np.add.accumulate(np.vstack([acc, qd[k:b] * dt[k:b, None]]), axis=0)
-                lo = k                                        # row 0 of run: the state before sample k
-            bad = np.flatnonzero((np.abs(q[lo:b] - run[1:]) > cmax).any(axis=1))
-            if len(bad):                                      # fault at lo + bad[0]: state before it
+            # samples k..b are checked against this window's integral; b (t[b] - anchor >= W) re-anchors after
+            b = self._window_end(t, k - 1, anchor, W)
+            hi = min(b + 1, m)
+            run = np.add.accumulate(np.vstack([acc, qd[k:hi] * dt[k:hi, None]]), axis=0)   # row 0: before k
+            bad = np.flatnonzero((np.abs(q[k:hi] - run[1:]) > cmax).any(axis=1))
+            if len(bad):                                      # fault at k + bad[0]: the state before it
                 acc[:] = run[bad[0]]
                 self._anchor_t = anchor
-                return lo + int(bad[0])
-            acc[:] = run[-1]
-            k = b
+                return k + int(bad[0])
+            if b < m:
+                acc[:] = q[b]
+                anchor, k = t[b], b + 1
+            else:
+                acc[:] = run[-1]
+                k = m
         self._anchor_t = anchor
         return m
 
@@ -228,18 +226,22 @@ class FaultCheck:
 
     def _consistency(self, t, dt, q, qd):
         o = self.opt
-        # q against the integral of qd since the last anchor (re-anchored every consistency_window_s)
+        # q against the integral of qd since the last anchor; every sample is checked, and the one that
+        # closes a window (consistency_window_s) re-anchors after its check, so no sample escapes it
         acc, t1 = self._integral_qd, self._t1
-        if self._anchor_t is None or t - self._anchor_t >= o.consistency_window_s:
+        if self._anchor_t is None:
             acc[:] = q
             self._anchor_t = t
-        else:
-            np.multiply(qd, dt, out=t1)
-            acc += t1
-            np.subtract(q, acc, out=t1)
-            np.abs(t1, out=t1)
-            if _max(t1) > o.consistency_max:
-                return "consistency", int(np.argmax(t1))
+            return None
+        np.multiply(qd, dt, out=t1)
+        acc += t1
+        np.subtract(q, acc, out=t1)
+        np.abs(t1, out=t1)
+        if _max(t1) > o.consistency_max:
+            return "consistency", int(np.argmax(t1))
+        if t - self._anchor_t >= o.consistency_window_s:
+            acc[:] = q
+            self._anchor_t = t
         return None
 
     def _stuck(self, t, q, q_des, qp):

@@ -116,11 +116,11 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int ha
     for (i = 0; i < n; ++i)
       if (!isfinite(qdes[i]) || !isfinite(qdes[n + i])) return 8 * 1024 + i;
   double* acc = s->acc;
-  if (!s->anchored || t - s->anchor >= s->window) {
+  if (!s->anchored) {
     for (i = 0; i < n; ++i) acc[i] = b[i];
     s->anchor = t;
     s->anchored = 1;
-  } else {
+  } else {           /* every sample is checked; the one closing a window re-anchors after its check */
     double emax = 0.0; int emj = -1;
     for (i = 0; i < n; ++i) {
       double step = b[n + i] * dt;
@@ -129,6 +129,10 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int ha
       if (emj < 0 || e > emax) { emax = e; emj = i; }
     }
     if (emax > s->cmax) return 9 * 1024 + emj;
+    if (t - s->anchor >= s->window) {
+      for (i = 0; i < n; ++i) acc[i] = b[i];
+      s->anchor = t;
+    }
   }
   if (!has_des) return 0;
   if (!has_prev) {

@@ -15,7 +15,9 @@ help:  ## show this help
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
-	$(VPY) -m pip install -q -e '.[all]'
+	@# setuptools prints an InformationOnly notice for every editable install through its meta-path finder (the
+	@# package-dir mapping of derive/, runtime/, ... into armguard.*); it is not a problem of this project
+	PYTHONWARNINGS="ignore:::setuptools.command.editable_wheel" $(VPY) -m pip install -q -e '.[all]'
 	@touch $(STAMP)
 
 setup: $(STAMP)  ## create .venv and install armguard editable with every extra and dev tools

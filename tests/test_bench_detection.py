@@ -81,3 +81,45 @@ def test_dask_local_cluster_gives_identical_records(quick):
     local = [r for r in res["records"] if r["case"].split("#")[0] in ids]
     assert len(got) == len(local) == len(B.ALL_DETECTORS) * (1 + len(cases[0].truth["pulses"]))
     assert sorted(map(_key, got)) == sorted(map(_key, local))
+
+
+def test_isolation_record_of_a_contact_without_a_planned_link():
+    """The cup's truth names no link (the contact is found by the ground truth): its isolation is recorded
+    with correct = None and left out of isolation_accuracy, instead of a KeyError that ended the default
+    suite after 2.5 CPU-hours (measured). An impact's truth names the link and is scored."""
+    import numpy as np
+
+    from armguard.runtime.bench.evaluate import isolation_record
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    N, n = 400, m.n
+    rng = np.random.default_rng(0)
+    q = np.tile([0.2, 0.5, -0.4], (N, 1))
+    r = rng.normal(0, 0.1, (N, n))
+    r[200:260] += [3.0, 2.0, 1.0]                       # a torque on joints 1..3: a force on link 3
+    c = {"r_mom": r, "spec": m.spec, "mom_mu": np.zeros(n), "mom_sigma": np.full(n, 0.1)}
+    force = np.zeros(N)
+    force[200:260] = 20.0
+    cup = isolation_record(c, q, 205, {"kind": "cup"}, force, 1e-3)
+    assert cup["correct"] is None and cup["link"] in (1, 2, 3)
+    hit = isolation_record(c, q, 205, {"kind": "pulse", "link": cup["link"]}, force, 1e-3)
+    assert hit["correct"] is True and hit["true_N"] == 20.0
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_failing_job_stops_the_suite_at_once_and_names_itself(workers):
+    """A job that raises ends the run with the job's kind, case and error (the pool cancels what has not
+    started: before, a shut-down pool first ran every pending job, then lost them all)."""
+    import time
+
+    from armguard.runtime.bench.detection import JobError, Runner
+
+    runner = Runner(workers, progress=False)
+    t0 = time.perf_counter()
+    try:
+        with pytest.raises(JobError, match=r"identify .*no_such_robot.* failed"):
+            runner.map("identify", [("no_such_robot", 60.0)] * 6, {})
+    finally:
+        runner.close()
+    assert time.perf_counter() - t0 < 60.0

@@ -54,6 +54,14 @@ from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the bench
 
 # --- execution -------------------------------------------------------------------------------------
 
+class JobError(RuntimeError):
+    """A benchmark job failed: which kind, which case, and the job's own error."""
+
+    def __init__(self, kind, item, err):
+        name = getattr(item, "id", None) or repr(item)[:120]
+        super().__init__(f"benchmark job {kind} {name} failed: {type(err).__name__}: {err}")
+
+
 class Runner:
     """Runs job lists on a local process pool (spawned workers), inline (workers <= 1) or on dask."""
 
@@ -88,11 +96,21 @@ class Runner:
 
             futs = {self.pool.submit(job, kind, it, ctx): i for i, it in enumerate(items)}
             for f in as_completed(futs):
-                out[futs[f]] = f.result()
+                try:
+                    out[futs[f]] = f.result()
+                except Exception as e:
+                    # fail fast: cancel what has not started (a pool shut down normally would first run every
+                    # pending job, hours of them, and then lose them all) and say which job failed
+                    for g in futs:
+                        g.cancel()
+                    raise JobError(kind, items[futs[f]], e) from e
                 bar and bar.update(1)
         else:
             for i, it in enumerate(items):
-                out[i] = job(kind, it, ctx)
+                try:
+                    out[i] = job(kind, it, ctx)
+                except Exception as e:
+                    raise JobError(kind, it, e) from e
                 bar and bar.update(1)
         bar and bar.close()
         return out
@@ -108,7 +126,7 @@ class Runner:
 
     def close(self):
         if self.pool is not None:
-            self.pool.shutdown()
+            self.pool.shutdown(cancel_futures=True)
         if self._own:
             self.client.close()
 

@@ -130,6 +130,15 @@ def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
     return {"link": got["link"], "magnitude_N": got["magnitude"], "k": int(k)}
 
 
+def isolation_record(c, q, kd: int, truth: dict, force, dt: float) -> dict:
+    """isolate_at on the run's momentum residual, scored against the truth's link; correct is None when the
+    truth names no link (the cup: the contact is found by the ground truth, not planned on a link)."""
+    iso = isolate_at(c["r_mom"], q, kd, c["spec"], c["mom_mu"], c["mom_sigma"], dt)
+    iso["correct"] = (iso["link"] == truth["link"]) if "link" in truth else None
+    iso["true_N"] = float(force[iso.pop("k")])
+    return iso
+
+
 def score_contacts(case, det, run, src, grid, ctx_eval) -> list[dict]:
     """One record body per contact window of the run (see the module docstring). ctx_eval: dict with
     dt, arm, grace_s, ks, ps (grid axes), thr (n,) or None (this detector's threshold, N m), thr_ref (n,),
@@ -174,10 +183,7 @@ def score_contacts(case, det, run, src, grid, ctx_eval) -> list[dict]:
         if kd is not None:
             rec["force_at_detect_N"] = float(force[kd])
             if c.get("r_mom") is not None:
-                iso = isolate_at(c["r_mom"], q, kd, c["spec"], c["mom_mu"], c["mom_sigma"], dt)
-                iso["correct"] = iso["link"] == tr["link"]
-                iso["true_N"] = float(force[iso.pop("k")])
-                rec["isolation"] = iso
+                rec["isolation"] = isolation_record(c, q, kd, tr, force, dt)
         fl = floors(c["spec"], tr, q[min(k_on, N - 1)], {"floor_N": c["thr"], "floor_ref_N": c["thr_ref"]})
         rec.update(fl)
         if w["index"] is not None:

@@ -126,7 +126,7 @@ def headline(records, robot) -> dict:
         if imp:
             strong = [r for r in imp if r.get("strong")]
             det_ = [r for r in imp if r["detected"]]
-            iso = [r["isolation"] for r in det_ if r.get("isolation")]
+            iso = [r["isolation"] for r in det_ if r.get("isolation") and r["isolation"]["correct"] is not None]
             row.update({"impacts": len(imp), "impacts_detected": len(det_), "strong_impacts": len(strong),
                         "strong_detected": sum(r["detected"] for r in strong),
                         "delay_ms": M.percentiles([r["delay_ms"] for r in det_]),

@@ -201,7 +201,9 @@ def main(out_dir, quick: bool = False, dask=None, workers: int | None = None, ro
     finally:
         runner.close()
     results = R.build_results(records, ctx, timing, cases, quick, time.perf_counter() - t0,
-                              executor="dask" if dask else f"process pool x{workers}")
+                              executor="dask" if dask else f"process pool x{workers}",
+                              suite=None if counts is None else "reduced: " + ", ".join(
+                                  f"{rb} " + " ".join(f"{f} {k}" for f, k in fams.items()) for rb, fams in counts.items()))
     R.write_all(out_dir, results)
     return results
 

@@ -164,7 +164,7 @@ def force_tables(records, robots) -> dict:
                  if _sel(records, rb, d, "impact", HEAD)} for rb in robots}
 
 
-def build_results(records, ctx, timing, cases, quick, wall_s, executor="") -> dict:
+def build_results(records, ctx, timing, cases, quick, wall_s, executor="", suite=None) -> dict:
     from armguard.runtime.bench.detection import KS, PS
 
     robots = sorted({r["robot"] for r in records})
@@ -175,7 +175,7 @@ def build_results(records, ctx, timing, cases, quick, wall_s, executor="") -> di
         cs = [c for c in cases if c.robot == rb]
         summary["per_robot"][rb] = {"cases": len(cs), "simulated_s": sum(c.duration for c in cs),
                                     "free_hours": sum(c.duration for c in cs if c.family == "free") / 3600}
-    return {"format": 1, "suite": "quick" if quick else "default",
+    return {"format": 1, "suite": suite or ("quick" if quick else "default"),
             "machine": {"python": platform.python_version(), "cpus": os.cpu_count(),
                         "date": time.strftime("%Y-%m-%d %H:%M:%S")},
             "summary": summary, "config": _cfg(), "identification": ctx["identification"],

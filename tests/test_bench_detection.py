@@ -102,9 +102,13 @@ def test_isolation_record_of_a_contact_without_a_planned_link():
     force = np.zeros(N)
     force[200:260] = 20.0
     cup = isolation_record(c, q, 205, {"kind": "cup"}, force, 1e-3)
-    assert cup["correct"] is None and cup["link"] in (1, 2, 3)
-    hit = isolation_record(c, q, 205, {"kind": "pulse", "link": cup["link"]}, force, 1e-3)
+    assert cup["correct"] is None and cup["link"] == 3      # eq. 12: torque on joints 1..3 -> link 3
+    hit = isolation_record(c, q, 205, {"kind": "pulse", "link": 3}, force, 1e-3)
     assert hit["correct"] is True and hit["true_N"] == 20.0
+    assert isolation_record(c, q, 205, {"kind": "pulse", "link": 2}, force, 1e-3)["correct"] is False
+    r2 = r.copy()
+    r2[200:260, 2] = rng.normal(0, 0.1, 60)              # no torque on joint 3: a force on link 2 at most
+    assert isolation_record({**c, "r_mom": r2}, q, 205, {"kind": "pulse", "link": 2}, force, 1e-3)["correct"]
 
 
 @pytest.mark.parametrize("workers", [1, 2])

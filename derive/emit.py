@@ -187,7 +187,8 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
       leaves a parameter free.)
     pdff_step(q, qd, q_des, qd_des, qdd_des, a_bar, kp, kd) -> tau_a, tau_d                 eq. (18)-(19)
       tau_a = Y(q_des, qd_des, qdd_des - kp e - kd (qd - qd_des)) a_bar
-    momentum(q, qd, a_b) -> p = H(q) qd, beta = Y(q, qd, 0) a_b - (C + C^T) qd  (= G + f(qd) - C^T qd)
+    momentum(q, qd, a_b) -> p = H(q) qd, beta = Y(q, qd, 0) a_b - (C + C^T) qd  (= G + f(qd) - C^T qd),
+      computed as p = Y(q, 0, qd) a_b - Y(q, 0, 0) a_b and (C + C^T) qd = H_dot qd = jtimes(p, q, qd)
     """
     S = {k: ca.SX.sym(k, n) for k in ("q", "qd", "q_des", "qd_des", "qdd_des", "lam", "kd", "kp")}
     a = ca.SX.sym("a_hat", pb)
@@ -220,9 +221,13 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
     f_pd = ca.Function("pdff_step", [q, qd, q_des, qd_des, qdd_des, a_bar, S["kp"], S["kd"]],
                        [tau_a_pd + bad_pd, tau_d_pd + bad_pd],
                        ["q", "qd", "q_des", "qd_des", "qdd_des", "a_bar", "kp", "kd"], ["tau_a", "tau_d"], opts)
+    # momentum from the regressor alone: H qd = Y(q, 0, qd) a - G (friction vanishes at qd = 0) and
+    # (C + C^T) qd = H_dot qd = d/dt (H qd) along qd, a forward directional derivative (ca.jtimes). The same
+    # terms as H(q) qd and (C + C^T) qd to round-off, in a third of the instructions (Panda: 5.8k against
+    # 16.7k; its -O1 compile 1.7 s against 8.2 s, the longest unit of the cold compile before)
     a_b = ca.SX.sym("a_b", pb)
-    Cm = f_C(q, qd, a_b)
-    p = f_H(q, a_b) @ qd
-    beta = f_Y(q, qd, ca.SX.zeros(n)) @ a_b - (Cm + Cm.T) @ qd
+    z = ca.SX.zeros(n)
+    p = f_Y(q, z, qd) @ a_b - f_Y(q, z, z) @ a_b
+    beta = f_Y(q, qd, z) @ a_b - ca.jtimes(p, q, qd)
     f_mo = ca.Function("momentum", [q, qd, a_b], [p, beta], ["q", "qd", "a_b"], ["p", "beta"], opts)
     return [f_ad, f_pd, f_mo]

@@ -2,7 +2,8 @@
 
 Rows (every figure measured in this run, none computed from another row):
   {"what": "compile", "robot", "n", "mode", "compile_s"}   first `load_model` compile into an empty cache:
-      mode "split_parallel" (the shipped build: one translation unit per function, all cores, -O1) or
+      mode "split_parallel" (the shipped build: one translation unit per function, all cores, -O2 for the
+      hot kernels and -Og for the rest, `compile.HOT`) or
       "single_O2" (the previous build: one translation unit, -O2; the issue's baseline), wall seconds
   {"what": "derive", "robot", "n", "derive_s"}             `derive_robot` wall seconds (SymPy -> C)
   {"what": "kernel_build", "robot", "function", "mode", "min_us", "median_us"}   raw C time of the hot

@@ -33,13 +33,15 @@ from pathlib import Path
 
 from armguard.runtime.model.ckernels import FAULTCHECK, MOMENTUM_RULE
 
-# Per-function optimisation: the per-control-step kernels at -O2; the bulky matrix functions (H, C, G and
-# the momentum observer's terms, most of the compile time) at -O1, which GCC compiles about 2x faster on this
-# straight-line code (register allocation dominates) with kernels as fast within the noise (measured:
-# `armguard bench compile`, rows "kernel_build"). -fno-math-errno lets sqrt and friends inline.
-OPT = ("-O1", "-fno-math-errno")
+# Per-function optimisation, chosen by measurement on the Panda's units (`armguard bench compile`, rows
+# "kernel_build"; session 5): the Slotine-Li step and the regressors at -O2, which they need (at -Og the
+# regressor is 24 % and adaptive_step 11 % slower); everything else at -Og, which GCC compiles in about half
+# the -O1 time on this straight-line code (register allocation dominates) and which ran H, C and the momentum
+# terms as fast as -O1 or faster (H 1.75-1.82 against 1.90 us), and pdff_step as fast as -O2.
+# -fno-math-errno lets sqrt and friends inline.
+OPT = ("-Og", "-fno-math-errno")
 OPT_HOT = ("-O2", "-fno-math-errno")
-HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step", "pdff_step"})
+HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step"})
 CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
@@ -260,31 +262,44 @@ def cache_key(src: bytes, cc: list[str]) -> str:
 
 
 def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None = None) -> None:
-    """Run compiler commands, at most `jobs` at a time; CompileError with the output of the first failure."""
-    running: list[tuple[list[str], subprocess.Popen]] = []
+    """Run compiler commands, at most `jobs` at a time, starting the next one as soon as *any* running one
+    ends (not the oldest: a small unit that ends early frees its core at once); CompileError with the
+    compiler's own output of the first failure, and the other running compilers killed."""
+    running: list[tuple[list[str], subprocess.Popen, object]] = []
     pending = list(cmds)
     failure = None
     try:
         while pending or running:
             while pending and len(running) < jobs and failure is None:
                 cmd = pending.pop(0)
+                log = tempfile.TemporaryFile(mode="w+")      # a file, not a pipe: no compiler blocks on output
                 try:
-                    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                            cwd=cwd)
+                    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, text=True, cwd=cwd)
                 except OSError as e:
+                    log.close()
                     raise CompilerNotFound(f"cannot run the C compiler {cmd[0]!r}: {e}") from None
-                running.append((cmd, proc))
+                running.append((cmd, proc, log))
             if failure is not None and not running:
                 break
-            cmd, proc = running.pop(0)
-            out, _ = proc.communicate()
-            if proc.returncode != 0 and failure is None:
-                failure = (cmd, proc.returncode, out)
-                pending.clear()
+            done = [r for r in running if r[1].poll() is not None]
+            if not done:
+                time.sleep(0.002)
+                continue
+            for r in done:
+                running.remove(r)
+                cmd, proc, log = r
+                if proc.returncode != 0 and failure is None:
+                    log.seek(0)
+                    failure = (cmd, proc.returncode, log.read())
+                    pending.clear()
+                log.close()
+            if failure is not None:
+                break
     finally:
-        for _, proc in running:
+        for _, proc, log in running:
             proc.kill()
             proc.wait()
+            log.close()
     if failure is not None:
         cmd, rc, out = failure
         raise CompileError(f"compiling {label} failed (exit {rc}):\n$ {shlex.join(cmd)}\n{out}")
@@ -320,8 +335,9 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         opts.append(OPT_HOT + SHIM_OPT)
         objs = [f"obj{i}.o" for i in range(len(sources))]
         cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
-        # biggest unit first, so the longest job starts at once
-        order = sorted(range(len(cmds)), key=lambda i: -(tmp / sources[i]).stat().st_size)
+        # longest job first (size, x1.7 at -O2 against -O1, measured on the Panda's units), so the last to start is short
+        order = sorted(range(len(cmds)), key=lambda i: -(tmp / sources[i]).stat().st_size
+                       * (1.7 if opts[i][0] == "-O2" else 1.0))
         _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1), cwd=tmp)
         tmp_lib = tmp / "lib.so"
         _run_parallel([cc + list(LDFLAGS) + ["-o", "lib.so"] + objs + ["-lm"]], str(c_source), 1, cwd=tmp)

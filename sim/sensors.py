@@ -107,6 +107,11 @@ class Sensors:
     def __init__(self, model: SensorModel, n: int, dt: float):
         self.model, self.n, self.dt = model, n, dt
         self.rng = np.random.default_rng(model.seed)
+        # standard normals drawn NOISE_BLOCK rows of n at a time and handed out row by row: the same stream,
+        # bit for bit, as one rng.normal(0, s, n) per sample (numpy's generator fills arrays in order), at
+        # a fraction of the per-call cost
+        self._z = np.empty((0, n))
+        self._zi = 0
         self._buf: deque = deque(maxlen=model.delay_steps + 1)
         self._q_prev: np.ndarray | None = None
         self.faults: list[SensorFault] = []
@@ -126,9 +131,20 @@ class Sensors:
         step = self.model.q_step
         return q if step == 0.0 else step * np.round(q / step)
 
+    NOISE_BLOCK = 1024
+
+    def _normal(self, scale: float) -> np.ndarray:
+        """scale * N(0, 1) (n,): the next n standard normals of the sensor's stream."""
+        if self._zi >= len(self._z):
+            self._z = self.rng.standard_normal((self.NOISE_BLOCK, self.n))
+            self._zi = 0
+        z = self._z[self._zi]
+        self._zi += 1
+        return scale * z
+
     def _q_meas(self, q: np.ndarray) -> np.ndarray:
         if self.model.q_noise > 0:
-            q = q + self.rng.normal(0.0, self.model.q_noise, self.n)
+            q = q + self._normal(self.model.q_noise)
         return self._quantize(q)
 
     def reset(self, q: np.ndarray, qd: np.ndarray) -> None:
@@ -163,7 +179,7 @@ class Sensors:
         if fd:
             qdm = (qm - self._q_prev) / self.dt
         else:
-            qdm = qd + self.rng.normal(0.0, self.model.qd_noise, self.n) if self.model.qd_noise > 0 else qd.copy()
+            qdm = qd + self._normal(self.model.qd_noise) if self.model.qd_noise > 0 else qd.copy()
         for f in act:
             j = f.joint - 1
             if f.kind == "nan":

@@ -109,3 +109,30 @@ def test_realistic_preset():
     assert m.velocity == "fd" and m.delay_steps == 1 and m.counts_per_rev == 2 ** 17
     with pytest.raises(ValueError):
         SensorModel(velocity="kalman")
+
+
+@pytest.mark.parametrize("velocity", ["true", "fd"])
+def test_noise_stream_is_one_normal_draw_per_sample(velocity):
+    """The block-drawn noise is the stream of one rng.normal(0, s, n) per sample (q, then qd), bit for bit,
+    across a block boundary: the reference below draws per sample from its own generator of the same seed."""
+    n, dt, steps = 3, 1e-3, Sensors.NOISE_BLOCK + 300
+    m = SensorModel(q_noise=1e-4, qd_noise=2e-3 if velocity == "true" else 0.0, velocity=velocity, seed=7)
+    s = Sensors(m, n, dt)
+    rng = np.random.default_rng(7)
+    q = np.cumsum(np.full((steps, n), 1e-3), axis=0)
+    qd = np.ones((steps, n))
+    s.reset(q[0], qd[0])
+    prev = (q[0] - qd[0] * dt) + rng.normal(0.0, 1e-4, n)
+    ref_q = q[0] + rng.normal(0.0, 1e-4, n)
+    ref_qd = (ref_q - prev) / dt if velocity == "fd" else qd[0] + rng.normal(0.0, 2e-3, n)
+    qm, qdm = s.measure()
+    assert np.array_equal(qm, ref_q) and np.array_equal(qdm, ref_qd)
+    prev = ref_q
+    for k in range(1, steps):
+        s.sample(q[k], qd[k])
+        qm, qdm = s.measure()
+        ref_q = q[k] + rng.normal(0.0, 1e-4, n)
+        ref_qd = (ref_q - prev) / dt if velocity == "fd" else qd[k] + rng.normal(0.0, 2e-3, n)
+        prev = ref_q
+        assert np.array_equal(qm, ref_q), k
+        assert np.array_equal(qdm, ref_qd), k

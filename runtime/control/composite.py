@@ -28,11 +28,32 @@ steps behind the newest measurement so that window is centred (identification to
 
 from __future__ import annotations
 
+import ctypes
 import math
 
 import numpy as np
 
 _sum, _any, _all = np.add.reduce, np.logical_or.reduce, np.logical_and.reduce
+_D = ctypes.c_void_p
+
+
+def _addr(a: np.ndarray) -> int:
+    return a.ctypes.data
+
+
+class _CP(ctypes.Structure):
+    """armguard_cp (runtime/model/ckernels.py COMPOSITE): the filter's state, pointing at numpy buffers."""
+    _fields_ = [(k, ctypes.c_int) for k in ("n", "pb", "E", "m", "Lq", "Lt")] + \
+               [(k, ctypes.c_double) for k in ("h", "dt", "alpha", "cv", "v_stick")] + \
+               [(k, _D) for k in ("fv", "fc", "qbuf", "tbuf", "Q", "QD", "QDD", "R", "p1", "w2", "n1", "n2", "t1",
+                                  "t2", "s1", "s2", "W", "valid", "tau", "vs", "Yp", "Yn")] + [("first", ctypes.c_int)]
+
+
+def _lib_fn(model, name, restype, argtypes):
+    fn = getattr(getattr(model, "_lib", None), name, None)
+    if fn is not None:
+        fn.restype, fn.argtypes = restype, argtypes
+    return fn
 
 
 class FilteredPrediction:
@@ -46,7 +67,7 @@ class FilteredPrediction:
     """
 
     def __init__(self, model, dt: float, bandwidth: float = 10.0, delay_steps: int = 1, h: float = 1e-4,
-                 warmup_s: float = 1.0, every: int = 5, smooth: int = 3):
+                 warmup_s: float = 1.0, every: int = 5, smooth: int = 3, use_c: bool = True):
         self.model, self.f, self.h = model, float(bandwidth), float(h)
         self.E, self.m = int(every), int(smooth)
         self.dt = float(dt) * self.E          # sample period of the filters, s
@@ -88,6 +109,25 @@ class FilteredPrediction:
         self._tick = 0
         self._warm = int(round(warmup_s / self.dt))
         self._first = True
+        # the C path (armguard_cp_prepare / armguard_cp_filter); use_c=False: the numpy reference below
+        self._cprep = _lib_fn(model, "armguard_cp_prepare", None, [ctypes.c_void_p, ctypes.c_long]) if use_c else None
+        self._cfilt = _lib_fn(model, "armguard_cp_filter", None, [ctypes.c_void_p]) if use_c else None
+        if self._cprep is not None and self._cfilt is not None:
+            self._idx = (self._fv.astype(np.int64), self._fc.astype(np.int64))
+            self._scratch = (np.zeros(n), np.zeros(n), np.zeros((n, pb)), np.zeros((n, pb)))
+            self._vbytes = self.valid.view(np.uint8)
+            raw_in, raw_out = self._plan._in_raw, self._plan._out_raw
+            ptr = {"fv": self._idx[0], "fc": self._idx[1], "qbuf": self._qbuf, "tbuf": self._tbuf,
+                   "Q": raw_in[0], "QD": raw_in[1], "QDD": raw_in[2], "R": raw_out[0], "p1": self.p1,
+                   "w2": self.w2, "n1": self.n1, "n2": self.n2, "t1": self.t1, "t2": self.t2, "s1": self.s1,
+                   "s2": self.s2, "W": self.W, "valid": self._vbytes, "tau": self._scratch[0],
+                   "vs": self._scratch[1], "Yp": self._scratch[2], "Yn": self._scratch[3]}
+            self._cs = _CP(n=n, pb=pb, E=self.E, m=self.m, Lq=self._Lq, Lt=self._Lt, h=self.h, dt=self.dt,
+                           alpha=self.alpha, cv=self._cv, v_stick=self.v_stick, first=1,
+                           **{k: _addr(v) for k, v in ptr.items()})
+            self._cs_addr = ctypes.addressof(self._cs)
+        else:
+            self._cprep = self._cfilt = None
 
     @property
     def ready(self) -> bool:
@@ -101,6 +141,12 @@ class FilteredPrediction:
         self._tick = tick = tick + 1
         if tick % self.E or tick < self._Lq or tick < self._Lt:
             return False
+        if self._cprep is not None:
+            self._cprep(self._cs_addr, tick)
+            self._plan.run()
+            self._cfilt(self._cs_addr)
+            self._k += 1
+            return True
         E, m, dt, Lq = self.E, self.m, self.dt, self._Lq
         qb, tb = self._qbuf, self._tbuf
         # oldest-first: qs[j] = qb[(tick - Lq + j) % Lq]; the applied torque over the segment: the oldest E
@@ -182,7 +228,7 @@ class CompositeLS:
 
     def __init__(self, model, traj, a_nominal, dt: float, kd=None, prior_frac: float = 0.5,
                  prior_floor: float | None = None, noise_frac: float = 0.02, track_weight: float = 0.0,
-                 forgetting: float = 0.0, stride: int = 20):
+                 forgetting: float = 0.0, stride: int = 20, use_c: bool = True):
         a = np.abs(np.asarray(a_nominal, float))
         prior_floor = 0.2 * prior_frac if prior_floor is None else prior_floor
         sa = prior_frac * a + prior_floor * a.mean()
@@ -198,9 +244,23 @@ class CompositeLS:
         self.beta, self.dt = float(forgetting), float(dt)
         self._p0_diag = np.diag(self.P0).copy()
         self._w = 1.0 / self.sigma_e
+        # the C step (armguard_rls), or use_c=False: the numpy reference in update()
+        n, pb = model.n, model.p_b
+        self._c = _lib_fn(model, "armguard_rls", ctypes.c_int, [ctypes.c_int, ctypes.c_int] + [_D] * 5
+                          + [ctypes.c_double] + [_D] * 3) if use_c else None
+        self._corr = np.zeros(pb)
+        self._work = np.zeros(3 * n * pb + n * n + n)
+        self._ones = np.ones(n, np.uint8)
+        self._grow = 1.0 + self.beta * self.dt if self.beta > 0.0 else 1.0
 
     def update(self, W, e, valid=None) -> np.ndarray:
         """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
+        if self._c is not None and W.flags.c_contiguous and e.flags.c_contiguous and W.dtype == np.float64 \
+                and e.dtype == np.float64 and W.shape == (len(self._w), len(self.P)) and self.P.flags.c_contiguous:
+            v = self._ones if valid is None else np.ascontiguousarray(valid).view(np.uint8)
+            self._c(len(self._w), len(self.P), _addr(W), _addr(e), _addr(self._w), _addr(v), _addr(self.P),
+                    self._grow, _addr(self._p0_diag), _addr(self._corr), _addr(self._work))
+            return self._corr
         P = self.P
         w = self._w                              # whitened rows: S = I + W~ P W~^T >= I while P >= 0
         if valid is not None and not _all(valid):

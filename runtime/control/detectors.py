@@ -11,6 +11,8 @@ mu and sigma come from a collision-free calibration run (calibration.py).
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 
 from armguard.runtime.model import Model
@@ -170,6 +172,79 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, st
     if held is not None:
         band = np.where(held, 0.0, band)
     return band
+
+
+class _BR(ctypes.Structure):
+    """armguard_br (runtime/model/ckernels.py BAND_RULE)."""
+    _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_band", "has_scale", "has_suspect")]
+                + [(k, ctypes.c_void_p) for k in ("mu", "thr0", "suspect0", "a_hat", "fc_idx")]
+                + [(k, ctypes.c_double) for k in ("v_w", "stick", "v_stick", "w_stick", "margin", "pers",
+                                                   "suspect_s", "tol")]
+                + [(k, ctypes.c_void_p) for k in ("held", "held_s", "dev", "thr", "over")]
+                + [("hmax", ctypes.c_double), ("detected", ctypes.c_int), ("suspicious", ctypes.c_int)])
+
+
+class BandRuleC:
+    """The monitor's threshold step in one C call (`armguard_band_rule`): `reversal_band` (optional) then
+    `ThresholdRule._update_timed` on the rule's own state arrays, so the rule's properties (active,
+    active_joints, score, last_threshold) read the same state. `from_rule` returns None when the library
+    lacks the kernel or the rule counts steps (no persistence_s): the caller then runs the Python pair,
+    which stays the reference (tests/test_detectors.py compares them)."""
+
+    @classmethod
+    def from_rule(cls, model, rule: ThresholdRule, a_hat, fc_idx, band: dict | None):
+        fn = getattr(getattr(model, "_lib", None), "armguard_band_rule", None)
+        if fn is None or rule.persistence_s is None:
+            return None
+        return cls(fn, rule, a_hat, fc_idx, band)
+
+    def __init__(self, fn, rule: ThresholdRule, a_hat, fc_idx, band: dict | None):
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_void_p] * 6 + [ctypes.c_double]
+        n = len(rule.mu)
+        self.rule, self._fn = rule, fn
+        rule.held_s = np.ascontiguousarray(rule.held_s, float)
+        self._in = np.zeros(4 * n)                       # r | qd_des | qd_meas | scale
+        self._r, self._qdd, self._qd, self._sc = (self._in[i * n:(i + 1) * n] for i in range(4))
+        self._mask = np.zeros(n, np.uint8)
+        self._idx = np.ascontiguousarray(fc_idx, np.int64)
+        self._susp = (np.zeros(n) if rule.suspect_thr is None
+                      else np.ascontiguousarray(np.broadcast_to(rule.suspect_thr, (n,)), float))
+        self._keep = (rule.mu, rule.thr, a_hat)
+        b = band or {}
+        st = _BR(n=n, has_band=band is not None, has_scale=0, has_suspect=rule.suspect_thr is not None,
+                 mu=rule.mu.ctypes.data, thr0=rule.thr.ctypes.data, suspect0=self._susp.ctypes.data,
+                 a_hat=a_hat.ctypes.data, fc_idx=self._idx.ctypes.data,
+                 v_w=b.get("v_w", 1.0), stick=b.get("stick", 0.0), v_stick=b.get("v_stick", 1.0),
+                 w_stick=b.get("w_stick", 1.0), margin=b.get("margin", 0.0), pers=rule.persistence_s,
+                 suspect_s=rule.suspect_s, tol=rule._tol, held=rule.held.ctypes.data,
+                 held_s=rule.held_s.ctypes.data, dev=rule._dev.ctypes.data, thr=rule._thr.ctypes.data,
+                 over=rule.over.view(np.uint8).ctypes.data)
+        self._st = st
+        self._addr = ctypes.addressof(st)
+        self._ptrs = tuple(a.ctypes.data for a in (self._r, self._qdd, self._qd, self._mask, self._sc))
+
+    def update(self, r, qd_des, qd_meas, held, scale, dt) -> bool:
+        """One sample: residual r, desired and measured velocity (n,), held (n,) bool or a bool for all
+        joints (no band there), scale (n,) or None; returns rule.detected (latched), as rule.update does."""
+        self._r[:] = r
+        self._qdd[:] = qd_des
+        self._qd[:] = qd_meas
+        self._mask[:] = held
+        st, rule = self._st, self.rule
+        if scale is None:
+            st.has_scale = 0
+        else:
+            st.has_scale = 1
+            self._sc[:] = scale
+        act = self._fn(self._addr, *self._ptrs, dt)
+        rule._hmax = st.hmax
+        rule._last_thr = rule._thr
+        if rule.suspect_thr is not None:
+            rule.suspicious = bool(st.suspicious)
+        if act:
+            rule.detected = True
+        return rule.detected
 
 
 class MomentumObserver:

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule, reversal_band
+from armguard.runtime.control.detectors import BandRuleC, MomentumObserver, ThresholdRule, reversal_band
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -150,9 +150,12 @@ class Monitor:
     model: armguard Model. calibration: a Calibration (mu, sigma, a_hat, noise_gain) or None (mu = 0,
     sigma = 1: thresholds in N m). a_hat: the estimate (p_b,); pass the adaptive controller's live array
     to follow it (it is read, never written), else calibration.a_hat, else the nominal spec's base parameters.
+    use_c: the threshold step (reversal band + rule) in one C call (`detectors.BandRuleC`) when the model's
+    library has it; False runs the Python reference (same decisions to round-off, tested).
     """
 
-    def __init__(self, model, calibration=None, options: MonitorOptions | None = None, a_hat=None):
+    def __init__(self, model, calibration=None, options: MonitorOptions | None = None, a_hat=None,
+                 use_c: bool = True):
         self.model = model
         self.opt = o = options or MonitorOptions()
         n = self.n = model.n
@@ -187,6 +190,10 @@ class Monitor:
         self._track_ng = self._kd is not None and self._lam is not None and (self._ng_cal is not None
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
+        band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
+                     margin=o.friction_margin) if o.reversal_band else None)
+        self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
+        self._zeros = np.zeros(n)
         self.status = Status(n)
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
@@ -281,15 +288,22 @@ class Monitor:
         if self.detect and t - self._t0 >= o.arm_after_s - TOL:
             st.armed = True
             band = None
-            if o.reversal_band:
-                qdd = np.zeros(self.n) if qd_des is None else qd_des
+            if self._crule is not None:                 # one C call: band + rule (detectors.BandRuleC)
+                qdd = self._zeros if qd_des is None else qd_des
                 if held is None:
-                    held = self._held(t, qdd)
-                band = reversal_band(self.a_hat[self._fc_idx], qdd, o.reversal_velocity, held,
-                                     qd_meas=qd, stick=o.stick_band, v_stick=o.stick_velocity,
-                                     w_stick=o.stick_width, margin=o.friction_margin)
-            was = rule.detected
-            rule.update(r, band, self._scale, dt)
+                    held = self._held(t, qdd) if o.reversal_band else False
+                was = rule.detected
+                self._crule.update(r, qdd, qd, held, self._scale, dt)
+            else:                                         # the Python reference
+                if o.reversal_band:
+                    qdd = np.zeros(self.n) if qd_des is None else qd_des
+                    if held is None:
+                        held = self._held(t, qdd)
+                    band = reversal_band(self.a_hat[self._fc_idx], qdd, o.reversal_velocity, held,
+                                         qd_meas=qd, stick=o.stick_band, v_stick=o.stick_velocity,
+                                         w_stick=o.stick_width, margin=o.friction_margin)
+                was = rule.detected
+                rule.update(r, band, self._scale, dt)
             st.active = rule.active
             st.threshold[:] = rule.last_threshold
             if rule.detected and not was:

@@ -32,6 +32,7 @@ import time
 from pathlib import Path
 
 from armguard.runtime.model.ckernels import FAULTCHECK, MOMENTUM_RULE
+from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 
 # Per-function optimisation, chosen by measurement on the Panda's units (`armguard bench compile`, rows
 # "kernel_build"; session 5): the Slotine-Li step and the regressors at -O2, which they need (at -Og the
@@ -93,6 +94,9 @@ ARMGUARD_TRAMPOLINE(20) ARMGUARD_TRAMPOLINE(21) ARMGUARD_TRAMPOLINE(22) ARMGUARD
 ARMGUARD_TRAMPOLINE(24) ARMGUARD_TRAMPOLINE(25) ARMGUARD_TRAMPOLINE(26) ARMGUARD_TRAMPOLINE(27)
 ARMGUARD_TRAMPOLINE(28) ARMGUARD_TRAMPOLINE(29) ARMGUARD_TRAMPOLINE(30) ARMGUARD_TRAMPOLINE(31)
 """
+
+
+SHIM = BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE   # the hand-written C of every library
 
 
 class CompilerNotFound(RuntimeError):
@@ -258,7 +262,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
     flags = " ".join(cc + list(OPT) + list(OPT_HOT) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
     flags += f" split{SPLIT_FORMAT}"
     flags += " " + " ".join(SHIM_OPT)
-    return hashlib.sha256(src + (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK).encode() + flags.encode()).hexdigest()[:24]
+    return hashlib.sha256(src + SHIM.encode() + flags.encode()).hexdigest()[:24]
 
 
 def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None = None) -> None:
@@ -323,8 +327,7 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         tmp = Path(tmp)
         # relative names, run in the build folder: the library's bytes do not depend on the folder's
         # name, so concurrent builds of one key are identical
-        (tmp / "armguard_shim.c").write_text(BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK
-                                             + f'\nconst char armguard_build_key[] = "{key}";\n')
+        (tmp / "armguard_shim.c").write_text(SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
         sources = [str(Path(c_source).resolve())] if units is None else []
         opts = [OPT_HOT] if units is None else []
         for i, (name, u) in enumerate(units or []):

@@ -1,0 +1,129 @@
+"""Issue 13: the control loop's hand-written C kernels against the Python implementations they replace.
+
+The Python code stays the reference (use_c=False). Every comparison runs both on the same stream:
+  - composite filter (armguard_cp_prepare/filter): every state array after every sample, to round-off
+    (tanh is libm's in C and numpy's in Python);
+  - composite RLS (armguard_rls): the correction and P after every step, with row subsets, no valid row,
+    and forgetting with the prior bound;
+  - the monitor's threshold step (armguard_band_rule): every Status field at every sample, with the
+    reversal band (static-friction term, margin, held joints), the suspicion band, anti-masking and
+    noise-model scaling, through an injected collision.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from armguard.runtime.control.calibration import calibrate
+from armguard.runtime.control.composite import CompositeLS, FilteredPrediction
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
+from armguard.runtime.model import load_model
+
+ROBOTS = ["arm3", "panda"]
+
+
+def _walk(n, steps, seed):
+    rng = np.random.default_rng(seed)
+    v = np.cumsum(rng.normal(0, 0.05, (steps, n)), axis=0)          # rad/s, a random smooth velocity
+    v[steps // 3: steps // 3 + 300, 0] = 0.0                          # joint 1 at standstill for 0.3 s
+    q = np.cumsum(v * 1e-3, axis=0)
+    return q, v, rng.normal(0, 2.0, (steps, n))
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_composite_filter_c_equals_python(robot):
+    m = load_model(robot)
+    c, py = FilteredPrediction(m, 1e-3, use_c=True), FilteredPrediction(m, 1e-3, use_c=False)
+    assert c._cprep is not None and py._cprep is None
+    q, _, tau = _walk(m.n, 2500, 1)
+    fresh = 0
+    for k in range(len(q)):
+        assert c.update(q[k], tau[k]) == py.update(q[k], tau[k])
+        assert c.ready == py.ready
+        for name in ("W", "tau_f", "p1", "w2", "n1", "n2", "t1", "s1", "s2"):
+            a, b = getattr(c, name), getattr(py, name)
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * (np.abs(b).max() + 1e-300), err_msg=name)
+        assert np.array_equal(c.valid, py.valid)
+        fresh += c._k
+    assert c._k == py._k > 400
+    assert not c.valid.all() and c.valid.any()       # the standstill made joint 1's rows invalid for a while
+
+
+class _Traj:
+    def __init__(self, q, v):
+        self.q, self.qd, self.qdd = q[::10], v[::10], np.gradient(v[::10], axis=0) * 100.0
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("forgetting", [0.0, 0.5])
+def test_composite_rls_c_equals_python(robot, forgetting):
+    m = load_model(robot)
+    q, v, _ = _walk(m.n, 2000, 2)
+    traj, a0 = _Traj(q, v), m.nominal_base_params
+    c = CompositeLS(m, traj, a0, 5e-3, forgetting=forgetting, use_c=True)
+    py = CompositeLS(m, traj, a0, 5e-3, forgetting=forgetting, use_c=False)
+    assert c._c is not None and py._c is None
+    rng = np.random.default_rng(3)
+    bounded = 0
+    for k in range(300):
+        W = rng.normal(0, 1.0, (m.n, m.p_b)) * (1.0 + 10.0 * (k % 7 == 0))
+        e = rng.normal(0, 1.0, m.n)
+        valid = None if k % 5 == 0 else rng.random(m.n) > 0.3
+        if k % 37 == 0:
+            valid = np.zeros(m.n, bool)                               # no valid row: no step
+        gc, gp = c.update(W, e, valid).copy(), py.update(W, e, valid)
+        np.testing.assert_allclose(gc, gp, rtol=1e-9, atol=1e-12 * (np.abs(gp).max() + 1e-300))
+        np.testing.assert_allclose(c.P, py.P, rtol=1e-9, atol=1e-12 * np.abs(py.P).max())
+        if valid is not None and not valid.any():
+            assert not gc.any()
+        bounded += bool(np.any(np.isclose(np.diag(c.P), c._p0_diag)))
+    if forgetting:
+        assert bounded > 0                                            # the prior bound was exercised
+
+
+def _monitor(m, use_c, scaling):
+    rng = np.random.default_rng(0)
+    cal = calibrate(rng.standard_normal((400, m.n)) * 0.5, m.name, "residual", None, m.base_param_names, 0.0,
+                    noise_gain=np.full(m.n, 20.0) if scaling else None)
+    opt = MonitorOptions(detector="residual", k=3.0, persistence_s=5e-3, reversal_band=True, k_suspect=2.0,
+                         antimasking=True, inertia_scaling=scaling, kd=np.full(m.n, 10.0), lam=np.full(m.n, 5.0),
+                         stuck_travel=np.inf)
+    a = m.nominal_base_params.copy()
+    return Monitor(m, cal, opt, a_hat=a, use_c=use_c), a
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("scaling", [False, True])
+@pytest.mark.parametrize("held_kind", ["given", "causal", "all"])
+def test_band_rule_c_equals_python(robot, scaling, held_kind):
+    m = load_model(robot)
+    (mc, ac), (mp, ap) = _monitor(m, True, scaling), _monitor(m, False, scaling)
+    assert mc._crule is not None and mp._crule is None
+    n, steps = m.n, 1500
+    t = np.arange(steps) * 1e-3
+    qd_des = 0.3 * np.sin(2 * np.pi * 0.7 * t[:, None] + np.arange(n))        # reversals on every joint
+    qd_des[:, -1] = 0.0                                                        # the last joint held
+    q_des = np.cumsum(qd_des * 1e-3, axis=0)
+    rng = np.random.default_rng(4)
+    qd = qd_des + rng.normal(0, 0.02, (steps, n))
+    q = q_des + np.cumsum((qd - qd_des) * 1e-3, axis=0)
+    tau = rng.normal(0, 0.5, (steps, n)) + np.where(t[:, None] > 1.0, 60.0, 0.0) * (np.arange(n) == 1)
+    held = np.abs(qd_des) < 1e-3
+    seen = {"suspicious": 0, "active": 0}
+    for k in range(steps):
+        h = {"given": held[k], "causal": None, "all": True}[held_kind]
+        tau_d = np.zeros(n)
+        sc = mc.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_d, held=h)
+        sp = mp.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_d, held=h)
+        assert sc.fault is None and sp.fault is None
+        for f in ("alarm", "active", "detected_now", "freeze", "suspicious", "armed", "t_detect"):
+            assert getattr(sc, f) == getattr(sp, f), (f, k)
+        np.testing.assert_allclose(sc.threshold, sp.threshold, rtol=1e-12)
+        assert np.array_equal(sc.joints, sp.joints)
+        assert mc.rule.score == pytest.approx(mp.rule.score, rel=1e-12)
+        seen["suspicious"] += sc.suspicious
+        seen["active"] += sc.active
+        ac += 1e-4 * np.sin(k)                                                 # a live estimate moves
+        ap += 1e-4 * np.sin(k)
+    assert mc.status.alarm and seen["suspicious"] > 0                          # the collision was detected

@@ -165,3 +165,28 @@ def test_batch_plan_equals_single_calls(model):
         plan.run()
         for k in range(7):
             assert np.array_equal(plan.outputs[0][k], m.regressor(q[k], qd[k], qdd[k]))
+
+
+def test_bound_call_reads_and_writes_the_callers_arrays(model):
+    """f.bind(*xs, out=...): C reads the caller's arrays as they are at each call and writes its out arrays
+    (zero copies); results equal the checked call bit for bit; a wrong layout is refused naming the argument."""
+    rng = np.random.default_rng(5)
+    for name in ("regressor", "regressor_sl", "inverse_dynamics", "momentum"):
+        f = model.functions[name]
+        xs = [rng.uniform(-1, 1, r * c) for r, c in f.in_shapes]
+        outs = [np.zeros((r, c), order="F") if c > 1 else np.zeros(r) for r, c in f.out_shapes]
+        b = f.bind(*xs, out=outs[0] if len(outs) == 1 else tuple(outs))
+        for _ in range(3):
+            for x in xs:
+                x[:] = rng.uniform(-1, 1, x.size)            # the caller updates its own arrays in place
+            b()
+            ref = f(*xs)
+            ref = (ref,) if len(outs) == 1 else ref
+            for o, want in zip(outs, ref):
+                assert np.array_equal(o, want), name
+    f = model.functions["regressor"]
+    xs = [np.zeros(model.n) for _ in range(3)]
+    with pytest.raises(ValueError, match="'qd'"):
+        f.bind(xs[0], np.zeros(model.n, np.float32), xs[2], out=np.zeros((model.n, model.p_b), order="F"))
+    with pytest.raises(ValueError, match="out 'Y'"):
+        f.bind(*xs, out=np.zeros((model.n, model.p_b)))      # C-ordered matrix: C would write it transposed

@@ -6,6 +6,8 @@ Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; eve
                   inputs copied into the C buffers, a new output array returned)
   python_fast     the unchecked path `f.fast(*xs, out=buf)`: inputs written straight into the C buffers, C
                   writes straight into the caller's `out` array (no copy)
+  python_bound    `b = f.bind(*xs, out=buf)` once, then `b()`: C reads the caller's arrays and writes its `out`
+                  (no copy at all; what a loop whose state already lives in numpy arrays pays per call)
   batch           `f.batch(...)` on N states (one C loop), microseconds per state; "single_loop": the same N
                   states as N checked calls in a Python loop, per state (the batch's baseline)
   casadi          casadi.external on the same compiled library, called from Python
@@ -103,6 +105,12 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
         rows.append({"robot": robot, "function": name, "mode": "python_fast",
                      **_time_us(lambda fast=fast, ins=ins, out=out: fast(*ins, out=out), number),
                      "how": "f.fast(*xs, out=preallocated) from Python; median of 50-call chunks"})
+        bxs = [np.array(v) if v.ndim == 1 else np.asfortranarray(v) for v in (np.asarray(x, float) for x in ins)]
+        bouts = [np.zeros((r, c), order="F") if c > 1 else np.zeros(r) for r, c in f.out_shapes]
+        bound = f.bind(*bxs, out=bouts[0] if len(bouts) == 1 else tuple(bouts))
+        rows.append({"robot": robot, "function": name, "mode": "python_bound", **_time_us(bound, number),
+                     "how": "b = f.bind(*xs, out=preallocated) once, then b() from Python (zero copies); "
+                            "median of 50-call chunks"})
         if name in ("regressor", "regressor_sl", "inverse_dynamics", "H", "momentum"):
             rows += _batch_rows(m, robot, name, f, rng, batch_n, max(number // 2000, 3))
     if casadi:

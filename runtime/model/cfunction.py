@@ -14,6 +14,9 @@ themselves and call `raw()`). Three ways in:
   by the next call. NaN passes through (the runtime's fault check sees it downstream).
 - ``f.batch(*xs, out=None)``: N states in one C loop. An argument is either (N, *shape) or one state's
   shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
+- ``f.bind(*xs, out=...)``: a zero-copy call for a hot loop: C reads the caller's own arrays `xs` and writes
+  the caller's `out` arrays; the returned no-argument callable runs C on whatever those arrays hold now
+  (no copy in or out, no check; float64, contiguous, F-ordered for matrices, checked once at bind time).
 - ``f.plan(N)``: a BatchPlan, the batch path on fixed buffers for a hot loop: fill ``plan.inputs[i]``
   ((N, *shape) arrays), call ``plan.run()`` (unchecked), read ``plan.outputs[j]`` ((N, *shape) views).
 
@@ -94,6 +97,8 @@ class CFunction:
         bind = lib.armguard_bind
         bind.argtypes = [ctypes.c_int] + [ctypes.c_void_p] * 5
         bind.restype = ctypes.c_int
+        self._lib, self._bind_fn = lib, bind
+        lib.armguard_next_slot = max(getattr(lib, "armguard_next_slot", 0), 2 * slot + 2)
         self.raw = self._trampoline(lib, bind, 2 * slot, self._args[0], self._args[1])
         self._raw_out = self._trampoline(lib, bind, 2 * slot + 1, self._args[0], ctypes.addressof(self._res_out))
         # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
@@ -109,6 +114,30 @@ class CFunction:
         call = getattr(lib, f"armguard_call{k}")
         call.argtypes, call.restype = [], ctypes.c_int
         return call
+
+    def bind(self, *xs, out) -> "Bound":
+        """A no-argument call of this function on the caller's arrays (see the module docstring)."""
+        if len(xs) != self.n_in:
+            raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
+        outs = (out,) if self.n_out == 1 else tuple(out)
+        if len(outs) != self.n_out:
+            raise TypeError(f"{self.name}.bind(): out must be {self.n_out} arrays ({', '.join(self.out_names)})")
+
+        def ok(a, shape, write):
+            r, c = shape
+            return (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.size == r * c
+                    and (a.flags.writeable or not write)
+                    and (a.flags.f_contiguous and a.shape == (r, c) if c > 1 and a.ndim > 1 else a.flags.c_contiguous))
+
+        for i, (x, sh) in enumerate(zip(xs, self.in_shapes)):
+            if not ok(x, sh, False):
+                raise ValueError(f"{self.name}.bind(): argument '{self.in_names[i]}' must be a contiguous float64 "
+                                 f"array of {sh[0] * sh[1]} entries (F-ordered ({sh[0]}, {sh[1]}) for a matrix)")
+        for j, (o, sh) in enumerate(zip(outs, self.out_shapes)):
+            if not ok(o, sh, True):
+                raise ValueError(f"{self.name}.bind(): out '{self.out_names[j]}' must be a writeable contiguous "
+                                 f"float64 array of {sh[0] * sh[1]} entries (F-ordered for a matrix)")
+        return Bound(self, xs, outs)
 
     @staticmethod
     def _view(buf, shape):
@@ -297,6 +326,32 @@ class CFunction:
         if out is not None:
             return out
         return views[0] if self.n_out == 1 else tuple(views)
+
+
+class Bound:
+    """`CFunction.bind`'s result: call it (no arguments) to run C on the bound arrays; RuntimeError when the
+    generated code reports a failure. Holds references to the arrays (their memory must stay put)."""
+
+    def __init__(self, f: CFunction, xs, outs):
+        self.f, self.inputs, self.outputs = f, xs, outs
+        self._arg = (ctypes.c_void_p * f._sz_arg)(*[_addr(x) for x in xs])
+        self._res = (ctypes.c_void_p * f._sz_res)(*[_addr(o) for o in outs])
+        self._iw, self._w = np.zeros_like(f._iw), np.zeros_like(f._w)
+        lib = f._lib
+        k = getattr(lib, "armguard_next_slot", 0)
+        if k < 64 and f._bind_fn(k, f.fn_address, ctypes.addressof(self._arg), ctypes.addressof(self._res),
+                                 _addr(self._iw), _addr(self._w)) == 0:
+            lib.armguard_next_slot = k + 1
+            call = getattr(lib, f"armguard_call{k}")
+            call.argtypes, call.restype = [], ctypes.c_int
+            self._call = call
+        else:                     # every slot taken: the 5-argument entry (slower call, same result)
+            args = (ctypes.addressof(self._arg), ctypes.addressof(self._res), _addr(self._iw), _addr(self._w), 0)
+            self._call = lambda: f._fn(*args)
+
+    def __call__(self) -> None:
+        if self._call():
+            raise RuntimeError(f"{self.f.name}: the generated code returned a failure status")
 
 
 class BatchPlan:

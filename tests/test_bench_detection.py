@@ -49,6 +49,8 @@ def test_quick_suite_end_to_end(quick):
         scored = [x for x in same if not x.get("excluded")]    # excluded: a run that never reached the pulse
         assert len(same) == len(B.ALL_DETECTORS) and len({x["strong"] for x in scored}) <= 1
         assert r["detected"] == (r["delay_ms"] is not None) and (r["delay_ms"] or 0) >= 0
+        assert "oracle_delay_ms" in r and (r["oracle_delay_ms"] is None or r["oracle_delay_ms"] > 0)
+    assert "median" in head["adaptive"]["strong_oracle_delay_ms"]
     for det, d in data["roc"]["arm3"].items():
         assert d["curve"] and all("fa_per_hour" in c for c in d["curve"]), det
     assert (out / "report.md").read_text().startswith("# armguard detection benchmark (quick suite)")

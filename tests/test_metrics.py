@@ -228,3 +228,20 @@ def test_strong_is_one_definition_for_every_detector():
     assert out["low"][0]["strength"] == pytest.approx(40 * out["high"][0]["strength"])
     assert out["low"][0]["detected"] and not out["high"][0]["detected"]
     assert out["low"][0]["delay_ms"] == pytest.approx(5.0)
+
+
+def test_oracle_delay_of_a_half_sine_pulse():
+    """A half-sine of width w peaking at s thresholds first exceeds one at (w / pi) asin(1 / s); the oracle
+    then needs P samples in a row, and reports (k + 1) dt like a detection at sample k."""
+    from armguard.runtime.bench.metrics import oracle_delay_ms
+
+    dt, w, P = 1e-3, 0.1, 5
+    t = np.arange(0, 0.15, dt)
+    for s in (1.5, 3.0, 10.0):
+        tau = np.zeros((len(t), 3))
+        tau[:, 1] = -s * 2.0 * np.where(t <= w, np.sin(np.pi * t / w), 0.0)     # joint 2, negative sign
+        k0 = int(np.floor((w / np.pi) * np.arcsin(1.0 / s) / dt)) + 1             # first sample above
+        assert oracle_delay_ms(tau, np.array([1.0, 2.0, 1.0]), P, dt) == pytest.approx((k0 + P) * dt * 1e3)
+    assert oracle_delay_ms(np.full((50, 3), 0.5), np.ones(3), P, dt) is None    # never above
+    on_off = np.tile([[2.0, 0, 0]] * 4 + [[0, 0, 0]], (10, 1))                    # 4 above, 1 below: P=5 never
+    assert oracle_delay_ms(on_off, np.ones(3), P, dt) is None

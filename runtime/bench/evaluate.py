@@ -141,7 +141,8 @@ def isolation_record(c, q, kd: int, truth: dict, force, dt: float) -> dict:
 
 def score_contacts(case, det, run, src, grid, ctx_eval) -> list[dict]:
     """One record body per contact window of the run (see the module docstring). ctx_eval: dict with
-    dt, arm, grace_s, ks, ps (grid axes), thr (n,) or None (this detector's threshold, N m), thr_ref (n,),
+    dt, arm, grace_s, ks, ps (grid axes), thr (n,) or None (this detector's threshold, N m), P (its
+    persistence, samples; for the oracle delay `metrics.oracle_delay_ms`), thr_ref (n,),
     spec, r_mom (N, n) or None, mom_mu, mom_sigma, paper (RuleSource of the paper's rule or None)."""
     c = ctx_eval
     dt, N = run.dt, len(run.t)
@@ -173,6 +174,8 @@ def score_contacts(case, det, run, src, grid, ctx_eval) -> list[dict]:
                "alarms_before": s["premature"], "peak_N": peak, "strength_ref": sref,
                "strong": bool(peak >= STRONG_N and sref >= STRONG_REF),
                "strength": None if c["thr"] is None else M.strength(tau_ext[k_on:k_end], c["thr"]),
+               "oracle_delay_ms": (None if c["thr"] is None or c.get("P") is None
+                                   else M.oracle_delay_ms(tau_ext[k_on:k_end], c["thr"], c["P"], dt)),
                "roc_delay_ms": [[None if SC.first_event_in(e, k_on, k_end) is None else
                                  round((SC.first_event_in(e, k_on, k_end) + 1 - k_on) * dt * 1e3, 3) for e in row]
                                 for row in gev]}

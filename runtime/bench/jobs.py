@@ -238,7 +238,7 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
     if case.truth.get("placement_failed"):
         rec["excluded"] = "no body placement"
     ref = cal["adaptive"]
-    ce = {"dt": dt, "arm": arm, "grace_s": GRACE_S, "thr": thr, "spec": model.spec,
+    ce = {"dt": dt, "arm": arm, "grace_s": GRACE_S, "thr": thr, "P": P, "spec": model.spec,
           "thr_ref": paper_k(n) * np.asarray(ref["sigma"]), "paper": paper,
           "r_mom": run.log.get("r_mom") if "r_mom" in run.log else (r if det == "momentum" else None),
           "mom_mu": cal["momentum"]["mu"], "mom_sigma": cal["momentum"]["sigma"]}

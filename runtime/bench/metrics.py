@@ -111,6 +111,24 @@ def strength(tau_ext, thr) -> float:
     return float((tau / np.asarray(thr, float)).max()) if len(tau) else 0.0
 
 
+def oracle_delay_ms(tau_ext, thr, P: int, dt: float) -> float | None:
+    """The delay (ms from the window's first sample) of an oracle that sees the true external joint torque
+    tau_ext (N, n) N m with no model error and no filter lag, against the same thresholds thr (n,) N m and
+    persistence P samples: the first k at which some joint has had |tau_ext_i| > thr_i for P samples, as
+    (k + 1) dt. The floor of any joint-torque detector's delay at that threshold (a half-sine pulse of width
+    w that peaks at s thresholds crosses one at (w / pi) asin(1 / s)); None when it never holds."""
+    over = (np.abs(np.asarray(tau_ext, float)) > np.asarray(thr, float)).T        # (n, N)
+    if not over.any():
+        return None
+    P = max(int(P), 1)
+    c = np.zeros(over.shape[0], int)
+    for k in range(over.shape[1]):
+        c = (c + 1) * over[:, k]
+        if (c >= P).any():
+            return (k + 1) * dt * 1e3
+    return None
+
+
 def time_over(dev, k, mask, dt: float) -> tuple[float, float]:
     """(seconds, fraction) of the steps in mask (N,) bool during which any joint is over k sigma."""
     mask = np.asarray(mask, bool)

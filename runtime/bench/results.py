@@ -131,6 +131,13 @@ def headline(records, robot) -> dict:
                         "strong_detected": sum(r["detected"] for r in strong),
                         "delay_ms": M.percentiles([r["delay_ms"] for r in det_]),
                         "strong_delay_ms": M.percentiles([r["delay_ms"] for r in strong if r["detected"]]),
+                        # the same detected strong impacts: an oracle's delay on the true external torque at
+                        # this detector's threshold (metrics.oracle_delay_ms), and the detector's excess over it
+                        "strong_oracle_delay_ms": M.percentiles([r.get("oracle_delay_ms") for r in strong
+                                                                 if r["detected"]]),
+                        "strong_excess_delay_ms": M.percentiles(
+                            [r["delay_ms"] - r["oracle_delay_ms"] for r in strong
+                             if r["detected"] and r.get("oracle_delay_ms") is not None]),
                         "premature": sum(bool(r["premature"]) for r in imp),
                         "isolation_accuracy": (sum(i["correct"] for i in iso) / len(iso)) if iso else None,
                         "isolated": len(iso),

@@ -252,15 +252,35 @@ class CompositeLS:
         self._work = np.zeros(3 * n * pb + n * n + n)
         self._ones = np.ones(n, np.uint8)
         self._grow = 1.0 + self.beta * self.dt if self.beta > 0.0 else 1.0
+        self._bound = None
+
+    def _bind(self, W, e, valid):
+        """The C call's arguments for these arrays, or None when their layout is not C's (numpy path)."""
+        n, pb = len(self._w), len(self.P)
+        ok = all(isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous for a in (W, e, self.P))
+        if not ok or W.shape != (n, pb) or e.shape != (n,):
+            return None
+        if valid is None:
+            v = self._ones
+        else:
+            valid = np.asarray(valid)
+            if valid.dtype != np.bool_ or valid.shape != (n,) or not valid.flags.c_contiguous:
+                return None
+            v = valid.view(np.uint8)
+        self._keep = (W, e, v)
+        return (n, pb, _addr(W), _addr(e), _addr(self._w), _addr(v), _addr(self.P), self._grow,
+                _addr(self._p0_diag), _addr(self._corr), _addr(self._work))
 
     def update(self, W, e, valid=None) -> np.ndarray:
         """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
-        if self._c is not None and W.flags.c_contiguous and e.flags.c_contiguous and W.dtype == np.float64 \
-                and e.dtype == np.float64 and W.shape == (len(self._w), len(self.P)) and self.P.flags.c_contiguous:
-            v = self._ones if valid is None else np.ascontiguousarray(valid).view(np.uint8)
-            self._c(len(self._w), len(self.P), _addr(W), _addr(e), _addr(self._w), _addr(v), _addr(self.P),
-                    self._grow, _addr(self._p0_diag), _addr(self._corr), _addr(self._work))
-            return self._corr
+        if self._c is not None:
+            key = (W, e, valid, self.P)
+            if self._bound is None or any(a is not b for a, b in zip(key, self._bound[0])):
+                self._bound = (key, self._bind(W, e, valid))     # pointers taken once per set of arrays
+            args = self._bound[1]
+            if args is not None:
+                self._c(*args)
+                return self._corr
         P = self.P
         w = self._w                              # whitened rows: S = I + W~ P W~^T >= I while P >= 0
         if valid is not None and not _all(valid):

@@ -70,9 +70,12 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
         if item == "derive":
             rows = bench_derive(robots)
         elif item == "kernels":
-            from armguard.runtime.bench.kernels import run
+            from armguard.runtime.bench.kernels import ratios, run
 
             rows = run(robots, quick=quick)
+            write_json(path, {"machine": _machine(), "rows": rows, "ratios": ratios(rows)})
+            LOG.info(f"bench {item}: wrote {path} ({len(rows)} rows, {time.perf_counter() - t_item:.0f} s)")
+            continue
         elif item == "loop":
             from armguard.runtime.bench.loop import ratios, run
 

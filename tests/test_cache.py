@@ -178,3 +178,40 @@ def test_split_units_cover_every_function():
         assert sum(f"CASADI_SYMBOL_EXPORT int {name}(" in u for _, u in units) == 1
     assert sum("model_casadi_version" in u for _, u in units) == 1
     assert split_units("int main(void) { return 0; }\n") is None
+
+
+def test_lazy_functions_compile_into_their_own_library_on_first_use(cache):
+    """compile.LAZY (the Coriolis matrix C) is not in the main library; the first access of
+    model.functions["C"] compiles the "-lazy" library, whose C equals the same function built in one unit.
+    A process with an empty cache: load_model builds the main library only."""
+    import ctypes
+
+    from armguard.runtime.model.compiled import Functions
+
+    main = ctypes.CDLL(str(compile_library(SRC, "planar2")))
+    lazy_path = compile_library(SRC, "planar2", part="lazy")
+    assert lazy_path.name.endswith("-lazy.so") and verify_library(lazy_path, _key(lazy_path, "planar2"), "planar2")
+    lazy = ctypes.CDLL(str(lazy_path))
+    assert hasattr(main, "regressor") and not hasattr(main, "C")
+    assert hasattr(lazy, "C") and not hasattr(lazy, "regressor") and hasattr(lazy, "armguard_bind")
+    import json
+    sigs = json.loads((SRC.parent / "manifest.json").read_text())["functions"]
+    calls = []
+    fs = Functions(main, sigs, lambda: calls.append(1) or lazy)
+    assert fs.pending == ["C"] and not calls
+    q, qd = np.array([0.3, -0.7]), np.array([1.1, -0.4])
+    a = np.linspace(0.1, 1.0, dict((s["name"], s) for s in sigs)["C"]["inputs"][2]["shape"][0])
+    got = fs["C"](q, qd, a)
+    assert calls == [1] and fs.pending == []
+    one = tempfile.mkdtemp(dir=cache)           # the same source as one -O2 unit (the reference build)
+    ref_lib = os.path.join(one, "ref.so")
+    shim = os.path.join(one, "shim.c")
+    with open(shim, "w") as fh:
+        fh.write(comp.BENCH_SHIM)
+    subprocess.run(comp.find_compiler() + ["-O2", "-fPIC", "-shared", "-o", ref_lib, str(SRC), shim, "-lm"], check=True)
+    from armguard.runtime.model.cfunction import CFunction
+    ref = CFunction(ctypes.CDLL(ref_lib), dict((s["name"], s) for s in sigs)["C"], 0)(q, qd, a)
+    np.testing.assert_allclose(got, ref, rtol=1e-13, atol=1e-15)
+    r = _check_in_subprocess(cache / "fresh")
+    assert r.returncode == 0, r.stderr
+    assert [p.name for p in (cache / "fresh").glob("*.so")] and not list((cache / "fresh").glob("*-lazy.so"))

@@ -43,6 +43,10 @@ from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 OPT = ("-Og", "-fno-math-errno")
 OPT_HOT = ("-O2", "-fno-math-errno")
 HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step"})
+# Compiled on first use, into a library of their own: functions no control loop calls (the Coriolis matrix C
+# of the API and tests). C is the largest unit by far (chain12: 1.3 MB, 29 s at -Og; the Panda: 1.6 s) and
+# would otherwise set the cold compile's critical path (`part="lazy"` below; `Model.functions` resolves it).
+LAZY = frozenset({"C"})
 CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
@@ -317,20 +321,32 @@ def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None
         raise CompileError(f"compiling {label} failed (exit {rc}):\n$ {shlex.join(cmd)}\n{out}")
 
 
-def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | None = None) -> Path:
+def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | None = None,
+                    part: str = "main") -> Path:
     """Path to the verified shared library for `c_source`, building it on first use (or when `force`).
 
-    Raises CompilerNotFound / CompileError (exit status 3).
+    part "main": every generated function but the LAZY ones (all of them when the file cannot be split);
+    "lazy": the LAZY ones, in a library of their own (key suffix "-lazy"; CompileError when the file cannot be
+    split, since main then holds them). Both carry the hand-written shim. Raises CompilerNotFound /
+    CompileError (exit status 3).
     """
+    if part not in ("main", "lazy"):
+        raise ValueError(f"part must be 'main' or 'lazy', got {part!r}")
     src = Path(c_source).read_bytes()
     cc = find_compiler()
-    key = cache_key(src, cc)
+    key = cache_key(src, cc) + ("-lazy" if part == "lazy" else "")
     out_dir = usable_cache_dir()
     lib = out_dir / f"{tag}-{key}.so"
     if not force and verify_library(lib, key, tag):
         return lib
     clean_orphans(out_dir)
     units = split_units(src.decode("utf-8", errors="replace"))
+    if units is not None:
+        # unit 0 carries the exported helpers: it stays in main; a lazy library needs at least one function
+        keep = [(nm, u) for i, (nm, u) in enumerate(units) if (nm in LAZY and i > 0) == (part == "lazy")]
+        units = keep
+    if part == "lazy" and not units:
+        raise CompileError(f"{c_source}: no lazily compiled function in this file")
     with tempfile.TemporaryDirectory(dir=out_dir, prefix=f".build-{tag}-{os.getpid()}-") as tmp:
         tmp = Path(tmp)
         # relative names, run in the build folder: the library's bytes do not depend on the folder's
@@ -374,15 +390,16 @@ def _open(lib: Path, key: str) -> ctypes.CDLL | str:
     return dll
 
 
-def load_library(c_source: Path, tag: str) -> tuple[ctypes.CDLL, Path]:
-    """Compile (or find) and dlopen the library of `c_source`; a library that fails to load or is another
-    build (wrong key) is rebuilt once. Raises CompileError when the rebuilt one fails as well."""
-    lib = compile_library(c_source, tag)
+def load_library(c_source: Path, tag: str, part: str = "main") -> tuple[ctypes.CDLL, Path]:
+    """Compile (or find) and dlopen the library of `c_source` (`part` as in compile_library); a library that
+    fails to load or is another build (wrong key) is rebuilt once. Raises CompileError when the rebuilt one
+    fails as well."""
+    lib = compile_library(c_source, tag, part=part)
     key = lib.name[len(tag) + 1:-3]
     dll = _open(lib, key)
     if isinstance(dll, str):
         print(f"armguard: warning: {dll}; rebuilding", file=sys.stderr)
-        lib = compile_library(c_source, tag, force=True)
+        lib = compile_library(c_source, tag, force=True, part=part)
         # the dynamic loader returns an already loaded object by name: open the rebuilt one by a fresh name
         fresh = lib.with_name(f".load-{os.getpid()}-{lib.name}")
         shutil.copyfile(lib, fresh)

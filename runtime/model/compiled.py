@@ -22,6 +22,44 @@ from armguard.validate import load_manifest
 GENERATED_DIR = Path(__file__).resolve().parents[2] / "generated"
 
 
+class Functions(dict):
+    """name -> CFunction. A function the main library lacks (`compile.LAZY`, e.g. the Coriolis matrix C) is
+    compiled into its own library on first access (`load()` returns that library); iterating resolves all."""
+
+    def __init__(self, lib, sigs, load):
+        super().__init__()
+        self._lazy, self._load, self._lazy_lib = {}, load, None
+        for k, s in enumerate(sigs):
+            if hasattr(lib, s["name"]):
+                super().__setitem__(s["name"], CFunction(lib, s, k))
+            else:
+                self._lazy[s["name"]] = s
+                super().__setitem__(s["name"], None)
+
+    def __getitem__(self, name):
+        f = super().__getitem__(name)
+        if f is None:
+            if self._lazy_lib is None:
+                self._lazy_lib = self._load()
+            f = CFunction(self._lazy_lib, self._lazy[name], list(self._lazy).index(name))
+            super().__setitem__(name, f)
+        return f
+
+    def get(self, name, default=None):
+        return self[name] if name in self else default
+
+    def values(self):
+        return [self[k] for k in self]
+
+    def items(self):
+        return [(k, self[k]) for k in self]
+
+    @property
+    def pending(self) -> list[str]:
+        """Names not compiled yet (compiled on first access)."""
+        return [k for k in self if dict.__getitem__(self, k) is None]
+
+
 class StaleModelError(RuntimeError):
     """Generated code is missing or does not match the robot's spec."""
 
@@ -37,7 +75,7 @@ class Model:
     on Fv/Fc entries), functions (dict).
     """
 
-    def __init__(self, spec: RobotSpec, manifest: dict, lib_path: Path, lib=None):
+    def __init__(self, spec: RobotSpec, manifest: dict, lib_path: Path, lib=None, load_lazy=None):
         self.spec, self.manifest, self.lib_path = spec, manifest, lib_path
         self.name, self.n = spec.name, spec.n
         self.param_names = list(manifest["param_names"])
@@ -46,17 +84,21 @@ class Model:
         self._dep_idx = np.array(manifest["dependent_index"], dtype=int)
         self.K_d = np.array(manifest["K_d"], float).reshape(len(self._base_idx), len(self._dep_idx))
         self._lib = lib if lib is not None else ctypes.CDLL(str(lib_path))
-        self.functions = {s["name"]: CFunction(self._lib, s, k) for k, s in enumerate(manifest["functions"])}
+        self.functions = Functions(self._lib, manifest["functions"], load_lazy or self._no_lazy)
         self.nominal_params = spec.true_params()
         self.nominal_base_params = self.base_params(self.nominal_params)
         self.true_params, self.true_base_params = self.nominal_params, self.nominal_base_params   # old names
         self.friction_mask = np.array([nm[:2] in ("Fv", "Fc") for nm in self.base_param_names])
         f = self.functions
         self._Y, self._Ysl, self._id = f["regressor"], f["regressor_sl"], f["inverse_dynamics"]
-        self._H, self._C, self._G = f["H"], f["C"], f["G"]
+        self._H, self._G = f["H"], f["G"]
         self.time_ns = self._lib.armguard_time_ns
         self.time_ns.restype = ctypes.c_double
         self.time_ns.argtypes = [ctypes.c_void_p] * 5 + [ctypes.c_long]
+
+    def _no_lazy(self):
+        raise RuntimeError(f"{self.name}: the library {self.lib_path.name} lacks a function and no lazy "
+                           "library was given")
 
     @property
     def p(self) -> int:
@@ -106,7 +148,7 @@ class Model:
 
     def C(self, q, qd, a_b=None, out=None) -> np.ndarray:
         """Christoffel Coriolis/centrifugal matrix (n, n), N m s: H_dot - 2C is skew-symmetric; batch (N, n, n)."""
-        return self._call(self._C, (q, qd, self._a(a_b)), out)
+        return self._call(self.functions["C"], (q, qd, self._a(a_b)), out)
 
     def G(self, q, a_b=None, out=None) -> np.ndarray:
         """Gravity torque (n,), N m; batch (N, n)."""
@@ -153,6 +195,6 @@ def load_model(robot="arm3", generated_dir: Path | str | None = None) -> Model:
     dll, lib = load_library(c_file, spec.name)
     key = (str(lib), spec.sha256)
     if key not in _CACHE:
-        _CACHE[key] = Model(spec, manifest, lib, dll)
+        _CACHE[key] = Model(spec, manifest, lib, dll, load_lazy=lambda: load_library(c_file, spec.name, "lazy")[0])
     _FILES[fast_key] = _CACHE[key]
     return _CACHE[key]

@@ -258,7 +258,7 @@ class CompositeLS:
         """The C call's arguments for these arrays, or None when their layout is not C's (numpy path)."""
         n, pb = len(self._w), len(self.P)
         ok = all(isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous for a in (W, e, self.P))
-        if not ok or W.shape != (n, pb) or e.shape != (n,):
+        if not ok or W.shape != (n, pb) or e.shape != (n,) or n > 64:    # the C step takes up to 64 rows
             return None
         if valid is None:
             v = self._ones

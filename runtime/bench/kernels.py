@@ -153,7 +153,7 @@ def _casadi_rows(m, robot, rng, number):
     rows = []
     for name, f in m.functions.items():
         ins = _inputs(m, f, rng)
-        ext = ca.external(name, str(m.lib_path))
+        ext = ca.external(name, f._lib._name)        # the function's own library (C: the lazy one)
         ext(*ins)
         rows.append({"robot": robot, "function": name, "mode": "casadi",
                      "median_us": _median_us(lambda ext=ext, ins=ins: ext(*ins), number)})

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.control.detectors import ThresholdRule
 
@@ -59,10 +60,10 @@ def test_offline_rule_equals_threshold_rule_with_band():
     r[2500:2520, 2] += 6.0
     mu, sigma, k, P = np.array([0.1, 0.0, -0.1]), np.array([1.0, 0.8, 1.2]), np.array([4.0, 3.5, 3.5]), 5
     qd = np.sin(np.arange(N)[:, None] * DT * np.array([3.0, 5.0, 7.0]))
-    extra = M.reversal_extra(qd, np.array([1.0, 2.0, 0.5]), 0.05)
+    extra = CS.reversal_extra(qd, np.array([1.0, 2.0, 0.5]), 0.05)
     rule = ThresholdRule(mu, sigma, k, P)
     k_loop = next((i for i in range(N) if rule.update(r[i], extra[i])), None)
-    z = M.excess(r, mu, sigma, extra) / k
+    z = CS.excess(r, mu, sigma, extra) / k
     assert M.first_alarm(z, 1.0, P) == k_loop
     assert k_loop is not None
 
@@ -105,9 +106,9 @@ def test_calibration_k_from_the_largest_persistent_deviation():
     r[::2, :] = 1.0                                     # mean 0.5, sigma 0.5
     r[3000:3010, 0] = 4.0                               # a 10-step excursion of 3.5 over the mean
     keep = np.ones(5000, bool)
-    st = M.calib_stats(r, 0.0, keep, 5)
+    st = CS.calib_stats(r, 0.0, keep, 5)
     assert st["pmax"][0] == pytest.approx(4.0 - r[:, 0].mean())
-    pooled = M.pool_stats([st], k_floor=[4.0, 3.0], margin=1.25)
+    pooled = CS.pool_stats([st], k_floor=[4.0, 3.0], margin=1.25)
     sd = pooled["sigma"][0]
     assert pooled["k"][0] == pytest.approx(1.25 * (4.0 - r[:, 0].mean()) / sd)
     assert pooled["k"][1] == 3.0                        # the floor: the paper's k

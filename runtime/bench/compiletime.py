@@ -65,7 +65,8 @@ def _env(**kw):
 
 def _single_o2(c_file: Path, out: Path) -> float:
     """The previous build: one translation unit at -O2 (same timing shim), wall seconds."""
-    from armguard.runtime.model.compile import BENCH_SHIM, find_compiler
+    from armguard.runtime.model.ckernels import BENCH_SHIM
+    from armguard.runtime.model.compile import find_compiler
 
     shim = out.with_suffix(".shim.c")
     shim.write_text(BENCH_SHIM + '\nconst char armguard_build_key[] = "x";\n')

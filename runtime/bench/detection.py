@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
@@ -132,12 +133,12 @@ class Runner:
 
 
 def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
-    """Per detector: mu, sigma, calibrated k (metrics.pool_stats; floor: the paper's k); with raw residual
+    """Per detector: mu, sigma, calibrated k (calibstats.pool_stats; floor: the paper's k); with raw residual
     streams (stage 1), the sequential detectors' designs (seqdet.design)."""
     from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
-    out = {det: M.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0] if det != "_raw"}
+    out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0] if det != "_raw"}
     if "_raw" in parts[0]:
         for det, (res, test) in SQ.SEQ.items():
             out[det] = SQ.design([np.asarray(p["_raw"][res], float) for p in parts], test, dt, MARGIN)

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import metrics as M
@@ -64,7 +65,7 @@ def _extra(run, model, qd_des) -> np.ndarray:
     N = len(run.t)
     k = np.minimum(np.arange(N) // max(int(round(A_LOG_S / run.dt)), 1), len(run.a_log) - 1)
     qd_meas = run.log.get("qd_meas")
-    return M.reversal_extra(np.asarray(qd_des)[:N], run.a_log[k][:, fc_idx], REV_V,
+    return CS.reversal_extra(np.asarray(qd_des)[:N], run.a_log[k][:, fc_idx], REV_V,
                             qd_meas=None if qd_meas is None else np.asarray(qd_meas)[:N])
 
 
@@ -124,7 +125,7 @@ def calib_job(case, ctx) -> dict:
     P = simulate(sc, model=model, a0=a_id, detector="none", controller="pdff", a_log_every=A_LOG_S)
     qd = _qd_des(sc, model)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    out = {det: M.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
+    out = {det: CS.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
            for det, run, r in (("adaptive", A, A.log["eps"]), ("momentum", A, A.log["r_mom"]),
                                ("pdff", P, P.log["eps"]))}
     keep = A.t > ARM_S          # raw streams for the sequential tests (whitening, threshold; seqdet.design)
@@ -146,7 +147,7 @@ def calib_plus_job(case, ctx) -> dict:
     A = simulate(sc, model=model, a0=a0, detector="residual", calibration=_cal(case.robot, "adaptive", cal),
                  a_log_every=A_LOG_S)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    return {"adaptive+": M.calib_stats(A.log["eps"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
+    return {"adaptive+": CS.calib_stats(A.log["eps"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
 
 
 def eval_job(case, ctx) -> list[dict]:
@@ -206,7 +207,7 @@ def _sources(det, run, r, cal, extra, n, arm, refr, P):
         src = EV.SeqGrid(SQ.Source(cal[det], r, arm, refr))
         return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0
     c = cal[det]
-    z = M.excess(r, c["mu"], c["sigma"], extra)
+    z = CS.excess(r, c["mu"], c["sigma"], extra)
     src = EV.RuleSource(z, c["k"], P, arm, refr)
     paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)
     thr = np.asarray(c["k"]) * np.asarray(c["sigma"])

@@ -88,7 +88,6 @@ class FaultCheck:
         self.reset()
 
     def reset(self) -> None:
-        n = self.n
         self._integral_qd[:] = 0.0       # in place: the C state points at it
         self._anchor_t = None
         self._changed_at[:] = 0.0

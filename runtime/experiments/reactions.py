@@ -10,7 +10,7 @@ brings a point of one link onto a box that the link's capsule just touches at a 
 the path goes on well past it, so without a reaction the arm keeps pushing (a clamp).
 Thresholds: RUNS_CAL collision-free runs of the same move (no box; seeds of their own), chained from the nominal
 estimate (the adaptation carries over); mu, sigma pooled; k_i = max(paper k_i, 1.4 x the largest 5 ms-persistent
-|eps_i - mu_i| / sigma_i), the detection benchmark's rule (runtime.bench.metrics.pool_stats). The evaluation run
+|eps_i - mu_i| / sigma_i), the detection benchmark's rule (runtime.bench.calibstats.pool_stats). The evaluation run
 starts from the estimate at the end of calibration, detector 'residual' (eps = tau_a - tau_d, the paper's),
 5 ms persistence; the reflex's momentum residual is the observer the monitor runs alongside (K_O = 50 1/s).
 
@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench.run import write_json
 
 REACTIONS = ("none", "stop", "brake", "float", "reflex")
@@ -135,9 +135,9 @@ def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual"):
     for i in range(runs):
         r = simulate(free.replace(seed=100 + i), model=model, a0=a, detector="none",
                      record_momentum=detector == "momentum")
-        parts.append(M.calib_stats(r.log["r_mom" if detector == "momentum" else "eps"], 0.0, r.t > 0.2, p))
+        parts.append(CS.calib_stats(r.log["r_mom" if detector == "momentum" else "eps"], 0.0, r.t > 0.2, p))
         a = r.a_hat
-    st = M.pool_stats(parts, paper_k(model.n), 1.4)
+    st = CS.pool_stats(parts, paper_k(model.n), 1.4)
     cal = Calibration(robot=model.name, detector=detector, mu=tuple(st["mu"]), sigma=tuple(st["sigma"]),
                       a_hat=tuple(a), base_param_names=tuple(model.base_param_names), samples=st["samples"],
                       skip_s=0.2, scenario=sc.name)

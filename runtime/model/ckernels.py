@@ -1,5 +1,8 @@
 """Hand-written C compiled into every model library beside the generated code (stdlib only).
 
+`BENCH_SHIM`: the timing loop (`armguard_time_ns`), the batch loop (`armguard_batch`) and the bound-call
+trampolines (`armguard_bind`, `armguard_call<k>`, 64 slots) the ctypes layer (`cfunction`) calls through.
+
 `armguard_faultcheck`: one sample's fault checks (`control.faultcheck.FaultCheck`: stateless checks and the
 consistency integral) in one call, the monitor's hot path; the Python implementation stays as the
 reference it is tested against.
@@ -10,6 +13,62 @@ suspicion band) over N samples in one C loop: the replay's fast path (`runtime.l
 floating-point operation is the Python's, in the same order (compiled with -ffp-contract=off: no fused
 multiply-add), so the results are bit-identical to the streaming Monitor (tested).
 """
+
+# A tight timing loop in C, compiled into every library: raw cost of one generated call.
+BENCH_SHIM = r"""
+#include <time.h>
+typedef int (*armguard_fn)(const double**, double**, long long*, double*, int);
+double armguard_time_ns(armguard_fn f, const double** arg, double** res, long long* iw, double* w,
+                        long iters) {
+  struct timespec a, b;
+  clock_gettime(CLOCK_MONOTONIC, &a);
+  for (long i = 0; i < iters; ++i) f(arg, res, iw, w, 0);
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  return ((double)(b.tv_sec - a.tv_sec) * 1e9 + (double)(b.tv_nsec - a.tv_nsec)) / (double)iters;
+}
+/* Batch: N calls in one C loop. Input i of call k is in_base[i] + k in_step[i] (step 0: the same input for
+   every call), output j is out_base[j] + k out_step[j]; arg/res are the function's own pointer arrays
+   (sizes sz_arg, sz_res). Returns 0, or 1 + the index of the first call that failed. */
+long armguard_batch(armguard_fn f, int n_in, int n_out, const double** in_base, const long long* in_step,
+                    double** out_base, const long long* out_step, const double** arg, double** res,
+                    long long* iw, double* w, long n) {
+  for (long k = 0; k < n; ++k) {
+    for (int i = 0; i < n_in; ++i) arg[i] = in_base[i] + k * in_step[i];
+    for (int j = 0; j < n_out; ++j) res[j] = out_base[j] + k * out_step[j];
+    if (f(arg, res, iw, w, 0)) return k + 1;
+  }
+  return 0;
+}
+/* Bound calls: ctypes calls a no-argument trampoline ~4x faster than the 5-argument CasADi entry. */
+typedef struct { armguard_fn f; const double** arg; double** res; long long* iw; double* w; } armguard_slot;
+#define ARMGUARD_SLOTS 64
+static armguard_slot armguard_slots[ARMGUARD_SLOTS];
+int armguard_bind(int k, armguard_fn f, const double** arg, double** res, long long* iw, double* w) {
+  if (k < 0 || k >= ARMGUARD_SLOTS) return -1;
+  armguard_slot s = {f, arg, res, iw, w};
+  armguard_slots[k] = s;
+  return 0;
+}
+#define ARMGUARD_TRAMPOLINE(k) int armguard_call##k(void) { armguard_slot* s = &armguard_slots[k]; \
+  return s->f(s->arg, s->res, s->iw, s->w, 0); }
+ARMGUARD_TRAMPOLINE(0) ARMGUARD_TRAMPOLINE(1) ARMGUARD_TRAMPOLINE(2) ARMGUARD_TRAMPOLINE(3)
+ARMGUARD_TRAMPOLINE(4) ARMGUARD_TRAMPOLINE(5) ARMGUARD_TRAMPOLINE(6) ARMGUARD_TRAMPOLINE(7)
+ARMGUARD_TRAMPOLINE(8) ARMGUARD_TRAMPOLINE(9) ARMGUARD_TRAMPOLINE(10) ARMGUARD_TRAMPOLINE(11)
+ARMGUARD_TRAMPOLINE(12) ARMGUARD_TRAMPOLINE(13) ARMGUARD_TRAMPOLINE(14) ARMGUARD_TRAMPOLINE(15)
+ARMGUARD_TRAMPOLINE(16) ARMGUARD_TRAMPOLINE(17) ARMGUARD_TRAMPOLINE(18) ARMGUARD_TRAMPOLINE(19)
+ARMGUARD_TRAMPOLINE(20) ARMGUARD_TRAMPOLINE(21) ARMGUARD_TRAMPOLINE(22) ARMGUARD_TRAMPOLINE(23)
+ARMGUARD_TRAMPOLINE(24) ARMGUARD_TRAMPOLINE(25) ARMGUARD_TRAMPOLINE(26) ARMGUARD_TRAMPOLINE(27)
+ARMGUARD_TRAMPOLINE(28) ARMGUARD_TRAMPOLINE(29) ARMGUARD_TRAMPOLINE(30) ARMGUARD_TRAMPOLINE(31)
+ARMGUARD_TRAMPOLINE(32) ARMGUARD_TRAMPOLINE(33) ARMGUARD_TRAMPOLINE(34) ARMGUARD_TRAMPOLINE(35)
+ARMGUARD_TRAMPOLINE(36) ARMGUARD_TRAMPOLINE(37) ARMGUARD_TRAMPOLINE(38) ARMGUARD_TRAMPOLINE(39)
+ARMGUARD_TRAMPOLINE(40) ARMGUARD_TRAMPOLINE(41) ARMGUARD_TRAMPOLINE(42) ARMGUARD_TRAMPOLINE(43)
+ARMGUARD_TRAMPOLINE(44) ARMGUARD_TRAMPOLINE(45) ARMGUARD_TRAMPOLINE(46) ARMGUARD_TRAMPOLINE(47)
+ARMGUARD_TRAMPOLINE(48) ARMGUARD_TRAMPOLINE(49) ARMGUARD_TRAMPOLINE(50) ARMGUARD_TRAMPOLINE(51)
+ARMGUARD_TRAMPOLINE(52) ARMGUARD_TRAMPOLINE(53) ARMGUARD_TRAMPOLINE(54) ARMGUARD_TRAMPOLINE(55)
+ARMGUARD_TRAMPOLINE(56) ARMGUARD_TRAMPOLINE(57) ARMGUARD_TRAMPOLINE(58) ARMGUARD_TRAMPOLINE(59)
+ARMGUARD_TRAMPOLINE(60) ARMGUARD_TRAMPOLINE(61) ARMGUARD_TRAMPOLINE(62) ARMGUARD_TRAMPOLINE(63)
+"""
+
 
 MOMENTUM_RULE = r"""
 #include <math.h>

@@ -165,8 +165,13 @@ def findings(results, rb) -> list[str]:
                      f"follows tau_ext through the closed loop (eps) or the observer's first-order lag (1/K_O).")
         if hit:
             ratio = [r["delay_ms"] / w for r, w in zip(hit, width(hit))]
+            orc = [r["oracle_delay_ms"] for r in hit if r.get("oracle_delay_ms") is not None]
+            tail = ("." if not orc else
+                    f"; an oracle on the true external torque at the same k sigma and persistence "
+                    f"(no model error, no lag) would detect them at {np.median(orc):.0f} ms (median), against "
+                    f"{np.median([r['delay_ms'] for r in hit]):.0f} ms: the rest is the residual's lag.")
             L.append(f"- {det}: detected impacts >= 2x threshold: delay = {np.median(ratio):.2f} x the pulse width "
-                     f"(median) - a half-sine pulse rises from 0 N at the onset, so the delay is mostly its rise time.")
+                     f"(median; a half-sine pulse rises from 0 N at the onset){tail}")
     for det in DETS:
         free = [r for r in _sel(records, rb, det, "free", HEAD) if r["alarms"]]
         if free:

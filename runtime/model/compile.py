@@ -41,7 +41,11 @@ from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 # terms as fast as -O1 or faster (H 1.75-1.82 against 1.90 us), and pdff_step as fast as -O2.
 # -fno-math-errno lets sqrt and friends inline.
 OPT = ("-Og", "-fno-math-errno")
-OPT_HOT = ("-O2", "-fno-math-errno")
+# -fno-tree-pre -fno-gcse on the generated kernels: partial-redundancy elimination was 17 % of -O2's time on
+# adaptive_step, and without the two passes the kernels ran as fast (measured, Panda, same run: compile 3.93
+# against 4.16 s; regressor 0.63-0.65 against 0.64 us, adaptive_step 2.29 against 2.30 us). The hand-written
+# shim keeps plain -O2 (its loops are not straight-line code).
+OPT_HOT = ("-O2", "-fno-math-errno", "-fno-tree-pre", "-fno-gcse")
 HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step"})
 # Compiled on first use, into a library of their own: functions no control loop calls (the Coriolis matrix C
 # of the API and tests). C is the largest unit by far (chain12: 1.3 MB, 29 s at -Og; the Panda: 1.6 s) and
@@ -50,7 +54,8 @@ LAZY = frozenset({"C"})
 CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
-SHIM_OPT = ("-ffp-contract=off",)   # the hand-written kernels repeat numpy's operations exactly (no FMA)
+SHIM_OPT = ("-O2", "-fno-math-errno", "-ffp-contract=off")   # the hand-written kernels: plain -O2, and they
+#                                                              repeat numpy's operations exactly (no FMA)
 
 
 SHIM = BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE   # the hand-written C of every library
@@ -304,7 +309,7 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
             sources.append(f"unit{i}.c")
             opts.append(OPT_HOT if name in HOT else OPT)
         sources.append("armguard_shim.c")
-        opts.append(OPT_HOT + SHIM_OPT)
+        opts.append(SHIM_OPT)
         objs = [f"obj{i}.o" for i in range(len(sources))]
         cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
         # longest job first (size, x1.7 at -O2 against -O1, measured on the Panda's units): the last to start

@@ -42,7 +42,7 @@ def _addr(a: np.ndarray) -> int:
 
 
 class _CP(ctypes.Structure):
-    """armguard_cp (runtime/model/ckernels.py COMPOSITE): the filter's state, pointing at numpy buffers."""
+    """armguard_cp (runtime/model/ckernels_loop.py COMPOSITE): the filter's state, pointing at numpy buffers."""
     _fields_ = [(k, ctypes.c_int) for k in ("n", "pb", "E", "m", "Lq", "Lt")] + \
                [(k, ctypes.c_double) for k in ("h", "dt", "alpha", "cv", "v_stick")] + \
                [(k, _D) for k in ("fv", "fc", "qbuf", "tbuf", "Q", "QD", "QDD", "R", "p1", "w2", "n1", "n2", "t1",
@@ -272,7 +272,8 @@ class CompositeLS:
                 _addr(self._p0_diag), _addr(self._corr), _addr(self._work))
 
     def update(self, W, e, valid=None) -> np.ndarray:
-        """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e."""
+        """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e
+        (p_b,). The C path returns its own buffer, overwritten by the next call: use it before then."""
         if self._c is not None:
             key = (W, e, valid, self.P)
             if self._bound is None or any(a is not b for a, b in zip(key, self._bound[0])):

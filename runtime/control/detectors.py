@@ -175,7 +175,7 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, st
 
 
 class _BR(ctypes.Structure):
-    """armguard_br (runtime/model/ckernels.py BAND_RULE)."""
+    """armguard_br (runtime/model/ckernels_loop.py BAND_RULE)."""
     _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_band", "has_scale", "has_suspect")]
                 + [(k, ctypes.c_void_p) for k in ("mu", "thr0", "suspect0", "a_hat", "fc_idx")]
                 + [(k, ctypes.c_double) for k in ("v_w", "stick", "v_stick", "w_stick", "margin", "pers",
@@ -189,7 +189,7 @@ class BandRuleC:
     `ThresholdRule._update_timed` on the rule's own state arrays, so the rule's properties (active,
     active_joints, score, last_threshold) read the same state. `from_rule` returns None when the library
     lacks the kernel or the rule counts steps (no persistence_s): the caller then runs the Python pair,
-    which stays the reference (tests/test_detectors.py compares them)."""
+    which stays the reference (tests/test_control_kernels.py compares them)."""
 
     @classmethod
     def from_rule(cls, model, rule: ThresholdRule, a_hat, fc_idx, band: dict | None):

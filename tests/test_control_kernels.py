@@ -37,7 +37,6 @@ def test_composite_filter_c_equals_python(robot):
     c, py = FilteredPrediction(m, 1e-3, use_c=True), FilteredPrediction(m, 1e-3, use_c=False)
     assert c._cprep is not None and py._cprep is None
     q, _, tau = _walk(m.n, 2500, 1)
-    fresh = 0
     for k in range(len(q)):
         assert c.update(q[k], tau[k]) == py.update(q[k], tau[k])
         assert c.ready == py.ready
@@ -45,7 +44,6 @@ def test_composite_filter_c_equals_python(robot):
             a, b = getattr(c, name), getattr(py, name)
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * (np.abs(b).max() + 1e-300), err_msg=name)
         assert np.array_equal(c.valid, py.valid)
-        fresh += c._k
     assert c._k == py._k > 400
     assert not c.valid.all() and c.valid.any()       # the standstill made joint 1's rows invalid for a while
 
@@ -110,7 +108,7 @@ def test_band_rule_c_equals_python(robot, scaling, held_kind):
     q = q_des + np.cumsum((qd - qd_des) * 1e-3, axis=0)
     tau = rng.normal(0, 0.5, (steps, n)) + np.where(t[:, None] > 1.0, 60.0, 0.0) * (np.arange(n) == 1)
     held = np.abs(qd_des) < 1e-3
-    seen = {"suspicious": 0, "active": 0}
+    seen = {"suspicious": 0}
     for k in range(steps):
         h = {"given": held[k], "causal": None, "all": True}[held_kind]
         tau_d = np.zeros(n)
@@ -123,7 +121,6 @@ def test_band_rule_c_equals_python(robot, scaling, held_kind):
         assert np.array_equal(sc.joints, sp.joints)
         assert mc.rule.score == pytest.approx(mp.rule.score, rel=1e-12)
         seen["suspicious"] += sc.suspicious
-        seen["active"] += sc.active
         ac += 1e-4 * np.sin(k)                                                 # a live estimate moves
         ap += 1e-4 * np.sin(k)
     assert mc.status.alarm and seen["suspicious"] > 0                          # the collision was detected

@@ -108,6 +108,8 @@ def test_isolation_record_of_a_contact_without_a_planned_link():
     hit = isolation_record(c, q, 205, {"kind": "pulse", "link": 3}, force, 1e-3)
     assert hit["correct"] is True and hit["true_N"] == 20.0
     assert isolation_record(c, q, 205, {"kind": "pulse", "link": 2}, force, 1e-3)["correct"] is False
+    assert cup["by_rule"]["evidence"]["correct"] is None and "point_error_m" not in cup
+    assert hit["by_rule"]["nested"]["correct"] is True and set(hit["by_rule"]) == {"nested", "evidence"}
     r2 = r.copy()
     r2[200:260, 2] = rng.normal(0, 0.1, 60)              # no torque on joint 3: a force on link 2 at most
     assert isolation_record({**c, "r_mom": r2}, q, 205, {"kind": "pulse", "link": 2}, force, 1e-3)["correct"]

@@ -96,3 +96,62 @@ def test_lowest_consistent_link_and_floor():
     f = I.floor_force(o, z, 3, p, n, thr)
     tau = joint_torque_of_force(o, z, 3, p, f * n)
     assert np.max(np.abs(tau) / thr) == pytest.approx(1.0)        # the floor force just reaches a threshold
+
+
+def test_fit_link_equals_a_per_point_least_squares_loop():
+    """The vectorised fit (pinv over all candidate points at once) against np.linalg.lstsq point by point."""
+    spec = load_spec("panda")
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        q = rng.uniform(-1, 1, spec.n)
+        r, sig = rng.normal(size=spec.n) * 3, rng.uniform(0.2, 1.0, spec.n)
+        o, z, ends = I.segments(spec, q)
+        for link in range(1, spec.n + 1):
+            costs = []
+            for p in I.candidate_points(ends, link, z=z):
+                A = I.torque_matrix(o, z, link, p) / sig[:, None]
+                F = np.linalg.lstsq(A, r / sig, rcond=1e-9)[0]
+                costs.append(float(np.sum((r / sig - A @ F) ** 2)))
+            assert I.fit_link(r, sig, o, z, ends, link)["cost"] == pytest.approx(min(costs), rel=1e-9, abs=1e-12)
+
+
+def test_link_evidence_is_the_gaussian_marginal_likelihood():
+    """link_log_evidence against the direct density N(r; 0, s^2 A A^T + diag(sigma^2)) averaged over the
+    candidate points (up to the constant shared by all links), and a two-scale prior against the average of
+    the two single-scale evidences."""
+    spec = load_spec("panda")
+    rng = np.random.default_rng(3)
+    sig = rng.uniform(0.2, 1.5, spec.n)
+    const = -0.5 * np.log(sig ** 2).sum()
+    for _ in range(3):
+        q, r = rng.uniform(-1, 1, spec.n), rng.normal(size=spec.n) * 3
+        o, z, ends = I.segments(spec, q)
+        for link in range(1, spec.n + 1):
+            ll = []
+            for p in I.candidate_points(ends, link, z=z, n_axial=6, n_radial=4):
+                A = I.torque_matrix(o, z, link, p)
+                S = 40.0 ** 2 * A @ A.T + np.diag(sig ** 2)
+                ll.append(-0.5 * (r @ np.linalg.solve(S, r) + np.linalg.slogdet(S)[1]))
+            ref = np.logaddexp.reduce(ll) - np.log(len(ll))
+            got = I.link_log_evidence(r, sig, o, z, ends, link, 40.0, n_axial=6, n_radial=4)[0]
+            assert got + const == pytest.approx(ref, abs=1e-9)
+            e1, e2 = (I.link_log_evidence(r, sig, o, z, ends, link, s)[0] for s in (10.0, 40.0))
+            both = I.link_log_evidence(r, sig, o, z, ends, link, [10.0, 40.0])[0]
+            assert both == pytest.approx(np.logaddexp(e1, e2) - np.log(2.0), abs=1e-9)
+
+
+def test_evidence_rule_beats_the_nested_rule_on_the_panda():
+    """Exact J^T F + noise at the Panda's momentum sigma (bench/detection's calibration), contacts drawn as
+    the detection benchmark draws them, the same draws for both rules: the evidence rule names more links
+    right overall and on the on-axis links 3, 5 and 7 (the nested rule names the link below there)."""
+    from armguard.runtime.bench import isolation as B
+
+    sigma = np.array([0.98, 1.51, 0.89, 0.80, 0.46, 0.17, 0.33])
+    contacts = B.draws("panda", 30, seed=5)
+    ev = B.score("panda", sigma, contacts, "evidence", 1.0, seed=5)
+    nested = B.score("panda", sigma, contacts, "nested", 1.0, seed=5)
+    assert ev["accuracy"] > nested["accuracy"] + 0.05                  # measured 0.71 against 0.59
+    for link in (3, 5, 7):                                            # the links on their own joint's axis
+        assert ev["accuracy_per_link"][link - 1] > nested["accuracy_per_link"][link - 1]
+    with pytest.raises(ValueError, match="isolation rule"):
+        I.isolate(np.ones(7), np.zeros(7), load_spec("panda"), sigma, rule="lowest")

@@ -118,7 +118,8 @@ def floors(spec, truth, q, thr_by_det: dict) -> dict:
 
 def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
     """Isolation from the momentum residual (N, n) read within ISO_WINDOW_S after the detection step
-    (the sample of largest |r - base| / sigma), baseline base = its mean ISO_BASE_S before."""
+    (the sample of largest |r - base| / sigma), baseline base = its mean ISO_BASE_S before: the default
+    (nested) rule's link, |F| and point, and by_rule: each rule's link (isolation.RULES) on the same sample."""
     from armguard.runtime.control.isolation import isolate
 
     r = np.asarray(r_mom, float)
@@ -127,15 +128,30 @@ def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
     w = r[k_det:min(len(r), k_det + int(round(ISO_WINDOW_S / dt)) + 1)] - base
     k = k_det + int(np.argmax(((w / np.asarray(sigma, float)) ** 2).sum(axis=1)))
     got = isolate(r[k] - base, q[k], spec, sigma, n_axial=6, n_radial=4)
-    return {"link": got["link"], "magnitude_N": got["magnitude"], "k": int(k)}
+    alt = isolate(r[k] - base, q[k], spec, sigma, rule="evidence", n_axial=6, n_radial=4)
+    return {"link": got["link"], "magnitude_N": got["magnitude"], "k": int(k), "point": got["point"],
+            "by_rule": {"nested": {"link": got["link"]}, "evidence": {"link": alt["link"], "point": alt["point"]}}}
 
 
 def isolation_record(c, q, kd: int, truth: dict, force, dt: float) -> dict:
-    """isolate_at on the run's momentum residual, scored against the truth's link; correct is None when the
-    truth names no link (the cup: the contact is found by the ground truth, not planned on a link)."""
+    """isolate_at on the run's momentum residual, scored against the truth's link (for every rule, in
+    by_rule); correct is None when the truth names no link (the cup: the contact is found by the ground truth,
+    not planned on a link). point_error_m: distance from the fitted point to the true one (m)."""
     iso = isolate_at(c["r_mom"], q, kd, c["spec"], c["mom_mu"], c["mom_sigma"], dt)
+    k = iso.pop("k")
     iso["correct"] = (iso["link"] == truth["link"]) if "link" in truth else None
-    iso["true_N"] = float(force[iso.pop("k")])
+    iso["true_N"] = float(force[k])
+    named = "link" in truth
+    for rule, got in iso["by_rule"].items():
+        got["correct"] = (got["link"] == truth["link"]) if named else None
+    if named and "point" in truth:          # the fitted point against the true one, both in world at q[k]
+        p = _point_world(c["spec"], truth, q[k])
+        iso["point_error_m"] = round(float(np.linalg.norm(np.asarray(iso["point"]) - p)), 4)
+        ev = iso["by_rule"]["evidence"]
+        ev["point_error_m"] = round(float(np.linalg.norm(np.asarray(ev.pop("point")) - p)), 4)
+    else:
+        iso["by_rule"]["evidence"].pop("point", None)
+    iso.pop("point")
     return iso
 
 

@@ -108,6 +108,9 @@ def _headline_md(rb, h, roc) -> list[str]:
         floor = ", ".join(f"{k}: {_f(fl.get(k), 0)} / {_f(flr.get(k), 0)}" for k in sorted(flr, key=int)) or "–"
         iso = x.get("isolation_accuracy")
         iso_s = "–" if iso is None else f"{100 * iso:.0f} % of {x.get('isolated')}"
+        ev = (x.get("isolation_accuracy_by_rule") or {}).get("evidence")
+        if ev is not None:
+            iso_s += f" (evidence rule {100 * ev:.0f} %)"
         L.append(f"| {det} | {fa} | {_frac(x.get('impacts_detected', 0), x.get('impacts', 0))} | "
                  f"{_frac(x.get('strong_detected', 0), x.get('strong_impacts', 0))} | "
                  f"{_f(ds.get('median'), 0)} / {_f(ds.get('p95'), 0)} | {_links(x.get('min_detectable_N'))} | "
@@ -327,7 +330,8 @@ def report(results) -> str:
           "against the detector's own threshold).",
           "- Isolation: runtime.control.isolation on the momentum residual recorded on the detector's run, read "
           "within 20 ms after the detection (baseline 50-80 ms before subtracted); correct = the named link is the "
-          "pulse's link.",
+          "pulse's link. The default (nested) rule is scored; the evidence rule, on the same sample, in brackets. "
+          "`armguard bench isolation` measures both on exact torques (the geometry's own limit).",
           "- Plots: roc.png, delay_vs_fa.png, delays.png, detection_vs_force.png, param_error.png."]
     return "\n".join(L) + "\n"
 

@@ -111,6 +111,21 @@ def force_table(imp, edges) -> dict:
     return out
 
 
+def _iso_by_link(recs) -> dict:
+    """Per true link: {'n', 'named' (how often each link was named, default rule), and each rule's accuracy}."""
+    out: dict = {}
+    for r in recs:
+        link = str(r["truth"]["link"])
+        e = out.setdefault(link, {"n": 0, "named": {}, "correct": {}})
+        e["n"] += 1
+        got = str(r["isolation"]["link"])
+        e["named"][got] = e["named"].get(got, 0) + 1
+        for rule, x in (r["isolation"].get("by_rule") or {"nested": r["isolation"]}).items():
+            e["correct"][rule] = e["correct"].get(rule, 0) + bool(x["correct"])
+    return {k: {"n": v["n"], "named": v["named"], "accuracy": {ru: c / v["n"] for ru, c in v["correct"].items()}}
+            for k, v in sorted(out.items(), key=lambda kv: int(kv[0]))}
+
+
 def headline(records, robot) -> dict:
     """The figures the issue asks for, on the headline condition of one robot."""
     h = {}
@@ -141,6 +156,12 @@ def headline(records, robot) -> dict:
                         "premature": sum(bool(r["premature"]) for r in imp),
                         "isolation_accuracy": (sum(i["correct"] for i in iso) / len(iso)) if iso else None,
                         "isolated": len(iso),
+                        "isolation_accuracy_by_rule": {
+                            rule: sum(i["by_rule"][rule]["correct"] for i in iso) / len(iso)
+                            for rule in (iso[0].get("by_rule") or {})} if iso else None,
+                        "isolation_point_error_m": M.percentiles([i.get("point_error_m") for i in iso]),
+                        "isolation_by_link": _iso_by_link([r for r in det_ if r.get("isolation")
+                                                           and r["isolation"]["correct"] is not None]),
                         "force_estimate_rel_error": M.percentiles(
                             [abs(i["magnitude_N"] - i["true_N"]) / i["true_N"] for i in iso if i["true_N"] > 0])})
             ft = force_table(imp, _edges())

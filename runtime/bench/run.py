@@ -53,6 +53,7 @@ WHAT = {   # what each benchmark does, said before it starts (some take minutes)
     "compile": "cold derive and cold compile time against joint count",
     "replay": "the monitor over recorded logs, microseconds per sample",
     "detection": "the detection benchmark (calibrate, then push / free / payload cases, every detector)",
+    "isolation": "isolation accuracy per link from exact joint torques plus calibrated noise, per rule",
 }
 
 
@@ -62,7 +63,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
     out = Path(out)
     folder = out if out.suffix != ".json" else out.parent
     robots = list(SHIPPED)
-    todo = ["derive", "kernels", "loop", "compile", "replay", "detection"] if what == "all" else [what]
+    todo = ["derive", "kernels", "loop", "compile", "replay", "detection", "isolation"] if what == "all" else [what]
     for item in todo:
         path = out if (out.suffix == ".json" and what != "all") else folder / f"{item}.json"
         t_item = time.perf_counter()
@@ -92,6 +93,10 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
             from armguard.runtime.bench.replay import run
 
             rows = run(quick=quick)
+        elif item == "isolation":
+            from armguard.runtime.bench.isolation import run
+
+            rows = run(quick=quick, detection_results=folder / "detection" / "results.json")
         else:
             from armguard.runtime.bench.detection import main as detection
 

@@ -9,10 +9,26 @@ has settled) is explained by link i only if its components beyond i are noise.
 `isolate` fits, for every link L and every candidate point p on L's capsule (points along the segment
 between the joint axes, `candidate_points`), the force of least weighted squared error
     F = argmin || W (r - A_p F) ||^2,   A_p (n, 3) = J_p^T,  W = diag(1 / sigma)      (min-norm if rank < 3)
-and names the lowest link whose best cost is within the chi^2_1 quantile at `confidence` of the best cost
-over all links (a lower link is preferred unless a higher one explains the residual clearly better).
-The force estimate is |F| of that fit (N; a lower bound when the fit is underdetermined: force components
-through the joint axes produce no torque).
+Two rules name the link from these fits:
+- `rule="nested"` (default): the lowest link whose best cost is within the chi^2_1 quantile at `confidence`
+  of the best cost over all links (a lower link is preferred unless a higher one explains the residual
+  clearly better). When the last loaded joint sees the force clearly, this names its link.
+- `rule="evidence"`: the link of largest Bayesian evidence. With a force prior F ~ N(0, s^2 I_3) and the
+  noise N(0, diag(sigma^2)), r on point p is Gaussian, N(0, s^2 A_p A_p^T + diag(sigma^2)); the evidence
+  of link L is its mean over L's candidate points (a uniform prior over the link's surface) and over the
+  scales FORCE_SCALES_N (5-160 N, equal weight; a coarse log-uniform prior on |F|), and the links have
+  equal prior weight. The evidence pays for a link's extra freedom, and it weighs a short link (all its
+  points near one spot) above a long one whose end only is near that spot. Measured with exact torques
+  (`runtime.bench.isolation`): on the Panda it names the on-axis links 3, 5, 7 right about twice as often
+  as the nested rule, and links 4 and 6 less often.
+
+The force estimate is |F| of the least-squares fit on the named link (N; a lower bound when the fit is
+underdetermined: force components through the joint axes produce no torque).
+
+A limit no rule removes: a force on a link that sits on its own joint's axis (on the Panda's DH capsules
+links 1, 5 and 7 are spheres at a joint origin, links 3 and 6 short stubs) loads that joint only through
+the capsule radius, and the torque it leaves on the joints below is what a force on the link below could
+also produce. `runtime.bench.isolation` measures the accuracy this leaves with exact torques.
 """
 
 from __future__ import annotations
@@ -22,6 +38,8 @@ import math
 import numpy as np
 
 RADIUS = 0.04          # m, link capsule radius (sim.urdf.DEFAULT_RADIUS)
+FORCE_SCALES_N = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0)   # N, the evidence rule's prior scales (equal weight)
+RULES = ("evidence", "nested")
 
 
 def segments(spec, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -77,39 +95,75 @@ def chi2_quantile(conf: float, d: int) -> float:
     return 0.5 * (lo + hi)
 
 
+def _whitened(r, sigma, o, z, ends, link: int, **kw) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(y = r / sigma (n,), the candidate points (K, 3) m, B = A_p / sigma stacked (K, n, 3))."""
+    w = 1.0 / np.asarray(sigma, float)
+    pts = candidate_points(ends, link, z=z, **kw)
+    B = np.zeros((len(pts), len(o), 3))
+    B[:, :link] = np.cross(z[None, :link], pts[:, None, :] - o[None, :link]) * w[None, :link, None]
+    return w * np.asarray(r, float), pts, B
+
+
 def fit_link(r, sigma, o, z, ends, link: int, **kw) -> dict:
     """Best force fit on one link: {'cost' (weighted squared error, sigma units), 'force' (3,) N,
-    'magnitude' N, 'point' (3,) m}; among points of equal cost (within 1e-9 relative) the smallest |F|."""
-    w = 1.0 / np.asarray(sigma, float)
-    y = w * np.asarray(r, float)
-    best = None
-    for p in candidate_points(ends, link, z=z, **kw):
-        A = w[:, None] * torque_matrix(o, z, link, p)
-        F = np.linalg.lstsq(A, y, rcond=1e-9)[0]
-        e = y - A @ F
-        cost = float(e @ e)
-        mag = float(np.linalg.norm(F))
-        key = (round(cost, 9 - int(math.floor(math.log10(max(cost, 1e-12))))), mag)
-        if best is None or key < best[0]:
-            best = (key, cost, F, p)
-    _, cost, F, p = best
-    return {"cost": cost, "force": F, "magnitude": float(np.linalg.norm(F)), "point": p}
+    'magnitude' N, 'point' (3,) m}; among points of equal cost (within 1e-9 relative) the smallest |F|.
+    Per point F = pinv(B) y (min-norm least squares, singular values below 1e-9 of the largest dropped)."""
+    y, pts, B = _whitened(r, sigma, o, z, ends, link, **kw)
+    F = np.einsum("kin,n->ki", np.linalg.pinv(B, rcond=1e-9), y)                   # (K, 3)
+    e = y - np.einsum("kni,ki->kn", B, F)
+    cost = np.einsum("kn,kn->k", e, e)
+    mag = np.linalg.norm(F, axis=1)
+    digits = 9 - np.floor(np.log10(np.maximum(cost, 1e-12)))
+    key = np.round(cost * 10.0 ** digits) / 10.0 ** digits
+    k = int(np.lexsort((mag, key))[0])
+    return {"cost": float(cost[k]), "force": F[k], "magnitude": float(mag[k]), "point": pts[k]}
 
 
-def isolate(r, q, spec, sigma, confidence: float = 0.99, **kw) -> dict:
+def link_log_evidence(r, sigma, o, z, ends, link: int, scales, **kw) -> tuple[float, np.ndarray]:
+    """log p(r | link) up to a constant shared by all links, with F ~ N(0, s^2 I_3) N, s uniform over
+    `scales` (N; a float or a sequence) and the point uniform over the link's candidate points:
+    (log evidence, the point (3,) m of largest likelihood).
+
+    Whitened y = r / sigma, B = A_p / sigma (n, 3): y ~ N(0, S), S = s^2 B B^T + I_n, evaluated through
+    the 3x3 M = I_3 + s^2 B^T B (det S = det M; y^T S^-1 y = y^T y - s^2 y^T B M^-1 B^T y)."""
+    y, pts, B = _whitened(r, sigma, o, z, ends, link, **kw)
+    s2 = np.atleast_1d(np.asarray(scales, float)) ** 2                              # (S,)
+    G = np.einsum("kni,knj->kij", B, B)                                              # (K, 3, 3)
+    M = np.eye(3) + s2[:, None, None, None] * G                                      # (S, K, 3, 3)
+    b = np.einsum("kni,n->ki", B, y)                                                 # (K, 3)
+    bb = np.broadcast_to(b, M.shape[:-1])[..., None]
+    quad = float(y @ y) - s2[:, None] * np.einsum("ski,ski->sk", bb[..., 0], np.linalg.solve(M, bb)[..., 0])
+    ll = -0.5 * (quad + np.linalg.slogdet(M)[1])                                     # (S, K)
+    m = float(ll.max())
+    return m + math.log(float(np.mean(np.exp(ll - m)))), pts[int(np.argmax(ll.max(axis=0)))]
+
+
+def isolate(r, q, spec, sigma, confidence: float = 0.99, rule: str = "nested", force_scale: float | None = None,
+            **kw) -> dict:
     """Name the link in contact from a residual r (n,) N m at joint position q (n,) rad.
 
-    sigma (n,) N m: the residual's noise per joint (calibration). Returns {'link' (1-based), 'magnitude' N
-    (|F| of the fit on that link), 'force' (3,) N, 'point' (3,) m, 'costs' per link (sigma^2 units)}."""
+    sigma (n,) N m: the residual's noise per joint (calibration). rule: "evidence" or "nested" (module
+    docstring); force_scale N (or a sequence of N): the evidence rule's prior
+    scale(s) (default FORCE_SCALES_N). Returns {'link'
+    (1-based), 'magnitude' N (|F| of the least-squares fit on that link), 'force' (3,) N, 'point' (3,) m,
+    'costs' per link (sigma^2 units), 'log_evidence' per link (evidence rule; else None), 'rule'}."""
+    if rule not in RULES:
+        raise ValueError(f"isolation rule {rule!r}: expected one of {RULES}")
     o, z, ends = segments(spec, q)
     n = spec.n
     fits = [fit_link(r, sigma, o, z, ends, L, **kw) for L in range(1, n + 1)]
     costs = np.array([f["cost"] for f in fits])
-    tol = costs.min() + chi2_quantile(confidence, 1)
-    link = int(np.flatnonzero(costs <= tol)[0]) + 1
+    ev = None
+    if rule == "nested":
+        tol = costs.min() + chi2_quantile(confidence, 1)
+        link = int(np.flatnonzero(costs <= tol)[0]) + 1
+    else:
+        scales = FORCE_SCALES_N if force_scale is None else force_scale
+        ev = [link_log_evidence(r, sigma, o, z, ends, L, scales, **kw)[0] for L in range(1, n + 1)]
+        link = int(np.argmax(ev)) + 1
     f = fits[link - 1]
     return {"link": link, "magnitude": f["magnitude"], "force": f["force"].tolist(), "point": f["point"].tolist(),
-            "costs": costs.tolist()}
+            "costs": costs.tolist(), "log_evidence": ev, "rule": rule}
 
 
 def lowest_consistent_link(r, thr) -> int:

@@ -155,3 +155,23 @@ def test_evidence_rule_beats_the_nested_rule_on_the_panda():
         assert ev["accuracy_per_link"][link - 1] > nested["accuracy_per_link"][link - 1]
     with pytest.raises(ValueError, match="isolation rule"):
         I.isolate(np.ones(7), np.zeros(7), load_spec("panda"), sigma, rule="lowest")
+
+
+def test_isolation_bench_reads_the_calibrated_noise_and_scores_detectable_contacts(tmp_path):
+    """bench isolation takes sigma and k from a detection results file (unit sigma without one), and counts
+    a contact as detectable only when its exact torque passes k sigma on some joint."""
+    import json
+
+    from armguard.runtime.bench import isolation as B
+
+    assert B.sigma_for("arm3", tmp_path / "missing.json") == (None, None, "unit")
+    f = tmp_path / "results.json"
+    f.write_text(json.dumps({"calibration": {"arm3/full": {"momentum": {"sigma": [1.0, 2.0, 0.5], "k": [3, 3, 4]}}}}))
+    sigma, k, src = B.sigma_for("arm3", f)
+    assert sigma.tolist() == [1.0, 2.0, 0.5] and k.tolist() == [3, 3, 4] and "arm3/full" in src
+    contacts = B.draws("arm3", 4)
+    every = B.score("arm3", sigma, contacts, "nested", 1.0, k=np.zeros(3))
+    assert every["detectable"] == [4, 4, 4] and every["accuracy_detectable"] == pytest.approx(
+        np.mean(every["accuracy_per_link"]), abs=1e-4)
+    none = B.score("arm3", sigma, contacts, "nested", 1.0, k=np.full(3, 1e9))
+    assert none["detectable"] == [0, 0, 0] and none["accuracy_detectable_per_link"] == [None, None, None]

@@ -1,0 +1,153 @@
+"""What the momentum observer's gain K_O does to delay, sensitivity and false alarms (issue #12, "use the
+physics of the delay"), measured on the detection benchmark's own cases.
+
+The observer r = K_O (p - p0 - integral(tau - beta + r)) follows the external torque through a first-order lag
+of time constant 1/K_O (20 ms at the benchmark's K_O = 50). A larger gain shortens the lag and passes more
+sensor noise. Which wins is measured here, per gain, with everything else fixed:
+1. the benchmark's collision-free calibration runs and its impact and free runs of one robot (cases.make_case,
+   calibration_cases; condition "full": noise, friction x1.2-1.6 with Stribeck, payload), each simulated once
+   with the adaptive controller from the benchmark's identified start (bench/detection/results.json);
+2. the observer re-run offline on each run's logged measurements (q_meas, qd_meas, tau_mon, the sample
+   stamps) and its fixed estimate, at every gain (checked: at K_O = 50 it equals the in-loop r_mom);
+3. per gain, the calibration pooled as the benchmark does (calibstats.pool_stats, k = 1.4 x the largest
+   persistent deviation), then jobs.evaluate scores the impacts and the free runs (delay, strong impacts
+   against adaptive's eps reference, false alarms).
+
+Run: python scripts/observer_gain.py [ROBOT] [N_IMPACT] [N_FREE] -> bench/observer_gain_ROBOT.json
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+GAINS = (25.0, 50.0, 100.0, 200.0, 400.0)
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _setup(robot):
+    from armguard.runtime.bench import jobs as J
+
+    d = json.loads((ROOT / "bench/detection/results.json").read_text())
+    return J._model(robot), np.array(d["identification"][robot]["a_id"])
+
+
+def _simulate(case):
+    from armguard.runtime.bench import cases as BC
+    from armguard.runtime.bench import jobs as J
+    from armguard.runtime.simulation.loop import simulate
+
+    model, a_id = _setup(case.robot)
+    sc = BC.scenario(case).replace(detector=J._det_table(False))
+    a0 = J._warm(sc, model, a_id, case.warmup)
+    a0 = a_id if a0 is None else a0
+    A = simulate(sc, model=model, a0=a0, detector="none", record_momentum=True, momentum_gain=J.OBSERVER_GAIN,
+                 a_log_every=J.A_LOG_S)
+    return model, sc, a0, A
+
+
+def observer_offline(model, run, a0, gain) -> np.ndarray:
+    """(N, n) the momentum residual re-run on the log at gain K_O (1/s), the estimate fixed at a0."""
+    from armguard.runtime.control.detectors import MomentumObserver
+
+    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
+    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
+    obs = MomentumObserver(model, gain, run.dt)
+    p, beta = obs.terms_batch(q, qd, np.asarray(a0, float))
+    out = np.empty_like(q)
+    for k in range(len(q)):
+        dt = run.dt if k == 0 else float(t[k] - t[k - 1])
+        out[k] = obs.update(None, None, tau[k], None, dt, terms=(p[k], beta[k]))
+    return out
+
+
+def calib_part(case) -> dict:
+    from armguard.runtime.bench import calibstats as CS
+    from armguard.runtime.bench import jobs as J
+
+    model, sc, a0, A = _simulate(case)
+    extra = J._extra(A, model, J._qd_des(sc, model))
+    keep = A.t > J.ARM_S
+    p = int(round(J.PERSISTENCE_MS * 1e-3 / sc.control_dt))
+    out = {"adaptive": CS.calib_stats(A.log["eps"], extra, keep, p),
+           "check_max_abs_diff_at_50": float(np.max(np.abs(observer_offline(model, A, a0, 50.0) - A.log["r_mom"])))}
+    for g in GAINS:
+        out[g] = CS.calib_stats(observer_offline(model, A, a0, g), extra, keep, p)
+    return out
+
+
+def eval_part(args) -> dict:
+    from armguard.runtime.bench import jobs as J
+
+    case, cals = args
+    model, sc, a0, A = _simulate(case)
+    extra = J._extra(A, model, J._qd_des(sc, model))
+    out = {}
+    for g in GAINS:
+        r = observer_offline(model, A, a0, g)
+        cal = {"adaptive": cals["adaptive"], "momentum": cals[g]}
+        A.log["r_mom"] = r                      # isolation reads the run's momentum residual
+        recs = J.evaluate(case, "momentum", A, r, cal, extra, model)
+        out[g] = [{k: x.get(k) for k in ("case", "contact", "detected", "delay_ms", "strong", "peak_N", "alarms",
+                                          "exposure_s", "premature", "oracle_delay_ms", "excluded")} for x in recs]
+    return out
+
+
+def summarise(recs) -> dict:
+    from armguard.runtime.bench import metrics as M
+
+    imp = [r for r in recs if r["contact"] and not r.get("excluded")]
+    free = [r for r in recs if not r["contact"] and r.get("exposure_s")]
+    strong = [r for r in imp if r["strong"]]
+    return {"impacts": len(imp), "impacts_detected": sum(bool(r["detected"]) for r in imp),
+            "strong": len(strong), "strong_detected": sum(bool(r["detected"]) for r in strong),
+            "strong_delay_ms": M.percentiles([r["delay_ms"] for r in strong if r["detected"]]),
+            "strong_oracle_delay_ms": M.percentiles([r["oracle_delay_ms"] for r in strong if r["detected"]]),
+            "premature": sum(bool(r["premature"]) for r in imp),
+            "false_alarms": sum(r["alarms"] or 0 for r in free),
+            "free_hours": sum(r["exposure_s"] for r in free) / 3600.0}
+
+
+def main(robot="arm3", n_impact=12, n_free=12, workers=2):
+    from armguard.runtime.bench import calibstats as CS
+    from armguard.runtime.bench import cases as BC
+    from armguard.runtime.bench.jobs import MARGIN
+    from armguard.runtime.scenarios.build import paper_k
+
+    t0 = time.perf_counter()
+    calib = BC.calibration_cases(robot, "full")
+    evals = [BC.make_case(robot, "impact", i) for i in range(n_impact)] + \
+            [BC.make_case(robot, "free", i) for i in range(n_free)]
+    with ProcessPoolExecutor(workers) as ex:
+        parts = list(ex.map(calib_part, calib))
+        n = _setup(robot)[0].n
+        cals = {"adaptive": CS.pool_stats([p["adaptive"] for p in parts], paper_k(n), MARGIN)}
+        for g in GAINS:
+            cals[g] = CS.pool_stats([p[g] for p in parts], paper_k(n), MARGIN)
+        outs = list(ex.map(eval_part, [(c, cals) for c in evals]))
+    rows = []
+    for g in GAINS:
+        recs = [x for o in outs for x in o[g]]
+        rows.append({"gain_per_s": g, "time_constant_ms": 1e3 / g, "sigma_N_m": cals[g]["sigma"], "k": cals[g]["k"],
+                     **summarise(recs)})
+    res = {"robot": robot, "method": __doc__.split("\n\n")[1].strip(), "calibration_runs": len(calib),
+           "impact_runs": n_impact, "free_runs": n_free, "offline_check_max_abs_diff_N_m_at_50":
+               max(p["check_max_abs_diff_at_50"] for p in parts), "wall_s": time.perf_counter() - t0,
+           "date": time.strftime("%Y-%m-%d %H:%M:%S"), "rows": rows}
+    from armguard.fileio import atomic_write_text
+
+    atomic_write_text(ROOT / f"bench/observer_gain_{robot}.json", json.dumps(res, indent=1) + "\n")
+    for r in rows:
+        print(r["gain_per_s"], {k: r[k] for k in ("impacts_detected", "strong_detected", "strong", "false_alarms",
+                                                   "free_hours")}, r["strong_delay_ms"]["median"], flush=True)
+    return res
+
+
+if __name__ == "__main__":
+    a = sys.argv[1:]
+    main(a[0] if a else "arm3", int(a[1]) if len(a) > 1 else 12, int(a[2]) if len(a) > 2 else 12)

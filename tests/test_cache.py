@@ -215,3 +215,20 @@ def test_lazy_functions_compile_into_their_own_library_on_first_use(cache):
     r = _check_in_subprocess(cache / "fresh")
     assert r.returncode == 0, r.stderr
     assert [p.name for p in (cache / "fresh").glob("*.so")] and not list((cache / "fresh").glob("*-lazy.so"))
+
+
+def test_native_flags_are_in_the_key_and_can_be_turned_off(monkeypatch):
+    """-march=native goes to the hot units only when the compiler takes it; ARMGUARD_NATIVE=0 drops it, and
+    the cache key tells the two builds apart (a library built for one CPU is never loaded as the other)."""
+    from armguard.runtime.model import compile as CO
+
+    cc = CO.find_compiler()
+    monkeypatch.delenv("ARMGUARD_NATIVE", raising=False)
+    on = CO.hot_opts(cc)
+    assert on[:len(CO.OPT_HOT)] == CO.OPT_HOT
+    assert (CO.NATIVE[0] in on) == CO._accepts(tuple(cc), CO.NATIVE)
+    k_on = CO.cache_key(b"int x;", cc)
+    monkeypatch.setenv("ARMGUARD_NATIVE", "0")
+    assert CO.hot_opts(cc) == CO.OPT_HOT
+    assert (CO.cache_key(b"int x;", cc) != k_on) == (CO.NATIVE[0] in on)
+    assert not CO._accepts(tuple(cc), ("-fthis-flag-does-not-exist",))

@@ -20,6 +20,7 @@ folders of dead processes (or older than a day) are removed by the next compile.
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 import os
 import re
@@ -47,6 +48,12 @@ OPT = ("-Og", "-fno-math-errno")
 # shim keeps plain -O2 (its loops are not straight-line code).
 OPT_HOT = ("-O2", "-fno-math-errno", "-fno-tree-pre", "-fno-gcse")
 HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step"})
+# The hot units also get -march=native when the compiler takes it: the library is built on the machine that
+# loads it (the cache key then carries this CPU's identity, so a cache shared between machines rebuilds).
+# Measured on the Panda's regressor_sl alone (a C timing loop, same run): 0.65 against 0.82-0.86 us. It lets
+# GCC contract a * b + c into FMA, which moves results at round-off only; the shim stays without (SHIM_OPT).
+# ARMGUARD_NATIVE=0 turns it off.
+NATIVE = ("-march=native",)
 # Compiled on first use, into a library of their own: functions no control loop calls (the Coriolis matrix C
 # of the API and tests). C is the largest unit by far (chain12: 1.3 MB, 29 s at -Og; the Panda: 1.6 s) and
 # would otherwise set the cold compile's critical path (`part="lazy"` below; `Model.functions` resolves it).
@@ -220,8 +227,42 @@ def clean_orphans(out_dir: Path, max_age_s: float = ORPHAN_AGE_S) -> list[Path]:
     return removed
 
 
+@functools.lru_cache(maxsize=None)
+def _accepts(cc: tuple[str, ...], flags: tuple[str, ...]) -> bool:
+    """Whether the compiler preprocesses an empty C file with these flags (exit 0)."""
+    try:
+        return subprocess.run(list(cc) + list(flags) + ["-E", "-x", "c", os.devnull], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, timeout=30).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
+def _cpu_id() -> str:
+    """This machine's CPU identity for the cache key: its architecture and /proc/cpuinfo's model and flags."""
+    import platform
+
+    txt = platform.machine() + " " + platform.processor()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            lines = [ln for ln in fh if ln.startswith(("model name", "flags", "Features", "CPU part"))]
+        txt += "".join(dict.fromkeys(lines))
+    except OSError:
+        pass
+    return hashlib.sha256(txt.encode()).hexdigest()[:12]
+
+
+def hot_opts(cc: list[str]) -> tuple[str, ...]:
+    """OPT_HOT plus NATIVE when ARMGUARD_NATIVE is not "0" and the compiler accepts it."""
+    if os.environ.get("ARMGUARD_NATIVE", "1").strip() != "0" and _accepts(tuple(cc), NATIVE):
+        return OPT_HOT + NATIVE
+    return OPT_HOT
+
+
 def cache_key(src: bytes, cc: list[str]) -> str:
-    flags = " ".join(cc + list(OPT) + list(OPT_HOT) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
+    hot = hot_opts(cc)
+    flags = " ".join(cc + list(OPT) + list(hot) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
+    if NATIVE[0] in hot:
+        flags += f" cpu{_cpu_id()}"
     flags += f" split{SPLIT_FORMAT}"
     flags += " " + " ".join(SHIM_OPT)
     return hashlib.sha256(src + SHIM.encode() + flags.encode()).hexdigest()[:24]
@@ -303,11 +344,12 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         # name, so concurrent builds of one key are identical
         (tmp / "armguard_shim.c").write_text(SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
         sources = [str(Path(c_source).resolve())] if units is None else []
-        opts = [OPT_HOT] if units is None else []
+        hot = hot_opts(cc)
+        opts = [hot] if units is None else []
         for i, (name, u) in enumerate(units or []):
             (tmp / f"unit{i}.c").write_text(u)
             sources.append(f"unit{i}.c")
-            opts.append(OPT_HOT if name in HOT else OPT)
+            opts.append(hot if name in HOT else OPT)
         sources.append("armguard_shim.c")
         opts.append(SHIM_OPT)
         objs = [f"obj{i}.o" for i in range(len(sources))]

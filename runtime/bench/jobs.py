@@ -232,7 +232,7 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
     rec = {"case": case.id, "robot": case.robot, "scenario": case.family, "condition": case.condition,
            "seed": case.seed, "detector": det, "closed_loop": case.closed_loop, "truth": case.truth,
            "duration_s": N * dt, "contact": t_c is not None and case.family not in ("free", "payload_step"),
-           "in_loop_t_detect_s": run.t_detect,
+           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None),
            "timing": {"sim_wall_s": run.wall_s, "us_per_step": run.step_us.get("total")}}
     ev = src.events()
     rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)

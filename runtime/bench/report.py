@@ -102,6 +102,8 @@ def _headline_md(rb, h, roc) -> list[str]:
          "|---|---|---|---|---|---|---|---|---|---|"]
     for det, x in h.items():
         fa = (f"{x['false_alarms']} in {x['free_hours']:.2f} h" if "free_hours" in x else "–")
+        if x.get("false_alarms_in_fault_runs"):
+            fa += f" ({x['false_alarms_in_fault_runs']} in {x['free_runs_with_fault']} run(s) stopped by a fault)"
         ds = x.get("strong_delay_ms", {})
         fl = x.get("floor_N") or {}
         flr = x.get("floor_ref_N") or {}

@@ -134,7 +134,10 @@ def headline(records, robot) -> dict:
         free = _sel(records, robot, det, "free", HEAD)
         if free:
             expo = sum(r["exposure_s"] for r in free)
-            row.update({"free_hours": expo / 3600, "false_alarms": sum(r["alarms"] for r in free)})
+            row.update({"free_hours": expo / 3600, "false_alarms": sum(r["alarms"] for r in free),
+                        # of them, in runs the fail-safe stopped for a fault (e.g. a velocity-limit overshoot)
+                        "false_alarms_in_fault_runs": sum(r["alarms"] for r in free if r.get("fault")),
+                        "free_runs_with_fault": sum(bool(r.get("fault")) for r in free)})
             if all(r.get("paper_alarms") is not None for r in free):
                 row["paper_rule_false_alarms"] = sum(r["paper_alarms"] for r in free)
         imp = _sel(records, robot, det, "impact", HEAD)

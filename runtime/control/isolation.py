@@ -19,8 +19,9 @@ Two rules name the link from these fits:
   scales FORCE_SCALES_N (5-160 N, equal weight; a coarse log-uniform prior on |F|), and the links have
   equal prior weight. The evidence pays for a link's extra freedom, and it weighs a short link (all its
   points near one spot) above a long one whose end only is near that spot. Measured with exact torques
-  (`runtime.bench.isolation`): on the Panda it names the on-axis links 3, 5, 7 right about twice as often
-  as the nested rule, and links 4 and 6 less often.
+  and the calibrated noise (`armguard bench isolation`, Panda, detectable contacts): links 5 and 7 right
+  about twice as often as the nested rule (0.72 and 0.57 against 0.35 and 0.28), link 3 0.60 against 0.50,
+  and links 2 and 4 less often (0.63 and 0.64 against 0.92 and 0.93).
 
 The force estimate is |F| of the least-squares fit on the named link (N; a lower bound when the fit is
 underdetermined: force components through the joint axes produce no torque).
@@ -142,11 +143,11 @@ def isolate(r, q, spec, sigma, confidence: float = 0.99, rule: str = "nested", f
             **kw) -> dict:
     """Name the link in contact from a residual r (n,) N m at joint position q (n,) rad.
 
-    sigma (n,) N m: the residual's noise per joint (calibration). rule: "evidence" or "nested" (module
-    docstring); force_scale N (or a sequence of N): the evidence rule's prior
-    scale(s) (default FORCE_SCALES_N). Returns {'link'
-    (1-based), 'magnitude' N (|F| of the least-squares fit on that link), 'force' (3,) N, 'point' (3,) m,
-    'costs' per link (sigma^2 units), 'log_evidence' per link (evidence rule; else None), 'rule'}."""
+    sigma (n,) N m: the residual's noise per joint (calibration). rule: "nested" or "evidence" (module
+    docstring); force_scale N (or a sequence of N): the evidence rule's prior scale(s) (default
+    FORCE_SCALES_N). Returns {'link' (1-based), 'magnitude' N (|F| of the least-squares fit on that link),
+    'force' (3,) N, 'point' (3,) m, 'costs' per link (sigma^2 units), 'log_evidence' per link (evidence
+    rule; else None), 'rule'}."""
     if rule not in RULES:
         raise ValueError(f"isolation rule {rule!r}: expected one of {RULES}")
     o, z, ends = segments(spec, q)

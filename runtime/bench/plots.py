@@ -54,7 +54,8 @@ def plots(out_dir, results) -> None:
         ax.boxplot([x or [np.nan] for x in data], whis=(5, 95))
         ax.set_xticks(range(1, len(DETS) + 1), list(DETS))
         ax.set(ylabel="detection delay, ms", title=f"{rb}: delay from contact onset (impacts), 5-95 %")
-        ax.set_yscale("log")
+        if any(v > 0 for x in data for v in x):          # a suite without detected impacts (free runs only)
+            ax.set_yscale("log")                         # has nothing to put on a log axis
         ax.grid(alpha=0.3)
     _save(fig, Path(out_dir) / "delays.png")
     plt.close(fig)

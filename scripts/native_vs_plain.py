@@ -77,6 +77,10 @@ def main(robot="panda"):
     from armguard.fileio import atomic_write_text
 
     atomic_write_text(ROOT / f"bench/native_vs_plain_{robot}.json", json.dumps(res, indent=1) + "\n")
+    import shutil
+
+    for d in caches.values():                  # the two throw-away caches (the libraries stay mapped)
+        shutil.rmtree(d, ignore_errors=True)
     return res
 
 

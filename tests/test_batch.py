@@ -184,6 +184,11 @@ def test_bound_call_reads_and_writes_the_callers_arrays(model):
             ref = (ref,) if len(outs) == 1 else ref
             for o, want in zip(outs, ref):
                 assert np.array_equal(o, want), name
+            for o in outs:
+                o[...] = np.nan
+            assert b.raw() == 0                                  # the bare C entry: status, same outputs
+            for o, want in zip(outs, ref):
+                assert np.array_equal(o, want), name
     f = model.functions["regressor"]
     xs = [np.zeros(model.n) for _ in range(3)]
     with pytest.raises(ValueError, match="'qd'"):

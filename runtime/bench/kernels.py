@@ -8,6 +8,7 @@ Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; eve
                   writes straight into the caller's `out` array (no copy)
   python_bound    `b = f.bind(*xs, out=buf)` once, then `b()`: C reads the caller's arrays and writes its `out`
                   (no copy at all; what a loop whose state already lives in numpy arrays pays per call)
+  python_bound_raw  the same through `b.raw()`: the C entry itself, which returns the status to check
   batch           `f.batch(...)` on N states (one C loop), microseconds per state; "single_loop": the same N
                   states as N checked calls in a Python loop, per state (the batch's baseline)
   casadi          casadi.external on the same compiled library, called from Python
@@ -96,7 +97,7 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
                      "min_us": min(raw),
                      "n_instructions": f.sig["n_instructions"],
                      "how": f"armguard_time_ns C loop, median of {len(raw)} runs of 1000 calls"})
-        call = (lambda f=f, ins=ins: f(*ins)) if name not in API else (lambda name=name: API[name](m, x))
+        call = (lambda f=f, ins=ins: f(*ins)) if name not in API else (lambda name=name, x=x: API[name](m, x))
         rows.append({"robot": robot, "function": name, "mode": "python_checked", **_time_us(call, number),
                      "how": "Model method (or f(*xs)) from Python, new output arrays; median of 50-call chunks"})
         outs = _out_buffers(f)
@@ -111,6 +112,9 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
         rows.append({"robot": robot, "function": name, "mode": "python_bound", **_time_us(bound, number),
                      "how": "b = f.bind(*xs, out=preallocated) once, then b() from Python (zero copies); "
                             "median of 50-call chunks"})
+        rows.append({"robot": robot, "function": name, "mode": "python_bound_raw", **_time_us(bound.raw, number),
+                     "how": "the same bound call through b.raw() (the C entry, status returned, no Python "
+                            "method around it); median of 50-call chunks"})
         if name in ("regressor", "regressor_sl", "inverse_dynamics", "H", "momentum"):
             rows += _batch_rows(m, robot, name, f, rng, batch_n, max(number // 2000, 3))
     if casadi:
@@ -266,7 +270,7 @@ def ratios(rows) -> list[dict]:
     for robot, fn in keys:
         us = {r["mode"]: r["median_us"] for r in rows if r["robot"] == robot and r["function"] == fn}
         for num, den, target in (("single_loop", "batch", 10.0), ("python_fast", "c", None),
-                                 ("python_bound", "c", None)):
+                                 ("python_bound", "c", None), ("python_bound_raw", "c", None)):
             if num in us and den in us and us[den] > 0:
                 out.append({"robot": robot, "function": fn, "ratio": f"{num} / {den}", "value": us[num] / us[den],
                             "target": target})

@@ -330,7 +330,11 @@ class CFunction:
 
 class Bound:
     """`CFunction.bind`'s result: call it (no arguments) to run C on the bound arrays; RuntimeError when the
-    generated code reports a failure. Holds references to the arrays (their memory must stay put)."""
+    generated code reports a failure. Holds references to the arrays (their memory must stay put).
+
+    `raw` is the C entry itself, without the Python method around it: `raw()` returns the generated code's
+    status (0 = success) and the caller checks it. It is the cheapest call from Python (bench kernels row
+    python_bound_raw)."""
 
     def __init__(self, f: CFunction, xs, outs):
         self.f, self.inputs, self.outputs = f, xs, outs
@@ -348,6 +352,7 @@ class Bound:
         else:                     # every slot taken: the 5-argument entry (slower call, same result)
             args = (ctypes.addressof(self._arg), ctypes.addressof(self._res), _addr(self._iw), _addr(self._w), 0)
             self._call = lambda: f._fn(*args)
+        self.raw = self._call
 
     def __call__(self) -> None:
         if self._call():

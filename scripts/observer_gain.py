@@ -1,14 +1,19 @@
-"""What the momentum observer's gain K_O does to delay, sensitivity and false alarms (issue #12, "use the
-physics of the delay"), measured on the detection benchmark's own cases.
+"""What the momentum observer's gain K_O, and the inverse-dynamics residual's filter bandwidth, do to delay,
+sensitivity and false alarms (issue #12, "use the physics of the delay"), measured on the detection
+benchmark's own cases.
 
 The observer r = K_O (p - p0 - integral(tau - beta + r)) follows the external torque through a first-order lag
 of time constant 1/K_O (20 ms at the benchmark's K_O = 50). A larger gain shortens the lag and passes more
-sensor noise. Which wins is measured here, per gain, with everything else fixed:
+sensor noise. The "id" residual tau_f - Y(q, qd_f, qdd_f) a^ (the monitor's detector "id": a second-order
+state-variable filter of bandwidth w on tau, qd and qdd) does not wait for any loop either, but its filter
+lags by about 2 / w and double differentiation lets noise in as w grows. Which wins is measured here, per
+residual and setting, with everything else fixed:
 1. the benchmark's collision-free calibration runs and its impact and free runs of one robot (cases.make_case,
    calibration_cases; condition "full": noise, friction x1.2-1.6 with Stribeck, payload), each simulated once
    with the adaptive controller from the benchmark's identified start (bench/detection/results.json);
 2. the observer re-run offline on each run's logged measurements (q_meas, qd_meas, tau_mon, the sample
-   stamps) and its fixed estimate, at every gain (checked: at K_O = 50 it equals the in-loop r_mom);
+   stamps) and its fixed estimate, at every gain (checked: at K_O = 50 it equals the in-loop r_mom); the id
+   residual by the Monitor itself (detector "id", fault checks off) on the same samples and estimate;
 3. per gain, the calibration pooled as the benchmark does (calibstats.pool_stats, k = 1.4 x the largest
    persistent deviation), then jobs.evaluate scores the impacts and the free runs (delay, strong impacts
    against adaptive's eps reference, false alarms).
@@ -26,7 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-GAINS = (25.0, 50.0, 100.0, 200.0, 400.0)
+GAINS = (25.0, 50.0, 100.0, 200.0, 400.0)               # K_O, 1/s
+ID_BW = (30.0, 60.0, 120.0, 240.0)                      # rad/s, the id residual's filter bandwidth
+KINDS = [("momentum", g) for g in GAINS] + [("id", w) for w in ID_BW]
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -66,6 +73,25 @@ def observer_offline(model, run, a0, gain) -> np.ndarray:
     return out
 
 
+def id_offline(model, run, a0, bandwidth) -> np.ndarray:
+    """(N, n) the monitor's inverse-dynamics residual (detector "id") on the log, the estimate fixed at a0."""
+    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+
+    mon = Monitor(model, None, MonitorOptions(detector="id", id_bandwidth=bandwidth, check_faults=False,
+                                              dt0=run.dt), a_hat=np.asarray(a0, float).copy())
+    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
+    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
+    out = np.empty_like(q)
+    for k in range(len(q)):
+        out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
+    return out
+
+
+def residual(kind, model, run, a0) -> np.ndarray:
+    name, x = kind
+    return observer_offline(model, run, a0, x) if name == "momentum" else id_offline(model, run, a0, x)
+
+
 def calib_part(case) -> dict:
     from armguard.runtime.bench import calibstats as CS
     from armguard.runtime.bench import jobs as J
@@ -76,8 +102,8 @@ def calib_part(case) -> dict:
     p = int(round(J.PERSISTENCE_MS * 1e-3 / sc.control_dt))
     out = {"adaptive": CS.calib_stats(A.log["eps"], extra, keep, p),
            "check_max_abs_diff_at_50": float(np.max(np.abs(observer_offline(model, A, a0, 50.0) - A.log["r_mom"])))}
-    for g in GAINS:
-        out[g] = CS.calib_stats(observer_offline(model, A, a0, g), extra, keep, p)
+    for kd in KINDS:
+        out[kd] = CS.calib_stats(residual(kd, model, A, a0), extra, keep, p)
     return out
 
 
@@ -88,12 +114,12 @@ def eval_part(args) -> dict:
     model, sc, a0, A = _simulate(case)
     extra = J._extra(A, model, J._qd_des(sc, model))
     out = {}
-    for g in GAINS:
-        r = observer_offline(model, A, a0, g)
-        cal = {"adaptive": cals["adaptive"], "momentum": cals[g]}
-        A.log["r_mom"] = r                      # isolation reads the run's momentum residual
+    for kd in KINDS:
+        r = residual(kd, model, A, a0)
+        cal = {"adaptive": cals["adaptive"], "momentum": cals[kd]}
+        A.log["r_mom"] = r                      # isolation reads the run's momentum residual (scored as such)
         recs = J.evaluate(case, "momentum", A, r, cal, extra, model)
-        out[g] = [{k: x.get(k) for k in ("case", "contact", "detected", "delay_ms", "strong", "peak_N", "alarms",
+        out[kd] = [{k: x.get(k) for k in ("case", "contact", "detected", "delay_ms", "strong", "peak_N", "alarms",
                                           "exposure_s", "premature", "oracle_delay_ms", "excluded")} for x in recs]
     return out
 
@@ -127,14 +153,15 @@ def main(robot="arm3", n_impact=12, n_free=12, workers=2):
         parts = list(ex.map(calib_part, calib))
         n = _setup(robot)[0].n
         cals = {"adaptive": CS.pool_stats([p["adaptive"] for p in parts], paper_k(n), MARGIN)}
-        for g in GAINS:
-            cals[g] = CS.pool_stats([p[g] for p in parts], paper_k(n), MARGIN)
+        for kd in KINDS:
+            cals[kd] = CS.pool_stats([p[kd] for p in parts], paper_k(n), MARGIN)
         outs = list(ex.map(eval_part, [(c, cals) for c in evals]))
     rows = []
-    for g in GAINS:
-        recs = [x for o in outs for x in o[g]]
-        rows.append({"gain_per_s": g, "time_constant_ms": 1e3 / g, "sigma_N_m": cals[g]["sigma"], "k": cals[g]["k"],
-                     **summarise(recs)})
+    for kd in KINDS:
+        recs = [x for o in outs for x in o[kd]]
+        rows.append({"residual": kd[0], **({"gain_per_s": kd[1], "time_constant_ms": 1e3 / kd[1]} if kd[0] == "momentum"
+                                           else {"bandwidth_rad_s": kd[1]}),
+                     "sigma_N_m": cals[kd]["sigma"], "k": cals[kd]["k"], **summarise(recs)})
     res = {"robot": robot, "method": __doc__.split("\n\n")[1].strip(), "calibration_runs": len(calib),
            "impact_runs": n_impact, "free_runs": n_free, "offline_check_max_abs_diff_N_m_at_50":
                max(p["check_max_abs_diff_at_50"] for p in parts), "wall_s": time.perf_counter() - t0,
@@ -143,8 +170,9 @@ def main(robot="arm3", n_impact=12, n_free=12, workers=2):
 
     atomic_write_text(ROOT / f"bench/observer_gain_{robot}.json", json.dumps(res, indent=1) + "\n")
     for r in rows:
-        print(r["gain_per_s"], {k: r[k] for k in ("impacts_detected", "strong_detected", "strong", "false_alarms",
-                                                   "free_hours")}, r["strong_delay_ms"]["median"], flush=True)
+        keys = ("impacts_detected", "strong_detected", "strong", "false_alarms", "free_hours")
+        print(r["residual"], r.get("gain_per_s", r.get("bandwidth_rad_s")), {k: r[k] for k in keys},
+              r["strong_delay_ms"]["median"], flush=True)
     return res
 
 

@@ -14,6 +14,7 @@ Variants (the remedies, each measured with the same identification, calibration 
   all     stick + warm + margin (the monitor's defaults are stick and margin; warm is a per-task choice)
   all8    all, armed 8 s after the start instead of 2 s (session 6: the Panda's one alarm in 1 h came at 5.4 s,
           while the estimate was still absorbing the change; the first pulse comes at 10 s)
+  all+noise  all, with the online noise estimate (detector.noise_adapt_s = 5 s, thresholds raised at most 2x)
 An alarm episode (rising edge of the threshold rule) starting within [onset, onset + 0.25 s] of a pulse is a
 detection; every other episode is a false alarm. Thresholds: the paper's k (4 sigma joint 1, 3 others);
 reaction none (the run goes on after an alarm). Calibration sees only the unchanged plant.
@@ -37,7 +38,9 @@ STICK = {"stick_band": 2.0, "stick_width": 0.3}
 VARIANTS = {"none": OFF, "stick": {**OFF, **STICK}, "warm": {**OFF, "arm_after_s": 2.0},
             "margin": {**OFF, "friction_margin": 0.3}, "stick+warm": {**OFF, **STICK, "arm_after_s": 2.0},
             "all": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3},
-            "all8": {**STICK, "arm_after_s": 8.0, "friction_margin": 0.3}}
+            "all8": {**STICK, "arm_after_s": 8.0, "friction_margin": 0.3},
+            "all+noise": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3, "noise_adapt_s": 5.0,
+                          "noise_max_scale": 2.0}}
 CHANGE = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
           "payload": {"mass": 1.0, "com": [0.0, 0.0, 0.05], "attach_time": 0.0}}
 

@@ -134,3 +134,75 @@ def test_stuck_reading_while_commanded_to_move(arm3):
             break
     assert st.fault["kind"] in ("stuck", "consistency") and st.fault["joint"] == 1
     assert st.fault["t_s"] < 0.5 + 0.1
+
+
+def _noise_monitor(model, **kw):
+    from armguard.runtime.control.calibration import Calibration
+    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+
+    n = model.n
+    cal = Calibration(robot="arm3", detector="momentum", mu=(0.0,) * n, sigma=(1.0,) * n, a_hat=None,
+                      base_param_names=(), samples=1000, skip_s=0.0)
+    return Monitor(model, cal, MonitorOptions(detector="momentum", k=1e6, arm_after_s=0.0, check_faults=False,
+                                              **kw))
+
+
+def test_online_noise_estimate_tracks_a_noisier_residual_and_never_lowers_a_threshold():
+    """The online noise estimate (noise_adapt_s) against known answers on synthetic residuals fed to the rule:
+    white noise at 1.6x the calibrated sigma raises the threshold scale to about 1.6 within a few time
+    constants; at 0.5x it stays at 1 (thresholds are never lowered); at 5x it stops at noise_max_scale."""
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    rng = np.random.default_rng(0)
+    for gain, want in ((1.6, 1.6), (0.5, 1.0), (5.0, 2.0)):
+        mon = _noise_monitor(m, noise_adapt_s=0.5, noise_gate=4.0)
+        for _ in range(5000):                                   # 5 s = 10 time constants at 1 kHz
+            s = mon._noise_scale(gain * rng.standard_normal(m.n), 1e-3)
+        assert s == pytest.approx(np.full(m.n, want), rel=0.12), (gain, s)
+
+
+def test_online_noise_estimate_freezes_on_a_contact_and_while_suspicious():
+    """A step of 20 sigma (a contact) is gated out: the scale does not move; nor does it while the rule is
+    suspicious or after a detection, whatever the samples."""
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    rng = np.random.default_rng(1)
+    mon = _noise_monitor(m, noise_adapt_s=0.5)
+    for _ in range(2000):
+        s0 = mon._noise_scale(rng.standard_normal(m.n), 1e-3).copy()
+    for _ in range(500):
+        s1 = mon._noise_scale(20.0 + rng.standard_normal(m.n), 1e-3)
+    assert np.array_equal(s1, s0)
+    mon.rule.suspicious = True
+    for _ in range(500):
+        s2 = mon._noise_scale(2.0 * rng.standard_normal(m.n), 1e-3)
+    assert np.array_equal(s2, s0)
+    mon.rule.suspicious, mon.rule.detected = False, True
+    assert np.array_equal(mon._noise_scale(np.full(m.n, 1.5), 1e-3), s0)
+
+
+def test_online_noise_estimate_reaches_the_rule_through_update():
+    """Through Monitor.update (residual detector, reference torque given): after 4 s of noise at 1.6x sigma
+    the reported thresholds are about 1.6 k sigma, and a rule that fired without the estimate stays silent."""
+    from armguard.runtime.control.calibration import Calibration
+    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    n = m.n
+    cal = Calibration(robot="arm3", detector="residual", mu=(0.0,) * n, sigma=(1.0,) * n, a_hat=None,
+                      base_param_names=(), samples=1000, skip_s=0.0)
+    fired = {}
+    for adapt in (None, 0.3):
+        mon = Monitor(m, cal, MonitorOptions(detector="residual", k=3.0, persistence_s=3e-3, arm_after_s=2.0,
+                                             check_faults=False, noise_adapt_s=adapt))
+        rng = np.random.default_rng(2)
+        z = np.zeros(n)
+        for k in range(6000):
+            st = mon.update(k * 1e-3, z, z, 1.6 * rng.standard_normal(n), z, z, z, tau_ref=z)
+        fired[adapt] = st.alarm
+        if adapt is not None:
+            assert st.threshold == pytest.approx(np.full(n, 3.0 * 1.6), rel=0.15)
+    assert fired[None] and not fired[0.3]

@@ -74,6 +74,11 @@ class MonitorOptions:
     lam: object = None                    # controller Lambda (n,), 1/s (noise model)
     gain_every: int = 20                  # samples between noise-gain updates (H^ costs a call)
     track_noise_gain: bool = False        # compute the noise gain even without scaling (for logs)
+    noise_adapt_s: float | None = None    # s, time constant of the online noise estimate (None: off): the
+                                          # thresholds scale by clip(sigma_online / sigma, 1, noise_max_scale)
+    noise_max_scale: float = 2.0          # it never lowers a threshold, and raises one at most this far
+    noise_gate: float = 2.5               # it learns from samples within this many (current) sigma on every
+                                          # joint, and freezes while suspicious or after a detection
     observer_gain: object = 50.0          # K_O, 1/s
     observer_model: str = "identified"    # identified: the estimate at construction; live: the live estimate
     also_momentum: bool = False           # run the momentum observer alongside (status.r_mom)
@@ -109,6 +114,7 @@ class MonitorOptions:
                    stick_band=d.get("stick_band", 2.0), stick_velocity=d.get("stick_velocity", 0.5),
                    stick_width=d.get("stick_width", 0.3), friction_margin=d.get("friction_margin", 0.3),
                    inertia_scaling=bool(d.get("inertia_scaling", False)),
+                   noise_adapt_s=d.get("noise_adapt_s"), noise_max_scale=d.get("noise_max_scale", 2.0),
                    observer_gain=d.get("observer_gain", 50.0),
                    observer_model=d.get("momentum_model", "identified"), dt0=dt)
         for key, val in over.items():
@@ -218,6 +224,7 @@ class Monitor:
         self._t0 = None
         self._freeze_until = -math.inf
         self._scale = None
+        self._nvar = None                   # online noise estimate, (n,) in calibrated sigma^2 units
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
         self._svf = None
@@ -285,6 +292,7 @@ class Monitor:
             self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
             return st
         rule = self.rule
+        scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
         if self.detect and t - self._t0 >= o.arm_after_s - TOL:
             st.armed = True
             band = None
@@ -293,7 +301,7 @@ class Monitor:
                 if held is None:
                     held = self._held(t, qdd) if o.reversal_band else False
                 was = rule.detected
-                self._crule.update(r, qdd, qd, held, self._scale, dt)
+                self._crule.update(r, qdd, qd, held, scale, dt)
             else:                                         # the Python reference
                 if o.reversal_band:
                     qdd = np.zeros(self.n) if qd_des is None else qd_des
@@ -303,7 +311,7 @@ class Monitor:
                                          qd_meas=qd, stick=o.stick_band, v_stick=o.stick_velocity,
                                          w_stick=o.stick_width, margin=o.friction_margin)
                 was = rule.detected
-                rule.update(r, band, self._scale, dt)
+                rule.update(r, band, scale, dt)
             st.active = rule.active
             st.threshold[:] = rule.last_threshold
             if rule.detected and not was:
@@ -318,6 +326,19 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
+    def _noise_scale(self, r, dt):
+        """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
+        sigma)^2 with time constant noise_adapt_s, fed only by samples within noise_gate of its own sigma on
+        every joint, and not while the rule is suspicious or has detected; times the inertia scaling."""
+        o, rule = self.opt, self.rule
+        z2 = ((r - rule.mu) / rule.sigma) ** 2
+        if self._nvar is None:
+            self._nvar = np.ones(self.n)
+        if not (rule.suspicious or rule.detected) and bool(np.all(z2 < o.noise_gate ** 2 * self._nvar)):
+            self._nvar += min(dt / o.noise_adapt_s, 1.0) * (z2 - self._nvar)
+        s = np.clip(np.sqrt(self._nvar), 1.0, o.noise_max_scale)
+        return s if self._scale is None else s * self._scale
+
     def _held(self, t, qd_des):
         """Causal: joint i held still when |qd_d,i| < 1e-3 rad/s for the last held_window_s."""
         fast = np.abs(qd_des) >= 1e-3

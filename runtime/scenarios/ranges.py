@@ -53,6 +53,8 @@ RANGES = {
     ("detector", "stick_width"): (0.0, 1e3, True, "rad/s"),
     ("detector", "friction_margin"): (0.0, 10.0, False, "x Fc"),
     ("detector", "reference_lag_s"): (0.0, 1e4, True, "s"),
+    ("detector", "noise_adapt_s"): (0.0, 1e5, True, "s"),
+    ("detector", "noise_max_scale"): (1.0, 100.0, False, "x (thresholds are never lowered)"),
     ("detector", "suspect_ms"): (0.0, 1e6, False, "ms"),
     ("reaction", "delay_ms"): (0.0, 1e5, False, "ms"),
     ("reaction", "gain"): (0.0, 1e3, False, "(K_R of the reflex, dimensionless)"),

@@ -13,7 +13,8 @@ residual and setting, with everything else fixed:
    with the adaptive controller from the benchmark's identified start (bench/detection/results.json);
 2. the observer re-run offline on each run's logged measurements (q_meas, qd_meas, tau_mon, the sample
    stamps) and its fixed estimate, at every gain (checked: at K_O = 50 it equals the in-loop r_mom); the id
-   residual by the Monitor itself (detector "id", fault checks off) on the same samples and estimate;
+   residual by the Monitor itself (detector "id", fault checks off) on the same samples and estimate; and
+   adaptive's own eps as logged (the paper's detector, same runs);
 3. per gain, the calibration pooled as the benchmark does (calibstats.pool_stats, k = 1.4 x the largest
    persistent deviation), then jobs.evaluate scores the impacts and the free runs (delay, strong impacts
    against adaptive's eps reference, false alarms).
@@ -33,7 +34,7 @@ import numpy as np
 
 GAINS = (25.0, 50.0, 100.0, 200.0, 400.0)               # K_O, 1/s
 ID_BW = (30.0, 60.0, 120.0, 240.0)                      # rad/s, the id residual's filter bandwidth
-KINDS = [("momentum", g) for g in GAINS] + [("id", w) for w in ID_BW]
+KINDS = [("eps", 0.0)] + [("momentum", g) for g in GAINS] + [("id", w) for w in ID_BW]   # eps: adaptive's own
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -89,6 +90,8 @@ def id_offline(model, run, a0, bandwidth) -> np.ndarray:
 
 def residual(kind, model, run, a0) -> np.ndarray:
     name, x = kind
+    if name == "eps":                              # the paper's residual tau_a - tau_d, as the loop logged it
+        return np.asarray(run.log["eps"], float)
     return observer_offline(model, run, a0, x) if name == "momentum" else id_offline(model, run, a0, x)
 
 
@@ -159,8 +162,9 @@ def main(robot="arm3", n_impact=12, n_free=12, workers=2):
     rows = []
     for kd in KINDS:
         recs = [x for o in outs for x in o[kd]]
-        rows.append({"residual": kd[0], **({"gain_per_s": kd[1], "time_constant_ms": 1e3 / kd[1]} if kd[0] == "momentum"
-                                           else {"bandwidth_rad_s": kd[1]}),
+        setting = ({"gain_per_s": kd[1], "time_constant_ms": 1e3 / kd[1]} if kd[0] == "momentum"
+                   else {"bandwidth_rad_s": kd[1]} if kd[0] == "id" else {})
+        rows.append({"residual": kd[0], **setting,
                      "sigma_N_m": cals[kd]["sigma"], "k": cals[kd]["k"], **summarise(recs)})
     res = {"robot": robot, "method": __doc__.split("\n\n")[1].strip(), "calibration_runs": len(calib),
            "impact_runs": n_impact, "free_runs": n_free, "offline_check_max_abs_diff_N_m_at_50":

@@ -21,7 +21,13 @@ from armguard.runtime.bench import seqdet as SQ
 from armguard.runtime.bench.seqdet import SEQ
 
 DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")     # simulated (each its own run or log)
-ALL_DETECTORS = DETECTORS + tuple(SEQ)                        # + sequential tests on logged residuals
+# the monitor's inverse-dynamics residual ("id": tau_f - Y(q, qd_f, qdd_f) a^, state-variable filter of
+# ID_BANDWIDTH) re-run on the adaptive run's logged measurements with its fixed estimate, as the momentum
+# observer is: open-loop cases only. 120 rad/s from scripts/observer_gain.py's sweep (30-240 rad/s) on arm3's
+# impact cases 0-11 and free runs 0-11, which are also cases of this suite.
+OFFLINE = ("id",)
+ID_BANDWIDTH = 120.0                                          # rad/s
+ALL_DETECTORS = DETECTORS + OFFLINE + tuple(SEQ)              # + sequential tests on logged residuals
 KS = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0)   # ROC grid: k (uniform over joints)
 PS = (1, 3, 5, 10, 20)                                  # ROC grid: persistence, control steps (ms at 1 kHz)
 PERSISTENCE_MS = 5.0                                    # the shared rule's persistence
@@ -67,6 +73,21 @@ def _extra(run, model, qd_des) -> np.ndarray:
     qd_meas = run.log.get("qd_meas")
     return CS.reversal_extra(np.asarray(qd_des)[:N], run.a_log[k][:, fc_idx], REV_V,
                             qd_meas=None if qd_meas is None else np.asarray(qd_meas)[:N])
+
+
+def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH) -> np.ndarray:
+    """(N, n) N m the monitor's "id" residual on a run's logged measurements (q_meas, qd_meas, tau_mon and
+    the sample stamps), the estimate fixed at a_fix (p_b,); Monitor.update itself, fault checks off."""
+    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+
+    mon = Monitor(model, None, MonitorOptions(detector="id", id_bandwidth=bandwidth, check_faults=False,
+                                              dt0=run.dt), a_hat=np.asarray(a_fix, float).copy())
+    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
+    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
+    out = np.empty_like(q)
+    for k in range(len(q)):
+        out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
+    return out
 
 
 # --- jobs (run in workers) -------------------------------------------------------------------------
@@ -125,9 +146,10 @@ def calib_job(case, ctx) -> dict:
     P = simulate(sc, model=model, a0=a_id, detector="none", controller="pdff", a_log_every=A_LOG_S)
     qd = _qd_des(sc, model)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
+    r_id = id_residual(A, model, A.a_log[0] if a0 is None else a0)
     out = {det: CS.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
            for det, run, r in (("adaptive", A, A.log["eps"]), ("momentum", A, A.log["r_mom"]),
-                               ("pdff", P, P.log["eps"]))}
+                               ("id", A, r_id), ("pdff", P, P.log["eps"]))}
     keep = A.t > ARM_S          # raw streams for the sequential tests (whitening, threshold; seqdet.design)
     out["_raw"] = {"adaptive": A.log["eps"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
         np.float32)}
@@ -185,6 +207,7 @@ def eval_job(case, ctx) -> list[dict]:
         baseline = simulate(base, detector="none", a0=a0, **kwm)
     else:
         runs["momentum"] = (A, A.log["r_mom"])
+        runs["id"] = (A, id_residual(A, model, A.a_log[0] if a0 is None else a0))   # cold: the first logged a^
     wall = time.perf_counter() - t0
     qd = _qd_des(base, model)
     recs = []

@@ -13,8 +13,8 @@ from armguard.runtime.bench.results import DETS, HEAD, _atomic, _sel
 
 COLORS = {"adaptive": "tab:blue", "adaptive+": "tab:green", "pdff": "tab:orange", "momentum": "tab:red",
           "adaptive+cusum": "tab:cyan", "momentum+cusum": "tab:pink", "adaptive+mahal": "tab:purple",
-          "momentum+mahal": "tab:brown"}
-FORCE_DETS = ("adaptive", "adaptive+", "momentum", "adaptive+cusum", "momentum+cusum", "momentum+mahal")
+          "momentum+mahal": "tab:brown", "id": "tab:olive"}
+FORCE_DETS = ("adaptive", "adaptive+", "momentum", "id", "adaptive+cusum", "momentum+cusum", "momentum+mahal")
 
 
 def _save(fig, path):

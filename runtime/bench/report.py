@@ -90,8 +90,10 @@ def _ci(d):
 
 def _headline_md(rb, h, roc) -> list[str]:
     L = [f"## Headline: {rb}, noise + friction + payload", "",
-         "Threshold rule (adaptive, adaptive+, pdff, momentum): |r_i - mu_i| > k_i sigma_i + 2 Fc^_i "
+         "Threshold rule (adaptive, adaptive+, pdff, momentum, id): |r_i - mu_i| > k_i sigma_i + 2 Fc^_i "
          "exp(-(qd_d,i / 0.05)^2) for 5 ms on any joint, k_i calibrated on collision-free runs (below). "
+         "`id`: the monitor's inverse-dynamics residual (state-variable filter, jobs.ID_BANDWIDTH) on the "
+         "adaptive run's logged measurements, open-loop cases only. "
          "`<residual>+cusum` / `+mahal`: sequential tests on the same logged residual (runtime.bench.seqdet). "
          "Impacts: every pulse of the force sweep (5-150 N, 20-200 ms, every link). Strong: peak >= 20 N and "
          "joint torque >= 2 x k_paper sigma of adaptive's eps (one reference for every detector). An alarm up "

@@ -21,7 +21,7 @@ from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench import scoring as SC
 from armguard.runtime.bench.seqdet import SEQ  # noqa: E402
 
-DETS = ("adaptive", "adaptive+", "pdff", "momentum") + tuple(SEQ)
+DETS = ("adaptive", "adaptive+", "pdff", "momentum", "id") + tuple(SEQ)
 HEAD = "full"                    # the headline condition: noise + friction + payload
 LEVELS_FA = (0.0, 1.0, 5.0)      # false alarms per hour at which detectors are compared
 W_REF = 0.1                      # s, the pulse width at which F90 is reported (the target)

@@ -127,6 +127,10 @@ def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
     base = r[a:b].mean(axis=0) if b > a else np.asarray(mu, float)
     w = r[k_det:min(len(r), k_det + int(round(ISO_WINDOW_S / dt)) + 1)] - base
     k = k_det + int(np.argmax(((w / np.asarray(sigma, float)) ** 2).sum(axis=1)))
+    if not (np.all(np.isfinite(r[k] - base)) and np.all(np.isfinite(q[k]))):     # a run whose residual blew up
+        none = {"link": None}
+        return {"link": None, "magnitude_N": None, "k": int(k), "point": None, "by_rule": {"nested": none,
+                                                                                         "evidence": dict(none)}}
     got = isolate(r[k] - base, q[k], spec, sigma, n_axial=6, n_radial=4)
     alt = isolate(r[k] - base, q[k], spec, sigma, rule="evidence", n_axial=6, n_radial=4)
     return {"link": got["link"], "magnitude_N": got["magnitude"], "k": int(k), "point": got["point"],
@@ -139,9 +143,9 @@ def isolation_record(c, q, kd: int, truth: dict, force, dt: float) -> dict:
     not planned on a link). point_error_m: distance from the fitted point to the true one (m)."""
     iso = isolate_at(c["r_mom"], q, kd, c["spec"], c["mom_mu"], c["mom_sigma"], dt)
     k = iso.pop("k")
-    iso["correct"] = (iso["link"] == truth["link"]) if "link" in truth else None
+    named = "link" in truth and iso["link"] is not None      # no link named: left out, as the cup is
+    iso["correct"] = (iso["link"] == truth["link"]) if named else None
     iso["true_N"] = float(force[k])
-    named = "link" in truth
     for rule, got in iso["by_rule"].items():
         got["correct"] = (got["link"] == truth["link"]) if named else None
     if named and "point" in truth:          # the fitted point against the true one, both in world at q[k]

@@ -150,6 +150,8 @@ def isolate(r, q, spec, sigma, confidence: float = 0.99, rule: str = "nested", f
     rule; else None), 'rule'}."""
     if rule not in RULES:
         raise ValueError(f"isolation rule {rule!r}: expected one of {RULES}")
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(q))):
+        raise ValueError("isolate: the residual r and the position q must be finite")
     o, z, ends = segments(spec, q)
     n = spec.n
     fits = [fit_link(r, sigma, o, z, ends, L, **kw) for L in range(1, n + 1)]

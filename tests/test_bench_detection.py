@@ -113,9 +113,10 @@ def test_isolation_record_of_a_contact_without_a_planned_link():
     r3[200:260] = np.nan                                  # a residual that blew up: no link named, not scored
     bad = isolation_record({**c, "r_mom": r3}, q, 205, {"kind": "pulse", "link": 3}, force, 1e-3)
     assert bad["link"] is None and bad["correct"] is None and bad["by_rule"]["evidence"]["correct"] is None
+    from armguard.runtime.control.isolation import isolate
+
     with pytest.raises(ValueError, match="finite"):
-        __import__("armguard.runtime.control.isolation", fromlist=["x"]).isolate(r3[205], q[205], m.spec,
-                                                                                  np.full(n, 0.1))
+        isolate(r3[205], q[205], m.spec, np.full(n, 0.1))
     assert hit["by_rule"]["nested"]["correct"] is True and set(hit["by_rule"]) == {"nested", "evidence"}
     r2 = r.copy()
     r2[200:260, 2] = rng.normal(0, 0.1, 60)              # no torque on joint 3: a force on link 2 at most

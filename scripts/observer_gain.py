@@ -67,8 +67,8 @@ def observer_offline(model, run, a0, gain) -> np.ndarray:
     tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
     obs = MomentumObserver(model, gain, run.dt)
     p, beta = obs.terms_batch(q, qd, np.asarray(a0, float))
-    out = np.empty_like(q)
-    for k in range(len(q)):
+    out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault)
+    for k in np.flatnonzero(np.isfinite(t)):
         dt = run.dt if k == 0 else float(t[k] - t[k - 1])
         out[k] = obs.update(None, None, tau[k], None, dt, terms=(p[k], beta[k]))
     return out
@@ -82,8 +82,8 @@ def id_offline(model, run, a0, bandwidth) -> np.ndarray:
                                               dt0=run.dt), a_hat=np.asarray(a0, float).copy())
     q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
     tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
-    out = np.empty_like(q)
-    for k in range(len(q)):
+    out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault: no stamp),
+    for k in np.flatnonzero(np.isfinite(t)):  # as the in-loop residual logs are
         out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
     return out
 

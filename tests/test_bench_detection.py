@@ -139,3 +139,30 @@ def test_a_failing_job_stops_the_suite_at_once_and_names_itself(workers):
     finally:
         runner.close()
     assert time.perf_counter() - t0 < 60.0
+
+
+def test_id_residual_is_the_monitors_own_and_skips_the_braking_tail():
+    """jobs.id_residual equals Monitor(detector "id") fed the same samples, and is 0 on the samples the monitor
+    never saw (braking after a fault: the log has no stamp there), instead of failing on them."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from armguard.runtime.bench.jobs import id_residual
+    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    rng = np.random.default_rng(3)
+    N, n = 300, m.n
+    q = np.cumsum(rng.normal(0, 1e-3, (N, n)), axis=0)
+    qd, tau = rng.normal(0, 0.2, (N, n)), rng.normal(0, 2.0, (N, n))
+    t = np.arange(N) * 1e-3
+    t[250:] = np.nan                                           # the fault at sample 250, then braking
+    run = SimpleNamespace(dt=1e-3, log={"q_meas": q, "qd_meas": qd, "tau_mon": tau, "t_meas": t})
+    a = m.nominal_base_params
+    got = id_residual(run, m, a, bandwidth=120.0)
+    mon = Monitor(m, None, MonitorOptions(detector="id", id_bandwidth=120.0, check_faults=False, dt0=1e-3),
+                  a_hat=a.copy())
+    want = np.array([mon.update(t[k], q[k], qd[k], tau[k]).residual.copy() for k in range(250)])
+    assert np.array_equal(got[:250], want) and np.all(got[250:] == 0.0)

@@ -84,8 +84,8 @@ def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH) -> np.ndarra
                                               dt0=run.dt), a_hat=np.asarray(a_fix, float).copy())
     q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
     tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
-    out = np.empty_like(q)
-    for k in range(len(q)):
+    out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault: no stamp),
+    for k in np.flatnonzero(np.isfinite(t)):  # as the in-loop residual logs are
         out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
     return out
 

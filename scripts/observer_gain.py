@@ -75,17 +75,11 @@ def observer_offline(model, run, a0, gain) -> np.ndarray:
 
 
 def id_offline(model, run, a0, bandwidth) -> np.ndarray:
-    """(N, n) the monitor's inverse-dynamics residual (detector "id") on the log, the estimate fixed at a0."""
-    from armguard.runtime.control.monitor import Monitor, MonitorOptions
+    """(N, n) the monitor's inverse-dynamics residual (detector "id") on the log, the estimate fixed at a0
+    (the benchmark's own `jobs.id_residual`)."""
+    from armguard.runtime.bench.jobs import id_residual
 
-    mon = Monitor(model, None, MonitorOptions(detector="id", id_bandwidth=bandwidth, check_faults=False,
-                                              dt0=run.dt), a_hat=np.asarray(a0, float).copy())
-    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
-    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
-    out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault: no stamp),
-    for k in np.flatnonzero(np.isfinite(t)):  # as the in-loop residual logs are
-        out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
-    return out
+    return id_residual(run, model, a0, bandwidth)
 
 
 def residual(kind, model, run, a0) -> np.ndarray:

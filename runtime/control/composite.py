@@ -17,10 +17,17 @@ parameter error directly. Here, from the compiled base regressor Y(q, qd, qdd) (
     H_dot v = [Y_p(q + h v, v) - Y_p(q - h v, v)] / (2 h)       (central difference along the motion)
     Y_n     = Y(q, v, 0) - H_dot v
 
-Samples are taken at the midpoint of the last measured position step (q = (q_c + q_{c-1})/2,
-v = (q_c - q_{c-1})/dt): with quantised encoders this *is* the finite-difference velocity, and the pair
-matches the torque applied over that step (`delay_steps` control periods earlier than the newest
-measurement, the sensor's known latency). The friction columns (Fv_i v_i, Fc_i sgn(v_i)) are the one
+Each sample covers one segment of E control periods and the torque applied over it (`delay_steps`
+control periods earlier than the newest measurement, the sensor's known latency). N is sampled at the
+segment's midpoint (q = (q_c + q_c0)/2, v = (q_c - q_c0)/(E dt): with quantised encoders this *is* the
+finite-difference velocity). The momentum is sampled at the segment's END (q_c, with the velocity of a
+window centred there), so that its backward difference p(c) - p(c0) is the momentum change over the very
+segment whose torque it is compared with. Sampled at the midpoint too, that difference spans the previous
+half segment and this one: a lag of E/2 control periods against the torque, which biased the Coulomb and
+viscous estimates (measured on the Panda, 60 s: Fc +0.05, Fv -0.05 N m (s/rad) on joints 1, 2, 4; the true
+parameters fitted the filtered samples twice as badly as the least-squares fit, RMS whitened residual 0.20
+against 0.10; with the end sample 0.077 against 0.049, and the error vs plant 1.33 % -> 0.7 %).
+The friction columns (Fv_i v_i, Fc_i sgn(v_i)) are the one
 nonlinearity a noisy velocity biases (sgn of a quantisation-noisy speed near a reversal averages toward
 0), so they use a central difference over 2 `smooth` steps instead; the whole sample is taken `smooth`
 steps behind the newest measurement so that window is centred (identification tolerates the delay).
@@ -96,7 +103,7 @@ class FilteredPrediction:
         self._qbuf = np.zeros((self._Lq, n))
         self._tbuf = np.zeros((self._Lt, n))
         # the seven regressor states of one sample, in one batched C call:
-        #   (qm, 0, v), (qm, 0, 0), (qm + dq, 0, v), (qm + dq, 0, 0), (qm - dq, 0, v), (qm - dq, 0, 0), (qm, v, 0)
+        #   (qc, 0, v_end), (qc, 0, 0), (qm + dq, 0, v), (qm + dq, 0, 0), (qm - dq, 0, v), (qm - dq, 0, 0), (qm, v, 0)
         self._plan = self._Y.plan(7)
         self._pq, self._pqd, self._pqdd = self._plan.inputs
         self._R = self._plan.outputs[0]          # (7, n, p_b)
@@ -155,12 +162,15 @@ class FilteredPrediction:
         qm = 0.5 * (qc + qc0)
         v = (qc - qc0) / dt
         vs = (qb[(tick - 1) % Lq] - qb[tick % Lq]) / ((E + 2 * m) * dt / E)  # wider centred window (friction)
+        v_end = (qb[(tick - 1) % Lq] - qb[(tick - 1 - 2 * m) % Lq]) / (2 * m * dt / E)   # centred on q_c
         dq = self.h * v
         Q, QD, QDD = self._pq, self._pqd, self._pqdd
         Q[:] = qm
+        Q[0:2] = qc                 # the momentum at the segment's end (see the module docstring)
         Q[2:4] += dq
         Q[4:6] -= dq
-        QDD[0:5:2] = v
+        QDD[0] = v_end
+        QDD[2:5:2] = v
         QD[6] = v
         self._plan.run()
         R = self._R
@@ -224,14 +234,24 @@ class CompositeLS:
     along the desired trajectory (so weak joints weigh as much as strong ones). The tracking term's gain is
     track_weight mean(K_D / sigma_e^2) P. forgetting beta (1/s) keeps P from vanishing (P <= P(0)) for a
     plant that changes; 0 for identification (the estimate then settles like a batch fit and does not drift).
+    viscous_prior: sigma(Fv_i) >= prior_frac Fc_nom,i / RMS(qd_d,i) along traj (N m s/rad), the viscous
+    friction that would match the nominal Coulomb level at the joint's typical speed. A relative prior has no
+    scale where the nominal Fv is 0 (the Panda's spec): there it held Fv at 0 +- 0.022 while a plant with
+    0.06-0.25 N m s/rad made the Coulomb estimates absorb it (5.5 % error at 60 s; with this floor 1.0 %).
     """
 
     def __init__(self, model, traj, a_nominal, dt: float, kd=None, prior_frac: float = 0.5,
                  prior_floor: float | None = None, noise_frac: float = 0.02, track_weight: float = 0.0,
-                 forgetting: float = 0.0, stride: int = 20, use_c: bool = True):
+                 forgetting: float = 0.0, stride: int = 20, use_c: bool = True, viscous_prior: bool = False):
         a = np.abs(np.asarray(a_nominal, float))
         prior_floor = 0.2 * prior_frac if prior_floor is None else prior_floor
         sa = prior_frac * a + prior_floor * a.mean()
+        if viscous_prior:
+            names = model.base_param_names
+            v_rms = np.sqrt((np.asarray(traj.qd, float) ** 2).mean(axis=0))
+            for i in range(model.n):
+                iv, ic = names.index(f"Fv{i + 1}"), names.index(f"Fc{i + 1}")
+                sa[iv] = max(sa[iv], prior_frac * a[ic] / max(v_rms[i], 1e-3))
         self.P0 = np.diag(sa**2)
         self.P = self.P0.copy()
         tau = np.array([model.inverse_dynamics(q, qd, qdd, a_nominal) for q, qd, qdd in

@@ -51,9 +51,12 @@ void armguard_cp_prepare(armguard_cp* s, long tick) {
     double dq = s->h * v;
     s->vs[i] = (qa[i] - qz[i]) / wide;
     for (j = 0; j < 7; ++j) s->Q[j * n + i] = qm;
+    /* the momentum at the segment's end q_c, velocity centred there (control.composite's docstring) */
+    s->Q[0 * n + i] = qc[i]; s->Q[1 * n + i] = qc[i];
     s->Q[2 * n + i] = qm + dq; s->Q[3 * n + i] = qm + dq;
     s->Q[4 * n + i] = qm - dq; s->Q[5 * n + i] = qm - dq;
-    s->QDD[0 * n + i] = v; s->QDD[2 * n + i] = v; s->QDD[4 * n + i] = v;
+    s->QDD[0 * n + i] = (qa[i] - qb[((tick - 1 - 2 * m) % Lq) * n + i]) / (2.0 * m * s->dt / (double)E);
+    s->QDD[2 * n + i] = v; s->QDD[4 * n + i] = v;
     s->QD[6 * n + i] = v;
   }
 }

@@ -270,6 +270,7 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
             ls = CompositeLS(model, traj, a0, pred.dt, kd=kd,
                              prior_frac=c.get("prior_frac", 0.02 if start_known or a0_given else 0.5),
                              noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
+                             viscous_prior=c.get("viscous_prior", not (start_known or a0_given)),
                              # identification settles (no forgetting); a task run from an identified estimate
                              # keeps tracking a plant that changes (payload, friction): ~10 s memory
                              forgetting=c.get("forgetting", 0.1 if start_known or a0_given else 0.0))

@@ -33,7 +33,7 @@ SCHEMA = {
     "controller": {"kind": str, "lam": (list, *NUM), "kd": (list, *NUM), "kp": (list, *NUM), "gamma": NUM,
                    "initial_error": NUM, "initial": str, "gamma_mode": str,
                    "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool, "composite": (str, bool),
-                   "prior_frac": NUM, "noise_frac": NUM, "track_weight": NUM, "forgetting": NUM,
+                   "prior_frac": NUM, "viscous_prior": bool, "noise_frac": NUM, "track_weight": NUM, "forgetting": NUM,
                    "prediction_bandwidth": NUM, "prediction_delay": int, "prediction_gamma": NUM,
                    "prediction_reg": NUM, "adapt": bool},
     "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,

@@ -14,6 +14,9 @@ Variants (the remedies, each measured with the same identification, calibration 
   all     stick + warm + margin (the monitor's defaults are stick and margin; warm is a per-task choice)
   all8    all, armed 8 s after the start instead of 2 s (session 6: the Panda's one alarm in 1 h came at 5.4 s,
           while the estimate was still absorbing the change; the first pulse comes at 10 s)
+  settle  all, and armed only once the adaptive estimate has settled (detector.arm_settle_rate = 0.5 %/s over
+          1 s, observable; at least 2 s, at most 15 s): on the unchanged plant the estimate moves <= 0.25 %/s
+          from the start, on the changed one 10.8 %/s at 2 s, 0.95 %/s at 5 s, 0.1 %/s at 10 s (measured)
   all+noise  all, with the online noise estimate (detector.noise_adapt_s = 5 s, thresholds raised at most 2x)
 An alarm episode (rising edge of the threshold rule) starting within [onset, onset + 0.25 s] of a pulse is a
 detection; every other episode is a false alarm. Thresholds: the paper's k (4 sigma joint 1, 3 others);
@@ -39,6 +42,7 @@ VARIANTS = {"none": OFF, "stick": {**OFF, **STICK}, "warm": {**OFF, "arm_after_s
             "margin": {**OFF, "friction_margin": 0.3}, "stick+warm": {**OFF, **STICK, "arm_after_s": 2.0},
             "all": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3},
             "all8": {**STICK, "arm_after_s": 8.0, "friction_margin": 0.3},
+            "settle": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3, "arm_settle_rate": 0.005},
             "all+noise": {**STICK, "arm_after_s": 2.0, "friction_margin": 0.3, "noise_adapt_s": 5.0,
                           "noise_max_scale": 2.0}}
 CHANGE = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
@@ -101,7 +105,8 @@ def main():
         res["variants"][name] = {"detector": {**det, **VARIANTS[name]}, "false_alarms": int(false),
                                  "false_alarms_per_hour": false / a.eval_s * 3600.0, "first_false_alarms_s": fa_t[:20],
                                  "detected": int(hit.sum()), "detection_rate": float(hit.mean()) if len(hit) else None,
-                                 "relative_error_vs_plant_at_end": err, "wall_s": time.time() - tv}
+                                 "relative_error_vs_plant_at_end": err, "armed": r.armed,
+                                 "wall_s": time.time() - tv}
         print(name, json.dumps(res["variants"][name]), flush=True)
     res["wall_s"] = time.time() - t0
     tmp = a.out + ".tmp"

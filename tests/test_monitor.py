@@ -206,3 +206,53 @@ def test_online_noise_estimate_reaches_the_rule_through_update():
         if adapt is not None:
             assert st.threshold == pytest.approx(np.full(n, 3.0 * 1.6), rel=0.15)
     assert fired[None] and not fired[0.3]
+
+
+def _settle_monitor(m, a_hat, **kw):
+    from armguard.runtime.control.calibration import Calibration
+
+    n = m.n
+    cal = Calibration(robot="arm3", detector="residual", mu=(0.0,) * n, sigma=(1.0,) * n, a_hat=None,
+                      base_param_names=(), samples=1000, skip_s=0.0)
+    return Monitor(m, cal, MonitorOptions(detector="residual", k=3.0, persistence_s=3e-3, check_faults=False,
+                                          **kw), a_hat=a_hat)
+
+
+@pytest.mark.parametrize("speed, stop, want_t, want_by", [
+    # 2 %/s until 5 s, then still: the 1 s window's change falls to 0.5 %/s of |a| = 1.1 |a0| at 5.725 s
+    (0.02, 5.0, 5.75, "settled"),
+    (0.003, None, 2.0, "settled"),      # 0.3 %/s <= 0.5 %/s throughout: armed at arm_after_s
+    (0.02, None, 15.0, "timeout"),      # never settles: armed at arm_settle_max_s
+])
+def test_arming_waits_for_the_estimate_to_settle(arm3, speed, stop, want_t, want_by):
+    """arm_settle_rate: the rule arms once ||a(t) - a(t - 1 s)|| / ||a(t)|| per s <= the rate (here 0.5 %/s),
+    not before arm_after_s, at the latest at arm_settle_max_s; a residual far above threshold the whole time
+    shows when it armed. Then it latches: the estimate moving again does not disarm it."""
+    m = arm3
+    a = m.nominal_base_params.copy()
+    a0 = a.copy()
+    mon = _settle_monitor(m, a, arm_after_s=2.0, arm_settle_rate=0.005)
+    z = np.zeros(m.n)
+    big = np.full(m.n, 100.0)
+    t_alarm = None
+    for k in range(20000):
+        t = k * 1e-3
+        a[:] = a0 * (1.0 + speed * (t if stop is None else min(t, stop)))
+        if k > 18000:
+            a[:] = a0 * 3.0                              # moving again after arming: stays armed
+        st = mon.update(t, z, z, big, z, z, z, tau_ref=z)
+        if st.alarm and t_alarm is None:
+            t_alarm = t
+    assert mon.armed_by == want_by and st.armed
+    assert mon.t_armed == pytest.approx(want_t, abs=0.11)
+    assert t_alarm == pytest.approx(want_t + 3e-3, abs=0.11)
+
+
+def test_arming_without_a_settle_rate_is_the_delay(arm3):
+    a = arm3.nominal_base_params.copy()
+    mon = _settle_monitor(arm3, a, arm_after_s=0.5)
+    z = np.zeros(arm3.n)
+    for k in range(1000):
+        a *= 1.001                                   # moving fast: irrelevant without arm_settle_rate
+        mon.update(k * 1e-3, z, z, z, z, z, z, tau_ref=z)
+    assert mon.armed_by == "delay" and mon.t_armed == pytest.approx(0.5, abs=2e-3)

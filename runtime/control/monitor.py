@@ -57,6 +57,11 @@ class MonitorOptions:
     k: object = 3.0                       # threshold multiples of sigma (paper: 4, 3, 3)
     persistence_s: float = 5e-3           # s the condition must hold
     arm_after_s: float = 0.2              # s after the first sample before the rule is armed
+    arm_settle_rate: float | None = None  # 1/s: also wait until the estimate has settled, i.e. the relative
+                                          # change of a_hat over arm_settle_window_s, per s, is at most this
+                                          # (the same kind of observable criterion as identification's drift)
+    arm_settle_window_s: float = 1.0      # s
+    arm_settle_max_s: float = 15.0        # s after the first sample: armed then even if not settled
     k_suspect: float | None = None        # suspicion band (anti-masking, lagged reference)
     suspect_s: float | None = None        # s the suspicion band must hold (default persistence_s)
     antimasking: bool = False             # status.freeze while suspicious (+ freeze_hold_s) and after detection
@@ -107,6 +112,8 @@ class MonitorOptions:
         k = d.get("k")
         opts = cls(detector=kind, k=paper_k(n) if k is None else k, persistence_s=pers * dt,
                    arm_after_s=int(round(d.get("arm_after_s", 0.2) / dt)) * dt, k_suspect=suspect,
+                   arm_settle_rate=d.get("arm_settle_rate"),
+                   arm_settle_max_s=d.get("arm_settle_max_s", 15.0),
                    suspect_s=sp * dt, antimasking=bool(d.get("antimasking", False)),
                    freeze_hold_s=int(round(d.get("freeze_hold_ms", 200.0) * 1e-3 / dt)) * dt,
                    reversal_band=bool(d.get("reversal_band", False)),
@@ -227,6 +234,10 @@ class Monitor:
         self._nvar = None                   # online noise estimate, (n,) in calibrated sigma^2 units
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
+        self._settled = self.opt.arm_settle_rate is None
+        self._snap, self._snap_t = [], []    # a_hat snapshots for the settling test (10 per window)
+        self.t_armed = None                  # stamp at which the rule was armed, s
+        self.armed_by = None                 # "delay", "settled" or "timeout"
         self._svf = None
         self._q_prev = None
         self.faults.reset()
@@ -293,7 +304,7 @@ class Monitor:
             return st
         rule = self.rule
         scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
-        if self.detect and t - self._t0 >= o.arm_after_s - TOL:
+        if self.detect and (st.armed or self._arm_now(t, o)):
             st.armed = True
             band = None
             if self._crule is not None:                 # one C call: band + rule (detectors.BandRuleC)
@@ -326,6 +337,35 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
+    def _arm_now(self, t, o) -> bool:
+        """Arm the rule at t? After arm_after_s, and (with arm_settle_rate) once the estimate has settled
+        (judged from arm_after_s on):
+        ||a_hat(t) - a_hat(t - w)|| / ||a_hat(t)|| / w <= arm_settle_rate, w = arm_settle_window_s, from
+        snapshots every w/10; at the latest arm_settle_max_s after the first sample. Arming latches (an
+        estimate that moves later, e.g. one absorbing a contact, must not disarm the rule)."""
+        el = t - self._t0
+        if not self._settled:
+            w = o.arm_settle_window_s
+            if not self._snap_t or t - self._snap_t[-1] >= 0.1 * w - TOL:
+                self._snap.append(self.a_hat.copy())
+                self._snap_t.append(t)
+                while len(self._snap_t) > 1 and t - self._snap_t[1] >= w - TOL:
+                    del self._snap[0], self._snap_t[0]
+                span = t - self._snap_t[0]
+                if span >= w - TOL and el >= o.arm_after_s - TOL:   # not before: composite adaptation's
+                    # filters hold the estimate still for their first second (warm-up), a false "settled"
+                    ref = float(np.linalg.norm(self.a_hat))
+                    rate = float(np.linalg.norm(self.a_hat - self._snap[0])) / max(ref, 1e-12) / span
+                    self._settled = rate <= o.arm_settle_rate
+        if el < o.arm_after_s - TOL:
+            return False
+        if self._settled or el >= o.arm_settle_max_s - TOL:
+            self.t_armed = t
+            self.armed_by = ("delay" if o.arm_settle_rate is None else
+                             "settled" if self._settled else "timeout")
+            return True
+        return False
+
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
         sigma)^2 with time constant noise_adapt_s, fed only by samples within noise_gate of its own sigma on

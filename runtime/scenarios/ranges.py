@@ -47,6 +47,8 @@ RANGES = {
     ("detector", "freeze_hold_ms"): (0.0, 1e7, False, "ms"),
     ("detector", "observer_gain"): (0.0, None, True, "1/s"),
     ("detector", "arm_after_s"): (0.0, None, False, "s"),
+    ("detector", "arm_settle_rate"): (0.0, None, True, "1/s"),
+    ("detector", "arm_settle_max_s"): (0.0, None, False, "s"),
     ("detector", "reversal_velocity"): (0.0, 1e3, True, "rad/s"),
     ("detector", "stick_band"): (0.0, 10.0, False, "x Fc"),
     ("detector", "stick_velocity"): (0.0, 1e3, True, "rad/s"),

@@ -38,7 +38,7 @@ SCHEMA = {
                    "prediction_reg": NUM, "adapt": bool},
     "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
-                 "momentum_model": str, "arm_after_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
+                 "momentum_model": str, "arm_after_s": NUM, "arm_settle_rate": NUM, "arm_settle_max_s": NUM, "reversal_band": bool, "reversal_velocity": NUM,
                  "stick_band": NUM, "stick_velocity": NUM, "stick_width": NUM,
                  "friction_margin": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool, "noise_adapt_s": NUM,

@@ -44,6 +44,7 @@ class RunResult:
     wall_s: float = 0.0
     step_us: dict = field(default_factory=dict)
     fault: dict | None = None      # {kind, joint (1-based), t_s} when the monitor declared a fault (then braked)
+    armed: dict | None = None      # {t_s, by}: when the monitor armed its rule, and why (delay, settled, timeout)
     a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
     monitor_options: MonitorOptions | None = None
 
@@ -171,7 +172,8 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
                     t_detect=t_detect, t_contact=truth.first_contact_time(), a_hat=ctrl.a_hat.copy(),
                     a_true=a_true, a_log_t=np.array(rec.a_t), a_log=np.array(rec.a_log), obstacles=obstacles,
                     wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
-                    a_monitor=mon.observer_estimate, monitor_options=opt)
+                    a_monitor=mon.observer_estimate, monitor_options=opt,
+                    armed={"t_s": mon.t_armed, "by": mon.armed_by})
     plant.close()
     return res
 

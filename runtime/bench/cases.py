@@ -8,8 +8,9 @@ Task motion: a Fourier trajectory (period 6 s, 4 harmonics, `amplitude` of the j
 limit; the seed picks the coefficients, hence the start state and the velocity reversals).
 Plant conditions (drawn per seed):
   nominal   model = plant (spec friction), perfect sensors
-  noise     20-bit output encoders (2^20 counts/rev), 0.5-1.5 quanta of Gaussian position noise,
-            velocity by backward finite difference, one-step measurement delay
+  noise     the package's default encoders (2^18 counts/rev), 0.5-1.0 quanta of Gaussian position noise,
+            velocity by backward finite difference, one-step measurement delay (until session 7: 2^20
+            counts with 0.5-1.5 quanta, a quarter of the default's quantum)
   friction  viscous and Coulomb friction 1.2-1.6 x the model's per joint, Stribeck Fs/Fc 1.3-2.0
   payload   unknown payload 0-3 kg on arm3, 0-1 kg on panda (COM within 3 cm of the flange), from the start
   full      noise + friction + payload (the headline condition)
@@ -47,7 +48,7 @@ ROBOTS = {
 }
 DEFAULT = {"arm3": {"nominal": 12, "noise": 12, "friction": 12, "payload": 12, "payload_step": 8, "cold": 12,
                     "impact": 40, "push": 20, "rest": 12, "orthogonal": 16, "body": 16, "cup": 6, "free": 60},
-           "panda": {"impact": 40, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 8}}
+           "panda": {"impact": 40, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 60}}
 QUICK = {"arm3": {"impact": 3, "push": 2, "rest": 1, "orthogonal": 1, "cold": 1, "body": 1, "free": 2}}
 PULSES = {False: 6, True: 4}          # pulses per impact run (default, quick)
 PULSE_N = (5.0, 150.0)                 # N, peak force range of the impact sweep (log-uniform)
@@ -57,7 +58,7 @@ FREE_S = {False: 60.0, True: 15.0}     # s per free run (default, quick)
 WARMUP_S = {False: 5.0, True: 3.0}     # s of adaptation on the same task before a run
 REGIONS = ("hand", "lower_arm", "upper_arm", "chest", "belly", "thigh")
 RADIUS = 0.04                          # m, link capsule radius (sim.urdf.DEFAULT_RADIUS)
-Q20 = 2 * math.pi / 2**20
+Q18 = 2 * math.pi / 2**18
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,7 @@ def plant_condition(cond: str, rng, n: int, payload_kg: float = 3.0) -> dict:
     """The plant table of a condition, drawn from rng (payload mass uniform in 0..payload_kg)."""
     pl: dict = {}
     if cond in ("noise", "full"):
-        pl["sensors"] = {"counts_per_rev": 2**20, "q_noise": float(rng.uniform(0.5, 1.5) * Q20), "velocity": "fd",
+        pl["sensors"] = {"counts_per_rev": 2**18, "q_noise": float(rng.uniform(0.5, 1.0) * Q18), "velocity": "fd",
                          "delay_steps": 1}
     if cond in ("friction", "full"):
         pl["friction_scale_v"] = rng.uniform(1.2, 1.6, n).round(4).tolist()

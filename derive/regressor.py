@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from armguard.derive.kinematics import exact, link_kinematics
-from armguard.derive.newton_euler import N_INERTIAL, rne_regressor
+from armguard.derive.newton_euler import N_INERTIAL, joint_axes_in_links, rne_regressor
 from armguard.derive.program import Program
 from armguard.derive.spec import PARAMS_PER_LINK, RobotSpec
 
@@ -105,6 +105,7 @@ def derive(spec: RobotSpec) -> Derivation:
     g = [exact(x) for x in spec.gravity]
     zero = [sp.Integer(0)] * n
     timings = {}
+    ax = joint_axes_in_links(prog, kin)     # shared by every pass below (q only)
 
     def timed(key, f):
         t = time.perf_counter()
@@ -112,16 +113,16 @@ def derive(spec: RobotSpec) -> Derivation:
         timings[key] = time.perf_counter() - t
         return r
 
-    Y = timed("Y", lambda: _with_friction(rne_regressor(prog, kin, qd, qd, qdd, g, same=True), n, qd))
-    Ysl = timed("Y_SL", lambda: _with_friction(rne_regressor(prog, kin, qd, v, w, g), n, v))
-    G = timed("G", lambda: _with_friction(rne_regressor(prog, kin, zero, zero, zero, g, same=True), n, None))
+    Y = timed("Y", lambda: _with_friction(rne_regressor(prog, kin, qd, qd, qdd, g, same=True, axes=ax), n, qd))
+    Ysl = timed("Y_SL", lambda: _with_friction(rne_regressor(prog, kin, qd, v, w, g, axes=ax), n, v))
+    G = timed("G", lambda: _with_friction(rne_regressor(prog, kin, zero, zero, zero, g, same=True, axes=ax), n, None))
 
     def unit(j):
         return [sp.Integer(1) if i == j else sp.Integer(0) for i in range(n)]
 
-    H = timed("H", lambda: [_with_friction(rne_regressor(prog, kin, zero, zero, unit(j), None, same=True),
+    H = timed("H", lambda: [_with_friction(rne_regressor(prog, kin, zero, zero, unit(j), None, same=True, axes=ax),
                                            n, None) for j in range(n)])
-    C = timed("C", lambda: [_with_friction(rne_regressor(prog, kin, qd, unit(j), zero, None), n, None)
+    C = timed("C", lambda: [_with_friction(rne_regressor(prog, kin, qd, unit(j), zero, None, axes=ax), n, None)
                             for j in range(n)])
     timings["total"] = time.perf_counter() - t0
     return Derivation(spec=spec, prog=prog, q=q, qd=qd, qdd=qdd, v=v, w=w, Y=Y, Y_SL=Ysl,

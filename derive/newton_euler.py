@@ -134,5 +134,5 @@ def rne_regressor(prog: Program, kin: list[LinkKinematics], qd, v, w, gravity, s
         for j in range(i + 1):
             a = axes[i][j]
             for p, c in enumerate(phis[i]):
-                Y[j][N_INERTIAL * i + p] = prog.name(sum(s * x for s, x in zip(a, c) if s != 0))
+                Y[j][N_INERTIAL * i + p] = prog.name(sp.Add(*[s * x for s, x in zip(a, c) if s != 0]))
     return Y

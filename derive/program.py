@@ -81,6 +81,7 @@ def _flatten(obj):
 
 
 # --- small vector algebra on lists, every result named in the program ---------------------------
+# (sums as one sp.Add(*terms): Python's sum() builds and flattens an Add per term)
 
 def cross(prog: Program, a, b):
     return prog.vec([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
@@ -88,16 +89,16 @@ def cross(prog: Program, a, b):
 
 def matvec(prog: Program, m, v):
     m = m.tolist() if isinstance(m, sp.MatrixBase) else m
-    return prog.vec([sum(m[i][j] * v[j] for j in range(3)) for i in range(3)])
+    return prog.vec([sp.Add(*[m[i][j] * v[j] for j in range(3)]) for i in range(3)])
 
 
 def matTvec(prog: Program, m, v):
     m = m.tolist() if isinstance(m, sp.MatrixBase) else m
-    return prog.vec([sum(m[j][i] * v[j] for j in range(3)) for i in range(3)])
+    return prog.vec([sp.Add(*[m[j][i] * v[j] for j in range(3)]) for i in range(3)])
 
 
 def add(prog: Program, *vs):
-    return prog.vec([sum(c) for c in zip(*vs)])
+    return prog.vec([sp.Add(*c) for c in zip(*vs)])
 
 
 def scale(prog: Program, k, v):

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 6742976752629d7e9097c7519044d5dd3e88846fb04b053d0acbc2bd3f0863b9
+ * input hash (sha256 of spec + derivation source): 5ab43fc0498c076e218f65f85eedf5e098c99badd3818905d995f6e0fc83bb4a
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

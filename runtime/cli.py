@@ -20,7 +20,9 @@ from armguard.runtime.bench.run import write_json
 
 
 def _save_npz(path: Path, **arrays):
-    atomic_write(path, lambda tmp: np.savez_compressed(tmp, **arrays), suffix=".npz")
+    """Uncompressed: deflating a run's float logs saves a third of the size and cost most of a short run's
+    output time (20 s arm3: 0.20 s per file against 0.01 s, 5.2 against 8.1 MB; measured)."""
+    atomic_write(path, lambda tmp: np.savez(tmp, **arrays), suffix=".npz")
 
 
 def run_summary(res, model, calibration=None) -> dict:
@@ -113,7 +115,7 @@ def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=F
     if "t_meas" in res.log:   # the monitor's inputs in the robot-log format (armguard replay / identify)
         from armguard.runtime.logs.io import run_log, write_log
 
-        write_log(out / "armlog.npz", run_log(res))
+        write_log(out / "armlog.npz", run_log(res), compress=False)
         if csv:
             write_log(out / "armlog.csv", run_log(res))
     if csv:

@@ -142,12 +142,14 @@ def read_log(path, n: int | None = None, velocity_cutoff_hz: float = 50.0) -> Ro
     return log
 
 
-def write_log(path, log: RobotLog) -> Path:
-    """Write a CSV (header line of names) or NPZ (one key per column), atomically."""
+def write_log(path, log: RobotLog, compress: bool = True) -> Path:
+    """Write a CSV (header line of names) or NPZ (one key per column, deflated unless compress=False),
+    atomically."""
     path = Path(path)
     cols = log.columns()
     if path.suffix == ".npz":
-        return atomic_write(path, lambda tmp: np.savez_compressed(tmp, **cols), suffix=".npz")
+        save = np.savez_compressed if compress else np.savez
+        return atomic_write(path, lambda tmp: save(tmp, **cols), suffix=".npz")
     data = np.column_stack(list(cols.values()))
     return atomic_write(path, lambda tmp: np.savetxt(tmp, data, delimiter=",", header=",".join(cols),
                                                      comments="", fmt="%.17g"))

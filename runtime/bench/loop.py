@@ -9,14 +9,22 @@ Rows (medians of `repeats` runs, each figure measured in this run; none computed
   {"robot", "mode": "python_overhead", "us_per_step"}  controller + detector per step without the plant
   {"robot", "mode": "monitor_step[_no_fault_checks]", "us_per_step"}  Monitor.update as the loop calls it, with
                                             and without the fault checks (their hot-path cost: the difference)
+  {"robot": "arm3", "mode": "whole_run", "wall_s", "realtime_factor"}  `armguard run arm3` of a 20 s converge
+                                            scenario as a fresh process, end to end (imports, model load, plant,
+                                            trajectory, the loop, the run folder), median of `repeats`
 The ratios (closed_loop / bare_pybullet etc.) go to the JSON's "ratios" with the rows they divide.
-Targets (issue 13): closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda.
+Targets (issue 13): closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda; the whole run >= 15x
+real time.
 """
 
 from __future__ import annotations
 
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -107,6 +115,19 @@ def bare_pybullet_us(robot, seconds: float = 2.0) -> float:
         return (time.perf_counter() - t0) / steps * 1e6
 
 
+def whole_run_s(seconds: float = 20.0, robot: str = "arm3") -> float:
+    """Wall seconds of `armguard run ROBOT --scenario <converge, `seconds` long> -q` as a fresh process."""
+    src = (Path(__file__).resolve().parents[2] / "scenarios" / "converge.toml").read_text()
+    lines = [f"duration = {seconds}" if ln.startswith("duration =") else ln for ln in src.splitlines()]
+    with tempfile.TemporaryDirectory() as d:
+        sc = Path(d) / "converge_short.toml"
+        sc.write_text("\n".join(lines) + "\n")
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "armguard.cli", "run", robot, "--scenario", str(sc), "--out",
+                        str(Path(d) / "run"), "-q"], check=True, capture_output=True)
+        return time.perf_counter() - t
+
+
 def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
     from armguard.sim.bench import realtime_factor
 
@@ -146,6 +167,13 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
         rows.append({"robot": robot, "mode": "python_overhead",
                      "us_per_step": python_overhead_us(model, 5000 if quick else 20000),
                      "how": "controller step + residual rule per step without the plant, median of 5"})
+    if "arm3" in robots:
+        sec = 5.0 if quick else 20.0
+        walls = [whole_run_s(sec) for _ in range(repeats)]
+        rows.append({"robot": "arm3", "mode": "whole_run", "wall_s": statistics.median(walls),
+                     "realtime_factor": sec / statistics.median(walls), "simulated_s": sec,
+                     "how": f"`python -m armguard.cli run arm3 --scenario <converge, duration {sec:g} s> -q` as a "
+                            f"fresh process, wall time end to end, median of {repeats}"})
     return rows
 
 
@@ -153,9 +181,13 @@ def ratios(rows) -> list[dict]:
     """Same-run ratios of measured rows (us per step of a mode / us per step of bare_pybullet)."""
     out = []
     for robot in sorted({r["robot"] for r in rows}):
-        us = {r["mode"]: r["us_per_step"] for r in rows if r["robot"] == robot}
+        us = {r["mode"]: r["us_per_step"] for r in rows if r["robot"] == robot and "us_per_step" in r}
         for mode in ("plant", "closed_loop", "momentum"):
             if mode in us and "bare_pybullet" in us:
                 out.append({"robot": robot, "ratio": f"{mode} / bare_pybullet", "value": us[mode] / us["bare_pybullet"],
                             "target": {"arm3": 3.0, "panda": 2.5}.get(robot) if mode == "closed_loop" else None})
+    for r in rows:
+        if r["mode"] == "whole_run":     # not a ratio of two rows: the row's own measured real-time factor
+            out.append({"robot": r["robot"], "ratio": "whole_run realtime_factor", "value": r["realtime_factor"],
+                        "target": 15.0})
     return out

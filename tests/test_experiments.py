@@ -59,7 +59,7 @@ def test_paper_cup_spared_with_detection_and_pressed_harder_without(arm3):
 
 
 @pytest.mark.xfail(strict=True, reason="known limit under the honest defaults (perturbed plant, nominal start, "
-                   "realistic sensors): after a 1.5 kg payload the mean stays at 0.26 sigma (seed 8) or the rule "
+                   "realistic sensors): after a 1.5 kg payload the mean stays at 0.32 sigma (seed 8) or the rule "
                    "fires after re-convergence (seed 7); issue 9's 'robust to change after calibration' is open")
 @pytest.mark.parametrize("seed", [7, 8])
 def test_unknown_payload_reconverges_without_false_alarms(identified, arm3, seed):

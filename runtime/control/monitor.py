@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from armguard.runtime.control.arming import Arming
 from armguard.runtime.control.detectors import BandRuleC, MomentumObserver, ThresholdRule, reversal_band
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
 
@@ -207,11 +208,22 @@ class Monitor:
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
         self._zeros = np.zeros(n)
+        self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
         self.status = Status(n)
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
         self._r = self.status.residual
         self.reset()
+
+    @property
+    def t_armed(self) -> float | None:
+        """Stamp (s) at which the rule was armed (None: not yet)."""
+        return self._arming.t_armed
+
+    @property
+    def armed_by(self) -> str | None:
+        """Why it armed: "delay" (arm_after_s), "settled" (arm_settle_rate) or "timeout" (arm_settle_max_s)."""
+        return self._arming.by
 
     @property
     def observer_estimate(self) -> np.ndarray:
@@ -234,10 +246,7 @@ class Monitor:
         self._nvar = None                   # online noise estimate, (n,) in calibrated sigma^2 units
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
-        self._settled = self.opt.arm_settle_rate is None
-        self._snap, self._snap_t = [], []    # a_hat snapshots for the settling test (10 per window)
-        self.t_armed = None                  # stamp at which the rule was armed, s
-        self.armed_by = None                 # "delay", "settled" or "timeout"
+        self._arming.reset()
         self._svf = None
         self._q_prev = None
         self.faults.reset()
@@ -304,7 +313,7 @@ class Monitor:
             return st
         rule = self.rule
         scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
-        if self.detect and (st.armed or self._arm_now(t, o)):
+        if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
             st.armed = True
             band = None
             if self._crule is not None:                 # one C call: band + rule (detectors.BandRuleC)
@@ -337,35 +346,6 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
-    def _arm_now(self, t, o) -> bool:
-        """Arm the rule at t? After arm_after_s, and (with arm_settle_rate) once the estimate has settled
-        (judged from arm_after_s on):
-        ||a_hat(t) - a_hat(t - w)|| / ||a_hat(t)|| / w <= arm_settle_rate, w = arm_settle_window_s, from
-        snapshots every w/10; at the latest arm_settle_max_s after the first sample. Arming latches (an
-        estimate that moves later, e.g. one absorbing a contact, must not disarm the rule)."""
-        el = t - self._t0
-        if not self._settled:
-            w = o.arm_settle_window_s
-            if not self._snap_t or t - self._snap_t[-1] >= 0.1 * w - TOL:
-                self._snap.append(self.a_hat.copy())
-                self._snap_t.append(t)
-                while len(self._snap_t) > 1 and t - self._snap_t[1] >= w - TOL:
-                    del self._snap[0], self._snap_t[0]
-                span = t - self._snap_t[0]
-                if span >= w - TOL and el >= o.arm_after_s - TOL:   # not before: composite adaptation's
-                    # filters hold the estimate still for their first second (warm-up), a false "settled"
-                    ref = float(np.linalg.norm(self.a_hat))
-                    rate = float(np.linalg.norm(self.a_hat - self._snap[0])) / max(ref, 1e-12) / span
-                    self._settled = rate <= o.arm_settle_rate
-        if el < o.arm_after_s - TOL:
-            return False
-        if self._settled or el >= o.arm_settle_max_s - TOL:
-            self.t_armed = t
-            self.armed_by = ("delay" if o.arm_settle_rate is None else
-                             "settled" if self._settled else "timeout")
-            return True
-        return False
-
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
         sigma)^2 with time constant noise_adapt_s, fed only by samples within noise_gate of its own sigma on

@@ -68,9 +68,8 @@ def test_projection_meets_the_bounds_and_kkt():
         assert np.allclose(g[~active], 0.0, atol=1e-7), g
         if not np.all(a_ls >= lower):
             assert active.any()
-        # a single active bound: the multiplier pushes up (g_i >= 0 for a >= lower)
-        if active.sum() == 1:
-            assert g[active][0] >= -1e-9
+        # the multipliers of the active bounds push up (g_i >= 0 for a >= lower)
+        assert np.all(g[active] >= -1e-9), g[active]
 
 
 def test_projection_is_a_no_op_inside_the_bounds():

@@ -19,11 +19,13 @@ F_i = I_i A_i + V_i x* I_i V_i. tests/test_derive_lagrange.py checks it against 
 Every F_i is linear in the link's 10 inertial parameters [m, mx, my, mz, XX, XY, XZ, YY, YZ, ZZ]
 (inertia about the link origin), so each link contributes a (6, 10) block Phi_i and the regressor row
 block Y[j, i] = S_j^T X_{j<-i}^* Phi_i = (X_{i<-j} S_j)^T Phi_i: the axis of joint j carried UP to link i
-(motion_to_child is the dual of force_to_parent) and dotted with Phi_i's columns. Those axes depend on q
+(the motion transform is the dual of the force transform, (X m).f = m.(X^* f)) and dotted with Phi_i's
+columns. Those axes depend on q
 only, so `joint_axes_in_links` computes them once per derivation and every pass (Y, Y_SL, G and the n
 columns each of H and C) reuses them: 6 products per regressor entry, where carrying each of Phi_i's 10
 columns down the chain cost a force transform (~45 products) per column and level. Measured on a 12-joint
-chain (session 7, load 3.5): the SymPy stage 18.0 -> 5.1 s, the whole derive 26.6 -> 8.5 s.
+chain (session 7): the SymPy stage 18.0 -> 5.1 s at load 3.5; the whole derive 26.2 -> 7.4 s idle
+(`armguard bench compile`, with sums as one sp.Add in derive/program.py).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 0ad4731ebafa54748372556bbac9c0b4fe73cdeaae5abf164570ff198b5c678d
+ * input hash (sha256 of spec + derivation source): 707baa3a5964cc72fcd9d301fa7de29de3da86ff2da7cb460974a290305eb64e
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

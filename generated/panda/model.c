@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): b09d8c773ae882872b61852ebd7b5600eff31e491faf072513aef3e6dc93ff64
+ * input hash (sha256 of spec + derivation source): 8994dc79a221047228ce207118b9142736ada88199a89ff342c542efae5b8b9f
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 5ab43fc0498c076e218f65f85eedf5e098c99badd3818905d995f6e0fc83bb4a
+ * input hash (sha256 of spec + derivation source): 339522529932ab138fa988eab81a107384e147eb8aa7e6db07e226c5664c3863
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

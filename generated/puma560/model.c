@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): 6713a95c0b57f2591f27ff5b5f6b507952b3d23587d165ff5d51962d70ac5ff9
+ * input hash (sha256 of spec + derivation source): 93018f754cc366b0c6e9ec891e31a7ee4a42845c4a1b380854c1cbba23d0b77c
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 40a5b00ee3f4be2e702aaec44a6f6edc59da6e65afcecadae04d68e989b507cd
+ * input hash (sha256 of spec + derivation source): 2d585b5a3b4285ce1f845ad1e58534730df38f150baa3740adc25aa0fccfe495
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

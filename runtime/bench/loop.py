@@ -117,7 +117,9 @@ def bare_pybullet_us(robot, seconds: float = 2.0) -> float:
 
 def whole_run_s(seconds: float = 20.0, robot: str = "arm3") -> float:
     """Wall seconds of `armguard run ROBOT --scenario <converge, `seconds` long> -q` as a fresh process."""
-    src = (Path(__file__).resolve().parents[2] / "scenarios" / "converge.toml").read_text()
+    from armguard.runtime.scenarios.scenario import SCENARIO_DIR
+
+    src = (SCENARIO_DIR / "converge.toml").read_text()
     lines = [f"duration = {seconds}" if ln.startswith("duration =") else ln for ln in src.splitlines()]
     with tempfile.TemporaryDirectory() as d:
         sc = Path(d) / "converge_short.toml"

@@ -161,8 +161,17 @@ def test_id_residual_is_the_monitors_own_and_skips_the_braking_tail():
     t[250:] = np.nan                                           # the fault at sample 250, then braking
     run = SimpleNamespace(dt=1e-3, log={"q_meas": q, "qd_meas": qd, "tau_mon": tau, "t_meas": t})
     a = m.nominal_base_params
+    from armguard.runtime.bench.jobs import PREFILTER_MS
+    from armguard.runtime.control.detectors import moving_average
+
     got = id_residual(run, m, a, bandwidth=120.0)
-    mon = Monitor(m, None, MonitorOptions(detector="id", id_bandwidth=120.0, check_faults=False, dt0=1e-3),
-                  a_hat=a.copy())
+    mon = Monitor(m, None, MonitorOptions(detector="id", id_bandwidth=120.0, check_faults=False, dt0=1e-3,
+                                          prefilter_s=PREFILTER_MS * 1e-3), a_hat=a.copy())
     want = np.array([mon.update(t[k], q[k], qd[k], tau[k]).residual.copy() for k in range(250)])
     assert np.array_equal(got[:250], want) and np.all(got[250:] == 0.0)
+    # the prefilter is on: the residual is the moving average of the unfiltered one (to round-off)
+    raw = Monitor(m, None, MonitorOptions(detector="id", id_bandwidth=120.0, check_faults=False, dt0=1e-3),
+                  a_hat=a.copy())
+    r0 = np.array([raw.update(t[k], q[k], qd[k], tau[k]).residual.copy() for k in range(250)])
+    assert np.allclose(got[:250], moving_average(r0, round(PREFILTER_MS)), rtol=0, atol=1e-12)
+    assert not np.allclose(got[:250], r0)

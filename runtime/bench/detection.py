@@ -46,6 +46,7 @@ from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the bench
     MARGIN,
     OBSERVER_GAIN,
     PERSISTENCE_MS,
+    PREFILTER_MS,
     PS,
     REFRACTORY_S,
     REV_V,

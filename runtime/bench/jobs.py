@@ -31,6 +31,11 @@ ALL_DETECTORS = DETECTORS + OFFLINE + tuple(SEQ)              # + sequential tes
 KS = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0)   # ROC grid: k (uniform over joints)
 PS = (1, 3, 5, 10, 20)                                  # ROC grid: persistence, control steps (ms at 1 kHz)
 PERSISTENCE_MS = 5.0                                    # the shared rule's persistence
+# every detector's residual passes the monitor's prefilter (a causal moving average over PREFILTER_MS,
+# MonitorOptions.prefilter_s) before its rule, calibration and isolation: in the loop (the detector table) and
+# offline (the id residual). Measured on 6 calibration + 10 impact + 4 free cases per arm (notes in the README):
+# the Panda's calibrated thresholds fell 3-10x on joints 1-4 at 8 ms, its strong impacts detected 13/18 -> 18/18.
+PREFILTER_MS = 8.0
 ARM_S, GRACE_S, REFRACTORY_S = 0.2, 0.1, 1.0            # s: arming, window after a contact's end, re-arm
 REV_V = 0.05                                            # rad/s, reversal band width (detectors.reversal_band)
 MARGIN = 1.4                                            # calibrated k = MARGIN x largest persistent deviation
@@ -51,7 +56,7 @@ def _det_table(plus: bool, k=None, ctx=None) -> dict:
     """The scenario detector table of the shared rule (k sigma + reversal band, 5 ms), adaptive+ extras
     (ADAPTIVE_PLUS, or ctx["adaptive_plus"] for an ablation)."""
     d = {"kind": "residual", "persistence_ms": PERSISTENCE_MS, "observer_gain": OBSERVER_GAIN,
-         "reversal_band": True, "reversal_velocity": REV_V}
+         "reversal_band": True, "reversal_velocity": REV_V, "prefilter_ms": PREFILTER_MS}
     if k is not None:
         d["k"] = [float(x) for x in k]
     return {**d, **((ctx or {}).get("adaptive_plus") or ADAPTIVE_PLUS)} if plus else d
@@ -75,13 +80,16 @@ def _extra(run, model, qd_des) -> np.ndarray:
                             qd_meas=None if qd_meas is None else np.asarray(qd_meas)[:N])
 
 
-def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH) -> np.ndarray:
+def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH, prefilter_ms: float = PREFILTER_MS
+                ) -> np.ndarray:
     """(N, n) N m the monitor's "id" residual on a run's logged measurements (q_meas, qd_meas, tau_mon and
-    the sample stamps), the estimate fixed at a_fix (p_b,); Monitor.update itself, fault checks off."""
+    the sample stamps), the estimate fixed at a_fix (p_b,), through the prefilter; Monitor.update itself,
+    fault checks off."""
     from armguard.runtime.control.monitor import Monitor, MonitorOptions
 
     mon = Monitor(model, None, MonitorOptions(detector="id", id_bandwidth=bandwidth, check_faults=False,
-                                              dt0=run.dt), a_hat=np.asarray(a_fix, float).copy())
+                                              dt0=run.dt, prefilter_s=prefilter_ms * 1e-3 or None),
+                  a_hat=np.asarray(a_fix, float).copy())
     q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
     tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
     out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault: no stamp),
@@ -147,11 +155,13 @@ def calib_job(case, ctx) -> dict:
     qd = _qd_des(sc, model)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
     r_id = id_residual(A, model, A.a_log[0] if a0 is None else a0)
+    # log "r" is the monitor's residual (eps through the prefilter, detector none), "r_mom" the observer's
+    # through it; "eps" itself is unfiltered: the shared strength reference ("reference") stays on it
     out = {det: CS.calib_stats(r, _extra(run, model, qd), run.t > ARM_S, p)
-           for det, run, r in (("adaptive", A, A.log["eps"]), ("momentum", A, A.log["r_mom"]),
-                               ("id", A, r_id), ("pdff", P, P.log["eps"]))}
-    keep = A.t > ARM_S          # raw streams for the sequential tests (whitening, threshold; seqdet.design)
-    out["_raw"] = {"adaptive": A.log["eps"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
+           for det, run, r in (("adaptive", A, A.log["r"]), ("momentum", A, A.log["r_mom"]),
+                               ("id", A, r_id), ("pdff", P, P.log["r"]), ("reference", A, A.log["eps"]))}
+    keep = A.t > ARM_S          # the streams of the sequential tests (whitening, threshold; seqdet.design)
+    out["_raw"] = {"adaptive": A.log["r"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
         np.float32)}
     return out
 
@@ -169,7 +179,7 @@ def calib_plus_job(case, ctx) -> dict:
     A = simulate(sc, model=model, a0=a0, detector="residual", calibration=_cal(case.robot, "adaptive", cal),
                  a_log_every=A_LOG_S)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    return {"adaptive+": CS.calib_stats(A.log["eps"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
+    return {"adaptive+": CS.calib_stats(A.log["r"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
 
 
 def eval_job(case, ctx) -> list[dict]:
@@ -261,7 +271,7 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
     rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)
     if case.truth.get("placement_failed"):
         rec["excluded"] = "no body placement"
-    ref = cal["adaptive"]
+    ref = cal.get("reference", cal["adaptive"])     # adaptive's unfiltered eps (older results: adaptive's)
     ce = {"dt": dt, "arm": arm, "grace_s": GRACE_S, "thr": thr, "P": P, "spec": model.spec,
           "thr_ref": paper_k(n) * np.asarray(ref["sigma"]), "paper": paper,
           "r_mom": run.log.get("r_mom") if "r_mom" in run.log else (r if det == "momentum" else None),

@@ -38,7 +38,8 @@ def _cfg():
             "arm_s": B.ARM_S, "grace_s": B.GRACE_S, "refractory_s": B.REFRACTORY_S, "controller": BC.CONTROLLER,
             "robots": BC.ROBOTS, "force_edges": B.FORCE_EDGES, "pulse_N": BC.PULSE_N, "pulse_s": BC.PULSE_S,
             "pulses_per_run": BC.PULSES, "strong": {"peak_N": EV.STRONG_N, "x_reference_threshold": EV.STRONG_REF,
-                                                   "reference": "k_paper x calibration sigma of adaptive's eps"},
+                                                   "reference": "k_paper x calibration sigma of adaptive's raw eps"},
+            "prefilter_ms": B.PREFILTER_MS,
             "sequential": {"detectors": SQ.SEQ, "ar_order": SQ.AR_ORDER, "shift_sigma": SQ.SHIFT,
                            "max_window": SQ.MAX_WINDOW, "arl_hours": SQ.ARL_HOURS, "threshold_scales": SQ.HS},
             "f90_width_s": W_REF}

@@ -44,7 +44,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from armguard.runtime.control.arming import Arming
-from armguard.runtime.control.detectors import BandRuleC, MomentumObserver, ThresholdRule, reversal_band
+from armguard.runtime.control.detectors import (
+    BandRuleC,
+    MomentumObserver,
+    MovingAverage,
+    ThresholdRule,
+    reversal_band,
+)
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -89,6 +95,8 @@ class MonitorOptions:
     observer_model: str = "identified"    # identified: the estimate at construction; live: the live estimate
     also_momentum: bool = False           # run the momentum observer alongside (status.r_mom)
     id_bandwidth: float = 60.0            # rad/s, state-variable filter of the "id" residual
+    prefilter_s: float | None = None      # s: causal moving average of the residual (and of r_mom alongside)
+                                          # over round(prefilter_s / dt0) samples before the rule (None: off)
     dt0: float = 1e-3                     # s, the step assumed before the first sample
     check_faults: bool = True
     q_margin: float = 0.1                 # rad beyond the position limits
@@ -124,10 +132,16 @@ class MonitorOptions:
                    inertia_scaling=bool(d.get("inertia_scaling", False)),
                    noise_adapt_s=d.get("noise_adapt_s"), noise_max_scale=d.get("noise_max_scale", 2.0),
                    observer_gain=d.get("observer_gain", 50.0),
-                   observer_model=d.get("momentum_model", "identified"), dt0=dt)
+                   observer_model=d.get("momentum_model", "identified"), dt0=dt,
+                   prefilter_s=(None if not d.get("prefilter_ms") else d["prefilter_ms"] * 1e-3))
         for key, val in over.items():
             setattr(opts, key, val)
         return opts
+
+
+def prefilter_samples(o: MonitorOptions) -> int:
+    """The prefilter's length in samples, round(prefilter_s / dt0) (1: off)."""
+    return 1 if not o.prefilter_s else max(int(round(o.prefilter_s / o.dt0)), 1)
 
 
 class Status:
@@ -213,6 +227,11 @@ class Monitor:
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
         self._r = self.status.residual
+        m = prefilter_samples(o)
+        self._pre = MovingAverage(n, m) if m > 1 else None       # the residual the rule sees: status.residual
+        self._pre_mom = MovingAverage(n, m) if m > 1 and self.observer_alongside is not None else None
+        if self._pre is not None:
+            self.status.residual = self._pre.out
         self.reset()
 
     @property
@@ -236,6 +255,9 @@ class Monitor:
         """Forget the history (observer, filters, rule, alarm, fault); keep calibration and options."""
         n, st = self.n, self.status
         self.rule.reset()
+        for f in (self._pre, self._pre_mom):
+            if f is not None:
+                f.reset()
         for obs in (self.observer, self.observer_alongside):
             if obs is not None:
                 obs.reset()
@@ -298,8 +320,12 @@ class Monitor:
                 np.subtract(tau, tau_ref, out=r)
             else:
                 np.subtract(tau, self._id(q_des, qd_des, qdd_des, self.a_hat), out=r)
+        if self._pre is not None:
+            r = self._pre.update(r)                   # = status.residual
         if self.observer_alongside is not None:
             st.r_mom = self.observer_alongside.update(q, qd, tau, self._a_obs, dt)
+            if self._pre_mom is not None:
+                st.r_mom = self._pre_mom.update(st.r_mom)
         elif kind == "momentum":
             st.r_mom = r
         if self._track_ng and self._samples % o.gain_every == 0:

@@ -43,6 +43,7 @@ RANGES = {
     ("controller", "gamma_reg"): (0.0, 1e3, False, ""),
     ("detector", "k"): (0.0, 1e6, True, "(sigmas)"),
     ("detector", "persistence_ms"): (0.0, 1e6, False, "ms"),
+    ("detector", "prefilter_ms"): (0.0, 1e3, False, "ms"),
     ("detector", "k_suspect"): (0.0, 1e6, True, "(sigmas)"),
     ("detector", "freeze_hold_ms"): (0.0, 1e7, False, "ms"),
     ("detector", "observer_gain"): (0.0, None, True, "1/s"),

@@ -43,7 +43,7 @@ SCHEMA = {
                  "stick_band": NUM, "stick_velocity": NUM, "stick_width": NUM,
                  "friction_margin": NUM,
                  "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool, "noise_adapt_s": NUM,
-                 "noise_max_scale": NUM},
+                 "noise_max_scale": NUM, "prefilter_ms": NUM},
     "reaction": {"kind": str, "delay_ms": NUM, "gain": (list, *NUM), "damping": (list, *NUM)},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
               "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,

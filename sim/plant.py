@@ -227,6 +227,11 @@ class Plant:
         self._q = np.array([s[0] for s in states])
         self._qd = np.array(self._qdl)
 
+    @property
+    def true_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """True (q, qd), the plant's own arrays (read-only: replaced, never written, by the next step)."""
+        return self._q, self._qd
+
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """True (q, qd), copies, rad and rad/s."""
         return self._q.copy(), self._qd.copy()
@@ -259,6 +264,15 @@ class Plant:
         then the step count, the log's step end and the sensor sample. Shared by step and brake."""
         body, joints, cid = self.body, self.joints, self._cid
         events, penalty, obstacles = self.events, self._penalty, self.obstacles
+        if self.substeps == 1 and not (events or penalty or obstacles):     # the common case, same calls
+            p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=forces(), **cid)
+            p.stepSimulation(**cid)
+            self._read()
+            self.log.add_substep(t0, (), None)
+            self.steps += 1
+            self.log.end_step(self.steps * self.control_dt)
+            self.sensors.sample(self._q, self._qd)
+            return
         for k in range(self.substeps):
             ts = t0 + k * self.physics_dt
             p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=forces(), **cid)

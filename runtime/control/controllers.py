@@ -130,8 +130,13 @@ class AdaptiveController:
         self.f.raw()
         ls = self.ls
         if ls is not None and adapt:
-            # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound)
-            self._a_next[:] = b[5] - ls.track_gain * (ls.P @ (b[5] - self._a_next))
+            # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound); with no
+            # tracking term (track_weight 0, the default) that is a_next = a_hat, without the 3-4 us matvec
+            # (a non-finite step comes from non-finite inputs, which the monitor faults on in this sample)
+            if ls.track_gain == 0.0:
+                self._a_next[:] = b[5]
+            else:
+                self._a_next[:] = b[5] - ls.track_gain * (ls.P @ (b[5] - self._a_next))
         elif self.gamma_matrix is not None and adapt:
             # the C step used Gamma^-1 = I (a_next = max(a - dt Y^T s, a_min)); apply the full matrix here
             self._a_next[:] = np.maximum(b[5] - self.gamma_matrix @ (b[5] - self._a_next), b[11])

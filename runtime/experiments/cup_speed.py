@@ -13,6 +13,7 @@ import numpy as np
 
 from armguard.runtime.experiments.reactions import (
     PERSISTENCE_MS,
+    PREFILTER_MS,
     REACTIONS,
     RUNS_CAL,
     calibrate_move,
@@ -23,7 +24,7 @@ from armguard.runtime.experiments.reactions import (
 CUP_Q_END = (0.0, -0.4, -2.0)    # rad: the cup path pressed on past the cup (cup.toml's path ends at -1.30)
 
 
-def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="residual") -> list:
+def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="residual", prefilter_ms=None) -> list:
     """The cup scenario (arm3, cup at its default placement: forearm horizontal at q3 = -1.17 rad) with the
     forearm's move q_start -> CUP_Q_END in T s (T varied). cup.toml's own path (to q3 = -1.30) presses too
     little: measured, the soft servo leaves the cup at 19.5 N (spared) at 0.14 m/s with no reaction at all.
@@ -49,8 +50,9 @@ def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="resi
               "start_delay": start}
         sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
                                  duration=round(start + quintic_time(frac) * T + 0.8, 3))
-        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL, detector=detector)
-        det = {"kind": detector, "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+        pre = PREFILTER_MS if prefilter_ms is None else prefilter_ms
+        cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL, detector=detector, prefilter_ms=pre)
+        det = {"kind": detector, "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS, "prefilter_ms": pre}
         log(f"cup {detector} T {T:4.2f} s: calibrated k = {np.round(k, 2).tolist()} "
             f"sigma = {np.round(cal.sigma, 3).tolist()}")
         for rk in reactions:
@@ -60,7 +62,8 @@ def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="resi
             fa = res.detected and res.t_contact is not None and res.t_detect <= res.t_contact
             tc = res.t_contact
             speed = point_speed(model.spec, 3, local, res.log["q"], res.t, tc)
-            row = {"segment_time_s": T, "detector": detector, "reaction": rk, "approach_speed_mps": speed,
+            row = {"segment_time_s": T, "detector": detector, "prefilter_ms": pre, "reaction": rk,
+                   "approach_speed_mps": speed,
                    "crushed": bool(cup.get("crushed")), "peak_N": round(float(cup.get("peak_force", 0.0)), 2),
                    "crush_force_N": cup.get("crush_force"), "detected": res.detected, "false_alarm": bool(fa),
                    "delay_ms": None if (not res.detected or fa) else round(res.delay_ms, 1),
@@ -95,7 +98,8 @@ def cup_why(T, log=print) -> dict:
                              duration=round(tr["start_delay"] + quintic_time(frac) * T + 0.8, 3))
     cal, a, k = calibrate_move(sc, model, detector="residual")
     calm, _, km = calibrate_move(sc, model, detector="momentum")
-    det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+    det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS,
+           "prefilter_ms": PREFILTER_MS}
     r = simulate(dataclasses.replace(sc, detector=det, reaction={"kind": "none"}), model=model, calibration=cal,
                  a0=np.array(a), record_momentum=True)
     cup, tc = r.obstacles["cup1"], r.t_contact
@@ -103,7 +107,7 @@ def cup_why(T, log=print) -> dict:
         return {"segment_time_s": T, "crushed": False}
     w = (r.t >= tc) & (r.t <= cup["crush_time"] + 1e-9)
     thr, thr_m = k * np.array(cal.sigma), km * np.array(calm.sigma)
-    z = np.abs(r.log["eps"][w] - np.array(cal.mu)).max(axis=0) / thr
+    z = np.abs(r.log["r"][w] - np.array(cal.mu)).max(axis=0) / thr
     zm = np.abs(r.log["r_mom"][w] - np.array(calm.mu)).max(axis=0) / thr_m
     te3 = np.abs(r.log["tau_ext"][w][:, 2])
     over = np.flatnonzero(te3 > thr[2])

@@ -45,6 +45,7 @@ ISO_HAND = {"quasi_static_N": 140.0, "transient_N": 280.0}
 HELD_S = 0.2                     # s: held force = mean over the last HELD_S of the contact window
 RUNS_CAL = 3
 PERSISTENCE_MS = 5.0
+PREFILTER_MS = 0.0               # ms, the monitor's prefilter on every residual (0: off; MonitorOptions.prefilter_s)
 START_S = 0.4                    # s at rest before the move
 HALF = 0.04                      # m, half extent of the box
 HOLD_S = 0.5                     # s at q_end after the move
@@ -121,21 +122,23 @@ def move_scenario(robot, T, obstacles=(), seed=0):
                     reaction={"kind": "none"}, plant={}, obstacles=tuple(obstacles))
 
 
-def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual"):
+def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual", prefilter_ms=None):
     """(Calibration, a_hat, k (n,)) from collision-free runs of sc (obstacles removed), chained from nominal.
-    detector: 'residual' (eps) or 'momentum' (the observer run alongside, K_O from sc's detector table)."""
+    detector: 'residual' (eps) or 'momentum' (the observer run alongside, K_O from sc's detector table), both
+    through the monitor's prefilter of prefilter_ms (default PREFILTER_MS; 0: off) as the evaluation run sees them."""
     from armguard.runtime.control.calibration import Calibration
     from armguard.runtime.scenarios.build import nominal_base_params, paper_k
     from armguard.runtime.simulation.loop import simulate
 
-    free = sc.replace(obstacles=(), events=())
+    pre = PREFILTER_MS if prefilter_ms is None else prefilter_ms
+    free = sc.replace(obstacles=(), events=(), detector={**sc.detector, "prefilter_ms": pre})
     a = nominal_base_params(model)
     parts = []
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
     for i in range(runs):
         r = simulate(free.replace(seed=100 + i), model=model, a0=a, detector="none",
                      record_momentum=detector == "momentum")
-        parts.append(CS.calib_stats(r.log["r_mom" if detector == "momentum" else "eps"], 0.0, r.t > 0.2, p))
+        parts.append(CS.calib_stats(r.log["r_mom" if detector == "momentum" else "r"], 0.0, r.t > 0.2, p))
         a = r.a_hat
     st = CS.pool_stats(parts, paper_k(model.n), 1.4)
     cal = Calibration(robot=model.name, detector=detector, mu=tuple(st["mu"]), sigma=tuple(st["sigma"]),
@@ -221,7 +224,8 @@ def reaction_rows(robot, quick=False, log=print, seeds=(0,)) -> tuple[list, dict
         sc = move_scenario(robot, T, obstacles=(ob,))
         t0 = time.perf_counter()
         cal, a_cal, k = calibrate_move(sc, model, runs=1 if quick else RUNS_CAL)
-        det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS}
+        det = {"kind": "residual", "k": [float(x) for x in k], "persistence_ms": PERSISTENCE_MS,
+               "prefilter_ms": PREFILTER_MS}
         log(f"{robot} {case}: calibrated k = {np.round(k, 2).tolist()} sigma = {np.round(cal.sigma, 3).tolist()} "
             f"({time.perf_counter() - t0:.1f} s)")
         target = "fixed ISO hand box (75 N/mm)" if case == "clamp" else "free ISO hand box (75 N/mm, 0.6 kg)"

@@ -19,9 +19,14 @@ MONITOR = ("q_meas", "qd_meas", "tau_mon", "qd_des", "qdd_des")
 
 class Recorder:
     def __init__(self, N: int, n: int, record: bool, momentum: bool, noise_gain: bool):
-        self.record, self.N = record, N
+        self.record, self.N, self.n = record, N, n
         keys = VECTORS + MONITOR + (("r_mom",) if momentum else ()) if record else ()
-        self.v = {k: np.zeros((N, n)) for k in keys}
+        # one row per step holds every vector: a step is one write (np.concatenate into the row), not 13;
+        # arrays() hands out contiguous copies of the columns
+        self._keys = keys
+        self._block = np.zeros((N, len(keys) * n)) if record else None
+        self.v = {k: self._block[:, i * n:(i + 1) * n] for i, k in enumerate(keys)}
+        self._zero = np.zeros(n)
         self.noise_gain = np.zeros((N, n)) if (record and noise_gain) else None
         self.t_meas = np.zeros(N) if record else None
         self.adapt = np.zeros(N, dtype=bool)
@@ -36,15 +41,12 @@ class Recorder:
         if thr is not None:
             self.threshold[k] = thr
             self._thr_seen = True
-        v = self.v
-        q, qd = plant.state()
-        v["q"][k], v["qd"][k], v["q_des"][k] = q, qd, qdes
-        v["tau_a"][k], v["tau_d"][k], v["r"][k], v["eps"][k] = cmd, tau_d, r, eps
-        v["q_meas"][k], v["qd_meas"][k], v["tau_mon"][k] = qm, qdm, tau_mon
-        v["qd_des"][k], v["qdd_des"][k] = qddes, qdddes
+        q, qd = plant.true_state
+        row = (q, qd, qdes, cmd, tau_d, r, eps, qm, qdm, tau_mon, qddes, qdddes)   # VECTORS + MONITOR order
+        if len(self._keys) > len(row):
+            row = row + (self._zero if r_mom is None else r_mom,)
+        np.concatenate(row, out=self._block[k])
         self.t_meas[k] = t
-        if r_mom is not None and "r_mom" in v:
-            v["r_mom"][k] = r_mom
         if self.noise_gain is not None and ng is not None:
             self.noise_gain[k] = ng
 
@@ -63,7 +65,7 @@ class Recorder:
         self.a_log.append(a_hat.copy())
 
     def arrays(self, steps: int) -> dict:
-        log = {k: a[:steps] for k, a in self.v.items()}
+        log = {k: np.ascontiguousarray(a[:steps]) for k, a in self.v.items()}
         log["adapt"] = self.adapt[:steps]
         log["alarm"] = self.alarm[:steps]
         if self.noise_gain is not None:

@@ -8,6 +8,8 @@ from armguard.runtime.simulation.recorder import Recorder
 
 
 class _Plant:
+    true_state = (np.zeros(2), np.zeros(2))
+
     def state(self):
         return np.zeros(2), np.zeros(2)
 

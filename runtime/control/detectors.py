@@ -206,6 +206,7 @@ class BandRuleC:
         rule.held_s = np.ascontiguousarray(rule.held_s, float)
         self._in = np.zeros(4 * n)                       # r | qd_des | qd_meas | scale
         self._r, self._qdd, self._qd, self._sc = (self._in[i * n:(i + 1) * n] for i in range(4))
+        self._in3 = self._in[:3 * n]
         self._mask = np.zeros(n, np.uint8)
         self._idx = np.ascontiguousarray(fc_idx, np.int64)
         self._susp = (np.zeros(n) if rule.suspect_thr is None
@@ -227,9 +228,7 @@ class BandRuleC:
     def update(self, r, qd_des, qd_meas, held, scale, dt) -> bool:
         """One sample: residual r, desired and measured velocity (n,), held (n,) bool or a bool for all
         joints (no band there), scale (n,) or None; returns rule.detected (latched), as rule.update does."""
-        self._r[:] = r
-        self._qdd[:] = qd_des
-        self._qd[:] = qd_meas
+        np.concatenate((r, qd_des, qd_meas), out=self._in3)      # one copy into r | qd_des | qd_meas
         self._mask[:] = held
         st, rule = self._st, self.rule
         if scale is None:

@@ -29,7 +29,7 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:
     wi, wo = runs["with"], runs["without"]
     k = np.array([4.0, 3.0, 3.0])
     thr = np.array(cal.sigma) * k
-    P.fig_histograms(wi.log["r"][wi.t < (wi.t_contact or wi.t[-1])], out / "fig4_eps_hist_adaptive.png",
+    P.fig_histograms(wi.log["eps"][wi.t < (wi.t_contact or wi.t[-1])], out / "fig4_eps_hist_adaptive.png",
                      "eps before contact, adaptive (paper Fig. 4)")
     from armguard.runtime.scenarios.scenario import load_scenario
 

@@ -12,7 +12,8 @@ Thresholds: RUNS_CAL collision-free runs of the same move (no box; seeds of thei
 estimate (the adaptation carries over); mu, sigma pooled; k_i = max(paper k_i, 1.4 x the largest 5 ms-persistent
 |eps_i - mu_i| / sigma_i), the detection benchmark's rule (runtime.bench.calibstats.pool_stats). The evaluation run
 starts from the estimate at the end of calibration, detector 'residual' (eps = tau_a - tau_d, the paper's),
-5 ms persistence; the reflex's momentum residual is the observer the monitor runs alongside (K_O = 50 1/s).
+5 ms persistence, both residuals through the monitor's PREFILTER_MS moving average (calibration included);
+the reflex's momentum residual is the observer the monitor runs alongside (K_O = 50 1/s).
 
   clamp   the box is fixed (a hand against a rigid surface: SoftObject, ISO/TS 15066 hand 75 N/mm), slow move
   impact  the box is free-standing (FreeObject: hand, 0.6 kg effective mass, 75 N/mm, gravity cancelled, free to
@@ -45,7 +46,8 @@ ISO_HAND = {"quasi_static_N": 140.0, "transient_N": 280.0}
 HELD_S = 0.2                     # s: held force = mean over the last HELD_S of the contact window
 RUNS_CAL = 3
 PERSISTENCE_MS = 5.0
-PREFILTER_MS = 0.0               # ms, the monitor's prefilter on every residual (0: off; MonitorOptions.prefilter_s)
+PREFILTER_MS = 8.0               # ms, the monitor's prefilter on every residual (0: off; MonitorOptions.prefilter_s),
+                                 # as in cup.toml and the detection benchmark
 START_S = 0.4                    # s at rest before the move
 HALF = 0.04                      # m, half extent of the box
 HOLD_S = 0.5                     # s at q_end after the move

@@ -135,6 +135,16 @@ def test_replay_cli_and_bad_logs(arm3, tmp_path, capsys):
 
     s = json.loads((out / "summary.json").read_text())
     assert s["injections"][0]["detected"] and s["false_alarms"] == 0 and len(s["residual_sigma_Nm"]) == 3
+    # through the 8 ms prefilter the quiet log's residual sigma falls on every joint (the fast C path, which has
+    # no prefilter, must not be taken: it was, before this test). With the fixed paper k the lower sigma exposes
+    # the slow model error of this log (measured: 14 false alarms), which is why the benchmark calibrates k too
+    assert main(["replay", str(tmp_path / "log.csv"), "--robot", "arm3", "--out", str(tmp_path / "rep8"),
+                 "--calibrate-until", "1.0", "--no-plots", "--prefilter-ms", "8"]) == 0
+    s8 = json.loads((tmp_path / "rep8" / "summary.json").read_text())
+    assert all(a < 0.5 * b for a, b in zip(s8["residual_sigma_Nm"], s["residual_sigma_Nm"]))
+    assert main(["replay", str(tmp_path / "log.csv"), "--robot", "arm3", "--out", str(tmp_path / "rep9"),
+                 "--calibrate-until", "1.0", "--prefilter-ms", "-1"]) == 2
+    assert "--prefilter-ms" in capsys.readouterr().err and not (tmp_path / "rep9").exists()
     (tmp_path / "bad.csv").write_text("t,q1,q2,q3,tau1,tau2,tau3\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n")
     assert main(["replay", str(tmp_path / "bad.csv"), "--robot", "arm3", "--out", str(tmp_path / "x")]) == 2
     assert "strictly increasing" in capsys.readouterr().err

@@ -22,9 +22,12 @@ def _options(args, model, log):
         raise InputError(log.path, "qdes1", "the paper's residual needs the desired trajectory "
                          "(qdes*, qddes*, qdddes*)")
     k = paper_k(model.n) if args.k is None else float(args.k)
+    pre = getattr(args, "prefilter_ms", 0.0) or 0.0
+    if not (np.isfinite(pre) and 0.0 <= pre <= 1000.0):
+        raise InputError(log.path, "--prefilter-ms", f"must be a number of ms in [0, 1000], got {pre}")
     return MonitorOptions(detector=det, k=k, persistence_s=args.persistence_ms * 1e-3,
                           observer_gain=args.observer_gain, dt0=float(np.median(np.diff(log.t))),
-                          arm_after_s=args.arm_after)
+                          arm_after_s=args.arm_after, prefilter_s=pre * 1e-3 or None)
 
 
 def replay_table(s: dict, out) -> str:
@@ -137,6 +140,10 @@ def add_log_commands(sub) -> None:
                    help="add the joint torques of a contact force at link L's frame origin (repeatable)")
     p.add_argument("--k", type=float, help="threshold in sigmas, all joints (default 4, 3, 3, ...)")
     p.add_argument("--persistence-ms", type=float, default=5.0)
+    p.add_argument("--prefilter-ms", type=float, default=0.0,
+                   help="causal moving average of the residual before the rule, ms (0: off). With finite-"
+                        "difference velocities 8 ms lowers sigma several-fold; the slow model error then weighs "
+                        "more against the fixed k (use a k calibrated on quiet data)")
     p.add_argument("--observer-gain", type=float, default=50.0, help="momentum observer K_O, 1/s")
     p.add_argument("--arm-after", type=float, default=0.2, help="s before the rule is armed")
     p.add_argument("--no-plots", action="store_true")

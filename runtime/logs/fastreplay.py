@@ -9,7 +9,7 @@
   4. from the first sample that fails a check (or whose residual is non-finite) on, `Monitor.update`.
 Bit-identical to the streaming Monitor (tests/test_replay.py), measured in `make bench` (bench/replay.json).
 Used when the options allow it (`eligible`): momentum detector on a fixed estimate, no friction band, no
-noise-model scaling, no suspicion band or anti-masking. Everything else takes the streaming path.
+noise-model scaling, no suspicion band or anti-masking, no prefilter. Everything else takes the streaming path.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ def eligible(mon) -> bool:
     o = mon.opt
     return (o.detector == "momentum" and mon._a_obs is not mon.a_hat and not o.reversal_band
             and not mon._track_ng and o.noise_adapt_s is None and o.k_suspect is None and not o.antimasking
-            and o.arm_settle_rate is None
+            and o.arm_settle_rate is None and mon._pre is None     # the C loop has no prefilter
             and mon.status.fault is None
             and getattr(mon.model._lib, "armguard_momentum_rule", None) is not None)
 

@@ -56,3 +56,15 @@ def rel_close(actual, expected, rtol=1e-10):
     err = np.abs(actual - expected).max() / scale
     assert err <= rtol, f"relative error {err:.3e} > {rtol:.1e}"
 
+
+def smooth_stream(model, t):
+    """A smooth 3-joint motion q(t) and its exact joint torque (the nominal model as the 'plant'): q, qd, qdd,
+    tau (N, 3) on stamps t (N,) s. For the monitor's tests (residuals against known answers)."""
+    import numpy as np
+
+    w = np.array([1.3, 0.9, 1.7])
+    q = 0.4 * np.sin(np.outer(t, w)) + np.array([0.1, -0.3, 0.5])
+    qd = 0.4 * w * np.cos(np.outer(t, w))
+    qdd = -0.4 * w**2 * np.sin(np.outer(t, w))
+    tau = np.array([model.inverse_dynamics(a, b, c) for a, b, c in zip(q, qd, qdd)])
+    return q, qd, qdd, tau

@@ -9,6 +9,7 @@ import pytest
 from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.model import load_model
+from support import smooth_stream
 
 
 @pytest.fixture(scope="module")
@@ -16,14 +17,7 @@ def arm3():
     return load_model("arm3")
 
 
-def _stream(model, t):
-    """A smooth motion q(t) and its exact joint torque (nominal model = the 'plant' here)."""
-    w = np.array([1.3, 0.9, 1.7])
-    q = 0.4 * np.sin(np.outer(t, w)) + np.array([0.1, -0.3, 0.5])
-    qd = 0.4 * w * np.cos(np.outer(t, w))
-    qdd = -0.4 * w**2 * np.sin(np.outer(t, w))
-    tau = np.array([model.inverse_dynamics(a, b, c) for a, b, c in zip(q, qd, qdd)])
-    return q, qd, qdd, tau
+_stream = smooth_stream
 
 
 def _irregular(T, seed=0):

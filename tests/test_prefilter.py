@@ -7,6 +7,7 @@ import pytest
 from armguard.runtime.control.detectors import MovingAverage, moving_average
 from armguard.runtime.control.monitor import Monitor, MonitorOptions, prefilter_samples
 from armguard.runtime.model import load_model
+from support import smooth_stream
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +45,7 @@ def test_a_step_passes_in_full_after_m_samples():
     assert np.allclose(y[k0:k0 + m], A * np.arange(1, m + 1) / m) and np.allclose(y[k0 + m - 1:], A)
 
 
-def _stream(model, t):
-    w = np.array([1.3, 0.9, 1.7])
-    q = 0.4 * np.sin(np.outer(t, w)) + np.array([0.1, -0.3, 0.5])
-    qd = 0.4 * w * np.cos(np.outer(t, w))
-    qdd = -0.4 * w**2 * np.sin(np.outer(t, w))
-    tau = np.array([model.inverse_dynamics(a, b, c) for a, b, c in zip(q, qd, qdd)])
-    return q, qd, qdd, tau
+_stream = smooth_stream
 
 
 @pytest.mark.parametrize("kind", ["residual", "momentum"])

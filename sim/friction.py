@@ -85,3 +85,22 @@ class Friction:
     def params(self) -> np.ndarray:
         """(n, 2) the [Fv, Fc] of each joint, the friction part of the 12-per-link parameter vector."""
         return np.column_stack([self.Fv, self.Fc])
+
+
+def stiff_speeds(fr: Friction, h_min, physics_dt: float, ratio: float) -> np.ndarray:
+    """(n,) |qd| below which joint i's friction is stiff for an explicit step of physics_dt (s), i.e.
+    dt x slope > ratio x h_min (h_min (n,) kg m^2: the smallest effective joint inertia): 0 = never,
+    inf = always (viscously stiff). Slope = Fv + Fc / v_eps sech^2(qd / v_eps) (Stribeck: its peak level).
+    Also wherever the saturated Coulomb level could reverse the joint within one step (2-cycles)."""
+    h_min = np.asarray(h_min, float)
+    thr = ratio * h_min / physics_dt
+    level = fr.Fc if fr.Fs is None else np.maximum(fr.Fc, fr.Fs)
+    out = np.zeros(len(h_min))
+    for i in range(len(h_min)):
+        if fr.Fv[i] >= thr[i]:
+            out[i] = np.inf
+        elif fr.Fv[i] + level[i] / fr.v_eps > thr[i]:
+            c = (thr[i] - fr.Fv[i]) * fr.v_eps / level[i]  # sech^2(x) = c
+            out[i] = fr.v_eps * np.arccosh(1.0 / np.sqrt(c))
+    reverse = physics_dt * level / (ratio * h_min)
+    return np.maximum(out, np.where(level > 0, reverse, 0.0))

@@ -24,13 +24,13 @@ and ``armguard.sim.readback``, stays exact after the attach; ``plant.body`` chan
 Stiff friction: with the spec's values some joints are stiff at 1 ms (ur5 joint 6: dt Fv / m = 2.7 with
 m its effective inertia; the smooth Coulomb slope Fc / v_eps is up to ~1000 near qd = 0; and a saturated
 Coulomb level can reverse a light joint within one step), where explicit friction chatters or diverges.
-``_implicit_speeds`` gives per joint the |qd| below which that can happen (m: 0.8 x the sampled minimum
+``friction.stiff_speeds`` gives per joint the |qd| below which that can happen (m: 0.8 x the sampled minimum
 of 1/(H^-1)_ii, threshold dt * slope > 0.8 m or dt Fc > 0.8 m |qd|). Below it, the joint's Coulomb part is
 applied by PyBullet's velocity motor (target 0, max force = the Coulomb level), i.e. solved implicitly
 in the constraint solver: the joint sticks while the other torques stay below Fc and slips at exactly
 Fc otherwise (hard Coulomb there, where the smooth law is too stiff to integrate explicitly; equal to
 it to 1e-8 Fc once |qd| > 0.1 rad/s). Viscously stiff joints (ur5 6, puma560 5-6) take Fv by backward
-Euler (``_implicit_viscous``, H and h from PyBullet). Elsewhere friction is the explicit smooth law and
+Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction is the explicit smooth law and
 the step matches tau = ID(q, qd, qdd) exactly.
 
 Units: rad, rad/s, N m, s; arrays are (n,).
@@ -49,7 +49,8 @@ import numpy as np
 import pybullet as p
 
 from armguard.derive.spec import RobotSpec, load_spec
-from armguard.sim.friction import Friction
+from armguard.sim.friction import Friction, stiff_speeds
+from armguard.sim.implicit import implicit_viscous
 from armguard.sim.kinematics import forward_kinematics, joint_axes
 from armguard.sim.sensors import SensorModel, Sensors
 from armguard.sim.truth import GroundTruth
@@ -104,7 +105,7 @@ class Plant:
         self._load_arm(payload is not None and payload.attach_time <= 0.0)
         self._h_min = self._sample_inertia_diagonal()
         self.implicit_ratio = 0.8  # explicit friction is monotone (no chatter) below dt slope / H = 1
-        self._v_implicit = self._implicit_speeds()
+        self._v_implicit = stiff_speeds(self.friction, self._h_min, self.physics_dt, self.implicit_ratio)
         self._viscous_stiff = np.isinf(self._v_implicit)
         self._stiff_possible = bool(np.any(self._v_implicit > 0.0))
         self._motor = [0.0] * self.n
@@ -158,23 +159,6 @@ class Plant:
             for thing in self.obstacles:
                 if hasattr(thing, "rebind"):
                     thing.rebind(self)
-
-    def _implicit_speeds(self) -> np.ndarray:
-        """(n,) |qd| below which joint i's friction is stiff (dt slope > ratio H_min): 0 = never,
-        inf = always (viscously stiff). Slope = Fv + Fc / v_eps sech^2(qd / v_eps) (Stribeck: its peak level)."""
-        fr = self.friction
-        thr = self.implicit_ratio * self._h_min / self.physics_dt
-        level = fr.Fc if fr.Fs is None else np.maximum(fr.Fc, fr.Fs)
-        out = np.zeros(self.n)
-        for i in range(self.n):
-            if fr.Fv[i] >= thr[i]:
-                out[i] = np.inf
-            elif fr.Fv[i] + level[i] / fr.v_eps > thr[i]:
-                c = (thr[i] - fr.Fv[i]) * fr.v_eps / level[i]  # sech^2(x) = c
-                out[i] = fr.v_eps * np.arccosh(1.0 / np.sqrt(c))
-        # and wherever the saturated Coulomb level could reverse the joint within one step (2-cycles)
-        reverse = self.physics_dt * level / (self.implicit_ratio * self._h_min)
-        return np.maximum(out, np.where(level > 0, reverse, 0.0))
 
     def _sample_inertia_diagonal(self, samples: int = 64) -> np.ndarray:
         """(n,) 0.8 x the smallest effective joint inertia 1 / (H^-1)_ii over random configurations within
@@ -356,37 +340,8 @@ class Plant:
                 f[i] = fv[i] * vl[i]
         if any(a and s for a, s in zip(act, self._vstiff_list)):
             visc = np.array(act) & self._viscous_stiff
-            return self._implicit_viscous(tau, self._qd, np.array(f), visc).tolist()
+            return implicit_viscous(self, tau, self._qd, np.array(f), visc).tolist()
         return f
-
-    def _implicit_viscous(self, tau, v, f, visc) -> np.ndarray:
-        """Backward Euler on the viscous friction of the joints A = visc (H, h = C qd + G from PyBullet).
-
-        PyBullet's step gives w = v + h_t H^-1 (tau - h - f_eff); with f_eff = Fv_A w_A on A and f
-        elsewhere, w_A solves (I + h_t (H^-1)_AA diag(Fv_A)) w_A = v_A + h_t [H^-1 (tau - h - f_off)]_A.
-        """
-        dt = self.physics_dt
-        q = self._q.tolist()
-        H = np.array(p.calculateMassMatrix(self.body, q, **self._cid))
-        r = tau - np.array(p.calculateInverseDynamics(self.body, q, v.tolist(), self._zeros, **self._cid))
-        idx = np.array([i for i in range(self.n) if visc[i]])
-        rhs = np.zeros((self.n, 1 + idx.size))
-        rhs[:, 0] = r - np.where(visc, 0.0, f)
-        rhs[idx, 1 + np.arange(idx.size)] = 1.0
-        x = np.linalg.solve(H, rhs)
-        fv = self.friction.Fv[idx]
-        A = np.eye(idx.size) + dt * x[idx, 1:] * fv
-        w = np.linalg.solve(A, v[idx] + dt * x[idx, 0])
-        # the velocity motor takes the Coulomb level (up to Fc, opposing the motion) in the same step: include
-        # it, or w (and Fv w) is overestimated and a joint driven above Fc never breaks away (ur5 joint 6 stayed
-        # stuck at tau = 3 Fc); a joint whose Coulomb-corrected w reverses sticks (w = 0)
-        fc = np.asarray(self._motor, float)[idx]
-        if np.any(fc > 0):
-            w_c = np.linalg.solve(A, v[idx] + dt * (x[idx, 0] - x[idx, 1:] @ (fc * np.sign(w))))
-            w = np.where(np.sign(w_c) == np.sign(w), w_c, 0.0)
-        out = f.copy()
-        out[idx] = fv * w
-        return out
 
     # ------------------------------------------------------------------ misc
     def render(self, path, **kwargs):

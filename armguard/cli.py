@@ -83,9 +83,18 @@ class _SubParsers(argparse._SubParsersAction):
         return p
 
 
+class _Version(argparse.Action):
+    """--version, read from the package metadata only when asked (importlib.metadata costs ~30 ms at import,
+    measured, on every command otherwise)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"armguard {version()}")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="armguard", description=__doc__.splitlines()[0])
-    ap.add_argument("--version", action="version", version=f"armguard {version()}")
+    ap.add_argument("--version", action=_Version, nargs=0, help="show the version and exit")
     _verbosity(ap, top=True)
     ap.register("action", "parsers", _SubParsers)
     sub = ap.add_subparsers(dest="cmd", required=True)

@@ -63,21 +63,28 @@ def exciting(spec, t, period=10.0, harmonics=5, amplitude=0.7, center=None, seed
     plant's difference from the nominal model).
     """
     if model is not None and torque_margin is not None:
-        tau_max = spec.limits()["tau_max"]
-        tt = np.linspace(0, period, 300, endpoint=False)
-        amp = amplitude
-        for _ in range(20):
-            tr = exciting(spec, tt, period, harmonics, amp, center, seed, candidates, model)
-            tau = np.array([model.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(tr.q, tr.qd, tr.qdd)])
-            if np.all(np.abs(tau).max(axis=0) <= torque_margin * tau_max):
-                break
-            amp *= 0.85
+        key = _design_key(spec, model, period, harmonics, amplitude, center, seed, candidates, torque_margin)
+        amp = _SHRUNK.get(key)
+        if amp is None:
+            tau_max = spec.limits()["tau_max"]
+            tt = np.linspace(0, period, 300, endpoint=False)
+            amp = amplitude
+            for _ in range(20):
+                tr = exciting(spec, tt, period, harmonics, amp, center, seed, candidates, model)
+                tau = np.array([model.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(tr.q, tr.qd, tr.qdd)])
+                if np.all(np.abs(tau).max(axis=0) <= torque_margin * tau_max):
+                    break
+                amp *= 0.85
+            _SHRUNK[key] = amp
         return exciting(spec, t, period, harmonics, amp, center, seed, candidates, model)
     lim = spec.limits()
     n = spec.n
     q_mid = (lim["q_min"] + lim["q_max"]) / 2 if center is None else np.asarray(center, float)
     half = np.minimum(q_mid - lim["q_min"], lim["q_max"] - q_mid)
     wf = 2 * np.pi / period
+    key = _design_key(spec, model, period, harmonics, amplitude, center, seed, candidates, None)
+    if key in _BEST:
+        return fourier(t, *_BEST[key], wf)
     best, best_cond = None, np.inf
     tt = np.linspace(0, period, 400, endpoint=False)
     for k in range(candidates if model is not None else 1):
@@ -99,7 +106,24 @@ def exciting(spec, t, period=10.0, harmonics=5, amplitude=0.7, center=None, seed
         cond = np.linalg.cond(W)
         if cond < best_cond:
             best, best_cond = (q0, a, b), cond
+    _BEST[key] = best
     return fourier(t, *best, wf)
+
+
+# The design (the candidate chosen, the amplitude after shrinking) depends on the spec, the model and the
+# arguments, not on the grid: a scenario's check and its run ask for the same design on two grids, so it is
+# made once per process (measured: 35 ms of a 20 s arm3 run's set-up). Keys: the spec's and the model's content.
+_BEST: dict = {}
+_SHRUNK: dict = {}
+
+
+def _design_key(spec, model, *args):
+    def frozen(x):
+        return None if x is None else tuple(np.asarray(x, float).ravel().tolist())
+    mkey = None if model is None else (str(model.lib_path), frozen(model.nominal_base_params))
+    lim = spec.limits()
+    return (spec.sha256, mkey) + tuple(frozen(lim[k]) for k in ("q_min", "q_max", "qd_max", "tau_max")) + tuple(
+        frozen(a) if isinstance(a, (list, tuple, np.ndarray)) else a for a in args)
 
 
 def quintic_segment(t, qa, qb, T):

@@ -26,6 +26,7 @@ from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import jobs as J
 from armguard.runtime.bench import metrics as M
+from armguard.runtime.bench.residuals import logged_residual
 from armguard.runtime.bench.run import write_json
 from armguard.runtime.control.detectors import moving_average
 from armguard.runtime.scenarios.build import paper_k
@@ -37,20 +38,6 @@ WS = (120.0, 240.0, 480.0)       # rad/s
 P = int(round(J.PERSISTENCE_MS))
 
 
-def observer_residual(run, model, a_fix, K):
-    """(N, n) De Luca's observer at gain K on a run's logged measurements (Monitor.update, checks off)."""
-    from armguard.runtime.control.monitor import Monitor, MonitorOptions
-
-    mon = Monitor(model, None, MonitorOptions(detector="momentum", observer_gain=K, check_faults=False,
-                                              dt0=run.dt), a_hat=np.asarray(a_fix, float).copy())
-    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
-    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
-    out = np.zeros_like(q)
-    for k in np.flatnonzero(np.isfinite(t)):
-        out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
-    return out
-
-
 def run_case(case, model, a_id):
     sc = BC.scenario(case).replace(detector=J._det_table(False))
     a0 = J._warm(sc, model, a_id, case.warmup)
@@ -58,7 +45,7 @@ def run_case(case, model, a_id):
     af = A.a_log[0] if a0 is None else a0
     r = {"adaptive": A.log["eps"]}
     for K in KOS:
-        r[f"momentum K_O={K:g}"] = observer_residual(A, model, af, K)
+        r[f"momentum K_O={K:g}"] = logged_residual(A, model, af, detector="momentum", observer_gain=K)
     for w in WS:
         r[f"id w={w:g}"] = J.id_residual(A, model, af, bandwidth=w, prefilter_ms=0.0)
     return sc, A, r

@@ -202,10 +202,10 @@ def main(out_dir, quick: bool = False, dask=None, workers: int | None = None, ro
         timing = runner.map("timing", robots_used, ctx, "timing")
     finally:
         runner.close()
+    suite = None if counts is None else "reduced: " + ", ".join(
+        f"{rb} " + " ".join(f"{f} {k}" for f, k in fams.items()) for rb, fams in counts.items())
     results = R.build_results(records, ctx, timing, cases, quick, time.perf_counter() - t0,
-                              executor="dask" if dask else f"process pool x{workers}",
-                              suite=None if counts is None else "reduced: " + ", ".join(
-                                  f"{rb} " + " ".join(f"{f} {k}" for f, k in fams.items()) for rb, fams in counts.items()))
+                              executor="dask" if dask else f"process pool x{workers}", suite=suite)
     R.write_all(out_dir, results)
     return results
 

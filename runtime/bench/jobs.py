@@ -18,6 +18,7 @@ from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench import seqdet as SQ
+from armguard.runtime.bench.residuals import logged_residual
 from armguard.runtime.bench.seqdet import SEQ
 
 DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")     # simulated (each its own run or log)
@@ -33,8 +34,9 @@ PS = (1, 3, 5, 10, 20)                                  # ROC grid: persistence,
 PERSISTENCE_MS = 5.0                                    # the shared rule's persistence
 # every detector's residual passes the monitor's prefilter (a causal moving average over PREFILTER_MS,
 # MonitorOptions.prefilter_s) before its rule, calibration and isolation: in the loop (the detector table) and
-# offline (the id residual). Measured on 6 calibration + 10 impact + 4 free cases per arm (notes in the README):
-# the Panda's calibrated thresholds fell 3-10x on joints 1-4 at 8 ms, its strong impacts detected 13/18 -> 18/18.
+# offline (the id residual). Measured on 6 calibration + 10 impact + 4 free cases per arm
+# (scripts/prefilter_study.py): the Panda's calibrated thresholds fell 3-10x on joints 1-4 at 8 ms, its strong
+# impacts detected 13/18 -> 18/18.
 PREFILTER_MS = 8.0
 ARM_S, GRACE_S, REFRACTORY_S = 0.2, 0.1, 1.0            # s: arming, window after a contact's end, re-arm
 REV_V = 0.05                                            # rad/s, reversal band width (detectors.reversal_band)
@@ -82,20 +84,9 @@ def _extra(run, model, qd_des) -> np.ndarray:
 
 def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH, prefilter_ms: float = PREFILTER_MS
                 ) -> np.ndarray:
-    """(N, n) N m the monitor's "id" residual on a run's logged measurements (q_meas, qd_meas, tau_mon and
-    the sample stamps), the estimate fixed at a_fix (p_b,), through the prefilter; Monitor.update itself,
-    fault checks off."""
-    from armguard.runtime.control.monitor import Monitor, MonitorOptions
-
-    mon = Monitor(model, None, MonitorOptions(detector="id", id_bandwidth=bandwidth, check_faults=False,
-                                              dt0=run.dt, prefilter_s=prefilter_ms * 1e-3 or None),
-                  a_hat=np.asarray(a_fix, float).copy())
-    q, qd = np.asarray(run.log["q_meas"], float), np.asarray(run.log["qd_meas"], float)
-    tau, t = np.asarray(run.log["tau_mon"], float), np.asarray(run.log["t_meas"], float)
-    out = np.zeros_like(q)                   # 0 where the monitor did not run (braking after a fault: no stamp),
-    for k in np.flatnonzero(np.isfinite(t)):  # as the in-loop residual logs are
-        out[k] = mon.update(float(t[k]), q[k], qd[k], tau[k]).residual
-    return out
+    """(N, n) N m the monitor's "id" residual on a run's log (`logged_residual`), through the prefilter."""
+    return logged_residual(run, model, a_fix, detector="id", id_bandwidth=bandwidth,
+                           prefilter_s=prefilter_ms * 1e-3 or None)
 
 
 # --- jobs (run in workers) -------------------------------------------------------------------------

@@ -68,7 +68,12 @@ def run(robot="panda", quick=False, repeats=3) -> list[dict]:
                               ("momentum", True, "per_sample"), ("momentum", False, "per_sample"),
                               ("id", True, "batch")):
         opts = MonitorOptions(detector=det, k=5.0, dt0=1e-3, check_faults=checks)
-        run_once = (lambda: run_monitor(log, model, opts)[4]) if mode == "batch" else (lambda: _user_loop(log, model, opts))
+        if mode == "batch":
+            def run_once(o=opts):
+                return run_monitor(log, model, o)[4]
+        else:
+            def run_once(o=opts):
+                return _user_loop(log, model, o)
         w = statistics.median(run_once() for _ in range(repeats))
         name = f"replay_{det}" + ("" if checks else "_no_fault_checks") + ("" if mode == "batch" else "_per_sample")
         how = ("run_monitor: C fast path (runtime.logs.fastreplay)" if det == "momentum" and mode == "batch" else

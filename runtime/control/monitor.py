@@ -24,6 +24,12 @@ H^_ii(q)) / its calibration mean) and b_i the friction band (reversal_band: 2 Fc
 Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
+Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
+status.r_mom see the causal moving average of the residual over round(prefilter_s / dt0) samples
+(`detectors.MovingAverage`). The finite-difference velocity's noise is a differenced sequence whose average
+telescopes (variance ~ 1/m^2); a step passes after m samples. Calibrate k with it: the slow model error does
+not average out (README, Known limits).
+
 Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
 estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
 a position reading that has not changed (bit for bit) for stuck_s while the desired position moved by

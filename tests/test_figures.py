@@ -53,3 +53,25 @@ def test_collision_figure_with_the_applied_threshold(tmp_path):
     thr[200:260] += 2.0                                              # a band: the threshold is not constant
     path = P.fig_collision(t, r, np.zeros(2), thr, tmp_path / "c.png", 0.3, 0.28, np.zeros(500), 0.31)
     assert path.stat().st_size > 1000 and path.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_recorder_rows_land_in_their_columns():
+    """The recorder writes a step as one row: every field comes back under its own name, as contiguous arrays."""
+    rec = Recorder(3, 2, record=True, momentum=True, noise_gain=True)
+    names = ("qm", "qdm", "tau_mon", "qdes", "qddes", "qdddes", "cmd", "tau_d", "r", "eps", "r_mom")
+    for k in range(3):
+        v = {nm: np.array([10.0 * i + k, 10.0 * i + k + 0.5]) for i, nm in enumerate(names)}
+        plant = _Plant()
+        plant.true_state = (np.array([-1.0 - k, -2.0]), np.array([-3.0, -4.0 - k]))
+        rec.step(k, k * 1e-3, v["qm"], v["qdm"], v["tau_mon"], v["qdes"], v["qddes"], v["qdddes"], plant, v["cmd"],
+                 v["tau_d"], v["r"], v["eps"], v["r_mom"], np.array([7.0, 8.0]))
+    log = rec.arrays(3)
+    want = {"q_meas": "qm", "qd_meas": "qdm", "tau_mon": "tau_mon", "q_des": "qdes", "qd_des": "qddes",
+            "qdd_des": "qdddes", "tau_a": "cmd", "tau_d": "tau_d", "r": "r", "eps": "eps", "r_mom": "r_mom"}
+    for key, nm in want.items():
+        i = names.index(nm)
+        np.testing.assert_array_equal(log[key], [[10.0 * i + k, 10.0 * i + k + 0.5] for k in range(3)])
+        assert log[key].flags.c_contiguous
+    np.testing.assert_array_equal(log["q"], [[-1.0 - k, -2.0] for k in range(3)])
+    np.testing.assert_array_equal(log["qd"], [[-3.0, -4.0 - k] for k in range(3)])
+    np.testing.assert_array_equal(log["noise_gain"], [[7.0, 8.0]] * 3)

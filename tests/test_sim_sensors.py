@@ -136,3 +136,24 @@ def test_noise_stream_is_one_normal_draw_per_sample(velocity):
         prev = ref_q
         assert np.array_equal(qm, ref_q), k
         assert np.array_equal(qdm, ref_qd), k
+
+
+@pytest.mark.parametrize("noise_quanta, delay", [(0.5, 1), (0.0, 0), (2.0, 2)])
+def test_fault_free_fast_path_is_the_general_sample(noise_quanta, delay):
+    """Sensors.sample takes a shortcut without faults (finite-difference velocity); it must hand out exactly what
+    the general path (_sample, the one faults go through) gives on the same stream."""
+    counts = 2**18
+    m = SensorModel(counts_per_rev=counts, q_noise=noise_quanta * 2 * math.pi / counts, velocity="fd",
+                    delay_steps=delay, seed=3)
+    fast, ref = Sensors(m, 3, 1e-3), Sensors(m, 3, 1e-3)
+    rng = np.random.default_rng(0)
+    q0, qd0 = rng.normal(size=3), rng.normal(size=3)
+    fast.reset(q0, qd0)
+    ref.reset(q0, qd0)
+    for k in range(3000):
+        q, qd = q0 + 1e-3 * k * qd0 + 0.01 * np.sin(k / 50.0), qd0
+        fast.sample(q, qd)
+        ref._k += 1
+        ref._buf.append(ref._sample(np.asarray(q, float), np.asarray(qd, float)))
+        a, b = fast.measure(), ref.measure()
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])

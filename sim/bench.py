@@ -10,11 +10,13 @@ from armguard.sim.plant import Plant
 
 
 def realtime_factor(robot, seconds: float = 2.0, control_dt: float = 1e-3, physics_substeps: int = 1,
-                    sensors=None, mode: str = "hold") -> dict:
+                    sensors=None, mode: str = "hold", kernels=None) -> dict:
     """Run `seconds` of simulated time with a constant torque, reading the sensors every step.
 
     mode "hold": the gravity torque of the start pose (the arm rests: every joint near qd = 0, the
     worst case for the implicit friction); "fall": zero torque (the arm swings under gravity).
+
+    kernels: a model library for the plant's C numerics (`Plant.use_kernels`), as the closed loop runs it.
 
     Returns {'robot', 'steps', 'wall_s', 'steps_per_s', 'realtime_factor', 'us_per_step'}:
     realtime_factor = simulated time / wall time.
@@ -22,6 +24,7 @@ def realtime_factor(robot, seconds: float = 2.0, control_dt: float = 1e-3, physi
     import pybullet as p
 
     with Plant(robot, control_dt=control_dt, physics_substeps=physics_substeps, sensors=sensors) as plant:
+        plant.use_kernels(kernels)
         q0 = 0.1  # rad, every joint
         plant.reset(np.full(plant.n, q0))
         z = [0.0] * plant.n

@@ -114,6 +114,7 @@ class Plant:
         self._fc_list = self.friction.Fc.tolist()
         self._fv_list = self.friction.Fv.tolist()
         self.implicit_steps = 0  # substeps that used the implicit friction (diagnostics)
+        self._cf = None          # the C friction (use_kernels)
         self.log = GroundTruth(self.n)
         self.steps = 0
         self.reset(np.zeros(self.n), np.zeros(self.n))
@@ -232,6 +233,31 @@ class Plant:
         """World joint axes at the true q: (origins (n, 3) m, directions (n, 3))."""
         return joint_axes(self.spec, self.frames())
 
+    def use_kernels(self, lib) -> dict:
+        """Run the per-step numerics through the hand-written C of a model library (runtime.model.ckernels_plant):
+        the sensors' fault-free sample and the explicit smooth friction of a one-substep step. Bit-identical to
+        the numpy / math paths, which stay the references (tests/test_plant_kernels.py) and take every other
+        case (faults, Stribeck friction, slow joints, substeps, events, obstacles). Returns which are on."""
+        on = {"sensors": self.sensors.use_kernels(lib), "friction": False}
+        fn = getattr(lib, "armguard_friction_cmd", None) if lib is not None else None
+        self._cf = None
+        if fn is not None and self.friction.Fs is None:
+            import ctypes
+
+            from armguard.runtime.model.ckernels_plant import FrictionStruct
+
+            fn.restype = ctypes.c_int
+            fn.argtypes = [ctypes.c_void_p]
+            keep = [np.ascontiguousarray(x, float).copy() for x in (self.friction.Fv, self.friction.Fc,
+                                                                    self._v_implicit)]
+            buf_in, out = np.zeros(2 * self.n), np.zeros(self.n)
+            st = FrictionStruct(n=self.n, stiff_possible=self._stiff_possible, inv_eps=1.0 / self.friction.v_eps,
+                                fv=keep[0].ctypes.data, fc=keep[1].ctypes.data, v_implicit=keep[2].ctypes.data,
+                                in_=buf_in.ctypes.data, out=out.ctypes.data)
+            self._cf = (fn, st, ctypes.addressof(st), buf_in, out, keep)
+            on["friction"] = True
+        return on
+
     # ------------------------------------------------------------------ stepping
     def step(self, tau) -> None:
         """Advance one control period with joint torques tau (n,) N m held constant (zero-order hold)."""
@@ -239,6 +265,13 @@ class Plant:
         t0 = self.steps * self.control_dt
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
+        cf = self._cf
+        if (cf is not None and self.substeps == 1 and self._motor == self._zeros
+                and not (self.events or self._penalty or self.obstacles)):
+            np.concatenate((tau, self._qd), out=cf[3])
+            if not cf[0](cf[2]):                 # every joint fast enough for the explicit law (C)
+                self._advance(t0, cf[4].tolist)
+                return
         tl = tau.tolist()
         self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))])
 
@@ -252,9 +285,8 @@ class Plant:
             p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=forces(), **cid)
             p.stepSimulation(**cid)
             self._read()
-            self.log.add_substep(t0, (), None)
             self.steps += 1
-            self.log.end_step(self.steps * self.control_dt)
+            self.log.quiet_step(self.steps * self.control_dt)
             self.sensors.sample(self._q, self._qd)
             return
         for k in range(self.substeps):

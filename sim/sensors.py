@@ -118,6 +118,34 @@ class Sensors:
         self._k = 0                      # index of the sample being taken (t = k dt)
         self._hist: deque | None = None  # past faulted samples, for delay faults
         self._fault_state: dict = {}
+        self._c = None                   # the C sample (use_kernels), and whether its q_prev is the live one
+        self._c_live = False
+
+    def use_kernels(self, lib) -> bool:
+        """Take the fault-free finite-difference samples through `armguard_sensor_fd` of a model library
+        (runtime.model.ckernels_plant; bit-identical to the numpy path, which stays the reference). Returns
+        whether it is on: it needs velocity "fd" and the kernel in `lib`. Faults still take the numpy path."""
+        fn = getattr(lib, "armguard_sensor_fd", None) if lib is not None else None
+        if fn is None or self.model.velocity != "fd":
+            self._c = None
+            return False
+        import ctypes
+
+        from armguard.runtime.model.ckernels_plant import SensorStruct
+
+        n, m = self.n, self.model
+        fn.restype = None
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_long, ctypes.c_long]
+        L = self._buf.maxlen + 1                 # a slot is rewritten only after the delay line dropped it
+        ring = np.zeros((L, 2 * n))
+        qin, qprev = np.zeros(n), np.zeros(n)
+        st = SensorStruct(n=n, has_noise=m.q_noise > 0, has_step=m.q_step != 0.0, q_noise=m.q_noise, step=m.q_step,
+                          dt=self.dt, q=qin.ctypes.data, z=0, q_prev=qprev.ctypes.data, ring=ring.ctypes.data)
+        views = [(ring[i, :n], ring[i, n:]) for i in range(L)]
+        self._c = (fn, st, ctypes.addressof(st), qin, qprev, ring, views, L)
+        self._c_z = None
+        self._c_live = False
+        return True
 
     def add_fault(self, fault: SensorFault) -> None:
         """Inject a SensorFault (kept across reset)."""
@@ -152,6 +180,7 @@ class Sensors:
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         self._buf.clear()
         self._k = 0
+        self._c_live = False
         self._fault_state = {}
         if self._hist is not None:
             self._hist.clear()
@@ -199,6 +228,28 @@ class Sensors:
     def sample(self, q: np.ndarray, qd: np.ndarray) -> None:
         """Take this period's sample of the true state (q, qd) (n,) rad, rad/s."""
         self._k += 1
+        c = self._c
+        if c is not None and not self.faults:
+            fn, st, addr, qin, qprev, ring, views, L = c
+            if not self._c_live:                 # the numpy path's state is the live one: take it over
+                qprev[:] = self._q_prev
+                self._c_live = True
+            if self.model.q_noise > 0:
+                if self._zi >= len(self._z):
+                    self._z = self.rng.standard_normal((self.NOISE_BLOCK, self.n))
+                    self._zi = 0
+                if self._c_z is not self._z:
+                    st.z = self._z.ctypes.data
+                    self._c_z = self._z
+            qin[:] = q
+            slot = self._k % L
+            fn(addr, self._zi, slot)
+            self._zi += 1
+            self._buf.append(views[slot])
+            return
+        if self._c_live:                         # hand the C sample's state back to the numpy path
+            self._q_prev = self._c[4].copy()
+            self._c_live = False
         if self.faults or self.model.velocity != "fd":
             self._buf.append(self._sample(np.asarray(q, dtype=float), np.asarray(qd, dtype=float)))
             return

@@ -95,6 +95,16 @@ class GroundTruth:
         for k, s in enumerate(self.sources):
             self.peak[s] = max(self.peak[s], float(src[k]))
 
+    def quiet_step(self, t: float) -> None:
+        """A control step of one substep that nothing touched, ending at t (s): add_substep(..., ()) then
+        end_step(t), the same rows (the plant's fast path)."""
+        z = self._zero_n
+        self._t.append(t)
+        self._link.append(z)
+        self._tau.append(z)
+        self._src.append(self._zero_src)
+        self.last_link_force = self.last_tau_ext = z
+
     def end_step(self, t: float) -> None:
         """Close the control step that ends at t (s)."""
         self._t.append(t)

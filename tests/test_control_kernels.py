@@ -124,3 +124,35 @@ def test_band_rule_c_equals_python(robot, scaling, held_kind):
         ac += 1e-4 * np.sin(k)                                                 # a live estimate moves
         ap += 1e-4 * np.sin(k)
     assert mc.status.alarm and seen["suspicious"] > 0                          # the collision was detected
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
+    """The controllers copy (q, qd, q_des, qd_des, qdd_des) into their fused step's input block at once
+    (CFunction.leading_inputs); with the view refused (five copies, the reference) every output is the same,
+    bit for bit, along a random walk; and the view aliases the five input buffers."""
+    from armguard.runtime.control import controllers as C
+    from armguard.runtime.model.cfunction import CFunction
+
+    m = load_model(robot)
+    n, p = m.n, m.p_b
+    f = m.functions["adaptive_step"]
+    head = f.leading_inputs(5)
+    head[:] = np.arange(5 * n)
+    assert all(np.array_equal(f.inputs[i], np.arange(i * n, (i + 1) * n)) for i in range(5))
+    q, v, _ = _walk(n, 600, 4)
+    a0 = m.nominal_base_params * 1.1
+    outs = []
+    for refuse in (False, True):
+        if refuse:
+            monkeypatch.setattr(CFunction, "leading_inputs", lambda self, k: None)
+        ctrl = C.AdaptiveController(m, a0, np.full(n, 10.0), np.full(n, 5.0), np.full(p, 0.01), 1e-3)
+        pd = C.PDFFController(m, a0, np.full(n, 100.0), np.full(n, 5.0), 1e-3)
+        rows = []
+        for k in range(len(q)):
+            qd_des, qdd_des = v[k] * 0.9, np.gradient(v[:, 0])[k] * np.ones(n)
+            for c in (ctrl, pd):
+                tau_a, tau_d, s = c.step(q[k] + 1e-3, v[k], q[k], qd_des, qdd_des)
+                rows.append(np.concatenate((tau_a, tau_d, s, c.a_hat)))
+        outs.append(np.array(rows))
+    assert np.array_equal(outs[0], outs[1])

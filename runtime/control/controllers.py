@@ -68,13 +68,23 @@ def normalized_gamma_inv(model: Model, traj, gamma: float, stride: int = 20, mod
     return np.full(model.p_b, gamma / power.mean())
 
 
-def _load_state(b, q, qd, q_des, qd_des, qdd_des) -> None:
-    """Copy the measured and desired state into the first five input buffers of a fused step."""
-    b[0][:] = q
-    b[1][:] = qd
-    b[2][:] = q_des
-    b[3][:] = qd_des
-    b[4][:] = qdd_des
+def _state_loader(f):
+    """load(q, qd, q_des, qd_des, qdd_des): copy the measured and desired state into the first five input buffers
+    of a fused step, in one copy when they lie back to back (CFunction.leading_inputs), else five."""
+    head = f.leading_inputs(5)
+    if head is not None:
+        def load(q, qd, q_des, qd_des, qdd_des, _cat=np.concatenate, _head=head):
+            _cat((q, qd, q_des, qd_des, qdd_des), out=_head)
+        return load
+    b = f.inputs
+
+    def load5(q, qd, q_des, qd_des, qdd_des):
+        b[0][:] = q
+        b[1][:] = qd
+        b[2][:] = q_des
+        b[3][:] = qd_des
+        b[4][:] = qdd_des
+    return load5
 
 
 class AdaptiveController:
@@ -113,6 +123,7 @@ class AdaptiveController:
         b[11][:] = -np.inf if bounds is None else bounds[0]
         b[12][:] = np.inf if tau_max is None else tau_max
         self._b = b
+        self._load_state = _state_loader(self.f)
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
         self.upper = None if bounds is None or np.all(np.isinf(bounds[1])) else np.asarray(bounds[1], float)
 
@@ -125,7 +136,7 @@ class AdaptiveController:
         adapt = adapt and self.adapt_enabled
         pr = self.prediction
         fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
-        _load_state(b, q, qd, q_des, qd_des, qdd_des)
+        self._load_state(q, qd, q_des, qd_des, qdd_des)
         b[10][0] = 1.0 if adapt else 0.0
         self.f.raw()
         ls = self.ls
@@ -180,6 +191,7 @@ class PDFFController:
         b[6][:] = kp
         b[7][:] = kd
         self._b = b
+        self._load_state = _state_loader(self.f)
         self.tau_a, self.tau_d = self.f.outputs
         self.s = np.zeros(model.n)
         self.eps = np.zeros(model.n)
@@ -190,7 +202,7 @@ class PDFFController:
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
         b = self._b
-        _load_state(b, q, qd, q_des, qd_des, qdd_des)
+        self._load_state(q, qd, q_des, qd_des, qdd_des)
         self.f.raw()
         self.s[:] = qd - qd_des
         np.subtract(self.tau_a, self.tau_d, out=self.eps)

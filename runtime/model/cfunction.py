@@ -157,6 +157,18 @@ class CFunction:
             raise TypeError(f"{self.name}(): argument '{nm}' is not numeric ({e})") from None
         return a
 
+    def leading_inputs(self, k: int) -> np.ndarray | None:
+        """One writeable view over the buffers of inputs 0..k-1 when they lie back to back in the input block
+        (None otherwise): a hot loop that fills them every call copies once (the controllers' state)."""
+        base = self.inputs[0].__array_interface__["data"][0]
+        off = 0
+        for b in self.inputs[:k]:
+            if b.__array_interface__["data"][0] != base + 8 * off:
+                return None
+            off += b.size
+        start = (base - self._block.__array_interface__["data"][0]) // 8
+        return self._block[start:start + off]
+
     def _shape_error(self, i, got, batch=False):
         r, c = self.in_shapes[i]
         want = f"({r},)" if c == 1 else f"({r}, {c})"

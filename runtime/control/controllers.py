@@ -201,7 +201,6 @@ class PDFFController:
         return self._b[5]
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
-        b = self._b
         self._load_state(q, qd, q_des, qd_des, qdd_des)
         self.f.raw()
         self.s[:] = qd - qd_des

@@ -156,3 +156,70 @@ def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
                 rows.append(np.concatenate((tau_a, tau_d, s, c.a_hat)))
         outs.append(np.array(rows))
     assert np.array_equal(outs[0], outs[1])
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("scaling", [False, True])
+@pytest.mark.parametrize("case", ["collision", "nan_q", "nan_ref", "stuck", "velocity"])
+def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, case):
+    """control.fused (fault checks + residual + threshold step in one C call) against Monitor.update's own
+    sequence of C calls (the fused step refused), on the same stream: every Status field bit for bit at every
+    sample, through a collision, a NaN position, a NaN reference torque (a residual fault), a frozen encoder and
+    a velocity beyond the limit; and the fused step took most samples."""
+    from armguard.runtime.control import fused as F
+
+    m = load_model(robot)
+    (mf, af), (mu, au) = _monitor(m, True, scaling), _monitor(m, True, scaling)
+    for mon in (mf, mu):
+        mon.opt.stuck_travel = 0.01
+        mon.faults = type(mon.faults)(m, mon.opt)        # the options are read at construction
+        if mon is mf:
+            mon._fused = F.FusedResidual(mon)
+    mu._fused = None
+    assert mf._fused is not None
+    calls = [0]
+    real = mf._fused.update
+
+    def counted(*a, **k):
+        calls[0] += 1
+        return real(*a, **k)
+
+    mf._fused.update = counted
+    n, steps = m.n, 1500
+    t = np.arange(steps) * 1e-3
+    qd_des = 0.3 * np.sin(2 * np.pi * 0.7 * t[:, None] + np.arange(n))
+    qd_des[:, -1] = 0.0
+    q_des = np.cumsum(qd_des * 1e-3, axis=0)
+    rng = np.random.default_rng(5)
+    qd = qd_des + rng.normal(0, 0.02, (steps, n))
+    q = q_des + np.cumsum((qd - qd_des) * 1e-3, axis=0)
+    tau = rng.normal(0, 0.5, (steps, n)) + np.where(t[:, None] > 1.0, 60.0, 0.0) * (np.arange(n) == 1)
+    tau_ref = np.zeros((steps, n))
+    held = np.abs(qd_des) < 1e-3
+    k_bad = 1200
+    if case == "nan_q":
+        q[k_bad, 1] = np.nan
+    elif case == "nan_ref":
+        tau_ref[k_bad, 2] = np.nan
+    elif case == "stuck":
+        q[k_bad:, 0] = q[k_bad, 0]
+    elif case == "velocity":
+        qd[k_bad, 1] = 1e3
+    for k in range(steps):
+        sa = mf.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=held[k])
+        sb = mu.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=held[k])
+        for f in ("alarm", "active", "detected_now", "freeze", "suspicious", "armed", "t_detect", "fault", "t"):
+            assert getattr(sa, f) == getattr(sb, f), (f, k)
+        for f in ("threshold", "residual"):
+            assert np.array_equal(getattr(sa, f), getattr(sb, f), equal_nan=True), (f, k)
+        assert np.array_equal(sa.joints, sb.joints), k
+        assert np.array_equal(mf._q_prev, mu._q_prev) and mf._samples == mu._samples
+        af += 1e-4 * np.sin(k)
+        au += 1e-4 * np.sin(k)
+    assert calls[0] > 900
+    if case == "collision":
+        assert mf.status.alarm and mf.status.fault is None
+    else:
+        assert mf.status.fault is not None
+        assert mf.status.fault["kind"] == {"nan_q": "nonfinite_q", "nan_ref": "residual", "stuck": "stuck",
+                                           "velocity": "velocity_limit"}[case]

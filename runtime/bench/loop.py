@@ -71,13 +71,14 @@ def monitor_step_us(model, steps=20000, repeats=5) -> dict:
     alternated in one run: {True: us, False: us}, medians of `repeats`. The inputs are the controller's
     outputs along the trajectory, computed beforehand."""
     from armguard.runtime.scenarios.build import build_controller, trajectory_for
-    from armguard.runtime.simulation.loop import monitor_for
+    from armguard.runtime.simulation.loop import held_mask, monitor_for
 
     sc = _scenario(model.name, steps * 1e-3)
     traj = trajectory_for(sc, model.spec, model=model)
     ctrl = build_controller(sc, model, traj)
     q, qd = traj.q + 1e-3, traj.qd
     tau_a, tau_d = np.zeros((steps, model.n)), np.zeros((steps, model.n))
+    held = held_mask(traj.t, traj.qd, 1e-3, 0.25)          # the joints held still, as simulate() passes them
     for k in range(steps):
         a, d, _ = ctrl.step(q[k], qd[k], traj.q[k], traj.qd[k], traj.qdd[k], True)
         tau_a[k], tau_d[k] = a, d
@@ -89,7 +90,7 @@ def monitor_step_us(model, steps=20000, repeats=5) -> dict:
             upd, tq, tqd, tqdd = mon.update, traj.q, traj.qd, traj.qdd
             t0 = time.perf_counter()
             for k in range(steps):
-                st = upd(k * 1e-3, q[k], qd[k], tau_a[k], tq[k], tqd[k], tqdd[k], tau_ref=tau_d[k])
+                st = upd(k * 1e-3, q[k], qd[k], tau_a[k], tq[k], tqd[k], tqdd[k], tau_ref=tau_d[k], held=held[k])
             out[checks].append((time.perf_counter() - t0) / steps * 1e6)
             if st.fault is not None:
                 raise RuntimeError(f"monitor_step_us: the benchmark's own run faulted: {st.fault}")

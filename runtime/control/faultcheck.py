@@ -32,6 +32,12 @@ def _ptr(a):
     return a.ctypes.data_as(_D)
 
 
+def decode(code: int):
+    """(kind, joint or None) of a nonzero fault code of the C kernel (kind * 1024 + joint; 1023: no joint)."""
+    j = code % 1024
+    return KINDS[code // 1024], None if j == 1023 else j
+
+
 KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau", 5: "nonfinite_estimate",
          6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency", 10: "stuck",
          11: "tracking"}   # the C kernel's codes
@@ -63,7 +69,10 @@ class FaultCheck:
         self._mid = np.concatenate([(q_lo + q_hi) / 2, np.zeros(n)])
         self._half = np.concatenate([(q_hi - q_lo) / 2, qd_max])
         self._fin = np.zeros(3 * n + model.p_b)
-        self._fin_des = np.zeros(6 * n + model.p_b)
+        # the sample with a desired state (q, qd, tau, a_hat, q_des, qd_des, q_prev), and one more n for the
+        # reference torque the fused monitor step reads after it (control.fused)
+        self._fin_all = np.zeros(7 * n + model.p_b)
+        self._fin_des = self._fin_all[:6 * n + model.p_b]
         self._zn = np.zeros(n)
         self._tmp2n = np.zeros(2 * n)
         self._bn = np.zeros(n, bool)
@@ -192,10 +201,7 @@ class FaultCheck:
         else:
             np.concatenate((q, qd, tau, a_hat), out=self._fin_head)
         code = self._c(self._c_st, t, dt, q_des is not None, q_prev is not None)
-        if not code:
-            return None
-        j = code % 1024
-        return KINDS[code // 1024], None if j == 1023 else j
+        return decode(code) if code else None
 
     def _stateless(self, dt, q, qd, tau, a_hat, q_des, qd_des):
         n = self.n

@@ -57,6 +57,7 @@ from armguard.runtime.control.detectors import (
     reversal_band,
 )
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
+from armguard.runtime.control.fused import FusedResidual
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -150,6 +151,8 @@ class Monitor:
         self._pre_mom = MovingAverage(n, m) if m > 1 and self.observer_alongside is not None else None
         if self._pre is not None:
             self.status.residual = self._pre.out
+        self._q_prev_buf = np.zeros(n)
+        self._fused = FusedResidual(self) if use_c and FusedResidual.eligible(self) else None
         self.reset()
 
     @property
@@ -212,6 +215,11 @@ class Monitor:
         if st.fault is not None:
             return st
         t_prev = self._t_prev
+        fz = self._fused
+        if (fz is not None and tau_ref is not None and st.armed and held is not None and qd is not None
+                and q_des is not None and o.check_faults and not prechecked and t_prev is not None
+                and not (self._track_ng and self._samples % o.gain_every == 0)):
+            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref, held)   # one C call (control.fused)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
@@ -220,9 +228,8 @@ class Monitor:
             return st
         self._t_prev = t
         if self._q_prev is None:
-            self._q_prev = np.array(q, float)
-        else:
-            self._q_prev[:] = q
+            self._q_prev = self._q_prev_buf     # a fixed buffer: the fused step writes it in place
+        self._q_prev[:] = q
         if self._t0 is None:
             self._t0 = t
         kind = o.detector

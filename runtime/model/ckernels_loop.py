@@ -254,3 +254,41 @@ int armguard_band_rule(armguard_br* s, const double* r, const double* qd_des, co
   return act;
 }
 """
+
+# The monitor's sample for the residual detector with the caller's reference torque, once armed (`control.fused`):
+# the fault checks, the residual and its finiteness test, q_prev = q, then the threshold step, in one call.
+MONITOR_STEP = r"""
+typedef struct {
+  armguard_fc* fc;       /* fc->buf: q | qd | tau | a_hat | q_des | qd_des | q_prev | tau_ref */
+  armguard_br* br;
+  double* r;             /* (n) out: tau - tau_ref */
+  double* q_prev;        /* (n) the monitor's previous q, set to q */
+  const unsigned char* held;   /* (n) */
+  const double* scale;   /* (n), read when br->has_scale */
+} armguard_mon;
+
+/* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
+   65536 when the rule holds, else 0. The finiteness test sums r in order, as numpy's reduce does for n < 8. */
+int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
+  armguard_fc* fc = m->fc;
+  int n = fc->n, pb = fc->pb, i;
+  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  if (code) return code;
+  const double* b = fc->buf;
+  const double* tau = b + 2 * n;
+  const double* tref = b + 6 * n + pb;
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) {
+    m->r[i] = tau[i] - tref[i];
+    sum = sum + m->r[i];
+    m->q_prev[i] = b[i];
+  }
+  if (!isfinite(sum)) {
+    for (i = 0; i < n; ++i)
+      if (!isfinite(m->r[i])) return -(1 + i);
+    return -1;
+  }
+  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
+  return act ? 65536 : 0;
+}
+"""

@@ -295,10 +295,10 @@ class CompositeLS:
         """One RLS step on the sample (W (n, p_b), e (n,)), rows `valid` only; returns the correction G e
         (p_b,). The C path returns its own buffer, overwritten by the next call: use it before then."""
         if self._c is not None:
-            key = (W, e, valid, self.P)
-            if self._bound is None or any(a is not b for a, b in zip(key, self._bound[0])):
-                self._bound = (key, self._bind(W, e, valid))     # pointers taken once per set of arrays
-            args = self._bound[1]
+            bd = self._bound
+            if bd is None or not (W is bd[0][0] and e is bd[0][1] and valid is bd[0][2] and self.P is bd[0][3]):
+                bd = self._bound = ((W, e, valid, self.P), self._bind(W, e, valid))   # pointers once per set
+            args = bd[1]
             if args is not None:
                 self._c(*args)
                 return self._corr

@@ -153,7 +153,10 @@ class AdaptiveController:
             self._a_next[:] = np.maximum(b[5] - self.gamma_matrix @ (b[5] - self._a_next), b[11])
         if fresh and pr.ready:
             e = pr.error(b[5])
-            self.pred_stats += (e @ e, pr.tau_f @ pr.tau_f, 1.0)
+            ps = self.pred_stats
+            ps[0] += e @ e
+            ps[1] += pr.tau_f @ pr.tau_f
+            ps[2] += 1.0
             if adapt and ls is not None:
                 self._a_next -= ls.update(pr.W, e, pr.valid)
                 if self.lower is not None:
@@ -221,13 +224,22 @@ def project_lower(a, lower, P, max_iter: int = 50) -> None:
     if not np.any(a < lower):
         return
     a0 = a.copy()
+    lo_tol = lower - 1e-15
     S = []
     for _ in range(max_iter):
-        viol = np.flatnonzero(a < lower - 1e-15)
-        viol = [int(k) for k in viol if k not in S]
+        viol = [k for k in np.flatnonzero(a < lo_tol).tolist() if k not in S]
         if not viol:
             break
-        S.append(max(viol, key=lambda k: lower[k] - a[k]))
+        gap = lower[viol] - a[viol]
+        S.append(viol[int(np.argmax(gap))])      # the largest violation (the first of equals, as max() takes)
+        if len(S) == 1:                         # one active bound (most calls): the 1 x 1 solve is a division,
+            k = S[0]                            # which is what LAPACK's gesv computes for it (checked in
+            pkk = P[k, k]                       # tests/test_controllers.py), and P[:, S] @ lam one product
+            if pkk != 0.0:
+                lam0 = (lower[k] - a0[k]) / pkk
+                np.add(a0, P[:, k] * lam0, out=a)
+                a[k] = lower[k]
+                continue
         while S:
             idx = np.array(S)
             try:

@@ -35,6 +35,11 @@ CFLAGS = ("-fPIC",)
 LDFLAGS = ("-shared",)
 SHIM_OPT = ("-O2", "-fno-math-errno", "-ffp-contract=off")   # the hand-written kernels: plain -O2, and they
 #                                                              repeat numpy's operations exactly (no FMA)
+# With -march=native (when taken, as for the hot units) the shim is built at -O3: its loops then run in the CPU's
+# widest vectors, each lane its own element, so every result is the same bit for bit (no FMA: -ffp-contract=off;
+# no reassociation and no vector libm without -ffast-math). Measured (session 9, Panda, same run): one composite
+# least-squares step 38.9 -> 22.1 us, outputs and P equal bit for bit; 13 logged scenarios bit-identical.
+SHIM_OPT_NATIVE = ("-O3", "-fno-math-errno", "-ffp-contract=off") + NATIVE
 
 
 @functools.lru_cache(maxsize=None)
@@ -59,6 +64,11 @@ def _cpu_id() -> str:
     except OSError:
         pass
     return hashlib.sha256(txt.encode()).hexdigest()[:12]
+
+
+def shim_opts(cc: list[str]) -> tuple[str, ...]:
+    """SHIM_OPT_NATIVE when the hot units get -march=native (`hot_opts`), else SHIM_OPT."""
+    return SHIM_OPT_NATIVE if NATIVE[0] in hot_opts(cc) else SHIM_OPT
 
 
 def hot_opts(cc: list[str]) -> tuple[str, ...]:

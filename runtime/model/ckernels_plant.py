@@ -8,7 +8,7 @@ numpy fast path): q_meas = step * rint((q + q_noise z) / step), qd_meas = (q_mea
 explicit smooth friction), and whether a joint is slow enough for the implicit (stiff) treatment.
 
 Every floating-point operation is the Python's, in the same order, compiled without fused multiply-add
-(`cflags.SHIM_OPT`): the results are bit-identical to the numpy / math paths, which stay as the references
+(`cflags.shim_opts`, never FMA): the results are bit-identical to the numpy / math paths, which stay as the references
 they are tested against (tests/test_plant_kernels.py). tanh is libm's on both sides (math.tanh calls it).
 """
 

@@ -40,9 +40,11 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
     OPT,
     OPT_HOT,
     SHIM_OPT,
+    SHIM_OPT_NATIVE,
     _accepts,
     _cpu_id,
     hot_opts,
+    shim_opts,
 )
 from armguard.runtime.model.ckernels import BENCH_SHIM, FAULTCHECK, MOMENTUM_RULE
 from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE, MONITOR_STEP
@@ -218,7 +220,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
     if NATIVE[0] in hot:
         flags += f" cpu{_cpu_id()}"
     flags += f" split{SPLIT_FORMAT}"
-    flags += " " + " ".join(SHIM_OPT)
+    flags += " " + " ".join(shim_opts(cc))
     return hashlib.sha256(src + SHIM.encode() + flags.encode()).hexdigest()[:24]
 
 
@@ -305,7 +307,7 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
             sources.append(f"unit{i}.c")
             opts.append(hot if name in HOT else OPT)
         sources.append("armguard_shim.c")
-        opts.append(SHIM_OPT)
+        opts.append(shim_opts(cc))
         objs = [f"obj{i}.o" for i in range(len(sources))]
         cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
         # longest job first (size, x1.7 at -O2 against -O1, measured on the Panda's units): the last to start

@@ -250,11 +250,14 @@ class Plant:
             fn.argtypes = [ctypes.c_void_p]
             keep = [np.ascontiguousarray(x, float).copy() for x in (self.friction.Fv, self.friction.Fc,
                                                                     self._v_implicit)]
-            buf_in, out = np.zeros(2 * self.n), np.zeros(self.n)
+            keep.append(self._viscous_stiff.astype(np.uint8))
+            buf_in, out, motor, cur = np.zeros(2 * self.n), np.zeros(self.n), np.zeros(self.n), np.zeros(self.n)
             st = FrictionStruct(n=self.n, stiff_possible=self._stiff_possible, inv_eps=1.0 / self.friction.v_eps,
                                 fv=keep[0].ctypes.data, fc=keep[1].ctypes.data, v_implicit=keep[2].ctypes.data,
-                                in_=buf_in.ctypes.data, out=out.ctypes.data)
-            self._cf = (fn, st, ctypes.addressof(st), buf_in, out, keep)
+                                viscous_stiff=keep[3].ctypes.data, in_=buf_in.ctypes.data, out=out.ctypes.data,
+                                motor=motor.ctypes.data, motor_cur=cur.ctypes.data)
+            self._cf = (fn, st, ctypes.addressof(st), buf_in, out, motor, cur, keep)
+            self._cf_motor = None            # the self._motor list that motor_cur mirrors (None: resync)
             on["friction"] = True
         return on
 
@@ -266,10 +269,20 @@ class Plant:
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
         cf = self._cf
-        if (cf is not None and self.substeps == 1 and self._motor == self._zeros
-                and not (self.events or self._penalty or self.obstacles)):
+        if cf is not None and self.substeps == 1 and not (self.events or self._penalty or self.obstacles):
+            if self._motor is not self._cf_motor:       # the motors were set elsewhere (brake, reload, Python)
+                cf[6][:] = self._motor
+                self._cf_motor = self._motor
             np.concatenate((tau, self._qd), out=cf[3])
-            if not cf[0](cf[2]):                 # every joint fast enough for the explicit law (C)
+            rc = cf[0](cf[2])
+            if rc != 4:                                 # the explicit law, slow joints on their motors (C)
+                if rc & 2:
+                    motor = cf[5].tolist()
+                    p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL,
+                                                targetVelocities=self._zeros, forces=motor, **self._cid)
+                    self._motor = self._cf_motor = motor
+                if rc & 1:
+                    self.implicit_steps += 1
                 self._advance(t0, cf[4].tolist)
                 return
         tl = tau.tolist()

@@ -59,10 +59,11 @@ def test_sensor_kernel_is_off_for_a_true_velocity(lib):
 
 
 @pytest.mark.parametrize("robot, v0", [("arm3", 1.0), ("ur5", 0.02)])
-def test_friction_kernel_is_the_python_step(lib, robot, v0):
-    """Two plants, one through the C friction, driven by the same torques for 1.5 s from qd0 = v0 (ur5 at 0.02
-    rad/s: its slow joints take the implicit path, the fall-back); the true states equal bit for bit, and the
-    C path carried most steps on arm3."""
+def test_friction_kernel_is_the_python_step(robot, v0):
+    """Two plants, one through the C friction, driven by the same torques for 1.5 s from qd0 = v0, braked for
+    30 ms at 0.8 s (the motors set elsewhere: the kernel resyncs): the true states, the measurements and the
+    motor settings equal bit for bit at every step. On arm3 the kernel carried slow joints (Coulomb on the
+    motor) and fast ones; the ur5's viscously stiff wrist takes the implicit path, the fall-back."""
     lib = load_model(robot)._lib
     plants = [Plant(robot, sensors=_model(0.5, 2**18, 1)) for _ in range(2)]
     try:
@@ -72,29 +73,35 @@ def test_friction_kernel_is_the_python_step(lib, robot, v0):
         q0 = np.full(n, 0.3)
         for pl in plants:
             pl.reset(q0, np.full(n, v0))
-        calls = 0
+        codes = []
         fn = plants[0]._cf[0]
 
-        def counting(addr, _fn=fn):
-            nonlocal calls
+        def recording(addr, _fn=fn):
             rc = _fn(addr)
-            calls += rc == 0
+            codes.append(rc)
             return rc
 
-        plants[0]._cf = (counting,) + plants[0]._cf[1:]
+        plants[0]._cf = (recording,) + plants[0]._cf[1:]
         for k in range(1500):
             tau = 8.0 * np.sin(np.arange(n) + k / 80.0)
             for pl in plants:
-                pl.step(tau)
+                if 800 <= k < 830:
+                    pl.brake()
+                else:
+                    if k == 830:
+                        pl.release_brake()
+                    pl.step(tau)
             a, b = plants[0].state(), plants[1].state()
             assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]), k
             ma, mb = plants[0].measure(), plants[1].measure()
             assert np.array_equal(ma[0], mb[0]) and np.array_equal(ma[1], mb[1]), k
+            assert plants[0]._motor == plants[1]._motor, k
         assert plants[0].implicit_steps == plants[1].implicit_steps
+        codes = np.array(codes)
         if robot == "arm3":
-            assert calls > 1000
+            assert np.sum(codes == 0) > 500 and np.sum(codes & 1) > 100 and np.sum(codes & 2) > 5
         else:
-            assert plants[0].implicit_steps > 0
+            assert np.sum(codes == 4) > 0 and plants[0].implicit_steps > 0
     finally:
         for pl in plants:
             pl.close()

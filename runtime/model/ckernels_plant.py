@@ -5,7 +5,8 @@ model library (`Plant.use_kernels`; `simulation.loop.simulate` does).
 `armguard_sensor_fd`: one fault-free encoder sample with a finite-difference velocity (`Sensors.sample`'s
 numpy fast path): q_meas = step * rint((q + q_noise z) / step), qd_meas = (q_meas - q_prev) / dt.
 `armguard_friction_cmd`: the torque a substep applies, tau - (Fv qd + Fc tanh(qd / v_eps)) (`Plant.step`'s
-explicit smooth friction), and whether a joint is slow enough for the implicit (stiff) treatment.
+explicit smooth friction), with a slow joint's Coulomb part on its velocity motor (the stiff treatment; the
+caller sets the motors when their forces change), or the word that the implicit viscous path is needed.
 
 Every floating-point operation is the Python's, in the same order, compiled without fused multiply-add
 (`cflags.shim_opts`, never FMA): the results are bit-identical to the numpy / math paths, which stay as the references
@@ -49,24 +50,42 @@ typedef struct {
   int n, stiff_possible;
   double inv_eps;
   const double *fv, *fc, *v_implicit;   /* (n) */
+  const unsigned char* viscous_stiff;   /* (n) */
   const double* in;      /* (2n): tau | qd (the caller writes them) */
   double* out;           /* (n): tau - friction */
+  double* motor;         /* (n) out: the velocity motors' forces (the Coulomb level of each slow joint, else 0) */
+  double* motor_cur;     /* (n): the motors' forces now; set to motor when they change */
 } armguard_friction;
 
-/* Returns 1 (out then unspecified) when some |qd_i| < v_implicit_i: the caller takes the implicit path. */
+/* One substep's explicit friction (Plant._friction_torque without Stribeck). A joint slower than
+   v_implicit (when stiff_possible) is "slow": its Coulomb part goes to its velocity motor and only Fv qd is
+   applied. Returns bit 0: some joint is slow; bit 1: the motors' forces changed (motor_cur = motor now: the
+   caller sets the motors); 4 alone: a slow joint is viscously stiff (the caller takes its implicit path;
+   out, motor and motor_cur untouched). */
 int armguard_friction_cmd(armguard_friction* s) {
-  int n = s->n, i;
+  int n = s->n, i, rc = 0;
   const double* tau = s->in;
   const double* qd = s->in + n;
   if (s->stiff_possible)
     for (i = 0; i < n; ++i)
-      if (fabs(qd[i]) < s->v_implicit[i]) return 1;
+      if (fabs(qd[i]) < s->v_implicit[i]) {
+        if (s->viscous_stiff[i]) return 4;
+        rc = 1;
+      }
   for (i = 0; i < n; ++i) {
     double x = qd[i];
-    double f = s->fv[i] * x + s->fc[i] * tanh(x * s->inv_eps);
+    int slow = rc && fabs(x) < s->v_implicit[i];
+    double f = slow ? s->fv[i] * x : s->fv[i] * x + s->fc[i] * tanh(x * s->inv_eps);
     s->out[i] = tau[i] - f;
+    s->motor[i] = slow ? s->fc[i] : 0.0;
   }
-  return 0;
+  if (s->stiff_possible) {
+    for (i = 0; i < n; ++i)
+      if (s->motor[i] != s->motor_cur[i]) rc |= 2;
+    if (rc & 2)
+      for (i = 0; i < n; ++i) s->motor_cur[i] = s->motor[i];
+  }
+  return rc;
 }
 """
 
@@ -87,4 +106,5 @@ class FrictionStruct(ctypes.Structure):
     """`armguard_friction` (pointers as addresses)."""
 
     _fields_ = [("n", ctypes.c_int), ("stiff_possible", ctypes.c_int), ("inv_eps", ctypes.c_double),
-                ("fv", _D), ("fc", _D), ("v_implicit", _D), ("in_", _D), ("out", _D)]
+                ("fv", _D), ("fc", _D), ("v_implicit", _D), ("viscous_stiff", _D), ("in_", _D), ("out", _D),
+                ("motor", _D), ("motor_cur", _D)]

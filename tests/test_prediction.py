@@ -77,3 +77,35 @@ def test_projection_is_a_no_op_inside_the_bounds():
     a = np.array([1.0, 2.0, 3.0])
     project_lower(a, np.zeros(3), P)
     assert np.array_equal(a, [1.0, 2.0, 3.0])
+
+
+def test_projection_kernel_equals_the_python_loop():
+    """controllers.ProjectLowerC (one active bound in C, else the Python loop) against project_lower without it:
+    equal bit for bit on 400 random problems with none, one, two and three violated bounds, and every return
+    code of the kernel is exercised (1 none violated, 0 done in C, 2 handed back)."""
+    from armguard.runtime.control.controllers import ProjectLowerC
+    from armguard.runtime.model import load_model
+
+    m = load_model("arm3")
+    rng = np.random.default_rng(11)
+    p = 9
+    a, lower, P = np.zeros(p), np.zeros(p), np.zeros((p, p))
+    k = ProjectLowerC.bind(m, a, lower, P)
+    assert k is not None
+    codes = set()
+    for trial in range(400):
+        A = rng.standard_normal((p, p))
+        P[:] = A @ A.T + 0.1 * np.eye(p)
+        a_ls = rng.standard_normal(p)
+        lower[:] = -np.inf
+        nv = trial % 4
+        idx = rng.choice(p, 4, replace=False)
+        lower[idx] = a_ls[idx] + np.where(np.arange(4) < nv, rng.uniform(0.01, 0.5, 4), -rng.uniform(0.01, 0.5, 4))
+        ref = a_ls.copy()
+        project_lower(ref, lower, P)
+        a[:] = a_ls
+        codes.add(k())
+        a[:] = a_ls
+        project_lower(a, lower, P, kernel=k)
+        assert np.array_equal(a, ref), trial
+    assert codes == {0, 1, 2}

@@ -126,6 +126,7 @@ class AdaptiveController:
         self._load_state = _state_loader(self.f)
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
         self.upper = None if bounds is None or np.all(np.isinf(bounds[1])) else np.asarray(bounds[1], float)
+        self._pl = None          # (the C projection bound to a_next, lower and P, that P)
 
     @property
     def a_hat(self) -> np.ndarray:
@@ -160,7 +161,9 @@ class AdaptiveController:
             if adapt and ls is not None:
                 self._a_next -= ls.update(pr.W, e, pr.valid)
                 if self.lower is not None:
-                    project_lower(self._a_next, self.lower, ls.P)
+                    if self._pl is None or self._pl[1] is not ls.P:
+                        self._pl = (ProjectLowerC.bind(self.model, self._a_next, self.lower, ls.P), ls.P)
+                    project_lower(self._a_next, self.lower, ls.P, kernel=self._pl[0])
             elif adapt and self.gamma_p is not None:
                 self._a_next -= self.dt * (self.gamma_p @ (pr.W.T @ e))
                 if self.lower is not None:
@@ -211,7 +214,38 @@ class PDFFController:
         return self.tau_a, self.tau_d, self.s
 
 
-def project_lower(a, lower, P, max_iter: int = 50) -> None:
+class ProjectLowerC:
+    """`armguard_project_lower` (runtime/model/ckernels_loop.py) bound to fixed arrays: project_lower's loop
+    while at most one bound is active, in C. `bind` returns None when the library lacks it."""
+
+    def __init__(self, fn, a, lower, P, max_iter):
+        import ctypes
+
+        class _PL(ctypes.Structure):
+            _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
+                (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
+
+        self._a0 = np.zeros(len(a))
+        self._keep = (a, lower, P)
+        self._st = _PL(pb=len(a), max_iter=max_iter, a=a.ctypes.data, lower=lower.ctypes.data, P=P.ctypes.data,
+                       a0=self._a0.ctypes.data)
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_void_p]
+        self._fn, self._addr = fn, ctypes.addressof(self._st)
+
+    @classmethod
+    def bind(cls, model, a, lower, P, max_iter: int = 50):
+        fn = getattr(getattr(model, "_lib", None), "armguard_project_lower", None)
+        ok = all(isinstance(x, np.ndarray) and x.dtype == np.float64 and x.flags.c_contiguous for x in (a, lower, P))
+        if fn is None or not ok or P.shape != (len(a), len(a)) or lower.shape != a.shape:
+            return None
+        return cls(fn, a, lower, P, max_iter)
+
+    def __call__(self) -> int:
+        return self._fn(self._addr)
+
+
+def project_lower(a, lower, P, max_iter: int = 50, kernel=None) -> None:
     """In place: a (p_b,) onto {a >= lower} in the metric of the least-squares covariance P (p_b, p_b), i.e.
     argmin (x - a)^T P^-1 (x - a) s.t. x >= lower (an active-set solve; the active set is tiny in practice).
 
@@ -221,6 +255,13 @@ def project_lower(a, lower, P, max_iter: int = 50) -> None:
     the Panda with a viscous prior wider than 0.03 N m s/rad (true Fv = 0, at the bound) that drift doubled
     the prediction error every sample from 1.03 s and ended in a velocity-limit fault at 1.1-1.5 s (measured);
     with the projection the same runs converge (0.6 % error at 60 s)."""
+    if kernel is not None:            # a ProjectLowerC bound to these arrays: 1 no violation, 0 done, 2 general
+        rc = kernel()
+        if rc == 1:
+            return
+        if rc == 0:
+            np.maximum(a, lower, out=a)
+            return
     if not np.any(a < lower):
         return
     a0 = a.copy()

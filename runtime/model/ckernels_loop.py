@@ -292,3 +292,47 @@ int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
   return act ? 65536 : 0;
 }
 """
+
+# `controllers.project_lower`'s common case in C: the active-set projection while at most one bound is active.
+PROJECT_LOWER = r"""
+typedef struct {
+  int pb, max_iter;
+  double* a;             /* (pb) the estimate, projected in place */
+  const double* lower;   /* (pb) */
+  const double* P;       /* (pb, pb) row-major, the metric's inverse */
+  double* a0;            /* (pb) scratch: a on entry */
+} armguard_pl;
+
+/* Returns 1: no bound violated (a untouched); 0: done with one active bound (the caller then clips,
+   np.maximum(a, lower)); 2: a second bound would become active (a restored; the caller runs the general
+   Python loop). The same operations as project_lower: violations against lower - 1e-15, the largest one
+   first (the first of equals), lam = (lower_k - a0_k) / P_kk (what gesv computes for 1 x 1), a = a0 + P[:, k] lam. */
+int armguard_project_lower(armguard_pl* s) {
+  int pb = s->pb, i, it, k = -1;
+  double* a = s->a;
+  const double* lo = s->lower;
+  int any = 0;
+  for (i = 0; i < pb; ++i) if (a[i] < lo[i]) { any = 1; break; }
+  if (!any) return 1;
+  for (i = 0; i < pb; ++i) s->a0[i] = a[i];
+  for (it = 0; it < s->max_iter; ++it) {
+    int best = -1; double gap = 0.0;
+    for (i = 0; i < pb; ++i) {
+      if (i == k || !(a[i] < lo[i] - 1e-15)) continue;
+      double g = lo[i] - a[i];
+      if (best < 0 || g > gap) { best = i; gap = g; }
+    }
+    if (best < 0) return 0;
+    if (k >= 0) break;                      /* a second active bound: the general loop */
+    k = best;
+    double pkk = s->P[k * pb + k];
+    if (!(pkk != 0.0)) break;
+    double lam = (lo[k] - s->a0[k]) / pkk;
+    for (i = 0; i < pb; ++i) a[i] = s->a0[i] + s->P[i * pb + k] * lam;
+    a[k] = lo[k];
+  }
+  if (it >= s->max_iter && k >= 0) return 0;
+  for (i = 0; i < pb; ++i) a[i] = s->a0[i];
+  return 2;
+}
+"""

@@ -80,11 +80,11 @@ def test_composite_rls_c_equals_python(robot, forgetting):
         assert bounded > 0                                            # the prior bound was exercised
 
 
-def _monitor(m, use_c, scaling):
+def _monitor(m, use_c, scaling, detector="residual", band=True):
     rng = np.random.default_rng(0)
     cal = calibrate(rng.standard_normal((400, m.n)) * 0.5, m.name, "residual", None, m.base_param_names, 0.0,
                     noise_gain=np.full(m.n, 20.0) if scaling else None)
-    opt = MonitorOptions(detector="residual", k=3.0, persistence_s=5e-3, reversal_band=True, k_suspect=2.0,
+    opt = MonitorOptions(detector=detector, k=3.0, persistence_s=5e-3, reversal_band=band, k_suspect=2.0,
                          antimasking=True, inertia_scaling=scaling, kd=np.full(m.n, 10.0), lam=np.full(m.n, 5.0),
                          stuck_travel=np.inf)
     a = m.nominal_base_params.copy()
@@ -159,17 +159,19 @@ def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
-@pytest.mark.parametrize("scaling", [False, True])
+@pytest.mark.parametrize("scaling, detector, band", [(False, "residual", True), (True, "residual", True),
+                                                     (False, "residual", False), (False, "none", True)])
 @pytest.mark.parametrize("case", ["collision", "nan_q", "nan_ref", "stuck", "velocity"])
-def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, case):
+def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector, band, case):
     """control.fused (fault checks + residual + threshold step in one C call) against Monitor.update's own
     sequence of C calls (the fused step refused), on the same stream: every Status field bit for bit at every
     sample, through a collision, a NaN position, a NaN reference torque (a residual fault), a frozen encoder and
-    a velocity beyond the limit; and the fused step took most samples."""
+    a velocity beyond the limit, for the residual detector (with and without the band, with the inertia
+    scaling) and "none" (eps only); and the fused step took most samples."""
     from armguard.runtime.control import fused as F
 
     m = load_model(robot)
-    (mf, af), (mu, au) = _monitor(m, True, scaling), _monitor(m, True, scaling)
+    (mf, af), (mu, au) = _monitor(m, True, scaling, detector, band), _monitor(m, True, scaling, detector, band)
     for mon in (mf, mu):
         mon.opt.stuck_travel = 0.01
         mon.faults = type(mon.faults)(m, mon.opt)        # the options are read at construction
@@ -206,8 +208,9 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, case):
     elif case == "velocity":
         qd[k_bad, 1] = 1e3
     for k in range(steps):
-        sa = mf.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=held[k])
-        sb = mu.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=held[k])
+        h = held[k] if band else None
+        sa = mf.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=h)
+        sb = mu.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], np.zeros(n), tau_ref=tau_ref[k], held=h)
         for f in ("alarm", "active", "detected_now", "freeze", "suspicious", "armed", "t_detect", "fault", "t"):
             assert getattr(sa, f) == getattr(sb, f), (f, k)
         for f in ("threshold", "residual"):
@@ -218,7 +221,7 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, case):
         au += 1e-4 * np.sin(k)
     assert calls[0] > 900
     if case == "collision":
-        assert mf.status.alarm and mf.status.fault is None
+        assert mf.status.alarm == (detector != "none") and mf.status.fault is None
     else:
         assert mf.status.fault is not None
         assert mf.status.fault["kind"] == {"nan_q": "nonfinite_q", "nan_ref": "residual", "stuck": "stuck",

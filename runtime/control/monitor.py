@@ -122,6 +122,7 @@ class Monitor:
                                   suspect_s=o.persistence_s if o.suspect_s is None else o.suspect_s)
         self.detect = o.detector != "none"
         self._id = model.functions["inverse_dynamics"]
+        self._H = model.functions["H"]
         a_obs = self.a_hat if o.observer_model == "live" else self.a_hat.copy()
         self._a_obs = a_obs
         self.observer = MomentumObserver(model, o.observer_gain, o.dt0) if o.detector == "momentum" else None
@@ -216,10 +217,12 @@ class Monitor:
             return st
         t_prev = self._t_prev
         fz = self._fused
-        if (fz is not None and tau_ref is not None and st.armed and held is not None and qd is not None
-                and q_des is not None and o.check_faults and not prechecked and t_prev is not None
+        if (fz is not None and tau_ref is not None and (st.armed or not self.detect)
+                and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
+                and o.check_faults and not prechecked and t_prev is not None
                 and not (self._track_ng and self._samples % o.gain_every == 0)):
-            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref, held)   # one C call (control.fused)
+            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.fused)
+                             False if held is None else held)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
@@ -254,7 +257,9 @@ class Monitor:
         elif kind == "momentum":
             st.r_mom = r
         if self._track_ng and self._samples % o.gain_every == 0:
-            self._ng = self._kd + self._lam * np.diag(self.model.H(q, self.a_hat))
+            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
+            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
+            self._ng = self._kd + self._lam * np.diag(H)
             if self._ng_cal is not None:
                 self._scale = self._ng / self._ng_cal
         st.noise_gain = self._ng

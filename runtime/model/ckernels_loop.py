@@ -265,6 +265,7 @@ typedef struct {
   double* q_prev;        /* (n) the monitor's previous q, set to q */
   const unsigned char* held;   /* (n) */
   const double* scale;   /* (n), read when br->has_scale */
+  int rule_on;           /* 0: detector "none" (no threshold step) */
 } armguard_mon;
 
 /* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
@@ -288,6 +289,7 @@ int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
       if (!isfinite(m->r[i])) return -(1 + i);
     return -1;
   }
+  if (!m->rule_on) return 0;
   int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
   return act ? 65536 : 0;
 }

@@ -213,8 +213,7 @@ def prediction_gain(model, traj, gamma: float, stride: int = 20, reg: float = 1e
     """Gamma_p (p_b, p_b) = gamma (E[Y_d^T Y_d] + reg tr/p_b I)^-1 along the desired trajectory (nominal
     model's regressor only, no parameters): the averaged prediction term then decays the parameter error
     at about gamma 1/s in every direction (a_tilde_dot ~ -Gamma_p E[W^T W] a_tilde)."""
-    Y = np.stack([model.regressor(q, qd, qdd) for q, qd, qdd in
-                  zip(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])])
+    Y = model.regressor(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])     # one C loop, (N, n, p_b)
     M = np.einsum("tij,tik->jk", Y, Y) / len(Y)
     M += reg * np.trace(M) / len(M) * np.eye(len(M))
     return gamma * np.linalg.inv(M)
@@ -254,8 +253,7 @@ class CompositeLS:
                 sa[iv] = max(sa[iv], prior_frac * a[ic] / max(v_rms[i], 1e-3))
         self.P0 = np.diag(sa**2)
         self.P = self.P0.copy()
-        tau = np.array([model.inverse_dynamics(q, qd, qdd, a_nominal) for q, qd, qdd in
-                        zip(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])])
+        tau = model.inverse_dynamics(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride], a_nominal)
         rms = np.sqrt((tau**2).mean(axis=0))
         self.sigma_e = noise_frac * np.maximum(rms, 1e-3 * rms.max())
         self._S0 = np.diag(self.sigma_e**2)

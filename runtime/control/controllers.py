@@ -30,13 +30,13 @@ def trajectory_kd(model: Model, traj, scale: float = 10.0, stride: int = 20, flo
     1 N m s/rad floor made the UR5's wrist, H66 ~ 1.3e-4 kg m^2, a 7.7 dt-gain loop: 0.24 rad tracking
     error and a model mismatch of 80 % of its torque).
     """
-    Hm = [model.H(q) for q in traj.q[::stride]]
-    Hs = np.array([np.diag(H) for H in Hm])
+    Hm = model.H(np.ascontiguousarray(traj.q[::stride]))          # (N, n, n), one C loop
+    Hs = np.diagonal(Hm, axis1=1, axis2=2)
     kd = np.maximum(scale * Hs.max(axis=0), floor)
     if dt is not None:
         # the effective inertia 1 / (H^-1)_ii (joint i pushed, the others free) is what a velocity kick meets;
         # it is far below H_ii where axes line up (Panda joints 1 and 3 at q2 ~ 0: 10 % saturation measured)
-        eff = np.array([1.0 / np.diag(np.linalg.inv(H)) for H in Hm]).min(axis=0)
+        eff = (1.0 / np.diagonal(np.linalg.inv(Hm), axis1=1, axis2=2)).min(axis=0)
         kd = np.minimum(kd, cap_frac * eff / dt)
     return kd
 
@@ -55,8 +55,7 @@ def normalized_gamma_inv(model: Model, traj, gamma: float, stride: int = 20, mod
     mode "column": Gamma^-1_j = gamma / P_j balances the rates of columns of very different power, but
       lets weakly excited parameters wander far in the Euclidean norm.
     """
-    Y = np.stack([model.regressor(q, qd, qdd) for q, qd, qdd in
-                  zip(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])])
+    Y = model.regressor(traj.q[::stride], traj.qd[::stride], traj.qdd[::stride])     # one C loop, (N, n, p_b)
     power = (Y**2).sum(axis=1).mean(axis=0)
     if mode == "matrix":
         w = np.ones(model.n) if kd is None else 1.0 / np.asarray(kd, float)

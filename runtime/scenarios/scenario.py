@@ -318,7 +318,7 @@ def _check_torque(sc, spec, tr, samples: int = 400):
     except StaleModelError:
         return                      # no generated code yet: the run itself will say so
     idx = np.linspace(0, len(tr.t) - 1, min(samples, len(tr.t))).astype(int)
-    tau = np.array([model.inverse_dynamics(tr.q[k], tr.qd[k], tr.qdd[k], friction=False) for k in idx])
+    tau = model.inverse_dynamics(tr.q[idx], tr.qd[idx], tr.qdd[idx], friction=False)     # one C loop
     peak = np.abs(tau).max(axis=0)
     lim = spec.limits()["tau_max"]
     over = [f"joint {i + 1} needs {peak[i]:.1f} N m > tau_max {lim[i]:.1f}" for i in range(spec.n) if peak[i] > lim[i]]

@@ -71,7 +71,7 @@ def exciting(spec, t, period=10.0, harmonics=5, amplitude=0.7, center=None, seed
             amp = amplitude
             for _ in range(20):
                 tr = exciting(spec, tt, period, harmonics, amp, center, seed, candidates, model)
-                tau = np.array([model.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(tr.q, tr.qd, tr.qdd)])
+                tau = model.inverse_dynamics(tr.q, tr.qd, tr.qdd)          # one C loop over the states
                 if np.all(np.abs(tau).max(axis=0) <= torque_margin * tau_max):
                     break
                 amp *= 0.85
@@ -101,7 +101,7 @@ def exciting(spec, t, period=10.0, harmonics=5, amplitude=0.7, center=None, seed
             best = (q0, a, b)
             break
         tr = fourier(tt[::8], q0, a, b, wf)
-        W = np.vstack([model.regressor(q, qd, qdd) for q, qd, qdd in zip(tr.q, tr.qd, tr.qdd)])
+        W = model.regressor(tr.q, tr.qd, tr.qdd).reshape(-1, model.p_b)     # one C loop, rows as vstack
         W = W / np.maximum(np.linalg.norm(W, axis=0), 1e-12)
         cond = np.linalg.cond(W)
         if cond < best_cond:

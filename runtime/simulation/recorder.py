@@ -20,35 +20,39 @@ MONITOR = ("q_meas", "qd_meas", "tau_mon", "qd_des", "qdd_des")
 class Recorder:
     def __init__(self, N: int, n: int, record: bool, momentum: bool, noise_gain: bool):
         self.record, self.N, self.n = record, N, n
-        keys = VECTORS + MONITOR + (("r_mom",) if momentum else ()) if record else ()
-        # one row per step holds every vector: a step is one write (np.concatenate into the row), not 13;
+        keys = (VECTORS + MONITOR + (("r_mom",) if momentum else ()) + (("noise_gain",) if noise_gain else ())
+                + ("threshold",)) if record else ()
+        # one row per step holds every vector: a step is one write (np.concatenate into the row), not 15;
         # arrays() hands out contiguous copies of the columns
         self._keys = keys
         self._block = np.zeros((N, len(keys) * n)) if record else None
         self.v = {k: self._block[:, i * n:(i + 1) * n] for i, k in enumerate(keys)}
         self._zero = np.zeros(n)
-        self.noise_gain = np.zeros((N, n)) if (record and noise_gain) else None
+        self._nan = np.full(n, np.nan)
+        self._momentum, self._gain = momentum, noise_gain
+        if record:
+            self.v["threshold"][:] = np.nan      # rows the monitor gave no threshold for (braking) stay NaN
         self.t_meas = np.zeros(N) if record else None
         self.adapt = np.zeros(N, dtype=bool)
         self.alarm = np.zeros(N, dtype=bool)
         self.a_t, self.a_log = [], []
-        self.threshold = np.full((N, n), np.nan) if record else None
         self._thr_seen = False
 
     def step(self, k, t, qm, qdm, tau_mon, qdes, qddes, qdddes, plant, cmd, tau_d, r, eps, r_mom, ng, thr=None):
         if not self.record:
             return
-        if thr is not None:
-            self.threshold[k] = thr
+        if thr is None:
+            thr = self._nan
+        else:
             self._thr_seen = True
         q, qd = plant.true_state
         row = (q, qd, qdes, cmd, tau_d, r, eps, qm, qdm, tau_mon, qddes, qdddes)   # VECTORS + MONITOR order
-        if len(self._keys) > len(row):
+        if self._momentum:
             row = row + (self._zero if r_mom is None else r_mom,)
-        np.concatenate(row, out=self._block[k])
+        if self._gain:
+            row = row + (self._zero if ng is None else ng,)
+        np.concatenate(row + (thr,), out=self._block[k])
         self.t_meas[k] = t
-        if self.noise_gain is not None and ng is not None:
-            self.noise_gain[k] = ng
 
     def braking(self, k, plant):
         """A braking step: the true state only (no controller, no monitor)."""
@@ -65,13 +69,9 @@ class Recorder:
         self.a_log.append(a_hat.copy())
 
     def arrays(self, steps: int) -> dict:
-        log = {k: np.ascontiguousarray(a[:steps]) for k, a in self.v.items()}
+        log = {k: np.ascontiguousarray(a[:steps]) for k, a in self.v.items() if k != "threshold" or self._thr_seen}
         log["adapt"] = self.adapt[:steps]
         log["alarm"] = self.alarm[:steps]
-        if self.noise_gain is not None:
-            log["noise_gain"] = self.noise_gain[:steps]
         if self.t_meas is not None:
             log["t_meas"] = self.t_meas[:steps]
-        if self._thr_seen:
-            log["threshold"] = self.threshold[:steps]
         return log

@@ -18,6 +18,9 @@ $(STAMP): pyproject.toml
 	@# setuptools prints an InformationOnly notice for every editable install through its meta-path finder (the
 	@# package-dir mapping of derive/, runtime/, ... into armguard.*); it is not a problem of this project
 	PYTHONWARNINGS="ignore:::setuptools.command.editable_wheel" $(VPY) -m pip install -q -e '.[all]'
+	@# bytecode once, as pip does for a regular install (an editable one skips it): a host with
+	@# PYTHONDONTWRITEBYTECODE=1 otherwise compiles ~55 modules in every process (64-76 ms a run, measured)
+	$(VPY) -m compileall -q armguard derive runtime sim generated > /dev/null
 	@touch $(STAMP)
 
 setup: $(STAMP)  ## create .venv and install armguard editable with every extra and dev tools

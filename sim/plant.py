@@ -33,6 +33,9 @@ it to 1e-8 Fc once |qd| > 0.1 rad/s). Viscously stiff joints (ur5 6, puma560 5-6
 Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction is the explicit smooth law and
 the step matches tau = ID(q, qd, qdd) exactly.
 
+Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
+step into hand-written C, bit-identical to the Python here (runtime/model/ckernels_plant.py).
+
 Units: rad, rad/s, N m, s; arrays are (n,).
 """
 
@@ -235,9 +238,10 @@ class Plant:
 
     def use_kernels(self, lib) -> dict:
         """Run the per-step numerics through the hand-written C of a model library (runtime.model.ckernels_plant):
-        the sensors' fault-free sample and the explicit smooth friction of a one-substep step. Bit-identical to
-        the numpy / math paths, which stay the references (tests/test_plant_kernels.py) and take every other
-        case (faults, Stribeck friction, slow joints, substeps, events, obstacles). Returns which are on."""
+        the sensors' fault-free sample, and the friction of a one-substep step (the explicit smooth law, a slow
+        joint's Coulomb part on its velocity motor). Bit-identical to the numpy / math paths, which stay the
+        references (tests/test_plant_kernels.py) and take every other case (sensor faults, Stribeck friction, a
+        slow viscously stiff joint, substeps, events, obstacles). lib None: off. Returns which are on."""
         on = {"sensors": self.sensors.use_kernels(lib), "friction": False}
         fn = getattr(lib, "armguard_friction_cmd", None) if lib is not None else None
         self._cf = None

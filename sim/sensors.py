@@ -1,4 +1,6 @@
-"""Joint sensor model: encoder quantization, Gaussian noise, velocity estimate, delay. Pure numpy.
+"""Joint sensor model: encoder quantization, Gaussian noise, velocity estimate, delay. Numpy; the fault-free
+finite-difference sample can run through a C kernel of a model library instead (`Sensors.use_kernels`,
+bit-identical; the simulator does that).
 
 The plant samples the true state once per control period; ``measure`` returns the sample of
 ``delay_steps`` periods ago. Per sample:

@@ -109,3 +109,14 @@ def test_projection_kernel_equals_the_python_loop():
         project_lower(a, lower, P, kernel=k)
         assert np.array_equal(a, ref), trial
     assert codes == {0, 1, 2}
+
+
+def test_a_one_by_one_solve_is_a_division():
+    """project_lower's one-bound shortcut (and its C kernel) divides where the general loop calls
+    np.linalg.solve on the 1 x 1 system: the two must agree bit for bit (LAPACK's gesv divides; a build that
+    multiplied by the reciprocal would differ at round-off, and this test says so)."""
+    rng = np.random.default_rng(0)
+    A = rng.uniform(0.1, 10.0, 5000) * np.exp(rng.normal(size=5000) * 5)
+    B = rng.normal(size=5000) * np.exp(rng.normal(size=5000) * 5)
+    got = np.array([np.linalg.solve(np.array([[a]]), np.array([b]))[0] for a, b in zip(A, B)])
+    assert np.array_equal(got, B / A)

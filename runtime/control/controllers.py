@@ -6,6 +6,8 @@ into preallocated buffers; a step returns views of those buffers (copy them to k
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 
 from armguard.runtime.model import Model
@@ -213,17 +215,17 @@ class PDFFController:
         return self.tau_a, self.tau_d, self.s
 
 
+class _PL(ctypes.Structure):
+    """armguard_pl (runtime/model/ckernels_loop.py PROJECT_LOWER)."""
+    _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
+        (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
+
+
 class ProjectLowerC:
     """`armguard_project_lower` (runtime/model/ckernels_loop.py) bound to fixed arrays: project_lower's loop
     while at most one bound is active, in C. `bind` returns None when the library lacks it."""
 
     def __init__(self, fn, a, lower, P, max_iter):
-        import ctypes
-
-        class _PL(ctypes.Structure):
-            _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
-                (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
-
         self._a0 = np.zeros(len(a))
         self._keep = (a, lower, P)
         self._st = _PL(pb=len(a), max_iter=max_iter, a=a.ctypes.data, lower=lower.ctypes.data, P=P.ctypes.data,
@@ -274,7 +276,7 @@ def project_lower(a, lower, P, max_iter: int = 50, kernel=None) -> None:
         S.append(viol[int(np.argmax(gap))])      # the largest violation (the first of equals, as max() takes)
         if len(S) == 1:                         # one active bound (most calls): the 1 x 1 solve is a division,
             k = S[0]                            # which is what LAPACK's gesv computes for it (checked in
-            pkk = P[k, k]                       # tests/test_controllers.py), and P[:, S] @ lam one product
+            pkk = P[k, k]                       # tests/test_prediction.py), and P[:, S] @ lam one product
             if pkk != 0.0:
                 lam0 = (lower[k] - a0[k]) / pkk
                 np.add(a0, P[:, k] * lam0, out=a)

@@ -34,7 +34,7 @@ Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction
 the step matches tau = ID(q, qd, qdd) exactly.
 
 Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
-step into hand-written C, bit-identical to the Python here (runtime/model/ckernels_plant.py).
+step into hand-written C, bit-identical to the Python here (sim/fastpath.py, runtime/model/ckernels_plant.py).
 
 Units: rad, rad/s, N m, s; arrays are (n,).
 """
@@ -237,33 +237,11 @@ class Plant:
         return joint_axes(self.spec, self.frames())
 
     def use_kernels(self, lib) -> dict:
-        """Run the per-step numerics through the hand-written C of a model library (runtime.model.ckernels_plant):
-        the sensors' fault-free sample, and the friction of a one-substep step (the explicit smooth law, a slow
-        joint's Coulomb part on its velocity motor). Bit-identical to the numpy / math paths, which stay the
-        references (tests/test_plant_kernels.py) and take every other case (sensor faults, Stribeck friction, a
-        slow viscously stiff joint, substeps, events, obstacles). lib None: off. Returns which are on."""
-        on = {"sensors": self.sensors.use_kernels(lib), "friction": False}
-        fn = getattr(lib, "armguard_friction_cmd", None) if lib is not None else None
-        self._cf = None
-        if fn is not None and self.friction.Fs is None:
-            import ctypes
+        """Run the per-step numerics through the hand-written C of a model library (`sim.fastpath.use_kernels`:
+        the sensors' fault-free sample, the friction of a one-substep step; bit-identical). Returns which are on."""
+        from armguard.sim.fastpath import use_kernels
 
-            from armguard.runtime.model.ckernels_plant import FrictionStruct
-
-            fn.restype = ctypes.c_int
-            fn.argtypes = [ctypes.c_void_p]
-            keep = [np.ascontiguousarray(x, float).copy() for x in (self.friction.Fv, self.friction.Fc,
-                                                                    self._v_implicit)]
-            keep.append(self._viscous_stiff.astype(np.uint8))
-            buf_in, out, motor, cur = np.zeros(2 * self.n), np.zeros(self.n), np.zeros(self.n), np.zeros(self.n)
-            st = FrictionStruct(n=self.n, stiff_possible=self._stiff_possible, inv_eps=1.0 / self.friction.v_eps,
-                                fv=keep[0].ctypes.data, fc=keep[1].ctypes.data, v_implicit=keep[2].ctypes.data,
-                                viscous_stiff=keep[3].ctypes.data, in_=buf_in.ctypes.data, out=out.ctypes.data,
-                                motor=motor.ctypes.data, motor_cur=cur.ctypes.data)
-            self._cf = (fn, st, ctypes.addressof(st), buf_in, out, motor, cur, keep)
-            self._cf_motor = None            # the self._motor list that motor_cur mirrors (None: resync)
-            on["friction"] = True
-        return on
+        return use_kernels(self, lib)
 
     # ------------------------------------------------------------------ stepping
     def step(self, tau) -> None:
@@ -272,23 +250,8 @@ class Plant:
         t0 = self.steps * self.control_dt
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
-        cf = self._cf
-        if cf is not None and self.substeps == 1 and not (self.events or self._penalty or self.obstacles):
-            if self._motor is not self._cf_motor:       # the motors were set elsewhere (brake, reload, Python)
-                cf[6][:] = self._motor
-                self._cf_motor = self._motor
-            np.concatenate((tau, self._qd), out=cf[3])
-            rc = cf[0](cf[2])
-            if rc != 4:                                 # the explicit law, slow joints on their motors (C)
-                if rc & 2:
-                    motor = cf[5].tolist()
-                    p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL,
-                                                targetVelocities=self._zeros, forces=motor, **self._cid)
-                    self._motor = self._cf_motor = motor
-                if rc & 1:
-                    self.implicit_steps += 1
-                self._advance(t0, cf[4].tolist)
-                return
+        if self._cf is not None and self._cf_step(self, tau, t0):     # the C friction (sim.fastpath)
+            return
         tl = tau.tolist()
         self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))])
 

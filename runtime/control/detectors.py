@@ -230,13 +230,17 @@ class BandRuleC:
         joints (no band there), scale (n,) or None; returns rule.detected (latched), as rule.update does."""
         np.concatenate((r, qd_des, qd_meas), out=self._in3)      # one copy into r | qd_des | qd_meas
         self._mask[:] = held
-        st, rule = self._st, self.rule
+        st = self._st
         if scale is None:
             st.has_scale = 0
         else:
             st.has_scale = 1
             self._sc[:] = scale
-        act = self._fn(self._addr, *self._ptrs, dt)
+        return self.after(self._fn(self._addr, *self._ptrs, dt))
+
+    def after(self, act) -> bool:
+        """The rule's bookkeeping after the C step (which wrote the state arrays): act, whether it held."""
+        st, rule = self._st, self.rule
         rule._hmax = st.hmax
         rule._last_thr = rule._thr
         if rule.suspect_thr is not None:

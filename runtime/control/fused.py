@@ -83,20 +83,8 @@ class FusedResidual:
             st.suspicious = rule.suspicious
             st.freeze = o.antimasking and (rule.detected or t <= mon._freeze_until + TOL)
             return st
-        bst = cr._st                              # BandRuleC.update's bookkeeping, then Monitor.update's
-        rule._hmax = bst.hmax
-        rule._last_thr = rule._thr
-        if rule.suspect_thr is not None:
-            rule.suspicious = bool(bst.suspicious)
-        if code:
-            rule.detected = True
-        st.active = rule.active
-        st.threshold[:] = rule.last_threshold
-        if rule.detected and not was:
-            st.alarm, st.detected_now, st.t_detect = True, True, t
-            st.joints[:] = rule.active_joints
-        if o.antimasking and rule.suspicious:
-            mon._freeze_until = t + o.freeze_hold_s
+        cr.after(code)                            # BandRuleC.update's bookkeeping, then Monitor.update's
+        mon._after_rule(t, was)
         st.suspicious = rule.suspicious
         st.freeze = o.antimasking and (rule.detected or t <= mon._freeze_until + TOL)
         return st

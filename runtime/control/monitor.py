@@ -288,13 +288,7 @@ class Monitor:
                                          w_stick=o.stick_width, margin=o.friction_margin)
                 was = rule.detected
                 rule.update(r, band, scale, dt)
-            st.active = rule.active
-            st.threshold[:] = rule.last_threshold
-            if rule.detected and not was:
-                st.alarm, st.detected_now, st.t_detect = True, True, t
-                st.joints[:] = rule.active_joints
-            if o.antimasking and rule.suspicious:
-                self._freeze_until = t + o.freeze_hold_s
+            self._after_rule(t, was)
         st.suspicious = rule.suspicious
         if self.a_ref is not None and not (rule.suspicious or rule.detected):
             self.a_ref += (dt / o.reference_lag_s) * (self.a_hat - self.a_ref)
@@ -302,6 +296,18 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
+    def _after_rule(self, t, was) -> None:
+        """The Status after the threshold step (was: rule.detected before it): active, threshold, the
+        detection (latched), the anti-masking hold."""
+        st, o, rule = self.status, self.opt, self.rule
+        st.active = rule.active
+        st.threshold[:] = rule.last_threshold
+        if rule.detected and not was:
+            st.alarm, st.detected_now, st.t_detect = True, True, t
+            st.joints[:] = rule.active_joints
+        if o.antimasking and rule.suspicious:
+            self._freeze_until = t + o.freeze_hold_s
+
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
         sigma)^2 with time constant noise_adapt_s, fed only by samples within noise_gate of its own sigma on

@@ -219,7 +219,7 @@ class Monitor:
         fz = self._fused
         if (fz is not None and tau_ref is not None and (st.armed or not self.detect)
                 and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
-                and o.check_faults and not prechecked and t_prev is not None
+                and qd_des is not None and o.check_faults and not prechecked and t_prev is not None
                 and not (self._track_ng and self._samples % o.gain_every == 0)):
             return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.fused)
                              False if held is None else held)

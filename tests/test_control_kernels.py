@@ -226,3 +226,42 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
         assert mf.status.fault is not None
         assert mf.status.fault["kind"] == {"nan_q": "nonfinite_q", "nan_ref": "residual", "stuck": "stuck",
                                            "velocity": "velocity_limit"}[case]
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("law", ["composite_ls", "composite_gradient", "gradient"])
+def test_controller_c_step_equals_the_python_step(robot, law, monkeypatch):
+    """AdaptiveController.step between filtered samples in one C call (controllers._CtrlStep) against the Python
+    step (the C step refused): tau_a, tau_d, s, tau_cmd, the estimate and the prediction statistics equal bit
+    for bit at every step of 1.2 s (composite least squares: 238 filtered samples, 38 after the warm-up with RLS
+    updates and the friction bounds' projection; the composite gradient law; the plain gradient law without a
+    filter), with adaptation frozen for 0.2 s."""
+    from armguard.runtime.bench import loop as BL
+    from armguard.runtime.control import controllers as C
+    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+
+    m = load_model(robot)
+    sc = BL._scenario(robot, 1.2)
+    if law != "composite_ls":
+        sc = sc.replace(controller={"initial": "nominal", "gamma_mode": "uniform", "gamma": 50.0, "kd_scale": 10.0,
+                                    "composite": "none" if law == "gradient" else "gradient"})
+    traj = trajectory_for(sc, m.spec, model=m)
+    rng = np.random.default_rng(7)
+    noise = rng.normal(0.0, 2e-4, traj.q.shape)
+    runs = []
+    for refuse in (False, True):
+        if refuse:
+            monkeypatch.setattr(C._CtrlStep, "bind", classmethod(lambda cls, ctrl: None))
+        ctrl = build_controller(sc, m, traj)
+        assert (ctrl._cstep is None) == refuse
+        rows = []
+        for k in range(len(traj.q)):
+            q = traj.q[k] + noise[k]
+            tau_a, tau_d, s = ctrl.step(q, traj.qd[k] + noise[k] * 50.0, traj.q[k], traj.qd[k], traj.qdd[k],
+                                        adapt=not (500 <= k < 700))
+            rows.append(np.concatenate((tau_a, tau_d, s, ctrl.tau_cmd, ctrl.a_hat, ctrl.pred_stats)))
+        runs.append((np.array(rows), ctrl))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    if law != "gradient":
+        assert runs[0][1].prediction._k > 200 and runs[0][1].pred_stats[2] > 30
+    assert not np.array_equal(runs[0][0][0, -m.p_b - 3:-3], runs[0][0][-1, -m.p_b - 3:-3])   # it adapted

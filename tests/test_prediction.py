@@ -24,15 +24,15 @@ from armguard.runtime.simulation.loop import simulate
 @pytest.mark.parametrize("robot", ["panda", "arm3"])
 def test_true_parameters_explain_the_filtered_samples(robot, monkeypatch):
     rec = []
-    update = composite.FilteredPrediction.update
+    sample = composite.FilteredPrediction.sample       # every filtered sample (Python or the controller's C step)
 
-    def recording(self, q, tau):
-        fresh = update(self, q, tau)
+    def recording(self, tick):
+        fresh = sample(self, tick)
         if fresh and self.ready:
             rec.append((self.W.copy(), self.tau_f.copy(), self.valid.copy()))
         return fresh
 
-    monkeypatch.setattr(composite.FilteredPrediction, "update", recording)
+    monkeypatch.setattr(composite.FilteredPrediction, "sample", recording)
     m = load_model(robot)
     sc = identification_scenario(robot, duration=20.0)
     r = simulate(sc, model=m, record=False)

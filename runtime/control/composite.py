@@ -148,6 +148,11 @@ class FilteredPrediction:
         self._tick = tick = tick + 1
         if tick % self.E or tick < self._Lq or tick < self._Lt:
             return False
+        return self.sample(tick)
+
+    def sample(self, tick) -> bool:
+        """Make the filtered sample due at `tick` (update's second half, after the rings were written; the
+        controllers' C step writes them itself and calls this); returns True."""
         if self._cprep is not None:
             self._cprep(self._cs_addr, tick)
             self._plan.run()
@@ -156,6 +161,7 @@ class FilteredPrediction:
             return True
         E, m, dt, Lq = self.E, self.m, self.dt, self._Lq
         qb, tb = self._qbuf, self._tbuf
+        tick = int(tick)
         # oldest-first: qs[j] = qb[(tick - Lq + j) % Lq]; the applied torque over the segment: the oldest E
         tau = np.mean(tb[(tick - self._Lt + np.arange(E)) % self._Lt], axis=0)
         qc, qc0 = qb[(tick - 1 - m) % Lq], qb[(tick - Lq + m) % Lq]       # segment ends

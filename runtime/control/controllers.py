@@ -128,6 +128,7 @@ class AdaptiveController:
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
         self.upper = None if bounds is None or np.all(np.isinf(bounds[1])) else np.asarray(bounds[1], float)
         self._pl = None          # (the C projection bound to a_next, lower and P, that P)
+        self._cstep = _CtrlStep.bind(self)   # the step between filtered samples in one C call (or None)
 
     @property
     def a_hat(self) -> np.ndarray:
@@ -137,8 +138,15 @@ class AdaptiveController:
         b = self._b
         adapt = adapt and self.adapt_enabled
         pr = self.prediction
-        fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
-        self._load_state(q, qd, q_des, qd_des, qdd_des)
+        cs = self._cstep
+        if cs is not None:                    # the C step (_CtrlStep): done unless a filtered sample is due
+            self._load_state(q, qd, q_des, qd_des, qdd_des)
+            if not cs.fn(cs.addr, adapt):
+                return self.tau_a, self.tau_d, self.s
+            fresh = pr.sample(cs.sync())      # the rings and the tick were advanced in C
+        else:
+            fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
+            self._load_state(q, qd, q_des, qd_des, qdd_des)
         b[10][0] = 1.0 if adapt else 0.0
         self.f.raw()
         ls = self.ls
@@ -213,6 +221,51 @@ class PDFFController:
         self.s[:] = qd - qd_des
         np.subtract(self.tau_a, self.tau_d, out=self.eps)
         return self.tau_a, self.tau_d, self.s
+
+
+class _CTRL(ctypes.Structure):
+    """armguard_ctrl (runtime/model/ckernels_loop.py CTRL_STEP)."""
+    _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_pr", "ls_hold")]
+                + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "q", "adapt", "a_hat", "a_next",
+                                                  "tau_cmd", "qbuf", "tbuf")]
+                + [(k, ctypes.c_int) for k in ("E", "Lq", "Lt", "pb")] + [("tick", ctypes.c_long)])
+
+
+class _CtrlStep:
+    """AdaptiveController.step between two filtered samples in one C call (`armguard_ctrl_step`): the
+    composite filter's ring writes and tick, the fused generated step, and the estimate's update. Bound when
+    that is all such a step does: the composite filter on its C path (or none), the least-squares law without
+    a tracking term (or none), no Gamma matrix, no upper bound; else `bind` returns None and step() runs in
+    Python. When a sample is due the kernel returns 1 after the rings, and step() goes on in Python from there
+    (`FilteredPrediction.sample`); the step's outputs are the same bit for bit (tests/test_control_kernels.py)."""
+
+    @classmethod
+    def bind(cls, ctrl):
+        fn = getattr(ctrl.model._lib, "armguard_ctrl_step", None)
+        pr, ls = ctrl.prediction, ctrl.ls
+        if (fn is None or ctrl.gamma_matrix is not None or ctrl.upper is not None
+                or (ls is not None and ls.track_gain != 0.0) or (pr is not None and pr._cprep is None)):
+            return None
+        return cls(fn, ctrl)
+
+    def __init__(self, fn, ctrl):
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        f, b, pr = ctrl.f, ctrl._b, ctrl.prediction
+        addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
+        st = _CTRL(n=ctrl.model.n, has_pr=pr is not None, ls_hold=ctrl.ls is not None, f=f.fn_address,
+                   arg=f._args[0], res=f._args[1], iw=f._args[2], w=f._args[3], q=addr(b[0]), adapt=addr(b[10]),
+                   a_hat=addr(b[5]), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
+        if pr is not None:
+            st.qbuf, st.tbuf, st.E, st.Lq, st.Lt, st.tick = (addr(pr._qbuf), addr(pr._tbuf), pr.E, pr._Lq,
+                                                             pr._Lt, pr._tick)
+        self._st, self._pr, self._keep = st, pr, (b, ctrl._a_next, ctrl.tau_cmd)
+        self.fn, self.addr = fn, ctypes.addressof(st)
+
+    def sync(self) -> int:
+        """The filter's tick after the kernel advanced it, written back to the filter; returns it."""
+        self._pr._tick = self._st.tick
+        return self._st.tick
 
 
 class _PL(ctypes.Structure):

@@ -5,6 +5,9 @@ generated code (stdlib only; `ckernels.py` holds the monitor's fault checks and 
 (`control.composite.FilteredPrediction.update`), around the batched regressor call.
 `armguard_rls`: one recursive least-squares step (`control.composite.CompositeLS.update`).
 `armguard_band_rule`: the monitor's threshold step (`detectors.reversal_band` + `ThresholdRule._update_timed`).
+`armguard_monitor_residual`: the monitor's whole sample for the residual detector (`control.fused`).
+`armguard_project_lower`: the projection onto the friction bounds with one active bound (`controllers.project_lower`).
+`armguard_ctrl_step`: the adaptive controller's step between filtered samples (`controllers._CtrlStep`).
 The Python implementations stay as the references they are tested against (tests/test_control_kernels.py).
 """
 
@@ -336,5 +339,42 @@ int armguard_project_lower(armguard_pl* s) {
   if (it >= s->max_iter && k >= 0) return 0;
   for (i = 0; i < pb; ++i) a[i] = s->a0[i];
   return 2;
+}
+"""
+
+# The adaptive controller's step between two filtered samples (`controllers.AdaptiveController.step`): the
+# composite rings, the fused generated step, and the estimate's update, in one call.
+CTRL_STEP = r"""
+typedef struct {
+  int n, has_pr, ls_hold;
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;   /* adaptive_step */
+  const double* q;        /* (n) the step's measured q (its input buffer, loaded by the caller) */
+  double* adapt;          /* (1) its adapt input */
+  double* a_hat;          /* (pb) its a_hat input: the live estimate */
+  double* a_next;         /* (pb) its a_next output */
+  const double* tau_cmd;  /* (n) its tau_cmd output: the torque applied last period */
+  double* qbuf; double* tbuf;   /* the composite filter's rings (Lq, n), (Lt, n) */
+  int E, Lq, Lt, pb;
+  long tick;
+} armguard_ctrl;
+
+/* Returns 1 when a filtered sample is due (the rings written and tick advanced, nothing else: the caller makes
+   the sample and the rest of the step); 0 when the step is done: adapt set, the generated step run, a_next =
+   a_hat when the least-squares law holds the gradient term (ls_hold and adapt), then a_hat = a_next. */
+int armguard_ctrl_step(armguard_ctrl* s, int adapt) {
+  int n = s->n, i;
+  if (s->has_pr) {
+    long tick = s->tick;
+    double* qr = s->qbuf + (tick % s->Lq) * n;
+    double* tr = s->tbuf + (tick % s->Lt) * n;
+    for (i = 0; i < n; ++i) { qr[i] = s->q[i]; tr[i] = s->tau_cmd[i]; }
+    s->tick = tick = tick + 1;
+    if (!(tick % s->E || tick < s->Lq || tick < s->Lt)) return 1;
+  }
+  s->adapt[0] = adapt ? 1.0 : 0.0;
+  s->f(s->arg, s->res, s->iw, s->w, 0);
+  if (adapt && s->ls_hold) for (i = 0; i < s->pb; ++i) s->a_next[i] = s->a_hat[i];
+  for (i = 0; i < s->pb; ++i) s->a_hat[i] = s->a_next[i];
+  return 0;
 }
 """

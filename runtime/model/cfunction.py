@@ -27,8 +27,12 @@ from __future__ import annotations
 
 import ctypes
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from armguard.runtime.model.cbound import BatchPlan, Bound
 
 _F64 = np.dtype(np.float64)
 ALLOW_INF = frozenset({"a_min", "tau_max"})   # bound arguments: +-inf means "no bound"; NaN is still refused
@@ -137,6 +141,8 @@ class CFunction:
             if not ok(o, sh, True):
                 raise ValueError(f"{self.name}.bind(): out '{self.out_names[j]}' must be a writeable contiguous "
                                  f"float64 array of {sh[0] * sh[1]} entries (F-ordered for a matrix)")
+        from armguard.runtime.model.cbound import Bound
+
         return Bound(self, xs, outs)
 
     @staticmethod
@@ -281,6 +287,8 @@ class CFunction:
     # ------------------------------------------------------------------ batch path
     def plan(self, N: int) -> "BatchPlan":
         """The batch path bound once to fixed buffers of N states (see BatchPlan)."""
+        from armguard.runtime.model.cbound import BatchPlan
+
         return BatchPlan(self, N)
 
     def batch(self, *xs, out=None, check=True):
@@ -338,70 +346,3 @@ class CFunction:
         if out is not None:
             return out
         return views[0] if self.n_out == 1 else tuple(views)
-
-
-class Bound:
-    """`CFunction.bind`'s result: call it (no arguments) to run C on the bound arrays; RuntimeError when the
-    generated code reports a failure. Holds references to the arrays (their memory must stay put).
-
-    `raw` is the C entry itself, without the Python method around it: `raw()` returns the generated code's
-    status (0 = success) and the caller checks it. It is the cheapest call from Python (bench kernels row
-    python_bound_raw)."""
-
-    def __init__(self, f: CFunction, xs, outs):
-        self.f, self.inputs, self.outputs = f, xs, outs
-        self._arg = (ctypes.c_void_p * f._sz_arg)(*[_addr(x) for x in xs])
-        self._res = (ctypes.c_void_p * f._sz_res)(*[_addr(o) for o in outs])
-        self._iw, self._w = np.zeros_like(f._iw), np.zeros_like(f._w)
-        lib = f._lib
-        k = getattr(lib, "armguard_next_slot", 0)
-        if k < 64 and f._bind_fn(k, f.fn_address, ctypes.addressof(self._arg), ctypes.addressof(self._res),
-                                 _addr(self._iw), _addr(self._w)) == 0:
-            lib.armguard_next_slot = k + 1
-            call = getattr(lib, f"armguard_call{k}")
-            call.argtypes, call.restype = [], ctypes.c_int
-            self._call = call
-        else:                     # every slot taken: the 5-argument entry (slower call, same result)
-            args = (ctypes.addressof(self._arg), ctypes.addressof(self._res), _addr(self._iw), _addr(self._w), 0)
-            self._call = lambda: f._fn(*args)
-        self.raw = self._call
-
-    def __call__(self) -> None:
-        if self._call():
-            raise RuntimeError(f"{self.f.name}: the generated code returned a failure status")
-
-
-class BatchPlan:
-    """N states of one generated function in one C loop, on buffers allocated once (no per-call checks or
-    allocations: the hot-loop form of ``CFunction.batch``).
-
-    inputs[i]: (N, rows) for vectors, (N, rows, cols) for matrices (written by the caller, float64);
-    outputs[j]: (N, rows) or (N, rows, cols) views of C-written column-major buffers; run() -> None, raises
-    RuntimeError if the generated code reports a failure. NaN passes through (unchecked path).
-    """
-
-    def __init__(self, f: CFunction, N: int):
-        self.f, self.N = f, int(N)
-        N = self.N
-        self._in_raw = [np.zeros((N, c, r)) for r, c in f.in_shapes]
-        self.inputs = [a.reshape(N, r) if c == 1 else a.transpose(0, 2, 1)
-                       for a, (r, c) in zip(self._in_raw, f.in_shapes)]
-        self._out_raw = [np.zeros((N, c, r)) for r, c in f.out_shapes]
-        self.outputs = [o.reshape(N, r) if c == 1 else o.transpose(0, 2, 1)
-                        for o, (r, c) in zip(self._out_raw, f.out_shapes)]
-        self._in_base = (ctypes.c_void_p * f.n_in)(*[_addr(a) for a in self._in_raw])
-        self._in_step = (ctypes.c_longlong * f.n_in)(*[r * c for r, c in f.in_shapes])
-        self._out_base = (ctypes.c_void_p * f.n_out)(*[_addr(o) for o in self._out_raw])
-        self._out_step = (ctypes.c_longlong * f.n_out)(*[r * c for r, c in f.out_shapes])
-        self._b_arg = (ctypes.c_void_p * f._sz_arg)()
-        self._b_res = (ctypes.c_void_p * f._sz_res)()
-        self._iw = np.zeros_like(f._iw)
-        self._w = np.zeros_like(f._w)
-        self._call = f._batch
-        self._args = (f.fn_address, f.n_in, f.n_out, self._in_base, self._in_step, self._out_base, self._out_step,
-                      self._b_arg, self._b_res, _addr(self._iw), _addr(self._w), N)
-
-    def run(self) -> None:
-        rc = self._call(*self._args)
-        if rc:
-            raise RuntimeError(f"{self.f.name}: the generated code failed on state {rc - 1}")

@@ -160,14 +160,16 @@ def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
 
 @pytest.mark.parametrize("robot", ROBOTS)
 @pytest.mark.parametrize("scaling, detector, band", [(False, "residual", True), (True, "residual", True),
-                                                     (False, "residual", False), (False, "none", True)])
+                                                     (False, "residual", False), (False, "none", True),
+                                                     (False, "momentum", True), (True, "momentum", True)])
 @pytest.mark.parametrize("case", ["collision", "nan_q", "nan_ref", "stuck", "velocity"])
 def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector, band, case):
     """control.fused (fault checks + residual + threshold step in one C call) against Monitor.update's own
     sequence of C calls (the fused step refused), on the same stream: every Status field bit for bit at every
     sample, through a collision, a NaN position, a NaN reference torque (a residual fault), a frozen encoder and
     a velocity beyond the limit, for the residual detector (with and without the band, with the inertia
-    scaling) and "none" (eps only); and the fused step took most samples."""
+    scaling), "none" (eps only) and the momentum observer (FusedMomentum; its NaN case is a NaN torque); and
+    the fused step took most samples."""
     from armguard.runtime.control import fused as F
 
     m = load_model(robot)
@@ -176,7 +178,7 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
         mon.opt.stuck_travel = 0.01
         mon.faults = type(mon.faults)(m, mon.opt)        # the options are read at construction
         if mon is mf:
-            mon._fused = F.FusedResidual(mon)
+            mon._fused = (F.FusedMomentum if detector == "momentum" else F.FusedResidual)(mon)
     mu._fused = None
     assert mf._fused is not None
     calls = [0]
@@ -201,8 +203,10 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
     k_bad = 1200
     if case == "nan_q":
         q[k_bad, 1] = np.nan
-    elif case == "nan_ref":
+    elif case == "nan_ref" and detector != "momentum":
         tau_ref[k_bad, 2] = np.nan
+    elif case == "nan_ref":                            # the observer's own input: a NaN torque
+        tau[k_bad, 2] = np.nan
     elif case == "stuck":
         q[k_bad:, 0] = q[k_bad, 0]
     elif case == "velocity":
@@ -224,8 +228,8 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
         assert mf.status.alarm == (detector != "none") and mf.status.fault is None
     else:
         assert mf.status.fault is not None
-        assert mf.status.fault["kind"] == {"nan_q": "nonfinite_q", "nan_ref": "residual", "stuck": "stuck",
-                                           "velocity": "velocity_limit"}[case]
+        assert mf.status.fault["kind"] == {"nan_q": "nonfinite_q", "stuck": "stuck", "velocity": "velocity_limit",
+                                           "nan_ref": "nonfinite_tau" if detector == "momentum" else "residual"}[case]
 
 
 @pytest.mark.parametrize("robot", ROBOTS)

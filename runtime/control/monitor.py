@@ -57,7 +57,7 @@ from armguard.runtime.control.detectors import (
     reversal_band,
 )
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
-from armguard.runtime.control.fused import FusedResidual
+from armguard.runtime.control.fused import FusedMomentum, FusedResidual
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -153,7 +153,10 @@ class Monitor:
         if self._pre is not None:
             self.status.residual = self._pre.out
         self._q_prev_buf = np.zeros(n)
-        self._fused = FusedResidual(self) if use_c and FusedResidual.eligible(self) else None
+        self._fused = None
+        if use_c:
+            kind = next((k for k in (FusedResidual, FusedMomentum) if k.eligible(self)), None)
+            self._fused = None if kind is None else kind(self)
         self.reset()
 
     @property
@@ -217,7 +220,8 @@ class Monitor:
             return st
         t_prev = self._t_prev
         fz = self._fused
-        if (fz is not None and tau_ref is not None and (st.armed or not self.detect)
+        if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None
+                and (st.armed or not self.detect)
                 and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
                 and qd_des is not None and o.check_faults and not prechecked and t_prev is not None
                 and not (self._track_ng and self._samples % o.gain_every == 0)):

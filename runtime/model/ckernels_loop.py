@@ -6,6 +6,7 @@ generated code (stdlib only; `ckernels.py` holds the monitor's fault checks and 
 `armguard_rls`: one recursive least-squares step (`control.composite.CompositeLS.update`).
 `armguard_band_rule`: the monitor's threshold step (`detectors.reversal_band` + `ThresholdRule._update_timed`).
 `armguard_monitor_residual`: the monitor's whole sample for the residual detector (`control.fused`).
+`armguard_monitor_momentum`: the same for the momentum observer (`control.fused`).
 `armguard_project_lower`: the projection onto the friction bounds with one active bound (`controllers.project_lower`).
 `armguard_ctrl_step`: the adaptive controller's step between filtered samples (`controllers._CtrlStep`).
 The Python implementations stay as the references they are tested against (tests/test_control_kernels.py).
@@ -293,6 +294,60 @@ int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
     return -1;
   }
   if (!m->rule_on) return 0;
+  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
+  return act ? 65536 : 0;
+}
+"""
+
+# The monitor's sample for the momentum observer, once armed (`control.fused`): the fault checks, the observer's
+# terms (the generated `momentum`), its recursion, the finiteness test and the threshold step, in one call.
+MONITOR_MOMENTUM = r"""
+typedef struct {
+  armguard_fc* fc;       /* fc->buf: q | qd | tau | a_hat | q_des | qd_des | q_prev */
+  armguard_br* br;
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;   /* momentum(q, qd, a_b) */
+  double* f_in;          /* (2n + pb) its input block: q | qd | a_b */
+  const double* a_obs;   /* (pb) the observer's estimate */
+  const double* p; const double* beta;   /* (n) its outputs */
+  const double* p0; const double* K;     /* (n) */
+  double* integral;      /* (n) state */
+  double* r;             /* (n) the residual (state: the recursion reads the previous r) */
+  double* q_prev;        /* (n) the monitor's previous q, set to q */
+  const unsigned char* held;
+  const double* scale;
+  int pb;
+} armguard_monm;
+
+/* Returns as armguard_monitor_residual: a fault code, -(1 + j) for a non-finite residual, 65536 when the rule
+   holds, else 0. The recursion is MomentumObserver.update's (and armguard_momentum_rule's), operation for
+   operation: I += ((tau - beta) + r) dt; r = ((p - p0) - I) K. */
+int armguard_monitor_momentum(armguard_monm* m, double t, double dt) {
+  armguard_fc* fc = m->fc;
+  int n = fc->n, pb = m->pb, i;
+  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  if (code) return code;
+  const double* b = fc->buf;
+  const double* tau = b + 2 * n;
+  for (i = 0; i < n; ++i) { m->f_in[i] = b[i]; m->f_in[n + i] = b[n + i]; m->q_prev[i] = b[i]; }
+  for (i = 0; i < pb; ++i) m->f_in[2 * n + i] = m->a_obs[i];
+  m->f(m->arg, m->res, m->iw, m->w, 0);
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) {
+    double tmp = tau[i] - m->beta[i];
+    tmp = tmp + m->r[i];
+    tmp = tmp * dt;
+    m->integral[i] = m->integral[i] + tmp;
+    double ri = m->p[i] - m->p0[i];
+    ri = ri - m->integral[i];
+    ri = ri * m->K[i];
+    m->r[i] = ri;
+    sum = sum + ri;
+  }
+  if (!isfinite(sum)) {
+    for (i = 0; i < n; ++i)
+      if (!isfinite(m->r[i])) return -(1 + i);
+    return -1;
+  }
   int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
   return act ? 65536 : 0;
 }

@@ -224,7 +224,7 @@ class PDFFController:
 
 
 class _CTRL(ctypes.Structure):
-    """armguard_ctrl (runtime/model/ckernels_loop.py CTRL_STEP)."""
+    """armguard_ctrl (runtime/model/ckernels_step.py CTRL_STEP)."""
     _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_pr", "ls_hold")]
                 + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "q", "adapt", "a_hat", "a_next",
                                                   "tau_cmd", "qbuf", "tbuf")]
@@ -269,13 +269,13 @@ class _CtrlStep:
 
 
 class _PL(ctypes.Structure):
-    """armguard_pl (runtime/model/ckernels_loop.py PROJECT_LOWER)."""
+    """armguard_pl (runtime/model/ckernels_step.py PROJECT_LOWER)."""
     _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
         (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
 
 
 class ProjectLowerC:
-    """`armguard_project_lower` (runtime/model/ckernels_loop.py) bound to fixed arrays: project_lower's loop
+    """`armguard_project_lower` (runtime/model/ckernels_step.py) bound to fixed arrays: project_lower's loop
     while at most one bound is active, in C. `bind` returns None when the library lacks it."""
 
     def __init__(self, fn, a, lower, P, max_iter):

@@ -1,5 +1,5 @@
 """The monitor's hot path in one C call: for the residual detector (`FusedResidual`, `armguard_monitor_residual`,
-runtime/model/ckernels_loop.py MONITOR_STEP) the fault checks, r = tau - tau_ref and its finiteness test, then
+runtime/model/ckernels_step.py MONITOR_STEP) the fault checks, r = tau - tau_ref and its finiteness test, then
 the threshold step with the reversal band; for the momentum observer (`FusedMomentum`, MONITOR_MOMENTUM) the
 observer's terms and recursion in place of the subtraction. On the monitor's own state (the FaultCheck's, the
 observer's and the rule's arrays).

@@ -47,15 +47,9 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
     shim_opts,
 )
 from armguard.runtime.model.ckernels import BENCH_SHIM, FAULTCHECK, MOMENTUM_RULE
-from armguard.runtime.model.ckernels_loop import (
-    BAND_RULE,
-    COMPOSITE,
-    CTRL_STEP,
-    MONITOR_MOMENTUM,
-    MONITOR_STEP,
-    PROJECT_LOWER,
-)
+from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 from armguard.runtime.model.ckernels_plant import PLANT
+from armguard.runtime.model.ckernels_step import CTRL_STEP, MONITOR_MOMENTUM, MONITOR_STEP, PROJECT_LOWER
 
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
 # the hand-written C of every library

@@ -1,0 +1,185 @@
+"""Hand-written C for the closed loop's fused per-sample steps, compiled into every model library after
+`ckernels.py`'s and `ckernels_loop.py`'s (it calls their `armguard_faultcheck` and `armguard_band_rule`):
+
+`armguard_monitor_residual`: the monitor's whole sample for the residual detector (`control.fused`).
+`armguard_monitor_momentum`: the same for the momentum observer (`control.fused`).
+`armguard_project_lower`: the projection onto the friction bounds with one active bound (`controllers.project_lower`).
+`armguard_ctrl_step`: the adaptive controller's step between filtered samples (`controllers._CtrlStep`).
+The Python implementations stay as the references they are tested against (tests/test_control_kernels.py,
+tests/test_prediction.py).
+"""
+
+# The monitor's sample for the residual detector with the caller's reference torque, once armed (`control.fused`):
+# the fault checks, the residual and its finiteness test, q_prev = q, then the threshold step, in one call.
+MONITOR_STEP = r"""
+typedef struct {
+  armguard_fc* fc;       /* fc->buf: q | qd | tau | a_hat | q_des | qd_des | q_prev | tau_ref */
+  armguard_br* br;
+  double* r;             /* (n) out: tau - tau_ref */
+  double* q_prev;        /* (n) the monitor's previous q, set to q */
+  const unsigned char* held;   /* (n) */
+  const double* scale;   /* (n), read when br->has_scale */
+  int rule_on;           /* 0: detector "none" (no threshold step) */
+} armguard_mon;
+
+/* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
+   65536 when the rule holds, else 0. The finiteness test sums r in order, as numpy's reduce does for n < 8. */
+int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
+  armguard_fc* fc = m->fc;
+  int n = fc->n, pb = fc->pb, i;
+  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  if (code) return code;
+  const double* b = fc->buf;
+  const double* tau = b + 2 * n;
+  const double* tref = b + 6 * n + pb;
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) {
+    m->r[i] = tau[i] - tref[i];
+    sum = sum + m->r[i];
+    m->q_prev[i] = b[i];
+  }
+  if (!isfinite(sum)) {
+    for (i = 0; i < n; ++i)
+      if (!isfinite(m->r[i])) return -(1 + i);
+    return -1;
+  }
+  if (!m->rule_on) return 0;
+  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
+  return act ? 65536 : 0;
+}
+"""
+
+# The monitor's sample for the momentum observer, once armed (`control.fused`): the fault checks, the observer's
+# terms (the generated `momentum`), its recursion, the finiteness test and the threshold step, in one call.
+MONITOR_MOMENTUM = r"""
+typedef struct {
+  armguard_fc* fc;       /* fc->buf: q | qd | tau | a_hat | q_des | qd_des | q_prev */
+  armguard_br* br;
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;   /* momentum(q, qd, a_b) */
+  double* f_in;          /* (2n + pb) its input block: q | qd | a_b */
+  const double* a_obs;   /* (pb) the observer's estimate */
+  const double* p; const double* beta;   /* (n) its outputs */
+  const double* p0; const double* K;     /* (n) */
+  double* integral;      /* (n) state */
+  double* r;             /* (n) the residual (state: the recursion reads the previous r) */
+  double* q_prev;        /* (n) the monitor's previous q, set to q */
+  const unsigned char* held;
+  const double* scale;
+  int pb;
+} armguard_monm;
+
+/* Returns as armguard_monitor_residual: a fault code, -(1 + j) for a non-finite residual, 65536 when the rule
+   holds, else 0. The recursion is MomentumObserver.update's (and armguard_momentum_rule's), operation for
+   operation: I += ((tau - beta) + r) dt; r = ((p - p0) - I) K. */
+int armguard_monitor_momentum(armguard_monm* m, double t, double dt) {
+  armguard_fc* fc = m->fc;
+  int n = fc->n, pb = m->pb, i;
+  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  if (code) return code;
+  const double* b = fc->buf;
+  const double* tau = b + 2 * n;
+  for (i = 0; i < n; ++i) { m->f_in[i] = b[i]; m->f_in[n + i] = b[n + i]; m->q_prev[i] = b[i]; }
+  for (i = 0; i < pb; ++i) m->f_in[2 * n + i] = m->a_obs[i];
+  m->f(m->arg, m->res, m->iw, m->w, 0);
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) {
+    double tmp = tau[i] - m->beta[i];
+    tmp = tmp + m->r[i];
+    tmp = tmp * dt;
+    m->integral[i] = m->integral[i] + tmp;
+    double ri = m->p[i] - m->p0[i];
+    ri = ri - m->integral[i];
+    ri = ri * m->K[i];
+    m->r[i] = ri;
+    sum = sum + ri;
+  }
+  if (!isfinite(sum)) {
+    for (i = 0; i < n; ++i)
+      if (!isfinite(m->r[i])) return -(1 + i);
+    return -1;
+  }
+  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
+  return act ? 65536 : 0;
+}
+"""
+
+# `controllers.project_lower`'s common case in C: the active-set projection while at most one bound is active.
+PROJECT_LOWER = r"""
+typedef struct {
+  int pb, max_iter;
+  double* a;             /* (pb) the estimate, projected in place */
+  const double* lower;   /* (pb) */
+  const double* P;       /* (pb, pb) row-major, the metric's inverse */
+  double* a0;            /* (pb) scratch: a on entry */
+} armguard_pl;
+
+/* Returns 1: no bound violated (a untouched); 0: done with one active bound (the caller then clips,
+   np.maximum(a, lower)); 2: a second bound would become active (a restored; the caller runs the general
+   Python loop). The same operations as project_lower: violations against lower - 1e-15, the largest one
+   first (the first of equals), lam = (lower_k - a0_k) / P_kk (what gesv computes for 1 x 1), a = a0 + P[:, k] lam. */
+int armguard_project_lower(armguard_pl* s) {
+  int pb = s->pb, i, it, k = -1;
+  double* a = s->a;
+  const double* lo = s->lower;
+  int any = 0;
+  for (i = 0; i < pb; ++i) if (a[i] < lo[i]) { any = 1; break; }
+  if (!any) return 1;
+  for (i = 0; i < pb; ++i) s->a0[i] = a[i];
+  for (it = 0; it < s->max_iter; ++it) {
+    int best = -1; double gap = 0.0;
+    for (i = 0; i < pb; ++i) {
+      if (i == k || !(a[i] < lo[i] - 1e-15)) continue;
+      double g = lo[i] - a[i];
+      if (best < 0 || g > gap) { best = i; gap = g; }
+    }
+    if (best < 0) return 0;
+    if (k >= 0) break;                      /* a second active bound: the general loop */
+    k = best;
+    double pkk = s->P[k * pb + k];
+    if (!(pkk != 0.0)) break;
+    double lam = (lo[k] - s->a0[k]) / pkk;
+    for (i = 0; i < pb; ++i) a[i] = s->a0[i] + s->P[i * pb + k] * lam;
+    a[k] = lo[k];
+  }
+  if (it >= s->max_iter && k >= 0) return 0;
+  for (i = 0; i < pb; ++i) a[i] = s->a0[i];
+  return 2;
+}
+"""
+
+# The adaptive controller's step between two filtered samples (`controllers.AdaptiveController.step`): the
+# composite rings, the fused generated step, and the estimate's update, in one call.
+CTRL_STEP = r"""
+typedef struct {
+  int n, has_pr, ls_hold;
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;   /* adaptive_step */
+  const double* q;        /* (n) the step's measured q (its input buffer, loaded by the caller) */
+  double* adapt;          /* (1) its adapt input */
+  double* a_hat;          /* (pb) its a_hat input: the live estimate */
+  double* a_next;         /* (pb) its a_next output */
+  const double* tau_cmd;  /* (n) its tau_cmd output: the torque applied last period */
+  double* qbuf; double* tbuf;   /* the composite filter's rings (Lq, n), (Lt, n) */
+  int E, Lq, Lt, pb;
+  long tick;
+} armguard_ctrl;
+
+/* Returns 1 when a filtered sample is due (the rings written and tick advanced, nothing else: the caller makes
+   the sample and the rest of the step); 0 when the step is done: adapt set, the generated step run, a_next =
+   a_hat when the least-squares law holds the gradient term (ls_hold and adapt), then a_hat = a_next. */
+int armguard_ctrl_step(armguard_ctrl* s, int adapt) {
+  int n = s->n, i;
+  if (s->has_pr) {
+    long tick = s->tick;
+    double* qr = s->qbuf + (tick % s->Lq) * n;
+    double* tr = s->tbuf + (tick % s->Lt) * n;
+    for (i = 0; i < n; ++i) { qr[i] = s->q[i]; tr[i] = s->tau_cmd[i]; }
+    s->tick = tick = tick + 1;
+    if (!(tick % s->E || tick < s->Lq || tick < s->Lt)) return 1;
+  }
+  s->adapt[0] = adapt ? 1.0 : 0.0;
+  s->f(s->arg, s->res, s->iw, s->w, 0);
+  if (adapt && s->ls_hold) for (i = 0; i < s->pb; ++i) s->a_next[i] = s->a_hat[i];
+  for (i = 0; i < s->pb; ++i) s->a_hat[i] = s->a_next[i];
+  return 0;
+}
+"""

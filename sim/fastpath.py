@@ -1,8 +1,9 @@
 """The simulated plant's fast path: the per-step numerics of `sim.plant.Plant` in the hand-written C of a model
 library (runtime/model/ckernels_plant.py), bit-identical to the numpy / math code in plant.py and sensors.py,
 which stays the reference (tests/test_plant_kernels.py) and takes every case the C does not cover: sensor
-faults, Stribeck friction, a slow viscously stiff joint (the implicit viscous step), substeps, events and
-obstacles. `Plant.use_kernels(lib)` turns it on; the simulator does (`simulation.loop.simulate`).
+faults, Stribeck friction, a slow viscously stiff joint (the implicit viscous step), substeps, obstacles, and
+the periods in which an event acts (between an event's pulses its plant takes the fast path).
+`Plant.use_kernels(lib)` turns it on; the simulator does (`simulation.loop.simulate`).
 """
 
 from __future__ import annotations
@@ -39,10 +40,9 @@ def use_kernels(plant, lib) -> dict:
 
 
 def step(plant, tau, t0) -> bool:
-    """Plant.step's body through the C friction (tau (n,) float array, t0 the period's start, s); False when the
-    step is not one the kernel covers (the caller then runs its own path, from the start)."""
-    if plant.substeps != 1 or plant.events or plant._penalty or plant.obstacles:
-        return False
+    """Plant.step's body through the C friction for a quiet period (`Plant._quiet`: one substep, no obstacle, no
+    event acting; the caller checked) (tau (n,) float array, t0 the period's start, s); False when the step is
+    not one the kernel covers (the caller then runs its own path, from the start)."""
     cf = plant._cf
     if plant._motor is not plant._cf_motor:        # the motors were set elsewhere (brake, reload, Python path)
         cf[6][:] = plant._motor
@@ -58,5 +58,5 @@ def step(plant, tau, t0) -> bool:
         plant._motor = plant._cf_motor = motor
     if rc & 1:
         plant.implicit_steps += 1
-    plant._advance(t0, cf[4].tolist)
+    plant._advance(t0, cf[4].tolist, True)
     return True

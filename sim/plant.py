@@ -250,18 +250,33 @@ class Plant:
         t0 = self.steps * self.control_dt
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
-        if self._cf is not None and self._cf_step(self, tau, t0):     # the C friction (sim.fastpath)
+        quiet = self._quiet(t0)
+        if quiet and self._cf is not None and self._cf_step(self, tau, t0):     # the C friction (sim.fastpath)
             return
         tl = tau.tolist()
-        self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))])
+        self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)
 
-    def _advance(self, t0, forces) -> None:
+    def _quiet(self, t0) -> bool:
+        """This period is one substep with no obstacle and no event acting: every event's force is 0 where its
+        `apply` would evaluate it (then it returns None and touches nothing), so the period needs none of the
+        general loop's work."""
+        if self.substeps != 1 or self._penalty or self.obstacles:
+            return False
+        if not self.events:
+            return True
+        tm = t0 + 0.5 * self.physics_dt        # = ForceEvent.apply's t_start + 0.5 dt, t_start = t0 + 0 * dt
+        return all(ev.profile(tm) == 0.0 for ev in self.events)
+
+    def _advance(self, t0, forces, quiet=None) -> None:
         """The substeps of one control period from t0 (s): joint torques forces() (a list, N m, called once
         per substep), events, penalty obstacles, the physics step, the obstacles' contacts, the truth log;
-        then the step count, the log's step end and the sensor sample. Shared by step and brake."""
+        then the step count, the log's step end and the sensor sample. Shared by step and brake. quiet: the
+        period's `_quiet` (None: worked out here)."""
         body, joints, cid = self.body, self.joints, self._cid
         events, penalty, obstacles = self.events, self._penalty, self.obstacles
-        if self.substeps == 1 and not (events or penalty or obstacles):     # the common case, same calls
+        if quiet is None:
+            quiet = self._quiet(t0)
+        if quiet:                                              # the common case, the same calls
             p.setJointMotorControlArray(body, joints, p.TORQUE_CONTROL, forces=forces(), **cid)
             p.stepSimulation(**cid)
             self._read()

@@ -113,3 +113,36 @@ def test_stribeck_friction_keeps_the_numpy_path(lib):
     fr = Friction.from_spec(Plant("arm3").spec, stribeck=1.5)
     with Plant("arm3", friction=fr) as pl:
         assert pl.use_kernels(lib)["friction"] is False
+
+
+def test_quiet_periods_between_events_equal_the_general_loop(monkeypatch):
+    """A plant with two force pulses takes the one-substep fast path (and the C friction) in the periods where
+    no pulse acts; against the same plant forced through the general substep loop every period (events
+    evaluated, truth log accumulated), the true states, the measurements and the truth log's rows are equal bit
+    for bit, through both pulses."""
+    from armguard.sim import events as E
+
+    lib = load_model("arm3")._lib
+    fast, ref = (Plant("arm3", sensors=_model(0.5, 2**18, 1)) for _ in range(2))
+    try:
+        fast.use_kernels(lib)
+        monkeypatch.setattr(ref, "_quiet", lambda t0: False)            # the general loop, every period
+        for pl in (fast, ref):
+            pl.add(E.pulse(3, 40.0, 0.30, 0.05, direction=(0.0, 0.0, 1.0), point=(0.1, 0.0, 0.0), name="a"))
+            pl.add(E.step(2, 15.0, 0.60, 0.02, direction=(1.0, 0.0, 0.0), name="b"))
+            pl.reset(np.full(3, 0.3), np.full(3, 1.0))
+        quiet = 0
+        for k in range(900):
+            tau = 8.0 * np.sin(np.arange(3) + k / 80.0)
+            quiet += fast._quiet(fast.steps * fast.control_dt)
+            for pl in (fast, ref):
+                pl.step(tau)
+            assert np.array_equal(fast.state()[0], ref.state()[0]) and np.array_equal(fast.state()[1], ref.state()[1])
+            assert all(np.array_equal(a, b) for a, b in zip(fast.measure(), ref.measure())), k
+        for attr in ("t", "link_force", "tau_ext", "source_force"):
+            assert np.array_equal(getattr(fast.log, attr), getattr(ref.log, attr)), attr
+        assert fast.log.first_contact == ref.log.first_contact and fast.log.first_contact["a"] is not None
+        assert 800 < quiet < 900                   # the pulses' 70 periods took the general loop
+    finally:
+        fast.close()
+        ref.close()

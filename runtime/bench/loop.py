@@ -149,7 +149,8 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
         rows.append({"robot": robot, "mode": "plant",
                      "realtime_factor": statistics.median(b["realtime_factor"] for b in plant),
                      "us_per_step": statistics.median(b["us_per_step"] for b in plant),
-                     "how": f"Plant.step + Plant.measure, zero torque, {seconds} s, median of {repeats}"})
+                     "how": f"Plant.step + Plant.measure, zero torque, perfect sensors, the model library's C kernels "
+                            f"(Plant.use_kernels, as the loop runs it), {seconds} s, median of {repeats}"})
         cal = _fake_calibration(model)
         for mode, det in (("closed_loop", "residual"), ("momentum", "momentum")):
             rtf, us = [], []
@@ -165,7 +166,7 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
             rows.append({"robot": robot, "mode": "monitor_step" + ("" if checks else "_no_fault_checks"),
                          "us_per_step": mon_us[checks],
                          "how": "Monitor.update per control step as the loop calls it (residual + reversal band, "
-                                "desired given), fault checks " + ("on" if checks else "off") +
+                                "desired state and held given), fault checks " + ("on" if checks else "off") +
                                 ", alternated with the other row in this run, median of 5"})
         rows.append({"robot": robot, "mode": "python_overhead",
                      "us_per_step": python_overhead_us(model, 5000 if quick else 20000),

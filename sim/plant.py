@@ -265,7 +265,8 @@ class Plant:
         if not self.events:
             return True
         tm = t0 + 0.5 * self.physics_dt        # = ForceEvent.apply's t_start + 0.5 dt, t_start = t0 + 0 * dt
-        return all(ev.profile(tm) == 0.0 for ev in self.events)
+        # an event without a force profile (not a sim.events.ForceEvent) always takes the general loop
+        return all(hasattr(ev, "profile") and ev.profile(tm) == 0.0 for ev in self.events)
 
     def _advance(self, t0, forces, quiet=None) -> None:
         """The substeps of one control period from t0 (s): joint torques forces() (a list, N m, called once

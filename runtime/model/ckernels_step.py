@@ -22,6 +22,21 @@ typedef struct {
   int rule_on;           /* 0: detector "none" (no threshold step) */
 } armguard_mon;
 
+/* Both monitor steps' end: the residual r (n) with sum (its entries summed in order) -> -(1 + j) when it is
+   non-finite (first joint j), else the threshold step on b's qd_des and qd (when rule_on): 65536 if it holds,
+   else 0. */
+static int armguard_mon_finish(armguard_br* br, const double* r, double sum, const double* b, int n, int pb,
+                               int rule_on, const unsigned char* held, const double* scale, double dt) {
+  int i;
+  if (!isfinite(sum)) {
+    for (i = 0; i < n; ++i)
+      if (!isfinite(r[i])) return -(1 + i);
+    return -1;
+  }
+  if (!rule_on) return 0;
+  return armguard_band_rule(br, r, b + 4 * n + pb, b + n, held, scale, dt) ? 65536 : 0;
+}
+
 /* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
    65536 when the rule holds, else 0. The finiteness test sums r in order, as numpy's reduce does for n < 8. */
 int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
@@ -38,14 +53,7 @@ int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
     sum = sum + m->r[i];
     m->q_prev[i] = b[i];
   }
-  if (!isfinite(sum)) {
-    for (i = 0; i < n; ++i)
-      if (!isfinite(m->r[i])) return -(1 + i);
-    return -1;
-  }
-  if (!m->rule_on) return 0;
-  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
-  return act ? 65536 : 0;
+  return armguard_mon_finish(m->br, m->r, sum, b, n, pb, m->rule_on, m->held, m->scale, dt);
 }
 """
 
@@ -93,13 +101,7 @@ int armguard_monitor_momentum(armguard_monm* m, double t, double dt) {
     m->r[i] = ri;
     sum = sum + ri;
   }
-  if (!isfinite(sum)) {
-    for (i = 0; i < n; ++i)
-      if (!isfinite(m->r[i])) return -(1 + i);
-    return -1;
-  }
-  int act = armguard_band_rule(m->br, m->r, b + 4 * n + pb, b + n, m->held, m->scale, dt);
-  return act ? 65536 : 0;
+  return armguard_mon_finish(m->br, m->r, sum, b, n, pb, 1, m->held, m->scale, dt);
 }
 """
 

@@ -9,6 +9,7 @@ the periods in which an event acts (between an event's pulses its plant takes th
 from __future__ import annotations
 
 import ctypes
+import math
 
 import numpy as np
 import pybullet as p
@@ -60,3 +61,21 @@ def step(plant, tau, t0) -> bool:
         plant.implicit_steps += 1
     plant._advance(t0, cf[4].tolist, True)
     return True
+
+
+def loud_steps(plant, steps: int) -> np.ndarray | None:
+    """The control steps k < steps (from the plant's reset) that are not quiet (`Plant._quiet` at t0 = k dt is
+    False because an event acts), sorted (int64); None when some event has no force profile (then no step is
+    known quiet). Each event is evaluated exactly as `_quiet` does, at the steps around its [start, end]
+    window; outside it its profile is 0 by construction (sim.events.ForceEvent.profile)."""
+    loud = set()
+    cdt, half = plant.control_dt, 0.5 * plant.physics_dt
+    for ev in plant.events:
+        if not (hasattr(ev, "profile") and hasattr(ev, "start") and hasattr(ev, "end")):
+            return None
+        lo = max(0, int(math.floor((ev.start - half) / cdt)) - 2)
+        hi = steps if not math.isfinite(ev.end) else min(steps, int(math.ceil((ev.end - half) / cdt)) + 3)
+        for k in range(lo, hi):
+            if ev.profile(k * cdt + half) != 0.0:
+                loud.add(k)
+    return np.array(sorted(loud), dtype=np.int64)

@@ -135,7 +135,6 @@ class AdaptiveController:
         return self._b[5]
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
-        b = self._b
         adapt = adapt and self.adapt_enabled
         pr = self.prediction
         cs = self._cstep
@@ -143,10 +142,18 @@ class AdaptiveController:
             self._load_state(q, qd, q_des, qd_des, qdd_des)
             if not cs.fn(cs.addr, adapt):
                 return self.tau_a, self.tau_d, self.s
-            fresh = pr.sample(cs.sync())      # the rings and the tick were advanced in C
-        else:
-            fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
-            self._load_state(q, qd, q_des, qd_des, qdd_des)
+            return self.finish_sample(adapt)
+        fresh = pr is not None and pr.update(q, self.tau_cmd)   # tau_cmd: the torque applied last period
+        self._load_state(q, qd, q_des, qd_des, qdd_des)
+        return self._finish(fresh, adapt)
+
+    def finish_sample(self, adapt):
+        """The rest of a step whose C step (`_CtrlStep`) returned with a filtered sample due (the state loaded,
+        the rings and the tick advanced in C); adapt as step() resolved it. Returns (tau_a, tau_d, s)."""
+        return self._finish(self.prediction.sample(self._cstep.sync()), adapt)
+
+    def _finish(self, fresh, adapt):
+        b, pr = self._b, self.prediction
         b[10][0] = 1.0 if adapt else 0.0
         self.f.raw()
         ls = self.ls

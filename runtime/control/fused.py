@@ -63,7 +63,7 @@ class FusedResidual:
         return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf, tau_ref), held)
 
     def _run(self, mon, t, parts, held):
-        st, o, cr, rule = mon.status, mon.opt, mon._crule, mon.rule
+        cr = mon._crule
         dt = t - mon._t_prev
         np.concatenate(parts, out=self._buf)
         if self._rule_on:
@@ -74,8 +74,13 @@ class FusedResidual:
             else:
                 cr._st.has_scale = 1
                 cr._sc[:] = scale
-        was = rule.detected
-        code = self._fn(self._addr, t, dt)
+        was = mon.rule.detected
+        return self.post(mon, t, self._fn(self._addr, t, dt), was)
+
+    def post(self, mon, t, code, was):
+        """The sample's bookkeeping after the kernel returned `code` (was: rule.detected before it); returns
+        mon.status. Also the simulator's fast loop's (simulation.fastloop), which ran the kernel itself."""
+        st, o, cr, rule = mon.status, mon.opt, mon._crule, mon.rule
         if 0 < code < ACT:                        # a fault: the checks come first, nothing else ran
             kind, joint = decode(code)
             mon._fault(kind, joint, t)

@@ -50,11 +50,12 @@ from armguard.runtime.model.ckernels import BENCH_SHIM, FAULTCHECK, MOMENTUM_RUL
 from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 from armguard.runtime.model.ckernels_plant import PLANT
 from armguard.runtime.model.ckernels_step import CTRL_STEP, MONITOR_MOMENTUM, MONITOR_STEP, PROJECT_LOWER
+from armguard.runtime.model.ckernels_tick import TICK
 
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
 # the hand-written C of every library
 SHIM = (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE + MONITOR_STEP + MONITOR_MOMENTUM
-        + PROJECT_LOWER + CTRL_STEP + PLANT)
+        + PROJECT_LOWER + CTRL_STEP + PLANT + TICK)
 
 
 class CompilerNotFound(RuntimeError):

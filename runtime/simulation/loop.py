@@ -18,6 +18,7 @@ import numpy as np
 
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.scenarios.build import build_controller, build_plant, trajectory_for
+from armguard.runtime.simulation.fastloop import FastLoop
 from armguard.runtime.simulation.reaction import BRAKE_S, Reaction
 from armguard.runtime.simulation.recorder import Recorder
 
@@ -78,12 +79,13 @@ def monitor_for(sc, model, ctrl, det_kind, calibration=None, record=True, record
 
 def simulate(sc, model=None, calibration=None, controller=None, detector=None, a0=None, gui=False,
              progress=False, a_log_every: float = 0.05, stop_on_detect=None, record=True, snapshots=(),
-             record_momentum=False, momentum_gain=None):
+             record_momentum=False, momentum_gain=None, fast_loop=True):
     """Run scenario `sc` and return a RunResult. controller/detector override the scenario's kinds.
 
     log["r"] is the residual the detector uses, log["eps"] always tau_a - tau_d; with record_momentum (or
     the momentum detector) log["r_mom"] is De Luca's observer residual on the same run. On a fault the arm
-    brakes for BRAKE_S and the run ends there (res.fault).
+    brakes for BRAKE_S and the run ends there (res.fault). fast_loop: run the calm steps in one C call each
+    (simulation.fastloop; the same run bit for bit); False: every step through the general sequence.
     """
     from armguard.runtime.model import load_model
     from armguard.sim.readback import true_base_params
@@ -114,15 +116,27 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     bar = _progress(N, progress)
     t_detect, fault, adapt, k_end = None, None, True, None
     zeros = np.zeros(n)
+    fast = (FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref)
+            if fast_loop and bar is None else None)
+    snap_ks = sorted(snaps)
+    k = 0
     t0 = time.perf_counter()
-    for k in range(N):
+    while k < N:
+        st = None
+        if fast is not None and adapt:          # calm steps in one C call each (simulation.fastloop)
+            k, st = fast.run(k, min([N] + [j for j in snap_ks if j >= k]))
+            if k >= N:
+                break
         t = k * dt
         qm, qdm = plant.measure()
         qdes, qddes, qdddes = react.desired(k, traj.q, traj.qd, traj.qdd)
-        tau_a, tau_d, s = ctrl.step(qm, qdm, qdes, qddes, qdddes, adapt)
-        hk = None if held is None else (held[k] if react.hold is None else True)
-        tau_m = react.monitor_torque(tau_a)     # tau_a, or the torque float/reflex applied (reaction.py)
-        st = mon.update(t, qm, qdm, tau_m, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
+        if st is None:
+            tau_a, tau_d, _ = ctrl.step(qm, qdm, qdes, qddes, qdddes, adapt)
+            hk = None if held is None else (held[k] if react.hold is None else True)
+            tau_m = react.monitor_torque(tau_a)     # tau_a, or the torque float/reflex applied (reaction.py)
+            st = mon.update(t, qm, qdm, tau_m, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
+        else:                                   # the fast loop ran step k's controller and monitor
+            tau_a, tau_d, tau_m = ctrl.tau_a, ctrl.tau_d, ctrl.tau_a
         if st.fault is not None:
             fault = st.fault
             react.fault(k)
@@ -153,6 +167,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
             bar.update(500)
         if stop_on_detect and t_detect is not None and k + 1 >= N:
             break
+        k += 1
     steps_done = min(N, sc.steps)
     if fault is not None:
         for kb in range(k, k_end):

@@ -1,0 +1,140 @@
+"""Hand-written C for the simulated loop's calm steps (`runtime.simulation.fastloop`), compiled into every model
+library after the others (it calls their `armguard_ctrl_step`, the monitor steps of ckernels_step.py,
+`armguard_sensor_fd` and `armguard_friction_cmd`).
+
+`armguard_tick`: everything of one control step of `simulation.loop.simulate` except the three PyBullet calls:
+the end of the previous step (its record row, its estimate sample, the sensors' sample of the state PyBullet
+returned, the delay line) and this step's start (the measurement, the controller's C step, the monitor's fused
+sample, the plant's friction command). It hands back to Python whenever the step is not calm: a filtered sample
+of the controller is due, a noise-gain update of the monitor is due, the monitor's sample raised anything (a
+fault, suspicion, the rule, the anti-masking hold), or the friction needs the implicit path. It computes
+nothing itself: each value comes from the same kernel, on the same inputs, as in the general loop, so the run is
+the same bit for bit (tests/test_fastloop.py).
+"""
+
+import ctypes
+
+TICK = r"""
+#define ARMGUARD_MAXD 16
+typedef int (*armguard_monfn)(void*, double, double);
+typedef struct {
+  int n, pb, nd, L;            /* joints, parameters, the delay line's length (delay + 1), the sensor ring's */
+  double dt;                   /* control period, s */
+  armguard_sensor* sens; long sk, zi;   /* the sensors' C sample; its sample count and noise row */
+  double* sens_q;              /* (n) the sensor sample's input */
+  const double* dq[ARMGUARD_MAXD]; const double* dqd[ARMGUARD_MAXD]; int dhead;   /* the delay line, oldest at dhead */
+  armguard_ctrl* ctrl; double* ctrl_head; int adapt;   /* the controller's C step, its 5n state block */
+  armguard_monfn mon; void* mon_st; armguard_br* br;   /* the monitor's fused sample */
+  double* fc_buf; int has_ref, rule_on, track_ng, gain_every, antimasking;
+  long samples; double t_prev, freeze_lim;
+  double* q_prev;              /* (n) the monitor's previous q (its fixed buffer) */
+  unsigned char* mask; const unsigned char* held;   /* (n) the rule's mask; (N, n) the held rows or NULL */
+  const double *tq, *tqd, *tqdd;     /* (N, n) the desired trajectory */
+  const double *tau_a, *tau_d, *eps, *tau_cmd, *a_hat, *r, *r_mom, *ng, *thr;
+  armguard_friction* fr; double* fr_in; long implicit;
+  double* x;                   /* (2n) the true q | qd PyBullet returned (the caller writes it) */
+  double* rec; int rec_w, has_mom, has_ng;   /* (N, rec_w) the record rows, or NULL */
+  double* t_meas; unsigned char* rec_adapt;   /* (N) with rec; (N) bool, always */
+  double* alog; long a_every;  /* (N / a_every + 1, pb): a_hat at the steps k % a_every == 0 */
+  int pending; long k_pending; int code;
+} armguard_tk;
+
+static void armguard_cpy(double* d, const double* s, int n) { for (int i = 0; i < n; ++i) d[i] = s[i]; }
+
+/* The end of step k (after the physics step): the record row, the estimate sample, the sensors' sample. */
+static void armguard_tick_end(armguard_tk* s, long k) {
+  int n = s->n;
+  const double* qm = s->dq[s->dhead];
+  const double* qdm = s->dqd[s->dhead];
+  if (s->rec) {
+    double* row = s->rec + k * s->rec_w;
+    const double* parts[15];
+    int np = 0;
+    parts[np++] = s->x; parts[np++] = s->x + n; parts[np++] = s->tq + k * n; parts[np++] = s->tau_cmd;
+    parts[np++] = s->tau_d; parts[np++] = s->r; parts[np++] = s->eps; parts[np++] = qm; parts[np++] = qdm;
+    parts[np++] = s->tau_a; parts[np++] = s->tqd + k * n; parts[np++] = s->tqdd + k * n;
+    if (s->has_mom) parts[np++] = s->r_mom;
+    if (s->has_ng) parts[np++] = s->ng;
+    parts[np++] = s->thr;
+    for (int j = 0; j < np; ++j) armguard_cpy(row + j * n, parts[j], n);
+    s->t_meas[k] = (double)k * s->dt;
+  }
+  s->rec_adapt[k] = 1;
+  if (s->alog && k % s->a_every == 0) armguard_cpy(s->alog + (k / s->a_every) * s->pb, s->a_hat, s->pb);
+  s->sk += 1;
+  long slot = s->sk % s->L;
+  armguard_cpy(s->sens_q, s->x, n);
+  armguard_sensor_fd(s->sens, s->zi, slot);
+  s->zi += 1;
+  const double* qm_new = s->sens->ring + slot * 2 * n;
+  s->dq[s->dhead] = qm_new;
+  s->dqd[s->dhead] = qm_new + n;
+  s->dhead = (s->dhead + 1) % s->nd;
+}
+
+/* stage 0: the end of the pending step (if any), then step k; stage 1: step k from the monitor on (the caller
+   finished the controller's filtered sample); stage 2: the end of the pending step only.
+   Returns 0: step k is ready for the physics step (the friction's torques in fr->out); 1: the same, and the
+   velocity motors' forces changed (fr->motor_cur); 2: step k is not calm and nothing of it ran; 3: the
+   controller's filtered sample is due (its rings advanced; call stage 1 after it); 4: step k ran the controller
+   and the monitor, whose code is in s->code, and is not calm from there (the caller finishes it). */
+int armguard_tick(armguard_tk* s, long k, int stage) {
+  int n = s->n;
+  if (s->pending) { armguard_tick_end(s, s->k_pending); s->pending = 0; }
+  if (stage == 2) return 0;
+  const double* qm = s->dq[s->dhead];
+  const double* qdm = s->dqd[s->dhead];
+  const double* qdes = s->tq + k * n;
+  const double* qddes = s->tqd + k * n;
+  if (stage == 0) {
+    if (s->track_ng && s->samples % s->gain_every == 0) return 2;
+    double* h = s->ctrl_head;
+    armguard_cpy(h, qm, n); armguard_cpy(h + n, qdm, n); armguard_cpy(h + 2 * n, qdes, n);
+    armguard_cpy(h + 3 * n, qddes, n); armguard_cpy(h + 4 * n, s->tqdd + k * n, n);
+    if (armguard_ctrl_step(s->ctrl, s->adapt)) return 3;
+  }
+  double t = (double)k * s->dt;
+  double* b = s->fc_buf;
+  int pb = s->pb;
+  armguard_cpy(b, qm, n); armguard_cpy(b + n, qdm, n); armguard_cpy(b + 2 * n, s->tau_a, n);
+  armguard_cpy(b + 3 * n, s->a_hat, pb); armguard_cpy(b + 3 * n + pb, qdes, n);
+  armguard_cpy(b + 4 * n + pb, qddes, n); armguard_cpy(b + 5 * n + pb, s->q_prev, n);
+  if (s->has_ref) armguard_cpy(b + 6 * n + pb, s->tau_d, n);
+  for (int i = 0; i < n; ++i) s->mask[i] = s->held ? s->held[k * n + i] : 0;
+  int code = s->mon(s->mon_st, t, t - s->t_prev);
+  s->code = code;
+  if (code || s->br->suspicious || (s->antimasking && t <= s->freeze_lim)) return 4;
+  armguard_cpy(s->fr_in, s->tau_cmd, n);
+  armguard_cpy(s->fr_in + n, s->x + n, n);
+  int rc = armguard_friction_cmd(s->fr);
+  if (rc == 4) return 4;
+  s->samples += 1;
+  s->t_prev = t;
+  if (rc & 1) s->implicit += 1;
+  s->pending = 1;
+  s->k_pending = k;
+  return (rc & 2) ? 1 : 0;
+}
+"""
+
+_D = ctypes.c_void_p
+_I = ctypes.c_int
+_L = ctypes.c_long
+MAXD = 16
+
+
+class TickStruct(ctypes.Structure):
+    """`armguard_tk` (pointers as addresses), the struct of `armguard_tick`; mirrors the C above."""
+
+    _fields_ = ([("n", _I), ("pb", _I), ("nd", _I), ("L", _I), ("dt", ctypes.c_double),
+                 ("sens", _D), ("sk", _L), ("zi", _L), ("sens_q", _D),
+                 ("dq", _D * MAXD), ("dqd", _D * MAXD), ("dhead", _I),
+                 ("ctrl", _D), ("ctrl_head", _D), ("adapt", _I),
+                 ("mon", _D), ("mon_st", _D), ("br", _D),
+                 ("fc_buf", _D)] + [(k, _I) for k in ("has_ref", "rule_on", "track_ng", "gain_every", "antimasking")]
+                + [("samples", _L), ("t_prev", ctypes.c_double), ("freeze_lim", ctypes.c_double),
+                   ("q_prev", _D), ("mask", _D), ("held", _D), ("tq", _D), ("tqd", _D), ("tqdd", _D)]
+                + [(k, _D) for k in ("tau_a", "tau_d", "eps", "tau_cmd", "a_hat", "r", "r_mom", "ng", "thr")]
+                + [("fr", _D), ("fr_in", _D), ("implicit", _L), ("x", _D),
+                   ("rec", _D), ("rec_w", _I), ("has_mom", _I), ("has_ng", _I), ("t_meas", _D), ("rec_adapt", _D),
+                   ("alog", _D), ("a_every", _L), ("pending", _I), ("k_pending", _L), ("code", _I)])

@@ -36,6 +36,7 @@ typedef struct {
   double* rec; int rec_w, has_mom, has_ng;   /* (N, rec_w) the record rows, or NULL */
   double* t_meas; unsigned char* rec_adapt;   /* (N) with rec; (N) bool, always */
   double* alog; long a_every;  /* (N / a_every + 1, pb): a_hat at the steps k % a_every == 0 */
+  double* meas;                /* (2n) this step's measurement q | qd, copied out when not NULL */
   int pending; long k_pending; int code;
 } armguard_tk;
 
@@ -88,6 +89,7 @@ int armguard_tick(armguard_tk* s, long k, int stage) {
   const double* qddes = s->tqd + k * n;
   if (stage == 0) {
     if (s->track_ng && s->samples % s->gain_every == 0) return 2;
+    if (s->meas) { armguard_cpy(s->meas, qm, n); armguard_cpy(s->meas + n, qdm, n); }
     double* h = s->ctrl_head;
     armguard_cpy(h, qm, n); armguard_cpy(h + n, qdm, n); armguard_cpy(h + 2 * n, qdes, n);
     armguard_cpy(h + 3 * n, qddes, n); armguard_cpy(h + 4 * n, s->tqdd + k * n, n);
@@ -103,7 +105,7 @@ int armguard_tick(armguard_tk* s, long k, int stage) {
   for (int i = 0; i < n; ++i) s->mask[i] = s->held ? s->held[k * n + i] : 0;
   int code = s->mon(s->mon_st, t, t - s->t_prev);
   s->code = code;
-  if (code || s->br->suspicious || (s->antimasking && t <= s->freeze_lim)) return 4;
+  if (code || s->br->suspicious || (s->antimasking && (s->br->detected || t <= s->freeze_lim))) return 4;
   armguard_cpy(s->fr_in, s->tau_cmd, n);
   armguard_cpy(s->fr_in + n, s->x + n, n);
   int rc = armguard_friction_cmd(s->fr);
@@ -137,4 +139,4 @@ class TickStruct(ctypes.Structure):
                 + [(k, _D) for k in ("tau_a", "tau_d", "eps", "tau_cmd", "a_hat", "r", "r_mom", "ng", "thr")]
                 + [("fr", _D), ("fr_in", _D), ("implicit", _L), ("x", _D),
                    ("rec", _D), ("rec_w", _I), ("has_mom", _I), ("has_ng", _I), ("t_meas", _D), ("rec_adapt", _D),
-                   ("alog", _D), ("a_every", _L), ("pending", _I), ("k_pending", _L), ("code", _I)])
+                   ("alog", _D), ("a_every", _L), ("meas", _D), ("pending", _I), ("k_pending", _L), ("code", _I)])

@@ -86,7 +86,10 @@ class FastLoop:
         self._keep = (traj, held, rec, self.x, self.alog)
         self._out, self._motor = cf[4], cf[5]
         self._meas_copy = react.kind == "reflex" or getattr(react, "_damped", False)
+        if self._meas_copy:                     # the reaction keeps the latest measurement (Reaction.after_monitor)
+            st.meas = _addr(self.meas)
         self._skip_until, self._backoff = 0, 1
+        self.calm_steps = 0                     # steps run here (whole: their end included)
         self._loud = loud.tolist()             # the steps an event acts in (sim.fastpath.loud_steps): general ones
 
     # ------------------------------------------------------------------ entering and leaving
@@ -97,7 +100,8 @@ class FastLoop:
         ms, rule = mon.status, mon.rule
         i = bisect_left(self._loud, k)
         loud_next = self._loud[i] if i < len(self._loud) else 1 << 62
-        if (loud_next == k or plant.steps != k or ms.fault is not None or ms.alarm or rule.detected
+        latched = ms.alarm or rule.detected      # with no reaction the run goes on after a detection
+        if (loud_next == k or plant.steps != k or ms.fault is not None or (latched and react.kind != "none")
                 or (mon.detect and not ms.armed)
                 or mon._t_prev is None or react.hold is not None or react.applied is not None or react.braking
                 or (plant.payload is not None and not plant._payload_attached)):
@@ -209,7 +213,6 @@ class FastLoop:
         fn, addr, x, out, n = self._fn, self._addr, self.x, self._out, self.n
         body, joints, cid = plant.body, plant.joints, plant.client
         TQ, VEL, zeros = p.TORQUE_CONTROL, p.VELOCITY_CONTROL, plant._zeros
-        meas = self.meas if self._meas_copy else None
         adapt = bool(ctrl.adapt_enabled)
         k0, states, rc = k, None, GO
         while k < ke:
@@ -224,8 +227,6 @@ class FastLoop:
                 p.setJointMotorControlArray(body, joints, VEL, targetVelocities=zeros, forces=motor,
                                             physicsClientId=cid)
                 plant._motor = plant._cf_motor = motor
-            if meas is not None:
-                self._last_meas(k)
             p.setJointMotorControlArray(body, joints, TQ, forces=out.tolist(), physicsClientId=cid)
             p.stepSimulation(physicsClientId=cid)
             states = p.getJointStates(body, joints, physicsClientId=cid)
@@ -239,23 +240,17 @@ class FastLoop:
             self._back_off(k)
         else:
             self._backoff = 1
+            self.calm_steps += k - k0
         if rc == START or k >= ke:
             return k, None
         # MID: step k ran the controller and the monitor's kernel; the monitor's bookkeeping as Monitor.update
         mon = self.mon
         t = k * plant.control_dt
         mon.status.t, mon.status.detected_now = t, False
-        return k, self.fz.post(mon, t, self._st.code, False)
+        return k, self.fz.post(mon, t, self._st.code, mon.rule.detected)
 
     def _back_off(self, k) -> None:
         """No calm step from k: the next tries wait 1, 2, 4 .. 64 steps (a run whose steps are seldom calm, e.g.
         one whose friction takes the implicit path every step, pays for a try only now and then)."""
         self._skip_until = k + 1 + self._backoff
         self._backoff = min(2 * self._backoff, 64)
-
-    def _last_meas(self, k):
-        st = self._st
-        h = st.dhead
-        n = self.n
-        self.meas[:n] = np.ctypeslib.as_array(ctypes.cast(st.dq[h], ctypes.POINTER(ctypes.c_double)), (n,))
-        self.meas[n:] = np.ctypeslib.as_array(ctypes.cast(st.dqd[h], ctypes.POINTER(ctypes.c_double)), (n,))

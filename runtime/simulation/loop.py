@@ -48,6 +48,7 @@ class RunResult:
     armed: dict | None = None      # {t_s, by}: when the monitor armed its rule, and why (delay, settled, timeout)
     a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
     monitor_options: MonitorOptions | None = None
+    fast_steps: int = 0            # steps run by the fast loop (simulation.fastloop), of len(t)
 
     @property
     def delay_ms(self) -> float | None:
@@ -189,7 +190,8 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
                     a_true=a_true, a_log_t=np.array(rec.a_t), a_log=np.array(rec.a_log), obstacles=obstacles,
                     wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
                     a_monitor=mon.observer_estimate, monitor_options=opt,
-                    armed={"t_s": mon.t_armed, "by": mon.armed_by})
+                    armed={"t_s": mon.t_armed, "by": mon.armed_by},
+                    fast_steps=0 if fast is None else fast.calm_steps)
     plant.close()
     return res
 

@@ -11,9 +11,9 @@ from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
+from armguard.sim.events import pulse, ramp, step
 from armguard.sim.fastpath import loud_steps
 from armguard.sim.plant import Plant
-from armguard.sim.events import pulse, ramp, step
 
 
 def _same(a, b) -> list[str]:

@@ -227,22 +227,31 @@ class Sensors:
                     qm[f.joint - 1], qdm[f.joint - 1] = old[0][f.joint - 1], old[1][f.joint - 1]
         return qm, qdm
 
+    def c_ready(self) -> int:
+        """Before a C sample: the C state is the live one (taken over from the numpy path's), and the noise block
+        has a row left (refilled when used up) whose block the kernel points at. Returns the rows left in it
+        (0 without noise)."""
+        fn, st, addr, qin, qprev, ring, views, L = self._c
+        if not self._c_live:                     # the numpy path's state is the live one: take it over
+            qprev[:] = self._q_prev
+            self._c_live = True
+        if self.model.q_noise <= 0:
+            return 0
+        if self._zi >= len(self._z):
+            self._z = self.rng.standard_normal((self.NOISE_BLOCK, self.n))
+            self._zi = 0
+        if self._c_z is not self._z:
+            st.z = self._z.ctypes.data
+            self._c_z = self._z
+        return len(self._z) - self._zi
+
     def sample(self, q: np.ndarray, qd: np.ndarray) -> None:
         """Take this period's sample of the true state (q, qd) (n,) rad, rad/s."""
         self._k += 1
         c = self._c
         if c is not None and not self.faults:
             fn, st, addr, qin, qprev, ring, views, L = c
-            if not self._c_live:                 # the numpy path's state is the live one: take it over
-                qprev[:] = self._q_prev
-                self._c_live = True
-            if self.model.q_noise > 0:
-                if self._zi >= len(self._z):
-                    self._z = self.rng.standard_normal((self.NOISE_BLOCK, self.n))
-                    self._zi = 0
-                if self._c_z is not self._z:
-                    st.z = self._z.ctypes.data
-                    self._c_z = self._z
+            self.c_ready()
             qin[:] = q
             slot = self._k % L
             fn(addr, self._zi, slot)

@@ -23,7 +23,10 @@ def _same(a, b) -> list[str]:
     return bad
 
 
-def _scenario(robot, det="residual", react="stop", sensors=None, extra=None, duration=2.0):
+HOLD = {"kind": "repeat", "points": [[0.0, 0.3, -0.3], [0.5, 0.3, 0.2]], "segment_time": 0.6, "dwell": 0.4}
+
+
+def _scenario(robot, det="residual", react="stop", sensors=None, extra=None, duration=2.0, trajectory=None):
     m = load_model(robot)
     cal = calibrate(np.random.default_rng(0).standard_normal((100, m.n)) * 1.5, m.name, "residual", None,
                     m.base_param_names, 0.2)
@@ -38,11 +41,14 @@ def _scenario(robot, det="residual", react="stop", sensors=None, extra=None, dur
                                                                  reaction={"kind": react}, events=ev)
     if sensors is not None:
         sc = sc.replace(plant={**sc.plant, "sensors": sensors})
+    if trajectory is not None:
+        sc = sc.replace(trajectory=trajectory)
     return sc, m, cal
 
 
 CASES = [
     ("arm3", "residual", "stop", None, None, True),
+    ("arm3", "residual", "none", None, {"trajectory": HOLD}, True),      # joint 2 held: the band's mask
     ("arm3", "residual", "none", {"delay_steps": 3, "q_noise_quanta": 2.0}, {"antimasking": False}, True),
     ("arm3", "residual", "float", {"delay_steps": 0, "counts_per_rev": 0, "q_noise": 0.0}, None, True),
     ("arm3", "momentum", "reflex", None, None, True),
@@ -56,7 +62,9 @@ CASES = [
 def test_fast_loop_is_the_general_loop(robot, det, react, sensors, extra, record):
     """Converge runs with a small and a large pulse (an alarm, a detection, the reaction): the fast loop's run
     is the general loop's, bit for bit, and the fast loop took most of the steps."""
-    sc, m, cal = _scenario(robot, det, react, sensors, extra)
+    extra = dict(extra or {})
+    trajectory = extra.pop("trajectory", None)
+    sc, m, cal = _scenario(robot, det, react, sensors, extra, trajectory=trajectory)
     ref = simulate(sc, model=m, calibration=cal, record=record, fast_loop=False)
     res = simulate(sc, model=m, calibration=cal, record=record)
     assert ref.fast_steps == 0
@@ -87,3 +95,43 @@ def test_loud_steps_are_the_steps_quiet_rejects():
         brute = [k for k in range(N) if not plant._quiet(k * plant.control_dt)]
         assert loud.tolist() == brute
         assert len(brute) > 500
+
+
+def _capture(monkeypatch):
+    """The Monitor and the Plant of the next simulate() calls (appended to the returned lists)."""
+    from armguard.runtime.simulation import loop
+
+    mons, plants = [], []
+    mon_for, plant_for = loop.monitor_for, loop.build_plant
+    monkeypatch.setattr(loop, "monitor_for", lambda *a, **k: mons.append(mon_for(*a, **k)) or mons[-1])
+    monkeypatch.setattr(loop, "build_plant", lambda *a, **k: plants.append(plant_for(*a, **k)) or plants[-1])
+    return mons, plants
+
+
+@pytest.mark.parametrize("robot, noise, k", [("arm3", True, 3.0), ("panda", False, 8.0)])
+def test_fast_loop_leaves_the_state_the_general_loop_leaves(monkeypatch, robot, noise, k):
+    """After a run that ends in calm steps, the monitor's, the rule's, the plant's, the sensors' and the truth
+    log's state are the general loop's: what a step after the fast loop (or a caller) reads."""
+    n = load_model(robot).n
+    sc, m, cal = _scenario(robot, sensors=None if noise else {"q_noise_quanta": 0.0}, extra={"k": [k] * n, "antimasking": False})
+    sc = sc.replace(events=sc.events[1:])                 # the small pulse only: no detection, calm at the end
+    mons, plants = _capture(monkeypatch)
+    ref = simulate(sc, model=m, calibration=cal, fast_loop=False)
+    res = simulate(sc, model=m, calibration=cal)
+    assert _same(ref, res) == [] and not res.detected and res.fast_steps > 0.5 * len(res.t)
+    (ma, mb), (pa, pb) = mons, plants
+    for attr in ("_t_prev", "_samples", "_freeze_until", "t_armed", "_ng", "_scale"):
+        assert np.array_equal(getattr(ma, attr), getattr(mb, attr)), attr
+    for attr in ("_hmax", "suspicious", "detected", "held", "held_s", "_thr", "_dev", "last_threshold"):
+        assert np.array_equal(getattr(ma.rule, attr), getattr(mb.rule, attr)), attr
+    for attr in ("t", "alarm", "active", "detected_now", "freeze", "suspicious", "residual", "threshold",
+                 "noise_gain", "armed", "r_mom"):
+        assert np.array_equal(getattr(ma.status, attr), getattr(mb.status, attr)), attr
+    assert np.array_equal(ma._q_prev_buf, mb._q_prev_buf)
+    for attr in ("steps", "implicit_steps", "_q", "_qd", "_qdl", "_motor"):
+        assert np.array_equal(getattr(pa, attr), getattr(pb, attr)), attr
+    sa, sb = pa.sensors, pb.sensors
+    assert (sa._k, sa._zi) == (sb._k, sb._zi) and np.array_equal(sa._c[4], sb._c[4])
+    assert [np.concatenate(x).tolist() for x in sa._buf] == [np.concatenate(x).tolist() for x in sb._buf]
+    for attr in ("t", "link_force", "tau_ext"):
+        assert np.array_equal(getattr(pa.log, attr), getattr(pb.log, attr)), attr

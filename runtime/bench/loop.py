@@ -4,7 +4,9 @@ Rows (medians of `repeats` runs, each figure measured in this run; none computed
   {"robot", "mode": "bare_pybullet", "us_per_step"}   set torques, stepSimulation, getJointStates on the
                                                       plant's own body (no wrapper): the floor
   {"robot", "mode": "plant", ...}          Plant.step + Plant.measure alone (sim.bench.realtime_factor, 'fall')
-  {"robot", "mode": "closed_loop", ...}    plant + Slotine-Li controller + residual detector (+ reversal band)
+  {"robot", "mode": "closed_loop", ...}    plant + Slotine-Li controller + residual detector (+ reversal band),
+                                           as simulate runs it (its calm steps through simulation.fastloop)
+  {"robot", "mode": "closed_loop_general"}  the same run with fast_loop=False (every step the general sequence)
   {"robot", "mode": "momentum", ...}       closed loop with the momentum observer as detector
   {"robot", "mode": "python_overhead", "us_per_step"}  controller + detector per step without the plant
   {"robot", "mode": "monitor_step[_no_fault_checks]", "us_per_step"}  Monitor.update as the loop calls it, with
@@ -152,15 +154,20 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
                      "how": f"Plant.step + Plant.measure, zero torque, perfect sensors, the model library's C kernels "
                             f"(Plant.use_kernels, as the loop runs it), {seconds} s, median of {repeats}"})
         cal = _fake_calibration(model)
-        for mode, det in (("closed_loop", "residual"), ("momentum", "momentum")):
-            rtf, us = [], []
+        for mode, det, fast in (("closed_loop", "residual", True), ("closed_loop_general", "residual", False),
+                                ("momentum", "momentum", True)):
+            rtf, us, frac = [], [], []
             for _ in range(repeats):
-                r = simulate(_scenario(robot, seconds), model=model, calibration=cal, detector=det, record=False)
+                r = simulate(_scenario(robot, seconds), model=model, calibration=cal, detector=det, record=False,
+                             fast_loop=fast)
                 rtf.append(seconds / r.wall_s)
                 us.append(r.step_us["total"])
+                frac.append(r.fast_steps / len(r.t))
+            how = ("the calm steps in one C call each (simulation.fastloop)" if fast else
+                   "fast_loop=False: every step through simulate's general sequence (the same run, bit for bit)")
             rows.append({"robot": robot, "mode": mode, "realtime_factor": statistics.median(rtf),
-                         "us_per_step": statistics.median(us),
-                         "how": f"simulate(record=False), {det} detector, {seconds} s, median of {repeats}"})
+                         "us_per_step": statistics.median(us), "fast_step_fraction": statistics.median(frac),
+                         "how": f"simulate(record=False), {det} detector, {how}, {seconds} s, median of {repeats}"})
         mon_us = monitor_step_us(model, 5000 if quick else 20000)
         for checks in (True, False):
             rows.append({"robot": robot, "mode": "monitor_step" + ("" if checks else "_no_fault_checks"),
@@ -186,7 +193,7 @@ def ratios(rows) -> list[dict]:
     out = []
     for robot in sorted({r["robot"] for r in rows}):
         us = {r["mode"]: r["us_per_step"] for r in rows if r["robot"] == robot and "us_per_step" in r}
-        for mode in ("plant", "closed_loop", "momentum"):
+        for mode in ("plant", "closed_loop", "closed_loop_general", "momentum"):
             if mode in us and "bare_pybullet" in us:
                 out.append({"robot": robot, "ratio": f"{mode} / bare_pybullet", "value": us[mode] / us["bare_pybullet"],
                             "target": {"arm3": 3.0, "panda": 2.5}.get(robot) if mode == "closed_loop" else None})

@@ -107,21 +107,8 @@ class FastLoop:
                 or (plant.payload is not None and not plant._payload_attached)):
             return None
         st, sens = self._st, plant.sensors
-        fn, sst, addr, qin, qprev, ring, views, L = sens._c
-        if not sens._c_live:                     # as Sensors.sample does: the numpy path's state is taken over
-            qprev[:] = sens._q_prev
-            sens._c_live = True
-        if sens.model.q_noise > 0:
-            if sens._zi >= len(sens._z):
-                sens._z = sens.rng.standard_normal((sens.NOISE_BLOCK, sens.n))
-                sens._zi = 0
-            if sens._c_z is not sens._z:
-                sst.z = sens._z.ctypes.data
-                sens._c_z = sens._z
-            ke = k + len(sens._z) - sens._zi    # the segment's samples stay within the noise block
-        else:
-            ke = 1 << 62
-        ke = min(ke, loud_next)
+        left = sens.c_ready()                   # as Sensors.sample does before its C sample
+        ke = min(k + left if left else 1 << 62, loud_next)   # the segment's samples stay within the noise block
         if plant._motor is not plant._cf_motor:  # as fastpath.step does
             plant._cf[6][:] = plant._motor
             plant._cf_motor = plant._motor

@@ -113,7 +113,8 @@ def test_fast_loop_leaves_the_state_the_general_loop_leaves(monkeypatch, robot, 
     """After a run that ends in calm steps, the monitor's, the rule's, the plant's, the sensors' and the truth
     log's state are the general loop's: what a step after the fast loop (or a caller) reads."""
     n = load_model(robot).n
-    sc, m, cal = _scenario(robot, sensors=None if noise else {"q_noise_quanta": 0.0}, extra={"k": [k] * n, "antimasking": False})
+    sc, m, cal = _scenario(robot, sensors=None if noise else {"q_noise_quanta": 0.0},
+                           extra={"k": [k] * n, "antimasking": False})
     sc = sc.replace(events=sc.events[1:])                 # the small pulse only: no detection, calm at the end
     mons, plants = _capture(monkeypatch)
     ref = simulate(sc, model=m, calibration=cal, fast_loop=False)

@@ -15,11 +15,9 @@ import ctypes
 from bisect import bisect_left
 
 import numpy as np
-import pybullet as p
 
 from armguard.runtime.control.faultcheck import TOL
 from armguard.runtime.model.ckernels_tick import MAXD, TickStruct
-from armguard.sim.fastpath import loud_steps
 
 GO, MOTOR, START, CTRL_DUE, MID = 0, 1, 2, 3, 4
 
@@ -37,6 +35,8 @@ class FastLoop:
 
     @classmethod
     def bind(cls, model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref):
+        from armguard.sim.fastpath import loud_steps  # the simulator side (pybullet): imported when used
+
         lib = model._lib
         fz = mon._fused
         sens = plant.sensors
@@ -196,6 +196,8 @@ class FastLoop:
             self._back_off(k)
             return k, None
         ke = min(ke, lim)
+        import pybullet as p
+
         plant, ctrl = self.plant, self.ctrl
         fn, addr, x, out, n = self._fn, self._addr, self.x, self._out, self.n
         body, joints, cid = plant.body, plant.joints, plant.client

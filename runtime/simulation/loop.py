@@ -6,6 +6,8 @@ reversal band, noise-model scaling, anti-masking, lagged reference, fault checks
 the measured position; brake: velocity motors to zero; float: gravity compensation; reflex: gravity + K_R r
 with the momentum residual; on a fault: brake; simulation/reaction.py) -> plant.step(tau). The monitor's
 status.freeze (anti-masking) and a detection with a reaction freeze adaptation from the next step.
+The calm steps (quiet plant, controller between filtered samples, monitor armed and quiet, no reaction) run in
+`simulation.fastloop`, one C call each around the PyBullet calls; the run is the same bit for bit.
 """
 
 from __future__ import annotations

@@ -119,15 +119,17 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     bar = _progress(N, progress)
     t_detect, fault, adapt, k_end = None, None, True, None
     zeros = np.zeros(n)
-    fast = (FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref)
-            if fast_loop and bar is None else None)
+    fast = FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref) if fast_loop else None
     snap_ks = sorted(snaps)
     k = 0
     t0 = time.perf_counter()
     while k < N:
         st = None
         if fast is not None and adapt:          # calm steps in one C call each (simulation.fastloop)
+            k0 = k
             k, st = fast.run(k, min([N] + [j for j in snap_ks if j >= k]))
+            if bar is not None and k > k0:      # the 500-step ticks of the steps it took
+                bar.update(500 * ((k - 1) // 500 - (k0 - 1) // 500))
             if k >= N:
                 break
         t = k * dt

@@ -5,11 +5,11 @@ library after the others (it calls their `armguard_ctrl_step`, the monitor steps
 `armguard_tick`: everything of one control step of `simulation.loop.simulate` except the three PyBullet calls:
 the end of the previous step (its record row, its estimate sample, the sensors' sample of the state PyBullet
 returned, the delay line) and this step's start (the measurement, the controller's C step, the monitor's fused
-sample, the plant's friction command). It hands back to Python whenever the step is not calm: a filtered sample
-of the controller is due, a noise-gain update of the monitor is due, the monitor's sample raised anything (a
-fault, suspicion, the rule, the anti-masking hold), or the friction needs the implicit path. It computes
-nothing itself: each value comes from the same kernel, on the same inputs, as in the general loop, so the run is
-the same bit for bit (tests/test_fastloop.py).
+sample, the plant's friction command). It hands back to Python for a filtered sample of the controller and for
+a noise-gain update of the monitor (one model call each), and goes on after them; and it leaves the step to
+Python when the monitor's sample raised anything (a fault, suspicion, the rule, the anti-masking hold) or the
+friction needs the implicit path. It computes nothing itself: each value comes from the same kernel, on the same
+inputs, as in the general loop, so the run is the same bit for bit (tests/test_fastloop.py).
 """
 
 import ctypes
@@ -36,7 +36,7 @@ typedef struct {
   double* rec; int rec_w, has_mom, has_ng;   /* (N, rec_w) the record rows, or NULL */
   double* t_meas; unsigned char* rec_adapt;   /* (N) with rec; (N) bool, always */
   double* alog; long a_every;  /* (N / a_every + 1, pb): a_hat at the steps k % a_every == 0 */
-  double* meas;                /* (2n) this step's measurement q | qd, copied out when not NULL */
+  double* meas;                /* (2n) out: this step's measurement q | qd */
   int pending; long k_pending; int code;
 } armguard_tk;
 
@@ -73,12 +73,14 @@ static void armguard_tick_end(armguard_tk* s, long k) {
   s->dhead = (s->dhead + 1) % s->nd;
 }
 
-/* stage 0: the end of the pending step (if any), then step k; stage 1: step k from the monitor on (the caller
-   finished the controller's filtered sample); stage 2: the end of the pending step only.
+/* stage 0: the end of the pending step (if any), then step k; stage 1: step k after the controller (the caller
+   finished its filtered sample); stage 3: step k from the monitor's kernel on (the caller made the noise-gain
+   update and put its scale in the rule's buffer); stage 2: the end of the pending step only.
    Returns 0: step k is ready for the physics step (the friction's torques in fr->out); 1: the same, and the
-   velocity motors' forces changed (fr->motor_cur); 2: step k is not calm and nothing of it ran; 3: the
-   controller's filtered sample is due (its rings advanced; call stage 1 after it); 4: step k ran the controller
-   and the monitor, whose code is in s->code, and is not calm from there (the caller finishes it). */
+   velocity motors' forces changed (fr->motor_cur); 3: the controller's filtered sample is due (its rings
+   advanced; call stage 1 after it); 5: the monitor's noise-gain update is due (the measurement is in s->meas;
+   call stage 3 after it); 4: step k ran the controller and the monitor, whose code is in s->code, and is not
+   calm from there (the caller finishes it). */
 int armguard_tick(armguard_tk* s, long k, int stage) {
   int n = s->n;
   if (s->pending) { armguard_tick_end(s, s->k_pending); s->pending = 0; }
@@ -88,13 +90,13 @@ int armguard_tick(armguard_tk* s, long k, int stage) {
   const double* qdes = s->tq + k * n;
   const double* qddes = s->tqd + k * n;
   if (stage == 0) {
-    if (s->track_ng && s->samples % s->gain_every == 0) return 2;
-    if (s->meas) { armguard_cpy(s->meas, qm, n); armguard_cpy(s->meas + n, qdm, n); }
+    armguard_cpy(s->meas, qm, n); armguard_cpy(s->meas + n, qdm, n);
     double* h = s->ctrl_head;
     armguard_cpy(h, qm, n); armguard_cpy(h + n, qdm, n); armguard_cpy(h + 2 * n, qdes, n);
     armguard_cpy(h + 3 * n, qddes, n); armguard_cpy(h + 4 * n, s->tqdd + k * n, n);
     if (armguard_ctrl_step(s->ctrl, s->adapt)) return 3;
   }
+  if (stage <= 1 && s->track_ng && s->samples % s->gain_every == 0) return 5;
   double t = (double)k * s->dt;
   double* b = s->fc_buf;
   int pb = s->pb;

@@ -17,9 +17,10 @@ from bisect import bisect_left
 import numpy as np
 
 from armguard.runtime.control.faultcheck import TOL
+from armguard.runtime.control.fused import ACT
 from armguard.runtime.model.ckernels_tick import MAXD, TickStruct
 
-GO, MOTOR, START, CTRL_DUE, MID = 0, 1, 2, 3, 4
+GO, MOTOR, CTRL_DUE, MID, NG_DUE = 0, 1, 3, 4, 5     # armguard_tick's returns
 
 
 def _addr(a) -> int:
@@ -86,8 +87,7 @@ class FastLoop:
         self._keep = (traj, held, rec, self.x, self.alog)
         self._out, self._motor = cf[4], cf[5]
         self._meas_copy = react.kind == "reflex" or getattr(react, "_damped", False)
-        if self._meas_copy:                     # the reaction keeps the latest measurement (Reaction.after_monitor)
-            st.meas = _addr(self.meas)
+        st.meas = _addr(self.meas)              # the noise gain's q; the reaction's latest measurement
         self._skip_until, self._backoff = 0, 1
         self.calm_steps = 0                     # steps run here (whole: their end included)
         self._loud = loud.tolist()             # the steps an event acts in (sim.fastpath.loud_steps): general ones
@@ -209,6 +209,8 @@ class FastLoop:
             if rc == CTRL_DUE:
                 ctrl.finish_sample(adapt)
                 rc = fn(addr, k, 1)
+            if rc == NG_DUE:
+                rc = self._noise_gain_step(k)
             if rc > MOTOR:
                 break
             if rc:
@@ -230,13 +232,32 @@ class FastLoop:
         else:
             self._backoff = 1
             self.calm_steps += k - k0
-        if rc == START or k >= ke:
+        if k >= ke:
             return k, None
         # MID: step k ran the controller and the monitor's kernel; the monitor's bookkeeping as Monitor.update
         mon = self.mon
         t = k * plant.control_dt
         mon.status.t, mon.status.detected_now = t, False
         return k, self.fz.post(mon, t, self._st.code, mon.rule.detected)
+
+    def _noise_gain_step(self, k) -> int:
+        """Step k's monitor sample with the noise-gain update Monitor.update makes every gain_every samples: H^ at
+        the measured q on the live estimate, the threshold scale from it into the rule's buffer, then the
+        kernel (stage 3). The new gain is the monitor's unless the fault checks stopped the sample (as there,
+        where the update comes after them). Returns the tick's code."""
+        mon, st, n = self.mon, self._st, self.n
+        ng = mon._kd + mon._lam * np.diag(mon._H.fast(self.meas[:n], mon.a_hat))
+        scale = mon._scale if mon._ng_cal is None else ng / mon._ng_cal
+        cr = mon._crule
+        if self.fz._rule_on and scale is not None:
+            cr._st.has_scale = 1
+            cr._sc[:] = scale
+        rc = self._fn(self._addr, k, 3)
+        if rc != MID or not 0 < st.code < ACT:
+            mon._ng, mon._scale = ng, scale
+            self._hold = (ng, self._hold[1])
+            st.ng = _addr(ng)
+        return rc
 
     def _back_off(self, k) -> None:
         """No calm step from k: the next tries wait 1, 2, 4 .. 64 steps (a run whose steps are seldom calm, e.g.

@@ -136,3 +136,19 @@ def test_fast_loop_leaves_the_state_the_general_loop_leaves(monkeypatch, robot, 
     assert [np.concatenate(x).tolist() for x in sa._buf] == [np.concatenate(x).tolist() for x in sb._buf]
     for attr in ("t", "link_force", "tau_ext"):
         assert np.array_equal(getattr(pa.log, attr), getattr(pb.log, attr)), attr
+
+
+@pytest.mark.parametrize("change", ["payload", "ramp"])
+def test_fast_loop_through_a_payload_attach_and_a_held_ramp(change):
+    """A payload attached at 1 s (the arm reloaded mid-run: the fast loop waits for it, then takes the new body)
+    and a ramp-and-hold force: the same run as the general loop's, with fast steps on both sides."""
+    sc = load_scenario("converge", robot_override="arm3").replace(duration=2.0)
+    if change == "payload":
+        sc = sc.replace(plant={**sc.plant, "payload": {"mass": 1.0, "attach_time": 1.0}})
+    else:
+        sc = sc.replace(events=({"shape": "ramp", "link": 3, "magnitude": 8.0, "direction": [0, 1, 0],
+                                 "point": [0.1, 0, 0], "start": 0.6, "duration": 0.4, "hold": 0.3},))
+    ref = simulate(sc, fast_loop=False)
+    res = simulate(sc)
+    assert _same(ref, res) == []
+    assert 0.3 * len(res.t) < res.fast_steps < len(res.t)

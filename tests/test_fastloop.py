@@ -26,9 +26,10 @@ def _same(a, b) -> list[str]:
 HOLD = {"kind": "repeat", "points": [[0.0, 0.3, -0.3], [0.5, 0.3, 0.2]], "segment_time": 0.6, "dwell": 0.4}
 
 
-def _scenario(robot, det="residual", react="stop", sensors=None, extra=None, duration=2.0, trajectory=None):
+def _scenario(robot, det="residual", react="stop", sensors=None, extra=None, duration=2.0, trajectory=None,
+              sigma=1.5):
     m = load_model(robot)
-    cal = calibrate(np.random.default_rng(0).standard_normal((100, m.n)) * 1.5, m.name, "residual", None,
+    cal = calibrate(np.random.default_rng(0).standard_normal((100, m.n)) * sigma, m.name, "residual", None,
                     m.base_param_names, 0.2)
     ev = ({"shape": "pulse", "link": 2, "magnitude": 80.0, "direction": [0, 0, 1], "point": [0.1, 0, 0],
            "start": duration - 0.5, "duration": 0.1},
@@ -152,3 +153,29 @@ def test_fast_loop_through_a_payload_attach_and_a_held_ramp(change):
     res = simulate(sc)
     assert _same(ref, res) == []
     assert 0.3 * len(res.t) < res.fast_steps < len(res.t)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_fast_loop_on_drawn_set_ups(seed):
+    """Set-ups drawn at random (seeded): the arm, the detector, the reaction, the encoders' delay and noise, the
+    anti-masking, k, and one to three force pulses of random link, size and time. Each run is the general
+    loop's, bit for bit."""
+    rng = np.random.default_rng([seed, 2026])
+    robot = ["arm3", "panda"][int(rng.integers(2))]
+    det = ["residual", "momentum", "none"][int(rng.integers(3))]
+    react = ["stop", "none", "brake", "float"][int(rng.integers(4))]
+    n = load_model(robot).n
+    sensors = {"delay_steps": int(rng.integers(0, 4)), "q_noise_quanta": float(rng.uniform(0.0, 2.0))}
+    extra = {"k": [float(rng.uniform(3.0, 6.0))] * n}
+    if det == "residual":
+        extra["antimasking"] = bool(rng.integers(2))
+    sc, m, cal = _scenario(robot, det, react, sensors, extra, duration=1.5, sigma=3.0)
+    events = tuple({"shape": "pulse", "link": int(rng.integers(1, n + 1)), "magnitude": float(rng.uniform(5, 120)),
+                    "direction": rng.normal(size=3).tolist(), "point": [0.05, 0.0, 0.0],
+                    "start": float(rng.uniform(0.3, 1.3)), "duration": float(rng.uniform(0.02, 0.2))}
+                   for _ in range(int(rng.integers(1, 4))))
+    sc = sc.replace(events=events)
+    ref = simulate(sc, model=m, calibration=cal, fast_loop=False)
+    res = simulate(sc, model=m, calibration=cal)
+    assert _same(ref, res) == [], (robot, det, react, sensors, extra)
+    assert res.fast_steps > 0

@@ -3,7 +3,8 @@
 A calm step is the common one: the plant in a quiet period on its C friction and C sensor sample, the adaptive
 controller between filtered samples on its C step, the monitor armed on its fused sample with nothing raised,
 no reaction engaged. `simulation.loop.simulate` runs such steps here, each as three PyBullet calls and one C
-call, with a Python continuation for the controller's filtered samples (`AdaptiveController.finish_sample`).
+call, with Python continuations for the controller's filtered samples (`AdaptiveController.finish_sample`) and
+the monitor's noise-gain updates (`_noise_gain_step`).
 Every other step, and every step the tick hands back (see armguard_tick), runs `simulate`'s own sequence: the
 state that sequence reads (the plant's, the sensors', the monitor's, the recorder's) is written back before
 (`_sync`). The same kernels on the same inputs: the run is the same bit for bit (tests/test_fastloop.py).

@@ -80,13 +80,13 @@ def test_composite_rls_c_equals_python(robot, forgetting):
         assert bounded > 0                                            # the prior bound was exercised
 
 
-def _monitor(m, use_c, scaling, detector="residual", band=True):
+def _monitor(m, use_c, scaling, detector="residual", band=True, prefilter_s=None, also_momentum=False):
     rng = np.random.default_rng(0)
     cal = calibrate(rng.standard_normal((400, m.n)) * 0.5, m.name, "residual", None, m.base_param_names, 0.0,
                     noise_gain=np.full(m.n, 20.0) if scaling else None)
     opt = MonitorOptions(detector=detector, k=3.0, persistence_s=5e-3, reversal_band=band, k_suspect=2.0,
                          antimasking=True, inertia_scaling=scaling, kd=np.full(m.n, 10.0), lam=np.full(m.n, 5.0),
-                         stuck_travel=np.inf)
+                         stuck_travel=np.inf, prefilter_s=prefilter_s, also_momentum=also_momentum)
     a = m.nominal_base_params.copy()
     return Monitor(m, cal, opt, a_hat=a, use_c=use_c), a
 
@@ -159,26 +159,32 @@ def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
-@pytest.mark.parametrize("scaling, detector, band", [(False, "residual", True), (True, "residual", True),
-                                                     (False, "residual", False), (False, "none", True),
-                                                     (False, "momentum", True), (True, "momentum", True)])
+@pytest.mark.parametrize("scaling, detector, band, extra", [
+    (False, "residual", True, ""), (True, "residual", True, ""), (False, "residual", False, ""),
+    (False, "none", True, ""), (False, "momentum", True, ""), (True, "momentum", True, ""),
+    (False, "residual", True, "pre"), (True, "residual", True, "mom"), (True, "residual", True, "pre+mom"),
+    (False, "none", True, "pre+mom")])
 @pytest.mark.parametrize("case", ["collision", "nan_q", "nan_ref", "stuck", "velocity"])
-def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector, band, case):
+def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector, band, extra, case):
     """control.fused (fault checks + residual + threshold step in one C call) against Monitor.update's own
     sequence of C calls (the fused step refused), on the same stream: every Status field bit for bit at every
     sample, through a collision, a NaN position, a NaN reference torque (a residual fault), a frozen encoder and
     a velocity beyond the limit, for the residual detector (with and without the band, with the inertia
-    scaling), "none" (eps only) and the momentum observer (FusedMomentum; its NaN case is a NaN torque); and
-    the fused step took most samples."""
+    scaling), "none" (eps only) and the momentum observer (FusedMomentum; its NaN case is a NaN torque); with
+    the 8 ms prefilter and/or the observer alongside (FusedResidualX: status.r_mom too); and the fused step
+    took most samples."""
     from armguard.runtime.control import fused as F
 
     m = load_model(robot)
-    (mf, af), (mu, au) = _monitor(m, True, scaling, detector, band), _monitor(m, True, scaling, detector, band)
+    kw = {"prefilter_s": 8e-3 if "pre" in extra else None, "also_momentum": "mom" in extra}
+    (mf, af), (mu, au) = (_monitor(m, True, scaling, detector, band, **kw),
+                          _monitor(m, True, scaling, detector, band, **kw))
+    kind = F.FusedMomentum if detector == "momentum" else F.FusedResidualX if extra else F.FusedResidual
     for mon in (mf, mu):
         mon.opt.stuck_travel = 0.01
         mon.faults = type(mon.faults)(m, mon.opt)        # the options are read at construction
         if mon is mf:
-            mon._fused = (F.FusedMomentum if detector == "momentum" else F.FusedResidual)(mon)
+            mon._fused = kind(mon)
     mu._fused = None
     assert mf._fused is not None
     calls = [0]
@@ -219,6 +225,8 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
             assert getattr(sa, f) == getattr(sb, f), (f, k)
         for f in ("threshold", "residual"):
             assert np.array_equal(getattr(sa, f), getattr(sb, f), equal_nan=True), (f, k)
+        if "mom" in extra:
+            assert np.array_equal(sa.r_mom, sb.r_mom, equal_nan=True), ("r_mom", k)
         assert np.array_equal(sa.joints, sb.joints), k
         assert np.array_equal(mf._q_prev, mu._q_prev) and mf._samples == mu._samples
         af += 1e-4 * np.sin(k)

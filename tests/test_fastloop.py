@@ -56,6 +56,8 @@ CASES = [
     ("arm3", "none", "none", None, None, False),
     ("panda", "residual", "brake", None, {"antimasking": False}, True),
     ("panda", "momentum", "stop", None, None, True),
+    ("arm3", "residual", "reflex", None, {"prefilter_ms": 8.0}, True),    # the prefilter, the observer alongside
+    ("panda", "residual", "none", None, {"prefilter_ms": 8.0, "antimasking": False}, False),
 ]
 
 

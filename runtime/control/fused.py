@@ -1,13 +1,15 @@
 """The monitor's hot path in one C call: for the residual detector (`FusedResidual`, `armguard_monitor_residual`,
 runtime/model/ckernels_step.py MONITOR_STEP) the fault checks, r = tau - tau_ref and its finiteness test, then
 the threshold step with the reversal band; for the momentum observer (`FusedMomentum`, MONITOR_MOMENTUM) the
-observer's terms and recursion in place of the subtraction. On the monitor's own state (the FaultCheck's, the
-observer's and the rule's arrays).
+observer's terms and recursion in place of the subtraction; for the residual detector with the prefilter and/or
+the observer alongside (`FusedResidualX`, MONITOR_X) the moving averages and the observer's recursion between
+the subtraction and the threshold step, in Monitor.update's order. On the monitor's own state (the
+FaultCheck's, the observer's, the moving averages' and the rule's arrays).
 
 `Monitor.update` takes it for a sample when every piece it skips is idle there: the residual detector (or "none",
 which computes eps for the record with the rule off) with the caller's reference torque (the simulator passes
-the controller's tau_d), the C threshold step, no lagged reference, no prefilter, no momentum observer
-alongside, no online noise estimate, fault checks on, the rule already armed, `held` given (or no reversal
+the controller's tau_d), the C threshold step, no lagged reference (the prefilter and the observer alongside
+only through FusedResidualX, from two joints on), no online noise estimate, fault checks on, the rule already armed, `held` given (or no reversal
 band), a desired state, and no noise-gain update due at this sample. Any other sample runs `Monitor.update`'s
 own sequence, on the same state, so the two paths mix freely within a run. The decisions are the same; the
 Status is the same, bit for bit (tests/test_control_kernels.py, and 13 logged scenarios). One difference by
@@ -56,6 +58,13 @@ class FusedResidual:
         self._keep = (mon._r, mon._q_prev_buf, cr._mask, cr._sc)
 
     momentum = False
+
+    def prepare(self, mon) -> None:
+        """Before the kernel runs on the monitor's state (here, or in the simulator's fast loop): the state the
+        kernel keeps a C copy of, handed to it (none here)."""
+
+    def take_back(self, mon) -> None:
+        """After the kernel ran past the fault checks: that state handed back (none here)."""
 
     def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
         """One sample (see the module docstring for when the monitor calls this); returns mon.status."""
@@ -142,9 +151,103 @@ class FusedMomentum(FusedResidual):
         self._obs, self._p0 = obs, None
         self._keep = (blk, mon._a_obs, f.outputs, obs.K, obs.integral, obs.r, mon._q_prev_buf, cr._mask, cr._sc)
 
-    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
+    def prepare(self, mon) -> None:
         obs = self._obs
         if obs.p0 is not self._p0:                # set at the observer's first sample (never a fused one)
             self._st.p0 = obs.p0.__array_interface__["data"][0]
             self._p0 = obs.p0
+
+    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
+        self.prepare(mon)
         return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf), held)
+
+
+class _MA(ctypes.Structure):
+    """armguard_ma: a detectors.MovingAverage's arrays, and its count (the C copy of MovingAverage.k)."""
+    _fields_ = [("m", ctypes.c_int), ("k", ctypes.c_long)] + [(k, ctypes.c_void_p) for k in ("ring", "sum", "out")]
+
+
+class _MonX(ctypes.Structure):
+    """armguard_monx."""
+    _fields_ = ([("base", _Mon), ("pre", ctypes.c_void_p)]
+                + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "f_in", "a_obs", "p", "beta", "p0",
+                                                   "K", "integral", "r_mom", "pre_mom")])
+
+
+def _ma(a) -> _MA | None:
+    if a is None:
+        return None
+    return _MA(m=a.m, k=a.k, ring=a.ring.ctypes.data, sum=a.sum.ctypes.data, out=a.out.ctypes.data)
+
+
+class FusedResidualX(FusedResidual):
+    """The residual detector's sample with the prefilter and/or the observer alongside
+    (`armguard_monitor_residual_x`): Monitor.update's sequence for them, in one call. Taken for the same samples
+    as FusedResidual. The MovingAverages' counts live in Python (`MovingAverage.k`): they are handed to the
+    kernel before each sample and taken back after it, so fused and unfused samples mix."""
+
+    @staticmethod
+    def eligible(mon) -> bool:
+        o = mon.opt
+        obs = mon.observer_alongside
+        return (o.detector in ("residual", "none") and mon._crule is not None and mon.a_ref is None
+                and (mon._pre is not None or obs is not None) and mon.n >= 2 and o.noise_adapt_s is None
+                and mon.faults._c is not None and (obs is None or obs.f.leading_inputs(3) is not None)
+                and getattr(mon.model._lib, "armguard_monitor_residual_x", None) is not None)
+
+    def __init__(self, mon):
+        fn = mon.model._lib.armguard_monitor_residual_x
+        fn.restype = ctypes.c_int
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+        cr, fc, obs = mon._crule, mon.faults, mon.observer_alongside
+        self._buf = fc._fin_all
+        addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
+        base = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
+                    held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
+        self._pre, self._pre_mom = mon._pre, mon._pre_mom
+        self._cpre, self._cpre_mom = _ma(mon._pre), _ma(mon._pre_mom)
+        st = _MonX(base=base, pre=0 if self._cpre is None else ctypes.addressof(self._cpre),
+                   pre_mom=0 if self._cpre_mom is None else ctypes.addressof(self._cpre_mom))
+        keep = [mon._r, mon._q_prev_buf, cr._mask, cr._sc]
+        if obs is not None:
+            f = obs.f
+            blk = f.leading_inputs(3)
+            st.f, st.arg, st.res, st.iw, st.w = f.fn_address, f._args[0], f._args[1], f._args[2], f._args[3]
+            st.f_in, st.a_obs, st.p, st.beta = addr(blk), addr(mon._a_obs), addr(f.outputs[0]), addr(f.outputs[1])
+            st.K, st.integral, st.r_mom = addr(obs.K), addr(obs.integral), addr(obs.r)
+            keep += [blk, mon._a_obs, f.outputs, obs.K, obs.integral, obs.r]
+        self._st = st
+        self._rule_on = mon.detect
+        self._fn, self._addr = fn, ctypes.addressof(st)
+        self._obs, self._p0 = obs, None
+        self._keep = tuple(keep)
+        # status.r_mom as Monitor.update sets it: the observer's residual, through its prefilter when there is one
+        self._r_mom = None if obs is None else (obs.r if mon._pre_mom is None else mon._pre_mom.out)
+
+    def prepare(self, mon) -> None:
+        """Before the kernel: the counts of the moving averages and the observer's p0 into the C state."""
+        if self._cpre is not None:
+            self._cpre.k = self._pre.k
+        if self._cpre_mom is not None:
+            self._cpre_mom.k = self._pre_mom.k
+        obs = self._obs
+        if obs is not None and obs.p0 is not self._p0:      # set at the observer's first sample (never a fused one)
+            self._st.p0 = obs.p0.__array_interface__["data"][0]
+            self._p0 = obs.p0
+
+    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
+        self.prepare(mon)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf, tau_ref), held)
+
+    def take_back(self, mon) -> None:
+        if self._cpre is not None:
+            self._pre.k = self._cpre.k
+        if self._cpre_mom is not None:
+            self._pre_mom.k = self._cpre_mom.k
+        if self._r_mom is not None:
+            mon.status.r_mom = self._r_mom
+
+    def post(self, mon, t, code, was):
+        if not 0 < code < ACT:                    # the checks passed: the filters and the observer ran
+            self.take_back(mon)
+        return super().post(mon, t, code, was)

@@ -57,7 +57,7 @@ from armguard.runtime.control.detectors import (
     reversal_band,
 )
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
-from armguard.runtime.control.fused import FusedMomentum, FusedResidual
+from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -155,7 +155,7 @@ class Monitor:
         self._q_prev_buf = np.zeros(n)
         self._fused = None
         if use_c:
-            kind = next((k for k in (FusedResidual, FusedMomentum) if k.eligible(self)), None)
+            kind = next((k for k in (FusedResidual, FusedMomentum, FusedResidualX) if k.eligible(self)), None)
             self._fused = None if kind is None else kind(self)
         self.reset()
 

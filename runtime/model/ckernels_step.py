@@ -3,6 +3,7 @@
 
 `armguard_monitor_residual`: the monitor's whole sample for the residual detector (`control.fused`).
 `armguard_monitor_momentum`: the same for the momentum observer (`control.fused`).
+`armguard_monitor_residual_x`: the residual detector's sample with the prefilter and/or the observer alongside.
 `armguard_project_lower`: the projection onto the friction bounds with one active bound (`controllers.project_lower`).
 `armguard_ctrl_step`: the adaptive controller's step between filtered samples (`controllers._CtrlStep`).
 The Python implementations stay as the references they are tested against (tests/test_control_kernels.py,
@@ -102,6 +103,83 @@ int armguard_monitor_momentum(armguard_monm* m, double t, double dt) {
     sum = sum + ri;
   }
   return armguard_mon_finish(m->br, m->r, sum, b, n, pb, 1, m->held, m->scale, dt);
+}
+"""
+
+# The residual detector's sample with the prefilter and/or De Luca's observer alongside (`control.fused`,
+# FusedResidualX): Monitor.update's sequence for them, in one call.
+MONITOR_X = r"""
+typedef struct { int m; long k; double* ring; double* sum; double* out; } armguard_ma;
+
+/* detectors.MovingAverage.update on x (n): the ring row k % m, the running sum (recomputed from the ring, row
+   by row in order, every m samples: numpy's axis-0 reduce for n >= 2), out = sum / min(k + 1, m). */
+static void armguard_ma_update(armguard_ma* a, const double* x, int n) {
+  long k = a->k;
+  int m = a->m, i = (int)(k % m), j, r;
+  double* row = a->ring + (long)i * n;
+  if (i == m - 1) {
+    for (j = 0; j < n; ++j) row[j] = x[j];
+    for (j = 0; j < n; ++j) {
+      double s = a->ring[j];
+      for (r = 1; r < m; ++r) s = s + a->ring[(long)r * n + j];
+      a->sum[j] = s;
+    }
+  } else {
+    for (j = 0; j < n; ++j) a->sum[j] = a->sum[j] - row[j];
+    for (j = 0; j < n; ++j) row[j] = x[j];
+    for (j = 0; j < n; ++j) a->sum[j] = a->sum[j] + row[j];
+  }
+  a->k = k + 1;
+  double d = (double)(k + 1 < m ? k + 1 : m);
+  for (j = 0; j < n; ++j) a->out[j] = a->sum[j] / d;
+}
+
+typedef struct {
+  armguard_mon base;     /* as armguard_monitor_residual; base.r: the raw residual tau - tau_ref */
+  armguard_ma* pre;      /* the residual's prefilter (NULL: none); the rule sees pre->out */
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;   /* the observer (f NULL: none) */
+  double* f_in; const double* a_obs; const double* p; const double* beta; const double* p0; const double* K;
+  double* integral; double* r_mom;
+  armguard_ma* pre_mom;  /* the observer residual's prefilter (NULL: none) */
+} armguard_monx;
+
+/* Returns as armguard_monitor_residual. The order is Monitor.update's: the checks, r = tau - tau_ref (q_prev =
+   q), the prefilter, the observer alongside (its terms, its recursion, its prefilter), then the finiteness
+   test and the threshold step on the prefiltered residual. */
+int armguard_monitor_residual_x(armguard_monx* m, double t, double dt) {
+  armguard_mon* mb = &m->base;
+  armguard_fc* fc = mb->fc;
+  int n = fc->n, pb = fc->pb, i;
+  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  if (code) return code;
+  const double* b = fc->buf;
+  const double* tau = b + 2 * n;
+  const double* tref = b + 6 * n + pb;
+  for (i = 0; i < n; ++i) {
+    mb->r[i] = tau[i] - tref[i];
+    mb->q_prev[i] = b[i];
+  }
+  const double* r = mb->r;
+  if (m->pre) { armguard_ma_update(m->pre, mb->r, n); r = m->pre->out; }
+  if (m->f) {
+    for (i = 0; i < n; ++i) { m->f_in[i] = b[i]; m->f_in[n + i] = b[n + i]; }
+    for (i = 0; i < pb; ++i) m->f_in[2 * n + i] = m->a_obs[i];
+    m->f(m->arg, m->res, m->iw, m->w, 0);
+    for (i = 0; i < n; ++i) {
+      double tmp = tau[i] - m->beta[i];
+      tmp = tmp + m->r_mom[i];
+      tmp = tmp * dt;
+      m->integral[i] = m->integral[i] + tmp;
+      double ri = m->p[i] - m->p0[i];
+      ri = ri - m->integral[i];
+      ri = ri * m->K[i];
+      m->r_mom[i] = ri;
+    }
+    if (m->pre_mom) armguard_ma_update(m->pre_mom, m->r_mom, n);
+  }
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) sum = sum + r[i];
+  return armguard_mon_finish(mb->br, r, sum, b, n, pb, mb->rule_on, mb->held, mb->scale, dt);
 }
 """
 

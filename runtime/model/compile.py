@@ -49,12 +49,18 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
 from armguard.runtime.model.ckernels import BENCH_SHIM, FAULTCHECK, MOMENTUM_RULE
 from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
 from armguard.runtime.model.ckernels_plant import PLANT
-from armguard.runtime.model.ckernels_step import CTRL_STEP, MONITOR_MOMENTUM, MONITOR_STEP, PROJECT_LOWER
+from armguard.runtime.model.ckernels_step import (
+    CTRL_STEP,
+    MONITOR_MOMENTUM,
+    MONITOR_STEP,
+    MONITOR_X,
+    PROJECT_LOWER,
+)
 from armguard.runtime.model.ckernels_tick import TICK
 
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
 # the hand-written C of every library
-SHIM = (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE + MONITOR_STEP + MONITOR_MOMENTUM
+SHIM = (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE + MONITOR_STEP + MONITOR_MOMENTUM + MONITOR_X
         + PROJECT_LOWER + CTRL_STEP + PLANT + TICK)
 
 

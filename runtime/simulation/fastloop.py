@@ -126,11 +126,7 @@ class FastLoop:
             else:
                 cr._st.has_scale = 1
                 cr._sc[:] = mon._scale
-        if self.fz.momentum:
-            obs = mon.observer
-            if obs.p0 is not self.fz._p0:
-                self.fz._st.p0 = _addr(obs.p0)
-                self.fz._p0 = obs.p0
+        self.fz.prepare(mon)                     # the state the monitor's kernel keeps a C copy of
         ng = ms.noise_gain if ms.noise_gain is not None else self._zero
         rm = ms.r_mom if ms.r_mom is not None else self._zero
         self._hold = (ng, rm)
@@ -177,6 +173,7 @@ class FastLoop:
             ms.threshold[:] = rule.last_threshold
         ms.suspicious = rule.suspicious
         ms.freeze = False
+        self.fz.take_back(mon)
         # the recorder's estimate samples, the reaction's copies
         for k in range(-(-k0 // self.a_every) * self.a_every, k1, self.a_every):
             rec.estimate(k * cdt, self.alog[k // self.a_every])

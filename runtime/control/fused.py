@@ -7,15 +7,15 @@ the subtraction and the threshold step, in Monitor.update's order. On the monito
 FaultCheck's, the observer's, the moving averages' and the rule's arrays).
 
 `Monitor.update` takes it for a sample when every piece it skips is idle there: the residual detector (or "none",
-which computes eps for the record with the rule off) with the caller's reference torque (the simulator passes
-the controller's tau_d), the C threshold step, no lagged reference (the prefilter and the observer alongside
-only through FusedResidualX, from two joints on), no online noise estimate, fault checks on, the rule already
-armed, `held` given (or no reversal band), a desired state, and no noise-gain update due at this sample. Any other sample runs `Monitor.update`'s
-own sequence, on the same state, so the two paths mix freely within a run. The decisions are the same; the
-Status is the same, bit for bit (tests/test_control_kernels.py, and 13 logged scenarios). One difference by
-construction: the residual's finiteness test sums r in order, which numpy also does below 8 joints; from 8
-joints on numpy sums pairwise, and a sum that overflows for one order and not the other (a residual near
-1e308 N m) could fault on one path only.
+which computes eps for the record with the rule off) with the caller's reference torque (the simulator passes the
+controller's tau_d), the C threshold step, no lagged reference (the prefilter and the observer alongside only
+through FusedResidualX, from two joints on), no online noise estimate, fault checks on, the rule already armed,
+`held` given (or no reversal band), a desired state, and no noise-gain update due at this sample. Any other
+sample runs `Monitor.update`'s own sequence, on the same state, so the two paths mix freely within a run. The
+decisions are the same; the Status is the same, bit for bit (tests/test_control_kernels.py, and 13 logged
+scenarios). One difference by construction: the residual's finiteness test sums r in order, which numpy also does
+below 8 joints; from 8 joints on numpy sums pairwise, and a sum that overflows for one order and not the other (a
+residual near 1e308 N m) could fault on one path only.
 """
 
 from __future__ import annotations

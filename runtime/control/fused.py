@@ -118,6 +118,21 @@ class _MonM(ctypes.Structure):
                 + [("pb", ctypes.c_int)])
 
 
+def _addr(a) -> int:
+    return a.__array_interface__["data"][0]
+
+
+def _observer_fields(obs, a_obs) -> tuple[dict, tuple]:
+    """A MomentumObserver's pointers for the kernels' structs (its generated call, input block, estimate,
+    outputs, gain and integral) and the arrays they point into (kept alive by the caller)."""
+    f = obs.f
+    blk = f.leading_inputs(3)
+    fields = dict(f=f.fn_address, arg=f._args[0], res=f._args[1], iw=f._args[2], w=f._args[3], f_in=_addr(blk),
+                  a_obs=_addr(a_obs), p=_addr(f.outputs[0]), beta=_addr(f.outputs[1]), K=_addr(obs.K),
+                  integral=_addr(obs.integral))
+    return fields, (blk, a_obs, f.outputs, obs.K, obs.integral, obs.r)
+
+
 class FusedMomentum(FusedResidual):
     """The same for the momentum observer (`armguard_monitor_momentum`): the fault checks, the observer's terms
     and recursion (MomentumObserver.update's operations in order), the finiteness test and the threshold step.
@@ -138,18 +153,14 @@ class FusedMomentum(FusedResidual):
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
         cr, fc, obs = mon._crule, mon.faults, mon.observer
-        f = obs.f
         self._buf = fc._fin_des
-        addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
-        blk = f.leading_inputs(3)
-        self._st = _MonM(fc=fc._c_st, br=cr._addr, f=f.fn_address, arg=f._args[0], res=f._args[1], iw=f._args[2],
-                         w=f._args[3], f_in=addr(blk), a_obs=addr(mon._a_obs), p=addr(f.outputs[0]),
-                         beta=addr(f.outputs[1]), p0=0, K=addr(obs.K), integral=addr(obs.integral), r=addr(obs.r),
-                         q_prev=addr(mon._q_prev_buf), held=addr(cr._mask), scale=addr(cr._sc), pb=mon.model.p_b)
+        fields, keep = _observer_fields(obs, mon._a_obs)
+        self._st = _MonM(fc=fc._c_st, br=cr._addr, p0=0, r=_addr(obs.r), q_prev=_addr(mon._q_prev_buf),
+                         held=_addr(cr._mask), scale=_addr(cr._sc), pb=mon.model.p_b, **fields)
         self._fn, self._addr = fn, ctypes.addressof(self._st)
         self._rule_on = True
         self._obs, self._p0 = obs, None
-        self._keep = (blk, mon._a_obs, f.outputs, obs.K, obs.integral, obs.r, mon._q_prev_buf, cr._mask, cr._sc)
+        self._keep = keep + (mon._q_prev_buf, cr._mask, cr._sc)
 
     def prepare(self, mon) -> None:
         obs = self._obs
@@ -201,7 +212,6 @@ class FusedResidualX(FusedResidual):
         fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
         cr, fc, obs = mon._crule, mon.faults, mon.observer_alongside
         self._buf = fc._fin_all
-        addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
         base = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
                     held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
         self._pre, self._pre_mom = mon._pre, mon._pre_mom
@@ -210,12 +220,11 @@ class FusedResidualX(FusedResidual):
                    pre_mom=0 if self._cpre_mom is None else ctypes.addressof(self._cpre_mom))
         keep = [mon._r, mon._q_prev_buf, cr._mask, cr._sc]
         if obs is not None:
-            f = obs.f
-            blk = f.leading_inputs(3)
-            st.f, st.arg, st.res, st.iw, st.w = f.fn_address, f._args[0], f._args[1], f._args[2], f._args[3]
-            st.f_in, st.a_obs, st.p, st.beta = addr(blk), addr(mon._a_obs), addr(f.outputs[0]), addr(f.outputs[1])
-            st.K, st.integral, st.r_mom = addr(obs.K), addr(obs.integral), addr(obs.r)
-            keep += [blk, mon._a_obs, f.outputs, obs.K, obs.integral, obs.r]
+            fields, kept = _observer_fields(obs, mon._a_obs)
+            for name, value in fields.items():
+                setattr(st, name, value)
+            st.r_mom = _addr(obs.r)
+            keep += list(kept)
         self._st = st
         self._rule_on = mon.detect
         self._fn, self._addr = fn, ctypes.addressof(st)

@@ -77,31 +77,43 @@ typedef struct {
   int pb;
 } armguard_monm;
 
+/* One observer step on the sample buffer b (q | qd | tau ...): the terms momentum(q, qd, a_obs) into p, beta,
+   then MomentumObserver.update's recursion (and armguard_momentum_rule's), operation for operation:
+   I += ((tau - beta) + r) dt; r = ((p - p0) - I) K. */
+static void armguard_obs_step(const double* b, int n, int pb, double dt, armguard_fn f, const double** arg,
+                              double** res, long long* iw, double* w, double* f_in, const double* a_obs,
+                              const double* p, const double* beta, const double* p0, const double* K,
+                              double* integral, double* r) {
+  int i;
+  const double* tau = b + 2 * n;
+  for (i = 0; i < n; ++i) { f_in[i] = b[i]; f_in[n + i] = b[n + i]; }
+  for (i = 0; i < pb; ++i) f_in[2 * n + i] = a_obs[i];
+  f(arg, res, iw, w, 0);
+  for (i = 0; i < n; ++i) {
+    double tmp = tau[i] - beta[i];
+    tmp = tmp + r[i];
+    tmp = tmp * dt;
+    integral[i] = integral[i] + tmp;
+    double ri = p[i] - p0[i];
+    ri = ri - integral[i];
+    ri = ri * K[i];
+    r[i] = ri;
+  }
+}
+
 /* Returns as armguard_monitor_residual: a fault code, -(1 + j) for a non-finite residual, 65536 when the rule
-   holds, else 0. The recursion is MomentumObserver.update's (and armguard_momentum_rule's), operation for
-   operation: I += ((tau - beta) + r) dt; r = ((p - p0) - I) K. */
+   holds, else 0. */
 int armguard_monitor_momentum(armguard_monm* m, double t, double dt) {
   armguard_fc* fc = m->fc;
   int n = fc->n, pb = m->pb, i;
   int code = armguard_faultcheck(fc, t, dt, 1, 1);
   if (code) return code;
   const double* b = fc->buf;
-  const double* tau = b + 2 * n;
-  for (i = 0; i < n; ++i) { m->f_in[i] = b[i]; m->f_in[n + i] = b[n + i]; m->q_prev[i] = b[i]; }
-  for (i = 0; i < pb; ++i) m->f_in[2 * n + i] = m->a_obs[i];
-  m->f(m->arg, m->res, m->iw, m->w, 0);
+  for (i = 0; i < n; ++i) m->q_prev[i] = b[i];
+  armguard_obs_step(b, n, pb, dt, m->f, m->arg, m->res, m->iw, m->w, m->f_in, m->a_obs, m->p, m->beta, m->p0,
+                    m->K, m->integral, m->r);
   double sum = 0.0;
-  for (i = 0; i < n; ++i) {
-    double tmp = tau[i] - m->beta[i];
-    tmp = tmp + m->r[i];
-    tmp = tmp * dt;
-    m->integral[i] = m->integral[i] + tmp;
-    double ri = m->p[i] - m->p0[i];
-    ri = ri - m->integral[i];
-    ri = ri * m->K[i];
-    m->r[i] = ri;
-    sum = sum + ri;
-  }
+  for (i = 0; i < n; ++i) sum = sum + m->r[i];
   return armguard_mon_finish(m->br, m->r, sum, b, n, pb, 1, m->held, m->scale, dt);
 }
 """
@@ -162,19 +174,8 @@ int armguard_monitor_residual_x(armguard_monx* m, double t, double dt) {
   const double* r = mb->r;
   if (m->pre) { armguard_ma_update(m->pre, mb->r, n); r = m->pre->out; }
   if (m->f) {
-    for (i = 0; i < n; ++i) { m->f_in[i] = b[i]; m->f_in[n + i] = b[n + i]; }
-    for (i = 0; i < pb; ++i) m->f_in[2 * n + i] = m->a_obs[i];
-    m->f(m->arg, m->res, m->iw, m->w, 0);
-    for (i = 0; i < n; ++i) {
-      double tmp = tau[i] - m->beta[i];
-      tmp = tmp + m->r_mom[i];
-      tmp = tmp * dt;
-      m->integral[i] = m->integral[i] + tmp;
-      double ri = m->p[i] - m->p0[i];
-      ri = ri - m->integral[i];
-      ri = ri * m->K[i];
-      m->r_mom[i] = ri;
-    }
+    armguard_obs_step(b, n, pb, dt, m->f, m->arg, m->res, m->iw, m->w, m->f_in, m->a_obs, m->p, m->beta, m->p0,
+                      m->K, m->integral, m->r_mom);
     if (m->pre_mom) armguard_ma_update(m->pre_mom, m->r_mom, n);
   }
   double sum = 0.0;

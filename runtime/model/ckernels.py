@@ -72,6 +72,22 @@ ARMGUARD_TRAMPOLINE(60) ARMGUARD_TRAMPOLINE(61) ARMGUARD_TRAMPOLINE(62) ARMGUARD
 
 MOMENTUM_RULE = r"""
 #include <math.h>
+/* De Luca's observer recursion on one sample (MomentumObserver.update's operations, in order; every observer
+   kernel calls this): I += ((tau - beta) + r) dt; r = ((p - p0) - I) K, all (n). */
+static void armguard_obs_recursion(int n, const double* tau, const double* beta, const double* p,
+                                   const double* p0, const double* K, double dt, double* integral, double* r) {
+  for (int i = 0; i < n; ++i) {
+    double tmp = tau[i] - beta[i];
+    tmp = tmp + r[i];
+    tmp = tmp * dt;
+    integral[i] = integral[i] + tmp;
+    double ri = p[i] - p0[i];
+    ri = ri - integral[i];
+    ri = ri * K[i];
+    r[i] = ri;
+  }
+}
+
 /* N samples of n joints; arrays (N, n) row-major unless noted.
    dt (N,) s; tau, p, beta (N, n); K, mu, thr (n,); armed (N,) 0/1; pers = persistence_s (1 - tol).
    State in/out: p0 (n,) (valid when *have_p0), integral (n,), r (n,), held (n,), *hmax, *detected.
@@ -95,17 +111,10 @@ long armguard_momentum_rule(long N, int n, const double* dt, const double* tau, 
       *have_p0 = 1;
     }
     int finite = 1;
+    armguard_obs_recursion(n, tk, bk, pk, p0, K, h, integral, r);
     for (int i = 0; i < n; ++i) {
-      double tmp = tk[i] - bk[i];
-      tmp = tmp + r[i];
-      tmp = tmp * h;
-      integral[i] = integral[i] + tmp;
-      double ri = pk[i] - p0[i];
-      ri = ri - integral[i];
-      ri = ri * K[i];
-      r[i] = ri;
-      rk[i] = ri;
-      if (!isfinite(ri)) finite = 0;
+      rk[i] = r[i];
+      if (!isfinite(r[i])) finite = 0;
     }
     if (!finite && check) return k;
     active[k] = 0;

@@ -38,9 +38,9 @@ static int armguard_mon_finish(armguard_br* br, const double* r, double sum, con
   return armguard_band_rule(br, r, b + 4 * n + pb, b + n, held, scale, dt) ? 65536 : 0;
 }
 
-/* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
-   65536 when the rule holds, else 0. The finiteness test sums r in order, as numpy's reduce does for n < 8. */
-int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
+/* The residual kernels' start: the fault checks, then r = tau - tau_ref and q_prev = q. Returns the checks'
+   code (0: passed). */
+static int armguard_res_start(armguard_mon* m, double t, double dt) {
   armguard_fc* fc = m->fc;
   int n = fc->n, pb = fc->pb, i;
   int code = armguard_faultcheck(fc, t, dt, 1, 1);
@@ -48,13 +48,23 @@ int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
   const double* b = fc->buf;
   const double* tau = b + 2 * n;
   const double* tref = b + 6 * n + pb;
-  double sum = 0.0;
   for (i = 0; i < n; ++i) {
     m->r[i] = tau[i] - tref[i];
-    sum = sum + m->r[i];
     m->q_prev[i] = b[i];
   }
-  return armguard_mon_finish(m->br, m->r, sum, b, n, pb, m->rule_on, m->held, m->scale, dt);
+  return 0;
+}
+
+/* Returns a fault code of armguard_faultcheck (1..12287), -(1 + j) for a non-finite residual (first joint j),
+   65536 when the rule holds, else 0. The finiteness test sums r in order, as numpy's reduce does for n < 8. */
+int armguard_monitor_residual(armguard_mon* m, double t, double dt) {
+  armguard_fc* fc = m->fc;
+  int n = fc->n, i;
+  int code = armguard_res_start(m, t, dt);
+  if (code) return code;
+  double sum = 0.0;
+  for (i = 0; i < n; ++i) sum = sum + m->r[i];
+  return armguard_mon_finish(m->br, m->r, sum, fc->buf, n, fc->pb, m->rule_on, m->held, m->scale, dt);
 }
 """
 
@@ -85,20 +95,10 @@ static void armguard_obs_step(const double* b, int n, int pb, double dt, armguar
                               const double* p, const double* beta, const double* p0, const double* K,
                               double* integral, double* r) {
   int i;
-  const double* tau = b + 2 * n;
   for (i = 0; i < n; ++i) { f_in[i] = b[i]; f_in[n + i] = b[n + i]; }
   for (i = 0; i < pb; ++i) f_in[2 * n + i] = a_obs[i];
   f(arg, res, iw, w, 0);
-  for (i = 0; i < n; ++i) {
-    double tmp = tau[i] - beta[i];
-    tmp = tmp + r[i];
-    tmp = tmp * dt;
-    integral[i] = integral[i] + tmp;
-    double ri = p[i] - p0[i];
-    ri = ri - integral[i];
-    ri = ri * K[i];
-    r[i] = ri;
-  }
+  armguard_obs_recursion(n, b + 2 * n, beta, p, p0, K, dt, integral, r);
 }
 
 /* Returns as armguard_monitor_residual: a fault code, -(1 + j) for a non-finite residual, 65536 when the rule
@@ -162,15 +162,9 @@ int armguard_monitor_residual_x(armguard_monx* m, double t, double dt) {
   armguard_mon* mb = &m->base;
   armguard_fc* fc = mb->fc;
   int n = fc->n, pb = fc->pb, i;
-  int code = armguard_faultcheck(fc, t, dt, 1, 1);
+  int code = armguard_res_start(mb, t, dt);
   if (code) return code;
   const double* b = fc->buf;
-  const double* tau = b + 2 * n;
-  const double* tref = b + 6 * n + pb;
-  for (i = 0; i < n; ++i) {
-    mb->r[i] = tau[i] - tref[i];
-    mb->q_prev[i] = b[i];
-  }
   const double* r = mb->r;
   if (m->pre) { armguard_ma_update(m->pre, mb->r, n); r = m->pre->out; }
   if (m->f) {

@@ -29,6 +29,14 @@ from armguard.runtime.control.faultcheck import TOL, decode
 ACT = 65536
 
 
+def _kernel(mon, name):
+    """A monitor kernel of the model library, int name(struct*, double t, double dt), typed for ctypes."""
+    fn = getattr(mon.model._lib, name)
+    fn.restype = ctypes.c_int
+    fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+    return fn
+
+
 class _Mon(ctypes.Structure):
     """armguard_mon."""
     _fields_ = [(k, ctypes.c_void_p) for k in ("fc", "br", "r", "q_prev", "held", "scale")] + [
@@ -46,9 +54,7 @@ class FusedResidual:
                 and getattr(mon.model._lib, "armguard_monitor_residual", None) is not None)
 
     def __init__(self, mon):
-        fn = mon.model._lib.armguard_monitor_residual
-        fn.restype = ctypes.c_int
-        fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+        fn = _kernel(mon, "armguard_monitor_residual")
         cr, fc = mon._crule, mon.faults
         self._buf = fc._fin_all
         self._st = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
@@ -149,9 +155,7 @@ class FusedMomentum(FusedResidual):
                 and getattr(mon.model._lib, "armguard_monitor_momentum", None) is not None)
 
     def __init__(self, mon):
-        fn = mon.model._lib.armguard_monitor_momentum
-        fn.restype = ctypes.c_int
-        fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+        fn = _kernel(mon, "armguard_monitor_momentum")
         cr, fc, obs = mon._crule, mon.faults, mon.observer
         self._buf = fc._fin_des
         fields, keep = _observer_fields(obs, mon._a_obs)
@@ -207,9 +211,7 @@ class FusedResidualX(FusedResidual):
                 and getattr(mon.model._lib, "armguard_monitor_residual_x", None) is not None)
 
     def __init__(self, mon):
-        fn = mon.model._lib.armguard_monitor_residual_x
-        fn.restype = ctypes.c_int
-        fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+        fn = _kernel(mon, "armguard_monitor_residual_x")
         cr, fc, obs = mon._crule, mon.faults, mon.observer_alongside
         self._buf = fc._fin_all
         base = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,

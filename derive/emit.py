@@ -23,7 +23,7 @@ import casadi as ca
 import sympy as sp
 
 from armguard.derive.base import BaseParams
-from armguard.derive.regressor import Derivation
+from armguard.derive.regressor import Derivation, is_friction_column
 from armguard.derive.spec import RobotSpec
 
 DERIVE_DIR = Path(__file__).resolve().parent
@@ -145,7 +145,8 @@ def sx_functions(d: Derivation, bp: BaseParams) -> list[ca.Function]:
     f_G = ca.Function("G", [q, a_b], [ca.densify(G)], ["q", "a_b"], ["G"], opts)
     f_id = ca.Function("inverse_dynamics", [q, qd, qdd, a_b], [ca.densify(Y @ a_b)],
                        ["q", "qd", "qdd", "a_b"], ["tau"], opts)
-    return [f_Y, f_sl, f_H, f_C, f_G, f_id] + fused_functions(f_Y, f_sl, f_H, f_C, n, pb)
+    fric = [j for j, k in enumerate(cols) if is_friction_column(k)]
+    return [f_Y, f_sl, f_H, f_C, f_G, f_id] + fused_functions(f_Y, f_sl, f_H, f_C, n, pb, fric)
 
 
 def nan_max(x, lo):
@@ -169,7 +170,7 @@ def nan_guard(args) -> ca.SX:
     return ca.if_else(ca.fabs(total) < ca.inf, 0.0, float("nan"))
 
 
-def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
+def fused_functions(f_Y, f_sl, f_H, f_C, n, pb, friction_pos=()) -> list[ca.Function]:
     """The per-control-step work in one call each (controller issue).
 
     adaptive_step(q, qd, q_des, qd_des, qdd_des, a_hat, lam, kd, gamma_inv, dt, adapt, a_min, tau_max)
@@ -187,8 +188,9 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
       leaves a parameter free.)
     pdff_step(q, qd, q_des, qd_des, qdd_des, a_bar, kp, kd) -> tau_a, tau_d                 eq. (18)-(19)
       tau_a = Y(q_des, qd_des, qdd_des - kp e - kd (qd - qd_des)) a_bar
-    momentum(q, qd, a_b) -> p = H(q) qd, beta = Y(q, qd, 0) a_b - (C + C^T) qd  (= G + f(qd) - C^T qd),
-      computed as p = Y(q, 0, qd) a_b - Y(q, 0, 0) a_b and (C + C^T) qd = H_dot qd = jtimes(p, q, qd)
+    momentum(q, qd, a_b) -> p = H(q) qd, beta = G(q) + f(qd) - C^T(q, qd) qd                (De Luca's terms)
+      computed as p = d/dv Y(q, 0, v) a_b along qd (at v = 0) and C^T qd = grad_q T with T = qd . p / 2 (the
+      kinetic energy: (C^T qd)_i = qd^T dH/dq_i qd / 2), f from the friction columns alone
     """
     S = {k: ca.SX.sym(k, n) for k in ("q", "qd", "q_des", "qd_des", "qdd_des", "lam", "kd", "kp")}
     a = ca.SX.sym("a_hat", pb)
@@ -221,13 +223,17 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb) -> list[ca.Function]:
     f_pd = ca.Function("pdff_step", [q, qd, q_des, qd_des, qdd_des, a_bar, S["kp"], S["kd"]],
                        [tau_a_pd + bad_pd, tau_d_pd + bad_pd],
                        ["q", "qd", "q_des", "qd_des", "qdd_des", "a_bar", "kp", "kd"], ["tau_a", "tau_d"], opts)
-    # momentum from the regressor alone: H qd = Y(q, 0, qd) a - G (friction vanishes at qd = 0) and
-    # (C + C^T) qd = H_dot qd = d/dt (H qd) along qd, a forward directional derivative (ca.jtimes). The same
-    # terms as H(q) qd and (C + C^T) qd to round-off, in a third of the instructions (Panda: 5.8k against
-    # 16.7k; its -O1 compile 1.7 s against 8.2 s, the longest unit of the cold compile before)
+    # momentum from the regressor alone (no H, no C): p = H qd is the qdd-derivative of Y(q, 0, v) a along qd
+    # (Y is affine in qdd, so no G terms to cancel), and C^T qd is the gradient in q of the kinetic energy
+    # T = qd . p / 2, one reverse sweep. G is Y(q, 0, 0) a and f the friction columns of Y(q, qd, 0) a. The
+    # same terms as H(q) qd and G + f - C^T qd to round-off, in fewer instructions than the earlier
+    # p = Y(q, 0, qd) a - G, beta = Y(q, qd, 0) a - jtimes(p, q, qd) (Panda: 3.3k against 5.1k; 16.7k from H and C)
     a_b = ca.SX.sym("a_b", pb)
     z = ca.SX.zeros(n)
-    p = f_Y(q, z, qd) @ a_b - f_Y(q, z, z) @ a_b
-    beta = f_Y(q, qd, z) @ a_b - ca.jtimes(p, q, qd)
+    v = ca.SX.sym("v", n)
+    p = ca.substitute(ca.jtimes(f_Y(q, z, v) @ a_b, v, qd), v, z)
+    fpos = list(friction_pos)
+    fric = f_Y(q, qd, z)[:, fpos] @ a_b[fpos] if fpos else ca.SX.zeros(n)
+    beta = f_Y(q, z, z) @ a_b + fric - ca.gradient(0.5 * ca.dot(qd, p), q)
     f_mo = ca.Function("momentum", [q, qd, a_b], [p, beta], ["q", "qd", "a_b"], ["p", "beta"], opts)
     return [f_ad, f_pd, f_mo]

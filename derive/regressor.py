@@ -93,6 +93,12 @@ def _with_friction(Yi, n, vel, coulomb_vel=None):
     return out
 
 
+def is_friction_column(k: int) -> bool:
+    """Whether column k of a full (n, 12 n) regressor is a friction column (`_with_friction`: each link's 10
+    inertial columns, then its joint's viscous and Coulomb columns)."""
+    return k % (N_INERTIAL + 2) >= N_INERTIAL
+
+
 def derive(spec: RobotSpec) -> Derivation:
     """Build every regressor of `spec` (no base reduction yet). Seconds, not minutes, for 7 DOF."""
     n = spec.n

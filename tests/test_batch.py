@@ -195,3 +195,85 @@ def test_bound_call_reads_and_writes_the_callers_arrays(model):
         f.bind(xs[0], np.zeros(model.n, np.float32), xs[2], out=np.zeros((model.n, model.p_b), order="F"))
     with pytest.raises(ValueError, match="out 'Y'"):
         f.bind(*xs, out=np.zeros((model.n, model.p_b)))      # C-ordered matrix: C would write it transposed
+
+
+@pytest.mark.parametrize("threads", [2, 3, 7, 64])
+def test_threaded_batch_equals_single_thread(model, threads):
+    """The batch split over threads: every output the one-thread loop's bit for bit, with chunks of uneven
+    length (12 states over 7 threads), more threads than states, and a broadcast argument."""
+    m = model
+    q, qd, qdd, v, w = _batch_states(m)
+    a = m.true_base_params * np.linspace(0.5, 1.5, m.p_b)
+    for name, xs in (("regressor_sl", (q, qd, v, w)), ("momentum", (q, qd, a)), ("H", (q, a)),
+                     ("inverse_dynamics", (q, qd, qdd, a))):
+        f = m.functions[name]
+        one = f.batch(*xs, threads=1)
+        many = f.batch(*xs, threads=threads)
+        for x, y in zip(one if isinstance(one, tuple) else (one,), many if isinstance(many, tuple) else (many,)):
+            assert x.shape == y.shape
+            np.testing.assert_array_equal(x, y)
+    # into the caller's arrays
+    f = m.functions["momentum"]
+    out = (np.full((len(q), m.n), np.nan), np.full((len(q), m.n), np.nan))
+    assert f.batch(q, qd, a, out=out, threads=threads) is out
+    np.testing.assert_array_equal(out[0], f.batch(q, qd, a, threads=1)[0])
+    np.testing.assert_array_equal(out[1], f.batch(q, qd, a, threads=1)[1])
+
+
+def test_batch_thread_count(monkeypatch):
+    from armguard.runtime.model.cfunction import MAX_THREADS, WORK_PER_THREAD, batch_threads
+
+    monkeypatch.delenv("ARMGUARD_THREADS", raising=False)
+    assert batch_threads(10, 100) == 1                      # too little work for a second thread
+    assert batch_threads(0, 10 ** 6) == 1
+    big = batch_threads(10 ** 6, WORK_PER_THREAD)
+    assert 1 <= big <= MAX_THREADS
+    monkeypatch.setenv("ARMGUARD_THREADS", "3")
+    assert batch_threads(10, 100) == 3
+    for bad in ("0", "-1", "two", "1.5"):
+        monkeypatch.setenv("ARMGUARD_THREADS", bad)
+        with pytest.raises(ValueError, match="ARMGUARD_THREADS"):
+            batch_threads(10, 100)
+
+
+def test_threads_argument_refused(model):
+    f = model.functions["H"]
+    q, *_ = _batch_states(model, k=3)
+    for bad in (0, -2, 1.5, True, "2"):
+        with pytest.raises(ValueError, match="threads must be a positive integer"):
+            f.batch(q, model.true_base_params, threads=bad)
+
+
+@pytest.mark.parametrize("robot", ["arm3", "puma560", "ur5", "panda"])
+def test_pinocchio_references_every_arm(robot):
+    """Pinocchio (built from the same DH spec, its own algorithms) as the independent reference on every
+    multi-joint arm: the Slotine-Li torque Y_SL a (3-call construction), the inverse dynamics (rnea plus the
+    friction), and De Luca's momentum terms p = H qd (crba) and beta = G + f - C^T qd (computeCoriolisMatrix,
+    computeGeneralizedGravity)."""
+    pin = pytest.importorskip("pinocchio")
+    from armguard.derive.regressor import COULOMB_VELOCITY
+    from armguard.runtime.bench.kernels import _pinocchio_sl, pinocchio_model
+
+    m = load_model(robot)
+    pm = pinocchio_model(m.spec)
+    data = pm.createData()
+    pi = np.concatenate([np.r_[np.asarray(pm.inertias[i + 1].toDynamicParameters()), lk.Fv, lk.Fc]
+                         for i, lk in enumerate(m.spec.links)])
+    Fv = np.array([lk.Fv for lk in m.spec.links])
+    Fc = np.array([lk.Fc for lk in m.spec.links])
+    a = m.true_base_params
+    out = np.zeros((m.n, 12 * m.n))
+    for q, qd, qdd, v, w in states(m.spec, k=6, seed=11):
+        fric = Fv * qd + Fc * np.tanh(qd / COULOMB_VELOCITY)
+        scale = 1.0 + float(np.abs(m.inverse_dynamics(q, qd, qdd, a)).max())
+        ref = _pinocchio_sl(pin, pm, data, q, qd, v, w, out) @ pi
+        np.testing.assert_allclose(m.regressor_sl(q, qd, v, w) @ a, ref, rtol=0, atol=1e-9 * scale)
+        tau = np.array(pin.rnea(pm, data, q, qd, qdd)) + fric
+        np.testing.assert_allclose(m.inverse_dynamics(q, qd, qdd, a), tau, rtol=0, atol=1e-9 * scale)
+        p, beta = m.functions["momentum"](q, qd, a)
+        M = np.array(pin.crba(pm, data, q))
+        M = np.triu(M) + np.triu(M, 1).T
+        Cm = np.array(pin.computeCoriolisMatrix(pm, data, q, qd))
+        g = np.array(pin.computeGeneralizedGravity(pm, data, q))
+        np.testing.assert_allclose(p, M @ qd, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(beta, g + fric - Cm.T @ qd, rtol=0, atol=1e-9 * scale)

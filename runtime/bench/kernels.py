@@ -9,8 +9,10 @@ Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; eve
   python_bound    `b = f.bind(*xs, out=buf)` once, then `b()`: C reads the caller's arrays and writes its `out`
                   (no copy at all; what a loop whose state already lives in numpy arrays pays per call)
   python_bound_raw  the same through `b.raw()`: the C entry itself, which returns the status to check
-  batch           `f.batch(...)` on N states (one C loop), microseconds per state; "single_loop": the same N
-                  states as N checked calls in a Python loop, per state (the batch's baseline)
+  batch           `f.batch(..., threads=1)` on N states (one C loop, one thread), microseconds per state;
+                  "batch_threads": the same loop split over threads (at least 2, `batch_threads`' count when
+                  more); "single_loop": the same N states as N checked calls in a Python loop, per state (the
+                  batch's baseline)
   casadi          casadi.external on the same compiled library, called from Python
   casadi_vm       the CasADi SX function in CasADi's virtual machine, called from Python
   pinocchio       pinocchio (when importable; `pip install pin`) on the same robot built from the DH spec:
@@ -127,8 +129,14 @@ def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
     ins = _inputs(m, f, rng)
     per_state = {"q", "qd", "qdd", "qr_d", "qr_dd"}
     batch_ins = [rng.uniform(-1, 1, (N, x.size)) if nm in per_state else x for nm, x in zip(f.in_names, ins)]
-    f.batch(*batch_ins)
-    tb = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins), 1, repeat=max(repeat, 5)).items()}
+    from armguard.runtime.model.cfunction import batch_threads
+
+    nt = max(batch_threads(N, f.sig["n_instructions"]), 2)
+    f.batch(*batch_ins, threads=1)
+    tb = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins, threads=1), 1, repeat=max(repeat, 5)).items()}
+    f.batch(*batch_ins, threads=nt)
+    tt = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins, threads=nt), 1,
+                                         repeat=max(repeat, 5)).items()}
     singles = [[b[k] if nm in per_state else b for nm, b in zip(f.in_names, batch_ins)] for k in range(N)]
 
     def loop():
@@ -137,8 +145,12 @@ def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
 
     ts = {k: v / N for k, v in _time_us(loop, 1, repeat=max(repeat, 5)).items()}
     how = f"{N} states; median of repeats, per state"
-    return [{"robot": robot, "function": name, "mode": "batch", **tb, "n_states": N,
-             "how": "f.batch(...) one C loop, " + how},
+    return [{"robot": robot, "function": name, "mode": "batch", **tb, "n_states": N, "threads": 1,
+             "how": "f.batch(..., threads=1) one C loop on one thread, " + how},
+            {"robot": robot, "function": name, "mode": "batch_threads", **tt, "n_states": N, "threads": nt,
+             "default_threads": batch_threads(N, f.sig["n_instructions"]),
+             "how": f"f.batch(..., threads={nt}) the same loop in {nt} contiguous chunks, one thread each "
+                    "(the default count on this machine is default_threads), " + how},
             {"robot": robot, "function": name, "mode": "single_loop", **ts, "n_states": N,
              "how": "N checked f(...) calls in a Python loop, " + how}]
 
@@ -263,13 +275,17 @@ def run(robots, quick=False, casadi=True) -> list[dict]:
 
 def ratios(rows) -> list[dict]:
     """Same-run ratios of measured rows, per robot and function (medians; each side a row of this run):
-    single_loop / batch (the batch's throughput gain; issue 13: >= 10), python_fast / c and python_bound / c
-    (the Python call's cost in units of the kernel's own)."""
+    single_loop / batch and / batch_threads (the batch's throughput gain; issue 13: >= 10), python_fast / c
+    and python_bound / c (the Python call's cost in units of the kernel's own)."""
     out = []
     keys = sorted({(r["robot"], r["function"]) for r in rows})
     for robot, fn in keys:
         us = {r["mode"]: r["median_us"] for r in rows if r["robot"] == robot and r["function"] == fn}
-        for num, den, target in (("single_loop", "batch", 10.0), ("python_fast", "c", None),
+        # the threaded batch carries the target where the library's default takes threads for this batch
+        thr = [r for r in rows if r["robot"] == robot and r["function"] == fn and r["mode"] == "batch_threads"]
+        t_target = 10.0 if thr and thr[0].get("default_threads", 1) > 1 else None
+        for num, den, target in (("single_loop", "batch", 10.0), ("single_loop", "batch_threads", t_target),
+                                 ("python_fast", "c", None),
                                  ("python_bound", "c", None), ("python_bound_raw", "c", None)):
             if num in us and den in us and us[den] > 0:
                 out.append({"robot": robot, "function": fn, "ratio": f"{num} / {den}", "value": us[num] / us[den],

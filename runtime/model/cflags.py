@@ -32,7 +32,7 @@ NATIVE = ("-march=native",)
 # would otherwise set the cold compile's critical path (`part="lazy"` below; `Model.functions` resolves it).
 LAZY = frozenset({"C"})
 CFLAGS = ("-fPIC",)
-LDFLAGS = ("-shared",)
+LDFLAGS = ("-shared", "-pthread")   # pthread: the threaded batch (armguard_batch_threads)
 SHIM_OPT = ("-O2", "-fno-math-errno", "-ffp-contract=off")   # the hand-written kernels: plain -O2, and they
 #                                                              repeat numpy's operations exactly (no FMA)
 # With -march=native (when taken, as for the hot units) the shim is built at -O3: its loops then run in the CPU's

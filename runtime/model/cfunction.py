@@ -12,15 +12,17 @@ themselves and call `raw()`). Three ways in:
   into the C buffers; with ``out`` (float64, contiguous; F-ordered for matrices) C writes straight into the
   caller's array (zero copies); without ``out`` it returns the function's own output buffers, overwritten
   by the next call. NaN passes through (the runtime's fault check sees it downstream).
-- ``f.batch(*xs, out=None)``: N states in one C loop. An argument is either (N, *shape) or one state's
-  shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
+- ``f.batch(*xs, out=None, threads=None)``: N states in one C loop. An argument is either (N, *shape) or one
+  state's shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
+  A large batch is split over threads (`batch_threads`; the same results bit for bit).
 - ``f.bind(*xs, out=...)``: a zero-copy call for a hot loop: C reads the caller's own arrays `xs` and writes
   the caller's `out` arrays; the returned no-argument callable runs C on whatever those arrays hold now
   (no copy in or out, no check; float64, contiguous, F-ordered for matrices, checked once at bind time).
 - ``f.plan(N)``: a BatchPlan, the batch path on fixed buffers for a hot loop: fill ``plan.inputs[i]``
   ((N, *shape) arrays), call ``plan.run()`` (unchecked), read ``plan.outputs[j]`` ((N, *shape) views).
 
-Not thread-safe: one set of buffers per function (per loaded library).
+Not thread-safe: one set of buffers per function (per loaded library); the threaded batch gives each of its
+threads its own.
 """
 
 from __future__ import annotations
@@ -42,6 +44,35 @@ def _count_msg(name, names, got):
     missing = names[got:] if got < len(names) else []
     tail = f"; missing {', '.join(repr(m) for m in missing)}" if missing else f"; {got - len(names)} too many"
     return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
+
+
+# A thread is started only for this much work (the function's instruction count x its states): measured on
+# this machine (`armguard bench kernels`, rows "batch_threads"), starting and joining a thread costs ~30-60 us,
+# the work of ~150k instructions of generated code.
+WORK_PER_THREAD = 1_000_000
+MAX_THREADS = 8
+
+
+def _threads_arg(threads) -> int:
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ValueError(f"threads must be a positive integer, got {threads!r}")
+    return int(threads)
+
+
+def batch_threads(N: int, n_instructions: int) -> int:
+    """The batch's default thread count: $ARMGUARD_THREADS when set (a positive integer; 1 turns threads off),
+    else one per WORK_PER_THREAD of work (N x n_instructions), at most the cores and MAX_THREADS."""
+    import os
+
+    env = os.environ.get("ARMGUARD_THREADS")
+    if env is not None and env.strip():
+        try:
+            return _threads_arg(int(env))
+        except ValueError:
+            msg = f"environment variable ARMGUARD_THREADS: must be a positive integer, got {env!r}"
+            raise ValueError(msg) from None
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return max(1, min(cores, MAX_THREADS, int(N) * int(n_instructions) // WORK_PER_THREAD))
 
 
 def _addr(a: np.ndarray) -> int:
@@ -111,6 +142,11 @@ class CFunction:
         self._batch.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 8 + [ctypes.c_long]
         self._b_arg = (ctypes.c_void_p * self._sz_arg)()
         self._b_res = (ctypes.c_void_p * self._sz_res)()
+        self._batch_mt = lib.armguard_batch_threads
+        self._batch_mt.restype = ctypes.c_long
+        self._batch_mt.argtypes = ([ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 4
+                                   + [ctypes.c_longlong] * 4 + [ctypes.c_long, ctypes.c_int])
+        self._sz_work = (self._sz_arg, self._sz_res, sz_iw, sz_w)
 
     def _trampoline(self, lib, bind, k, arg, res):
         if bind(k, self.fn_address, arg, res, self._args[2], self._args[3]) != 0:
@@ -291,8 +327,11 @@ class CFunction:
 
         return BatchPlan(self, N)
 
-    def batch(self, *xs, out=None, check=True):
-        """N states in one C loop: each argument (N, *shape) or one state's shape; returns (N, *out shape)."""
+    def batch(self, *xs, out=None, check=True, threads=None):
+        """N states in one C loop: each argument (N, *shape) or one state's shape; returns (N, *out shape).
+
+        threads: the loop split over this many threads, contiguous chunks of states (the same results bit for
+        bit); None: `batch_threads(N, ...)`, one thread unless the batch is large enough to pay for more."""
         if len(xs) != self.n_in:
             raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
         arrs, steps, N = [], [], None
@@ -339,8 +378,15 @@ class CFunction:
         in_step = (ctypes.c_longlong * self.n_in)(*steps)
         out_base = (ctypes.c_void_p * self.n_out)(*[_addr(o) for o in outs])
         out_step = (ctypes.c_longlong * self.n_out)(*[r * c for r, c in self.out_shapes])
-        rc = self._batch(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
-                         self._b_arg, self._b_res, self._args[2], self._args[3], N)
+        nt = batch_threads(N, self.sig.get("n_instructions", 0)) if threads is None else _threads_arg(threads)
+        if nt > 1 and N > 1:
+            rc = self._batch_mt(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
+                                *self._sz_work, N, nt)
+            if rc < 0:
+                raise MemoryError(f"{self.name}.batch(): no memory for the work arrays of {nt} threads")
+        else:
+            rc = self._batch(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
+                             self._b_arg, self._b_res, self._args[2], self._args[3], N)
         if rc:
             raise RuntimeError(f"{self.name}: the generated code failed on state {rc - 1}")
         if out is not None:

@@ -39,6 +39,62 @@ long armguard_batch(armguard_fn f, int n_in, int n_out, const double** in_base, 
   }
   return 0;
 }
+/* The batch on several threads: the N states in `threads` contiguous chunks, each with its own pointer and
+   work arrays (sizes from the function's _work), the first chunk on the calling thread. Every state is the
+   same call on the same inputs as in armguard_batch, so the outputs are the same bit for bit. Returns 0,
+   1 + the index of the first state that failed (the states after it may be written), or -1 when the work
+   arrays cannot be allocated (nothing called). A thread that cannot be started runs its chunk here. */
+#include <pthread.h>
+#include <stdlib.h>
+typedef struct {
+  armguard_fn f; int n_in, n_out; const double** in_base; const long long* in_step; double** out_base;
+  const long long* out_step; const double** arg; double** res; long long* iw; double* w; long k0, k1, fail;
+} armguard_chunk;
+static void* armguard_chunk_run(void* p) {
+  armguard_chunk* c = (armguard_chunk*)p;
+  c->fail = armguard_batch(c->f, c->n_in, c->n_out, c->in_base, c->in_step, c->out_base, c->out_step, c->arg,
+                           c->res, c->iw, c->w, c->k1 - c->k0);
+  if (c->fail) c->fail += c->k0;
+  return NULL;
+}
+#define ARMGUARD_MAX_THREADS 64
+long armguard_batch_threads(armguard_fn f, int n_in, int n_out, const double** in_base, const long long* in_step,
+                            double** out_base, const long long* out_step, long long sz_arg, long long sz_res,
+                            long long sz_iw, long long sz_w, long n, int threads) {
+  if (threads > ARMGUARD_MAX_THREADS) threads = ARMGUARD_MAX_THREADS;
+  if (threads > n) threads = (int)n;
+  if (threads < 1) threads = 1;
+  armguard_chunk c[ARMGUARD_MAX_THREADS];
+  pthread_t tid[ARMGUARD_MAX_THREADS];
+  int started[ARMGUARD_MAX_THREADS];
+  /* per thread: its input pointers (n_in), shifted by k0 states, then arg, res, iw, w */
+  long long per = n_in + n_out + sz_arg + sz_res + sz_iw + sz_w;
+  char* mem = (char*)calloc((size_t)threads, (size_t)per * 8);
+  if (!mem) return -1;
+  for (int t = 0; t < threads; ++t) {
+    long k0 = n * t / threads, k1 = n * (t + 1) / threads;
+    char* m = mem + (size_t)t * (size_t)per * 8;
+    const double** ib = (const double**)m;
+    double** ob = (double**)(m + 8 * n_in);
+    for (int i = 0; i < n_in; ++i) ib[i] = in_base[i] + k0 * in_step[i];
+    for (int j = 0; j < n_out; ++j) ob[j] = out_base[j] + k0 * out_step[j];
+    armguard_chunk ch = {f, n_in, n_out, ib, in_step, ob, out_step,
+                         (const double**)(m + 8 * (n_in + n_out)), (double**)(m + 8 * (n_in + n_out + sz_arg)),
+                         (long long*)(m + 8 * (n_in + n_out + sz_arg + sz_res)),
+                         (double*)(m + 8 * (n_in + n_out + sz_arg + sz_res + sz_iw)), k0, k1, 0};
+    c[t] = ch;
+  }
+  for (int t = 1; t < threads; ++t) started[t] = pthread_create(&tid[t], NULL, armguard_chunk_run, &c[t]) == 0;
+  armguard_chunk_run(&c[0]);
+  for (int t = 1; t < threads; ++t) {
+    if (started[t]) pthread_join(tid[t], NULL);
+    else armguard_chunk_run(&c[t]);
+  }
+  long fail = 0;
+  for (int t = 0; t < threads && !fail; ++t) fail = c[t].fail;
+  free(mem);
+  return fail;
+}
 /* Bound calls: ctypes calls a no-argument trampoline ~4x faster than the 5-argument CasADi entry. */
 typedef struct { armguard_fn f; const double** arg; double** res; long long* iw; double* w; } armguard_slot;
 #define ARMGUARD_SLOTS 64

@@ -146,7 +146,9 @@ def sx_functions(d: Derivation, bp: BaseParams) -> list[ca.Function]:
     f_id = ca.Function("inverse_dynamics", [q, qd, qdd, a_b], [ca.densify(Y @ a_b)],
                        ["q", "qd", "qdd", "a_b"], ["tau"], opts)
     fric = [j for j, k in enumerate(cols) if is_friction_column(k)]
-    return [f_Y, f_sl, f_H, f_C, f_G, f_id] + fused_functions(f_Y, f_sl, f_H, f_C, n, pb, fric)
+    T = _mat(c_qqd, [d.T_row], cols) @ a_b
+    f_T = ca.Function("kinetic_energy", [q, qd, a_b], [T], ["q", "qd", "a_b"], ["T"], opts)   # not emitted
+    return [f_Y, f_sl, f_H, f_C, f_G, f_id] + fused_functions(f_Y, f_sl, f_H, f_C, n, pb, fric, f_T)
 
 
 def nan_max(x, lo):
@@ -170,7 +172,7 @@ def nan_guard(args) -> ca.SX:
     return ca.if_else(ca.fabs(total) < ca.inf, 0.0, float("nan"))
 
 
-def fused_functions(f_Y, f_sl, f_H, f_C, n, pb, friction_pos=()) -> list[ca.Function]:
+def fused_functions(f_Y, f_sl, f_H, f_C, n, pb, friction_pos, f_T) -> list[ca.Function]:
     """The per-control-step work in one call each (controller issue).
 
     adaptive_step(q, qd, q_des, qd_des, qdd_des, a_hat, lam, kd, gamma_inv, dt, adapt, a_min, tau_max)
@@ -189,8 +191,8 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb, friction_pos=()) -> list[ca.Func
     pdff_step(q, qd, q_des, qd_des, qdd_des, a_bar, kp, kd) -> tau_a, tau_d                 eq. (18)-(19)
       tau_a = Y(q_des, qd_des, qdd_des - kp e - kd (qd - qd_des)) a_bar
     momentum(q, qd, a_b) -> p = H(q) qd, beta = G(q) + f(qd) - C^T(q, qd) qd                (De Luca's terms)
-      computed as p = d/dv Y(q, 0, v) a_b along qd (at v = 0) and C^T qd = grad_q T with T = qd . p / 2 (the
-      kinetic energy: (C^T qd)_i = qd^T dH/dq_i qd / 2), f from the friction columns alone
+      from the kinetic energy T(q, qd) = qd^T H qd / 2 (its own regressor, `f_T`): p = dT/dqd and
+      C^T qd = dT/dq ((C^T qd)_i = qd^T dH/dq_i qd / 2), one reverse sweep; f from the friction columns alone
     """
     S = {k: ca.SX.sym(k, n) for k in ("q", "qd", "q_des", "qd_des", "qdd_des", "lam", "kd", "kp")}
     a = ca.SX.sym("a_hat", pb)
@@ -223,17 +225,18 @@ def fused_functions(f_Y, f_sl, f_H, f_C, n, pb, friction_pos=()) -> list[ca.Func
     f_pd = ca.Function("pdff_step", [q, qd, q_des, qd_des, qdd_des, a_bar, S["kp"], S["kd"]],
                        [tau_a_pd + bad_pd, tau_d_pd + bad_pd],
                        ["q", "qd", "q_des", "qd_des", "qdd_des", "a_bar", "kp", "kd"], ["tau_a", "tau_d"], opts)
-    # momentum from the regressor alone (no H, no C): p = H qd is the qdd-derivative of Y(q, 0, v) a along qd
-    # (Y is affine in qdd, so no G terms to cancel), and C^T qd is the gradient in q of the kinetic energy
-    # T = qd . p / 2, one reverse sweep. G is Y(q, 0, 0) a and f the friction columns of Y(q, qd, 0) a. The
-    # same terms as H(q) qd and G + f - C^T qd to round-off, in fewer instructions than the earlier
-    # p = Y(q, 0, qd) a - G, beta = Y(q, qd, 0) a - jtimes(p, q, qd) (Panda: 3.3k against 5.1k; 16.7k from H and C)
+    # momentum from the kinetic energy: T = sum_i V_i . I_i V_i / 2 from the link velocities alone (no
+    # accelerations, no axes carried to every link), and both of its gradients in one reverse sweep. G is
+    # Y(q, 0, 0) a and f the friction columns of Y(q, qd, 0) a. The same terms as H(q) qd and G + f - C^T qd to
+    # round-off, in fewer instructions than before (Panda: from Y alone, p = d/dv Y(q, 0, v) a along qd and
+    # C^T qd = dT/dq with T = qd . p / 2: 3.3k; p = Y(q, 0, qd) a - G, beta = Y(q, qd, 0) a - H_dot qd: 5.1k;
+    # from H and C: 16.7k)
     a_b = ca.SX.sym("a_b", pb)
     z = ca.SX.zeros(n)
-    v = ca.SX.sym("v", n)
-    p = ca.substitute(ca.jtimes(f_Y(q, z, v) @ a_b, v, qd), v, z)
+    dT = ca.gradient(f_T(q, qd, a_b), ca.vertcat(q, qd))
+    p = dT[n:]
     fpos = list(friction_pos)
     fric = f_Y(q, qd, z)[:, fpos] @ a_b[fpos] if fpos else ca.SX.zeros(n)
-    beta = f_Y(q, z, z) @ a_b + fric - ca.gradient(0.5 * ca.dot(qd, p), q)
+    beta = f_Y(q, z, z) @ a_b + fric - dT[:n]
     f_mo = ca.Function("momentum", [q, qd, a_b], [p, beta], ["q", "qd", "a_b"], ["p", "beta"], opts)
     return [f_ad, f_pd, f_mo]

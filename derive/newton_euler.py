@@ -138,3 +138,19 @@ def rne_regressor(prog: Program, kin: list[LinkKinematics], qd, v, w, gravity, s
             for p, c in enumerate(phis[i]):
                 Y[j][N_INERTIAL * i + p] = prog.name(sp.Add(*[s * x for s, x in zip(a, c) if s != 0]))
     return Y
+
+
+def kinetic_energy_regressor(prog: Program, kin: list[LinkKinematics], qd) -> list:
+    """The kinetic energy T = sum_i V_i . (I_i V_i) / 2 as a row linear in the inertial parameters, (10 n,):
+    entry 10 i + p is V_i . K(V_i)[:, p] / 2 (`inertia_times`), V_i the link velocity from qd. T = qd^T H qd / 2,
+    so it depends on the base parameters only (H's columns share Y's linear dependencies); the momentum
+    kernel takes p = dT/dqd and C^T qd = dT/dq from it in one reverse sweep."""
+    zero6 = [sp.Integer(0)] * 6
+    V = zero6
+    half = sp.Rational(1, 2)
+    row = []
+    for i, k in enumerate(kin):
+        V = _axpy(prog, motion_to_child(prog, k, V), k.S, qd[i])
+        for c in inertia_times(prog, V):
+            row.append(prog.name(half * sp.Add(*[x * y for x, y in zip(V, c) if y != 0 and x != 0])))
+    return row

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from armguard.derive.kinematics import exact, link_kinematics
-from armguard.derive.newton_euler import N_INERTIAL, joint_axes_in_links, rne_regressor
+from armguard.derive.newton_euler import N_INERTIAL, joint_axes_in_links, kinetic_energy_regressor, rne_regressor
 from armguard.derive.program import Program
 from armguard.derive.spec import PARAMS_PER_LINK, RobotSpec
 
@@ -48,7 +48,8 @@ class Derivation:
     """All full-parameter regressors of one robot as one straight-line SymPy program.
 
     Matrices are nested lists of SymPy atoms in `prog`. Shapes: Y, Y_SL, G_cols (n, 12 n);
-    H_cols[j], C_cols[j] (n, 12 n) so that H[:, j] = H_cols[j] a and C[:, j] = C_cols[j] a.
+    H_cols[j], C_cols[j] (n, 12 n) so that H[:, j] = H_cols[j] a and C[:, j] = C_cols[j] a; T_row (12 n,) the
+    kinetic energy T = T_row a = qd^T H qd / 2 (its friction entries 0).
     """
 
     spec: RobotSpec
@@ -63,6 +64,7 @@ class Derivation:
     G_cols: list
     H_cols: list
     C_cols: list
+    T_row: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
 
     @property
@@ -130,6 +132,8 @@ def derive(spec: RobotSpec) -> Derivation:
                                            n, None) for j in range(n)])
     C = timed("C", lambda: [_with_friction(rne_regressor(prog, kin, qd, unit(j), zero, None, axes=ax), n, None)
                             for j in range(n)])
+    Ti = timed("T", lambda: kinetic_energy_regressor(prog, kin, qd))
+    T = [x for i in range(n) for x in Ti[N_INERTIAL * i:N_INERTIAL * (i + 1)] + [sp.Integer(0)] * 2]
     timings["total"] = time.perf_counter() - t0
     return Derivation(spec=spec, prog=prog, q=q, qd=qd, qdd=qdd, v=v, w=w, Y=Y, Y_SL=Ysl,
-                      G_cols=G, H_cols=H, C_cols=C, timings=timings)
+                      G_cols=G, H_cols=H, C_cols=C, T_row=T, timings=timings)

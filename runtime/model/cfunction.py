@@ -46,9 +46,10 @@ def _count_msg(name, names, got):
     return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
 
 
-# A thread is started only for this much work (the function's instruction count x its states): measured on
-# this machine (`armguard bench kernels`, rows "batch_threads"), starting and joining a thread costs ~30-60 us,
-# the work of ~150k instructions of generated code.
+# A thread is started only for this much work (the function's instruction count x its states). Measured on the
+# 2-core host of session 11: starting and joining a thread costs 56-72 us (a C loop of 1000 pthread_create +
+# join), and the Panda's generated kernels run ~4 instructions per ns, so 1M instructions are ~250 us of work.
+# Two threads then gave 1.2-1.5x on the Panda's momentum terms (1000-10000 states; bench rows "batch_threads").
 WORK_PER_THREAD = 1_000_000
 MAX_THREADS = 8
 

@@ -220,20 +220,20 @@ def test_threaded_batch_equals_single_thread(model, threads):
     np.testing.assert_array_equal(out[1], f.batch(q, qd, a, threads=1)[1])
 
 
-def test_batch_thread_count(monkeypatch):
-    from armguard.runtime.model.cfunction import MAX_THREADS, WORK_PER_THREAD, batch_threads
+def test_batch_thread_count(monkeypatch, model):
+    from armguard.runtime.model.cfunction import batch_threads
 
     monkeypatch.delenv("ARMGUARD_THREADS", raising=False)
-    assert batch_threads(10, 100) == 1                      # too little work for a second thread
-    assert batch_threads(0, 10 ** 6) == 1
-    big = batch_threads(10 ** 6, WORK_PER_THREAD)
-    assert 1 <= big <= MAX_THREADS
+    assert batch_threads() == 1
     monkeypatch.setenv("ARMGUARD_THREADS", "3")
-    assert batch_threads(10, 100) == 3
+    assert batch_threads() == 3
+    q, *_ = _batch_states(model, k=5)
+    np.testing.assert_array_equal(model.H(q, model.true_base_params), model.functions["H"].batch(
+        q, model.true_base_params, threads=1))
     for bad in ("0", "-1", "two", "1.5"):
         monkeypatch.setenv("ARMGUARD_THREADS", bad)
         with pytest.raises(ValueError, match="ARMGUARD_THREADS"):
-            batch_threads(10, 100)
+            batch_threads()
 
 
 def test_threads_argument_refused(model):

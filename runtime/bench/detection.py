@@ -64,14 +64,6 @@ class JobError(RuntimeError):
         super().__init__(f"benchmark job {kind} {name} failed: {type(err).__name__}: {err}")
 
 
-def _one_batch_thread() -> None:
-    """Pool worker set-up: the workers are the parallelism, so each batch call keeps to one thread (an
-    explicit $ARMGUARD_THREADS stays)."""
-    import os
-
-    os.environ.setdefault("ARMGUARD_THREADS", "1")
-
-
 class Runner:
     """Runs job lists on a local process pool (spawned workers), inline (workers <= 1) or on dask."""
 
@@ -86,8 +78,7 @@ class Runner:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                                            initializer=_one_batch_thread)
+            self.pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
 
     def map(self, kind, items, ctx, desc=""):
         """Results of job(kind, item, ctx) for every item, in the order of items."""

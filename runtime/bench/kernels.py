@@ -10,9 +10,9 @@ Modes (one JSON row each: {"robot", "function", "mode", "median_us", "how"}; eve
                   (no copy at all; what a loop whose state already lives in numpy arrays pays per call)
   python_bound_raw  the same through `b.raw()`: the C entry itself, which returns the status to check
   batch           `f.batch(..., threads=1)` on N states (one C loop, one thread), microseconds per state;
-                  "batch_threads": the same loop split over threads (at least 2, `batch_threads`' count when
-                  more); "single_loop": the same N states as N checked calls in a Python loop, per state (the
-                  batch's baseline)
+                  "single_loop": the same N states as N checked calls in a Python loop, per state (the
+                  batch's baseline); "batch_large" / "batch_threads": 10 N states on one thread and split over
+                  2 threads (`threads=2`, opt-in), alternating
   casadi          casadi.external on the same compiled library, called from Python
   casadi_vm       the CasADi SX function in CasADi's virtual machine, called from Python
   pinocchio       pinocchio (when importable; `pip install pin`) on the same robot built from the DH spec:
@@ -129,14 +129,19 @@ def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
     ins = _inputs(m, f, rng)
     per_state = {"q", "qd", "qdd", "qr_d", "qr_dd"}
     batch_ins = [rng.uniform(-1, 1, (N, x.size)) if nm in per_state else x for nm, x in zip(f.in_names, ins)]
-    from armguard.runtime.model.cfunction import batch_threads
-
-    nt = max(batch_threads(N, f.sig["n_instructions"]), 2)
     f.batch(*batch_ins, threads=1)
     tb = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins, threads=1), 1, repeat=max(repeat, 5)).items()}
-    f.batch(*batch_ins, threads=nt)
-    tt = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins, threads=nt), 1,
-                                         repeat=max(repeat, 5)).items()}
+    # threads (opt-in) on ten times the states, against one thread on the same states, interleaved
+    nt, NL = 2, 10 * N
+    big = [np.tile(x, (10, 1)) if nm in per_state else x for nm, x in zip(f.in_names, batch_ins)]
+    tl, tt = {}, {}
+    for _ in range(2):
+        for t, acc in ((1, tl), (nt, tt)):
+            f.batch(*big, threads=t)
+            for k, v in _time_us(lambda t=t: f.batch(*big, threads=t), 1, repeat=max(repeat // 2, 3)).items():
+                acc.setdefault(k, []).append(v / NL)
+    tl = {"median_us": statistics.median(tl["median_us"]), "min_us": min(tl["min_us"])}
+    tt = {"median_us": statistics.median(tt["median_us"]), "min_us": min(tt["min_us"])}
     singles = [[b[k] if nm in per_state else b for nm, b in zip(f.in_names, batch_ins)] for k in range(N)]
 
     def loop():
@@ -147,10 +152,12 @@ def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
     how = f"{N} states; median of repeats, per state"
     return [{"robot": robot, "function": name, "mode": "batch", **tb, "n_states": N, "threads": 1,
              "how": "f.batch(..., threads=1) one C loop on one thread, " + how},
-            {"robot": robot, "function": name, "mode": "batch_threads", **tt, "n_states": N, "threads": nt,
-             "default_threads": batch_threads(N, f.sig["n_instructions"]),
-             "how": f"f.batch(..., threads={nt}) the same loop in {nt} contiguous chunks, one thread each "
-                    "(the default count on this machine is default_threads), " + how},
+            {"robot": robot, "function": name, "mode": "batch_large", **tl, "n_states": NL, "threads": 1,
+             "how": f"f.batch(..., threads=1) on {NL} states (the batch's states ten times), alternating with "
+                    "batch_threads; median of the two rounds' medians, per state"},
+            {"robot": robot, "function": name, "mode": "batch_threads", **tt, "n_states": NL, "threads": nt,
+             "how": f"f.batch(..., threads={nt}) on the same {NL} states in {nt} contiguous chunks, one thread "
+                    "each, alternating with batch_large; median of the two rounds' medians, per state"},
             {"robot": robot, "function": name, "mode": "single_loop", **ts, "n_states": N,
              "how": "N checked f(...) calls in a Python loop, " + how}]
 
@@ -275,16 +282,14 @@ def run(robots, quick=False, casadi=True) -> list[dict]:
 
 def ratios(rows) -> list[dict]:
     """Same-run ratios of measured rows, per robot and function (medians; each side a row of this run):
-    single_loop / batch and / batch_threads (the batch's throughput gain; issue 13: >= 10), python_fast / c
+    single_loop / batch (the batch's throughput gain; issue 13: >= 10), batch_large / batch_threads (the
+    threads' gain), python_fast / c
     and python_bound / c (the Python call's cost in units of the kernel's own)."""
     out = []
     keys = sorted({(r["robot"], r["function"]) for r in rows})
     for robot, fn in keys:
         us = {r["mode"]: r["median_us"] for r in rows if r["robot"] == robot and r["function"] == fn}
-        # the threaded batch carries the target where the library's default takes threads for this batch
-        thr = [r for r in rows if r["robot"] == robot and r["function"] == fn and r["mode"] == "batch_threads"]
-        t_target = 10.0 if thr and thr[0].get("default_threads", 1) > 1 else None
-        for num, den, target in (("single_loop", "batch", 10.0), ("single_loop", "batch_threads", t_target),
+        for num, den, target in (("single_loop", "batch", 10.0), ("batch_large", "batch_threads", None),
                                  ("python_fast", "c", None),
                                  ("python_bound", "c", None), ("python_bound_raw", "c", None)):
             if num in us and den in us and us[den] > 0:

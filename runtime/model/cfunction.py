@@ -14,7 +14,7 @@ themselves and call `raw()`). Three ways in:
   by the next call. NaN passes through (the runtime's fault check sees it downstream).
 - ``f.batch(*xs, out=None, threads=None)``: N states in one C loop. An argument is either (N, *shape) or one
   state's shape (the same for every call, not copied N times). Checked like ``f(...)``; returns (N, *shape).
-  A large batch is split over threads (`batch_threads`; the same results bit for bit).
+  ``threads=k`` splits it over k threads (opt-in; the same results bit for bit).
 - ``f.bind(*xs, out=...)``: a zero-copy call for a hot loop: C reads the caller's own arrays `xs` and writes
   the caller's `out` arrays; the returned no-argument callable runs C on whatever those arrays hold now
   (no copy in or out, no check; float64, contiguous, F-ordered for matrices, checked once at bind time).
@@ -46,34 +46,29 @@ def _count_msg(name, names, got):
     return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
 
 
-# A thread is started only for this much work (the function's instruction count x its states). Measured on the
-# 2-core host of session 11: starting and joining a thread costs 56-72 us (a C loop of 1000 pthread_create +
-# join), and the Panda's generated kernels run ~4 instructions per ns, so 1M instructions are ~250 us of work.
-# Two threads then gave 1.2-1.5x on the Panda's momentum terms (1000-10000 states; bench rows "batch_threads").
-WORK_PER_THREAD = 1_000_000
-MAX_THREADS = 8
-
-
+# Threads are opt-in (`threads=` or $ARMGUARD_THREADS). Measured on the 2-core host of session 11 (Panda,
+# 1000-30000 states, median per state, same run): two threads ran the momentum terms (small outputs, compute
+# bound) 1.4-1.6x faster from 3000 states on, and 0.6-0.8x as fast at 1000 states (starting and joining a
+# thread costs 56-72 us here); the regressor Y_SL and H (399 and 49 outputs per state) gained nothing, their
+# batch is bound by writing the outputs.
 def _threads_arg(threads) -> int:
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise ValueError(f"threads must be a positive integer, got {threads!r}")
     return int(threads)
 
 
-def batch_threads(N: int, n_instructions: int) -> int:
-    """The batch's default thread count: $ARMGUARD_THREADS when set (a positive integer; 1 turns threads off),
-    else one per WORK_PER_THREAD of work (N x n_instructions), at most the cores and MAX_THREADS."""
+def batch_threads() -> int:
+    """The batch's default thread count: $ARMGUARD_THREADS when set (a positive integer), else 1."""
     import os
 
     env = os.environ.get("ARMGUARD_THREADS")
-    if env is not None and env.strip():
-        try:
-            return _threads_arg(int(env))
-        except ValueError:
-            msg = f"environment variable ARMGUARD_THREADS: must be a positive integer, got {env!r}"
-            raise ValueError(msg) from None
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    return max(1, min(cores, MAX_THREADS, int(N) * int(n_instructions) // WORK_PER_THREAD))
+    if env is None or not env.strip():
+        return 1
+    try:
+        return _threads_arg(int(env))
+    except ValueError:
+        msg = f"environment variable ARMGUARD_THREADS: must be a positive integer, got {env!r}"
+        raise ValueError(msg) from None
 
 
 def _addr(a: np.ndarray) -> int:
@@ -332,7 +327,7 @@ class CFunction:
         """N states in one C loop: each argument (N, *shape) or one state's shape; returns (N, *out shape).
 
         threads: the loop split over this many threads, contiguous chunks of states (the same results bit for
-        bit); None: `batch_threads(N, ...)`, one thread unless the batch is large enough to pay for more."""
+        bit); None: `batch_threads()` ($ARMGUARD_THREADS, else 1)."""
         if len(xs) != self.n_in:
             raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
         arrs, steps, N = [], [], None
@@ -379,7 +374,7 @@ class CFunction:
         in_step = (ctypes.c_longlong * self.n_in)(*steps)
         out_base = (ctypes.c_void_p * self.n_out)(*[_addr(o) for o in outs])
         out_step = (ctypes.c_longlong * self.n_out)(*[r * c for r, c in self.out_shapes])
-        nt = batch_threads(N, self.sig.get("n_instructions", 0)) if threads is None else _threads_arg(threads)
+        nt = batch_threads() if threads is None else _threads_arg(threads)
         if nt > 1 and N > 1:
             rc = self._batch_mt(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
                                 *self._sz_work, N, nt)

@@ -125,41 +125,50 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
     return rows
 
 
+def _alternating(fns: dict, n_states: int, rounds: int) -> dict:
+    """{name: {"median_us", "min_us"}} per state for each callable in `fns` (each one call on n_states states),
+    timed in turn over `rounds` rounds (7 calls each per round): the host's drift falls on every row alike.
+    The median is over the rounds' medians, the min over all calls."""
+    acc = {k: {"median_us": [], "min_us": []} for k in fns}
+    for fn in fns.values():
+        fn()
+    for _ in range(rounds):
+        for k, fn in fns.items():
+            for stat, v in _time_us(fn, 1, repeat=1).items():
+                acc[k][stat].append(v / n_states)
+    return {k: {"median_us": statistics.median(a["median_us"]), "min_us": min(a["min_us"])} for k, a in acc.items()}
+
+
 def _batch_rows(m, robot, name, f, rng, N, repeat) -> list[dict]:
     ins = _inputs(m, f, rng)
     per_state = {"q", "qd", "qdd", "qr_d", "qr_dd"}
     batch_ins = [rng.uniform(-1, 1, (N, x.size)) if nm in per_state else x for nm, x in zip(f.in_names, ins)]
-    f.batch(*batch_ins, threads=1)
-    tb = {k: v / N for k, v in _time_us(lambda: f.batch(*batch_ins, threads=1), 1, repeat=max(repeat, 5)).items()}
-    # threads (opt-in) on ten times the states, against one thread on the same states, interleaved
-    nt, NL = 2, 10 * N
-    big = [np.tile(x, (10, 1)) if nm in per_state else x for nm, x in zip(f.in_names, batch_ins)]
-    tl, tt = {}, {}
-    for _ in range(2):
-        for t, acc in ((1, tl), (nt, tt)):
-            f.batch(*big, threads=t)
-            for k, v in _time_us(lambda t=t: f.batch(*big, threads=t), 1, repeat=max(repeat // 2, 3)).items():
-                acc.setdefault(k, []).append(v / NL)
-    tl = {"median_us": statistics.median(tl["median_us"]), "min_us": min(tl["min_us"])}
-    tt = {"median_us": statistics.median(tt["median_us"]), "min_us": min(tt["min_us"])}
     singles = [[b[k] if nm in per_state else b for nm, b in zip(f.in_names, batch_ins)] for k in range(N)]
 
     def loop():
         for xs in singles:
             f(*xs)
 
-    ts = {k: v / N for k, v in _time_us(loop, 1, repeat=max(repeat, 5)).items()}
-    how = f"{N} states; median of repeats, per state"
-    return [{"robot": robot, "function": name, "mode": "batch", **tb, "n_states": N, "threads": 1,
+    rounds = max(repeat, 15)
+    t = _alternating({"batch": lambda: f.batch(*batch_ins, threads=1), "single_loop": loop}, N, rounds)
+    # threads (opt-in) on ten times the states, against one thread on the same states
+    nt, NL = 2, 10 * N
+    big = [np.tile(x, (10, 1)) if nm in per_state else x for nm, x in zip(f.in_names, batch_ins)]
+    t.update(_alternating({"batch_large": lambda: f.batch(*big, threads=1),
+                           "batch_threads": lambda: f.batch(*big, threads=nt)}, NL, max(rounds // 2, 3)))
+    how = f"{N} states, per state; timed in turn with the single_loop row ({rounds} rounds of 7 calls each, " \
+          "median of the rounds' medians)"
+    how_l = f"{NL} states (the batch's states ten times), per state; timed in turn with the other of " \
+            f"batch_large / batch_threads ({max(rounds // 2, 3)} rounds of 7 calls, median of the rounds' medians)"
+    return [{"robot": robot, "function": name, "mode": "batch", **t["batch"], "n_states": N, "threads": 1,
              "how": "f.batch(..., threads=1) one C loop on one thread, " + how},
-            {"robot": robot, "function": name, "mode": "batch_large", **tl, "n_states": NL, "threads": 1,
-             "how": f"f.batch(..., threads=1) on {NL} states (the batch's states ten times), alternating with "
-                    "batch_threads; median of the two rounds' medians, per state"},
-            {"robot": robot, "function": name, "mode": "batch_threads", **tt, "n_states": NL, "threads": nt,
-             "how": f"f.batch(..., threads={nt}) on the same {NL} states in {nt} contiguous chunks, one thread "
-                    "each, alternating with batch_large; median of the two rounds' medians, per state"},
-            {"robot": robot, "function": name, "mode": "single_loop", **ts, "n_states": N,
-             "how": "N checked f(...) calls in a Python loop, " + how}]
+            {"robot": robot, "function": name, "mode": "single_loop", **t["single_loop"], "n_states": N,
+             "how": "N checked f(...) calls in a Python loop, " + how.replace("single_loop", "batch")},
+            {"robot": robot, "function": name, "mode": "batch_large", **t["batch_large"], "n_states": NL,
+             "threads": 1, "how": "f.batch(..., threads=1), " + how_l},
+            {"robot": robot, "function": name, "mode": "batch_threads", **t["batch_threads"], "n_states": NL,
+             "threads": nt, "how": f"f.batch(..., threads={nt}), the states in {nt} contiguous chunks, one thread "
+                                   "each, " + how_l}]
 
 
 def _casadi_rows(m, robot, rng, number):

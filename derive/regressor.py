@@ -64,7 +64,7 @@ class Derivation:
     G_cols: list
     H_cols: list
     C_cols: list
-    T_row: list = field(default_factory=list)
+    T_row: list
     timings: dict = field(default_factory=dict)
 
     @property

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -46,11 +47,11 @@ def _count_msg(name, names, got):
     return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
 
 
-# Threads are opt-in (`threads=` or $ARMGUARD_THREADS). Measured on the 2-core host of session 11 (Panda,
-# 1000-30000 states, median per state, same run): two threads ran the momentum terms (small outputs, compute
-# bound) 1.4-1.6x faster from 3000 states on, and 0.6-0.8x as fast at 1000 states (starting and joining a
-# thread costs 56-72 us here); the regressor Y_SL and H (399 and 49 outputs per state) gained nothing, their
-# batch is bound by writing the outputs.
+# Threads are opt-in (`threads=` or $ARMGUARD_THREADS). Measured on the 2-core host of session 11: two threads
+# ran the Panda's momentum terms 1.4-1.6x faster from 3000 states on, and 0.6-0.8x as fast at 1000 states
+# (starting and joining a thread costs 56-72 us here); at 10,000 states (`bench kernels`, rows batch_large /
+# batch_threads, three runs) they gave 0.76-1.80x on the Panda, puma560 and ur5 and 0.42-1.59x on arm3 and
+# planar2, whose kernels are too short to pay for a thread.
 def _threads_arg(threads) -> int:
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise ValueError(f"threads must be a positive integer, got {threads!r}")
@@ -59,8 +60,6 @@ def _threads_arg(threads) -> int:
 
 def batch_threads() -> int:
     """The batch's default thread count: $ARMGUARD_THREADS when set (a positive integer), else 1."""
-    import os
-
     env = os.environ.get("ARMGUARD_THREADS")
     if env is None or not env.strip():
         return 1
@@ -330,6 +329,7 @@ class CFunction:
         bit); None: `batch_threads()` ($ARMGUARD_THREADS, else 1)."""
         if len(xs) != self.n_in:
             raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
+        nt = batch_threads() if threads is None else _threads_arg(threads)
         arrs, steps, N = [], [], None
         for i, x in enumerate(xs):
             a = self._as_array(i, x)
@@ -374,7 +374,6 @@ class CFunction:
         in_step = (ctypes.c_longlong * self.n_in)(*steps)
         out_base = (ctypes.c_void_p * self.n_out)(*[_addr(o) for o in outs])
         out_step = (ctypes.c_longlong * self.n_out)(*[r * c for r, c in self.out_shapes])
-        nt = batch_threads() if threads is None else _threads_arg(threads)
         if nt > 1 and N > 1:
             rc = self._batch_mt(self.fn_address, self.n_in, self.n_out, in_base, in_step, out_base, out_step,
                                 *self._sz_work, N, nt)

@@ -101,8 +101,11 @@ class AdaptiveController:
     kind = "adaptive"
 
     def __init__(self, model: Model, a0, lam, kd, gamma_inv, dt: float, bounds=None, tau_max=None,
-                 prediction=None, gamma_p=None, ls=None, adapt_enabled: bool = True):
+                 prediction=None, gamma_p=None, ls=None, adapt_enabled: bool = True, inertia_floor=None):
         self.model, self.dt = model, float(dt)
+        # consistency.InertiaFloor or None: H^(q) >= rho H_nom(q) at each composite sample (the composite laws
+        # only: the plain gradient law updates in the C step, and it is the paper's ablation)
+        self.inertia_floor = inertia_floor
         # composite adaptation (Slotine & Li 1989): a_dot = -Gamma^-1 Y_SL^T s - Gamma_p W^T e, with e the
         # filtered torque-prediction error of `prediction` (runtime.control.composite.FilteredPrediction)
         self.prediction = prediction
@@ -176,18 +179,26 @@ class AdaptiveController:
             ps[2] += 1.0
             if adapt and ls is not None:
                 self._a_next -= ls.update(pr.W, e, pr.valid)
+                self._consistent(ls.P)
                 if self.lower is not None:
                     if self._pl is None or self._pl[1] is not ls.P:
                         self._pl = (ProjectLowerC.bind(self.model, self._a_next, self.lower, ls.P), ls.P)
                     project_lower(self._a_next, self.lower, ls.P, kernel=self._pl[0])
             elif adapt and self.gamma_p is not None:
                 self._a_next -= self.dt * (self.gamma_p @ (pr.W.T @ e))
+                self._consistent(self.gamma_p)
                 if self.lower is not None:
                     np.maximum(self._a_next, self.lower, out=self._a_next)
         if self.upper is not None:
             np.minimum(self._a_next, self.upper, out=self._a_next)
         b[5][:] = self._a_next
         return self.tau_a, self.tau_d, self.s
+
+    def _consistent(self, P):
+        """The inertia floor's projection of a_next at the current q (b[0]) in the law's metric P; the
+        friction bound is applied after it (the floor's step does not touch friction columns, but P couples)."""
+        if self.inertia_floor is not None:
+            self.inertia_floor.project(self._a_next, self._b[0], P)
 
     @property
     def kd(self) -> np.ndarray:

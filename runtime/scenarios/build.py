@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from armguard.runtime.control.consistency import DEFAULT_FLOOR, InertiaFloor
 from armguard.runtime.control.controllers import (
     AdaptiveController,
     PDFFController,
@@ -275,9 +276,11 @@ def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
                              # keeps tracking a plant that changes (payload, friction): ~10 s memory
                              forgetting=c.get("forgetting", 0.1 if start_known or a0_given else 0.0))
             gi = np.ones(model.p_b)
+    floor = c.get("inertia_floor", DEFAULT_FLOOR)          # 0 or false: off (consistency.InertiaFloor)
+    floor = InertiaFloor(model, float(floor)) if floor and pred is not None else None
     ctrl = AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
                               tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,
-                              adapt_enabled=c.get("adapt", True))
+                              adapt_enabled=c.get("adapt", True), inertia_floor=floor)
     ctrl.a0 = np.array(a0, float)
     LAST_CONTROLLERS[:] = [ctrl]
     return ctrl

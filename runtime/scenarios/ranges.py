@@ -41,6 +41,7 @@ RANGES = {
     ("controller", "initial_error"): (0.0, 10.0, False, "(relative)"),
     ("controller", "kd_scale"): (0.0, 1e4, True, ""),
     ("controller", "gamma_reg"): (0.0, 1e3, False, ""),
+    ("controller", "inertia_floor"): (0.0, 0.99, False, "x H_nom (0: off)"),
     ("detector", "k"): (0.0, 1e6, True, "(sigmas)"),
     ("detector", "persistence_ms"): (0.0, 1e6, False, "ms"),
     ("detector", "prefilter_ms"): (0.0, 1e3, False, "ms"),

@@ -35,7 +35,7 @@ SCHEMA = {
                    "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool, "composite": (str, bool),
                    "prior_frac": NUM, "viscous_prior": bool, "noise_frac": NUM, "track_weight": NUM, "forgetting": NUM,
                    "prediction_bandwidth": NUM, "prediction_delay": int, "prediction_gamma": NUM,
-                   "prediction_reg": NUM, "adapt": bool},
+                   "prediction_reg": NUM, "adapt": bool, "inertia_floor": NUM},
     "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,
                  "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
                  "momentum_model": str, "arm_after_s": NUM, "arm_settle_rate": NUM, "arm_settle_max_s": NUM,

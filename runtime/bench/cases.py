@@ -47,8 +47,10 @@ ROBOTS = {
               "payload_kg": 1.0},
 }
 DEFAULT = {"arm3": {"nominal": 12, "noise": 12, "friction": 12, "payload": 12, "payload_step": 8, "cold": 12,
-                    "impact": 40, "push": 20, "rest": 12, "orthogonal": 16, "body": 16, "cup": 6, "free": 60},
-           "panda": {"impact": 40, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 60}}
+                    "impact": 40, "push": 20, "rest": 12, "orthogonal": 16, "body": 16, "cup": 6, "free": 61},
+           "panda": {"impact": 40, "push": 8, "rest": 6, "orthogonal": 6, "body": 8, "cold": 6, "free": 61}}
+# free: 61 runs of 60 s, so that the exposure after the 0.2 s arming delay of each run, 61 x 59.8 s = 1.013 h,
+# reaches the target's hour (60 runs gave 0.997 h, which the report rounded to "1.00 h")
 QUICK = {"arm3": {"impact": 3, "push": 2, "rest": 1, "orthogonal": 1, "cold": 1, "body": 1, "free": 2}}
 PULSES = {False: 6, True: 4}          # pulses per impact run (default, quick)
 PULSE_N = (5.0, 150.0)                 # N, peak force range of the impact sweep (log-uniform)

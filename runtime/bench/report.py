@@ -126,7 +126,7 @@ def _headline_md(rb, h, roc) -> list[str]:
         bits = []
         if "free_hours" in x:
             bits.append(("OK" if x["false_alarms"] == 0 and x["free_hours"] >= 1.0 else "MISSED")
-                        + f" 0 false alarms in >= 1 h ({x['false_alarms']} in {x['free_hours']:.2f} h)")
+                        + f" 0 false alarms in >= 1 h ({x['false_alarms']} in {x['free_hours']:.3f} h)")
         med = x.get("strong_delay_ms", {}).get("median")
         if med is not None:
             bits.append(("OK" if med <= 10 else "MISSED") + f" strong-impact median delay <= 10 ms ({med:.0f} ms)")

@@ -49,6 +49,16 @@ class InertiaFloor:
         self.model, self.rho = model, float(rho)
         self.steps = 0                       # projection steps taken so far (diagnostics, the run's summary)
         self._zero = np.zeros(model.n)
+        self._h = _bound_H(model)
+
+    def _H(self, q, a) -> np.ndarray:
+        """H(q, a) (n, n) through the model's bound H call (the same C function as model.H, so the same bits;
+        one bound call costs a tenth of a checked one). Returns a new array."""
+        qb, ab, Hb, call = self._h
+        qb[:] = q
+        ab[:] = a
+        call()
+        return Hb.copy()
 
     def _gen_min(self, Ha, Hn):
         """(w, v): the smallest generalised eigenvalue of (Ha, Hn) and its eigenvector, v^T Hn v = 1."""
@@ -59,10 +69,10 @@ class InertiaFloor:
     def project(self, a, q, P) -> int:
         m, rho = self.model, self.rho
         q = np.asarray(q, float)
-        Hn = m.H(q)                           # the nominal model's inertia (the prior, never the plant's)
+        Hn = self._H(q, m.nominal_base_params)    # the nominal model's inertia (the prior, never the plant's)
         taken = 0
         for _ in range(8 * m.n):
-            Ha = m.H(q, a)
+            Ha = self._H(q, a)
             try:
                 np.linalg.cholesky(Ha - rho * Hn)
                 break                         # H^ - rho H_nom is positive definite: nothing to do
@@ -81,3 +91,16 @@ class InertiaFloor:
             taken += 1
         self.steps += taken
         return taken
+
+
+def _bound_H(model):
+    """(q buffer, a buffer, H buffer, call) for model's H, bound once per model and shared by its floors: the
+    library has a fixed number of fast call slots, and a benchmark builds hundreds of controllers."""
+    h = getattr(model, "_inertia_floor_H", None)
+    if h is None:
+        f = model.functions["H"]
+        qb, ab = np.zeros(model.n), np.zeros(model.p_b)
+        Hb = np.zeros((model.n, model.n), order="F")
+        h = (qb, ab, Hb, f.bind(qb, ab, out=Hb))
+        model._inertia_floor_H = h
+    return h

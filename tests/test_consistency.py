@@ -72,6 +72,18 @@ def test_a_consistent_estimate_is_left_alone():
         np.testing.assert_array_equal(b, a)
 
 
+def test_a_non_finite_state_is_left_to_the_fail_safe():
+    model = load_model("arm3")
+    fl = InertiaFloor(model, 0.5)
+    for q, bad in ((np.array([np.nan, 0.0, 0.0]), False), (np.zeros(3), True)):
+        a = model.nominal_base_params.copy()
+        if bad:
+            a[0] = np.inf
+        b = a.copy()
+        assert fl.project(b, q, np.ones(model.p_b)) == 0
+        np.testing.assert_array_equal(b, a)
+
+
 @pytest.mark.parametrize("rho", [0.0, 1.0, -0.5, float("nan")])
 def test_the_floor_refuses_a_rho_outside_0_1(rho):
     with pytest.raises(ValueError, match="rho"):

@@ -39,15 +39,16 @@ class InertiaFloor:
     direction, and alternating half-space steps converge linearly), until the smallest generalised eigenvalue
     is within 1e-6 of rho; returns the steps taken.
 
-    Cost: one Cholesky test when H^(q) - rho H_nom(q) is positive definite (the usual case). Otherwise a
-    generalised eigenproblem and two regressor calls per step. a (p_b,), q (n,) rad, P (p_b, p_b) or (p_b,)
-    (a diagonal gain)."""
+    Cost: two bound H calls and one Cholesky test when H^(q) - rho H_nom(q) is positive definite (the usual
+    case). Otherwise a generalised eigenproblem and two regressor calls per step. a (p_b,), q (n,) rad, P (p_b,
+    p_b) or (p_b,) (a diagonal gain). A non-finite q or a is left alone (0 steps): the monitor's fault check
+    stops the arm on it in the same sample."""
 
     def __init__(self, model, rho: float = DEFAULT_FLOOR):
         if not (0.0 < float(rho) < 1.0):
             raise ValueError(f"inertia floor rho must be in (0, 1), got {rho!r}")
         self.model, self.rho = model, float(rho)
-        self.steps = 0                       # projection steps taken so far (diagnostics, the run's summary)
+        self.steps = 0                       # projection steps taken so far (diagnostics)
         self._zero = np.zeros(model.n)
         self._h = _bound_H(model)
 
@@ -69,6 +70,8 @@ class InertiaFloor:
     def project(self, a, q, P) -> int:
         m, rho = self.model, self.rho
         q = np.asarray(q, float)
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(a))):
+            return 0
         Hn = self._H(q, m.nominal_base_params)    # the nominal model's inertia (the prior, never the plant's)
         taken = 0
         for _ in range(8 * m.n):

@@ -34,14 +34,15 @@ test: $(STAMP)  ## run the whole test suite (parallel over the cores; CI runs th
 test-fast: $(STAMP)  ## the quick subset for development (no long closed-loop runs)
 	$(VPY) -m pytest -n auto -m "not slow"
 
-bench: $(STAMP)  ## run the benchmarks, writing bench/*.json
-	$(VPY) -m armguard.cli bench all --out bench
+bench: $(STAMP)  ## run the benchmarks into bench/results/ (ignored by git), then regenerate docs/results.md
+	$(VPY) -m armguard.cli bench all --out bench/results
+	$(VPY) -m armguard.cli bench report --out bench/results --page docs/results.md
 
 demo: $(STAMP)  ## the paper-cup experiment on the default arm (arm3), written to runs/demo
 	$(VPY) -m armguard.cli demo
 
-reactions: $(STAMP)  ## contact force per reaction (clamp, impact; arm3, panda) and the cup against speed -> bench/
-	$(VPY) -m armguard.runtime.experiments.reactions --out bench
+reactions: $(STAMP)  ## contact force per reaction (clamp, impact; arm3, panda) and the cup against speed -> bench/results/
+	$(VPY) -m armguard.runtime.experiments.reactions --out bench/results
 
 lint: $(STAMP)  ## ruff
 	$(VPY) -m ruff check armguard derive runtime sim tests

@@ -50,6 +50,13 @@ def _cmd_urdf(args) -> int:
 
 
 def _cmd_bench(args) -> int:
+    if args.what == "report":
+        from armguard.console import LOG
+        from armguard.runtime.bench.pages import write_page
+
+        page = write_page(args.out, args.page)
+        LOG.info(f"bench report: wrote {page} from {args.out}")
+        return 0
     from armguard.runtime.bench.run import run_bench
 
     return run_bench(args.what, args.out, quick=args.quick, dask=args.dask, workers=args.workers)
@@ -110,8 +117,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", help="output file (default: stdout)")
     p.set_defaults(func=_cmd_urdf)
     p = sub.add_parser("bench", help="benchmarks, written to JSON")
-    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "all"])
-    p.add_argument("--out", default="bench", help="output file (.json) or folder")
+    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "all",
+                                    "report"], help="a benchmark, `all`, or `report` (the results page from --out)")
+    p.add_argument("--out", default="bench/results", help="output file (.json) or folder (default bench/results, "
+                                                         "ignored by git)")
+    p.add_argument("--page", default="docs/results.md", help="`report`: the page to write (default docs/results.md)")
     p.add_argument("--quick", action="store_true", help="small subset (tests and CI)")
     p.add_argument("--dask", metavar="ADDRESS", help="run the detection benchmark on a dask.distributed cluster")
     p.add_argument("--workers", type=int, help="local worker processes (default: the cores)")

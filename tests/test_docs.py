@@ -93,13 +93,13 @@ def test_readme_documents_every_summary_field():
     from armguard.runtime.cli import run_summary
 
     s = run_summary(_fake_run(), SimpleNamespace(base_param_names=["a", "b", "c"]))
-    readme = (ROOT / "README.md").read_text()
-    sec = readme[readme.index("### summary.json"):]
+    readme = (ROOT / "docs" / "run.md").read_text()
+    sec = readme[readme.index("## summary.json"):]
     sec = sec[:sec.index("\n## ", 1)] if "\n## " in sec[1:] else sec
     documented = {tok for line in sec.splitlines() if line.startswith("| `")
                   for tok in re.findall(r"`([a-zA-Z_0-9]+)`", line.split(" | ")[0])}
-    assert set(s) <= documented, f"README's summary.json table lacks {sorted(set(s) - documented)}"
-    assert documented <= set(s), f"README's summary.json table names fields run_summary lacks: " \
+    assert set(s) <= documented, f"docs/run.md summary.json table lacks {sorted(set(s) - documented)}"
+    assert documented <= set(s), f"docs/run.md summary.json table names fields run_summary lacks: " \
                                  f"{sorted(documented - set(s))}"
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import sympy as sp
 
-from armguard.derive.base import base_parameters
+from armguard.derive.base import FIT_BOUND, K_DECIMALS, base_parameters
 from armguard.derive.emit import (
     FORMAT,
     derive_source_hash,
@@ -86,8 +86,10 @@ def write_derived(out: Path, files: dict[str, str]) -> Path:
 def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False, timings: dict | None = None) -> dict:
     """Run the chain for `robot` (name or spec path); returns the manifest dict it wrote.
 
-    The manifest holds nothing that changes from one derive to the next (a clean re-derive is byte-identical,
-    no git diff): the stage times (s) go into `timings` when given (`armguard bench derive` writes them to
+    The manifest holds nothing that changes from one derive, or one host, to the next (a clean re-derive is
+    byte-identical, no git diff; docs/derivation.md): K_d is on a 1e-10 grid, and the fit of the base
+    parameters is written as the bound it was checked against (`base_fit_bound`), not as the round-off-dependent
+    residual. The stage times (s) go into `timings` when given (`armguard bench derive` writes them to
     bench/derive.json). verbose: one info line on the "armguard" logger."""
     t0 = time.perf_counter()
     spec = load_spec(robot)
@@ -120,7 +122,8 @@ def derive_robot(robot, out_dir: Path | None = None, verbose: bool = False, timi
         "dependent_names": [spec.param_names()[i] for i in bp.dep_idx],
         "K_d": bp.K_d.tolist(),
         "base_expressions": list(bp.expressions),
-        "base_fit_residual": bp.residual,
+        "K_d_decimals": K_DECIMALS,
+        "base_fit_bound": FIT_BOUND,
         "coulomb_velocity": COULOMB_VELOCITY,
         "functions": sigs,
         "versions": {"sympy": sp.__version__, "casadi": ca.__version__},

@@ -46,14 +46,25 @@ class Program:
     def vec(self, exprs) -> list:
         return [self.name(e) for e in exprs]
 
-    def lambdify(self, args, outputs):
-        """NumPy function of `args` (lists of symbols) computing `outputs`, through SymPy's printer."""
+    def lambdify(self, args, outputs, correctly_rounded: bool = False):
+        """NumPy function of `args` (lists of symbols) computing `outputs`, through SymPy's printer.
+
+        correctly_rounded: sin, cos and tanh from `crmath` (the same bits on every host, ~10 us a value)
+        instead of NumPy's CPU-dispatched loops; any other function in the program is refused then."""
         used = _needed(self.assigns, outputs)
 
         def _cse(exprs):
             return used, exprs
 
-        return sp.lambdify(args, outputs, modules="numpy", cse=_cse)
+        if not correctly_rounded:
+            return sp.lambdify(args, outputs, modules="numpy", cse=_cse)
+        from armguard.derive import crmath
+
+        funcs = {f.func.__name__ for _, e in used for f in e.atoms(sp.Function)}
+        funcs |= {f.func.__name__ for e in _flatten(outputs) for f in sp.sympify(e).atoms(sp.Function)}
+        if funcs - set(crmath.MODULE):
+            raise NotImplementedError(f"no correctly rounded version of {sorted(funcs - set(crmath.MODULE))}")
+        return sp.lambdify(args, outputs, modules=[crmath.MODULE, "numpy"], cse=_cse)
 
 
 def _needed(assigns, outputs):

@@ -103,6 +103,10 @@ def test_generated_is_fresh(robot):
 
 @pytest.mark.parametrize("robot_name", ["planar2", "arm3"])
 def test_derive_is_reproducible(robot_name, tmp_path):
+    """A fresh derive equals the checked-in files byte for byte, on any host and BLAS kernel (`make test` runs this
+    under several OpenBLAS kernels). Exact comparison is the guarantee under test, not luck: W is correctly
+    rounded, the rank decision has a 1e3 gap, K_d sits on a 1e-10 grid >= 1e4 times its round-off away from a
+    rounding boundary (test_base_params), and the noisy fit residual is not written."""
     from armguard.derive.pipeline import derive_robot
 
     derive_robot(robot_name, out_dir=tmp_path)
@@ -110,7 +114,9 @@ def test_derive_is_reproducible(robot_name, tmp_path):
     assert (tmp_path / "model.c").read_text() == (gen / "model.c").read_text()
     new, old = (json.loads(p.read_text()) for p in (tmp_path / "manifest.json", gen / "manifest.json"))
     for key in ("base_param_names", "base_index", "K_d", "hashes", "functions"):
-        assert new[key] == old[key]
+        assert new[key] == old[key], key
+    assert new == old
+    assert (tmp_path / "manifest.json").read_bytes() == (gen / "manifest.json").read_bytes()
 
 
 def test_manifest_contents(robot):

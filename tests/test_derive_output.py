@@ -48,3 +48,33 @@ def test_derive_is_byte_identical_and_goes_to_the_user_cache_when_installed(tmp_
 
 def test_source_tree_is_recognised():
     assert S.source_tree() == (SHIPPED_GEN.parent / "pyproject.toml").is_file()
+
+
+def _available_dispatched_simd() -> list[str]:
+    """NumPy's dispatched SIMD targets this CPU has (NPY_DISABLE_CPU_FEATURES accepts these names)."""
+    import numpy as np
+
+    mu = getattr(np, "_core", None) or np.core
+    mu = mu._multiarray_umath
+    feats = getattr(mu, "__cpu_features__", {})
+    return [f for f in getattr(mu, "__cpu_dispatch__", []) if feats.get(f)]
+
+
+def test_derive_is_byte_identical_with_other_simd_loops_and_blas_kernel(tmp_path):
+    """arm3 derived in a process with NumPy's dispatched SIMD loops switched off (baseline loops: np.tanh differs in
+    the last bit on an AVX2 host) and OpenBLAS's Prescott kernel (other QR/least-squares bits) gives the same
+    bytes as generated/arm3."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, OPENBLAS_CORETYPE="Prescott", OPENBLAS_NUM_THREADS="1")
+    simd = _available_dispatched_simd()
+    if simd:
+        env["NPY_DISABLE_CPU_FEATURES"] = " ".join(simd)
+    code = ("import sys; from armguard.derive.pipeline import derive_robot; "
+            "derive_robot('arm3', out_dir=sys.argv[1])")
+    r = subprocess.run([sys.executable, "-c", code, str(tmp_path / "o")], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for f in ("manifest.json", "model.c"):
+        assert (tmp_path / "o" / f).read_bytes() == (SHIPPED_GEN / "arm3" / f).read_bytes(), f

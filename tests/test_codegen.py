@@ -101,7 +101,7 @@ def test_generated_is_fresh(robot):
     assert manifest["param_names"] == spec.param_names()
 
 
-@pytest.mark.parametrize("robot_name", ["planar2", "arm3"])
+@pytest.mark.parametrize("robot_name", ["planar2", "arm3", pytest.param("panda", marks=pytest.mark.slow)])
 def test_derive_is_reproducible(robot_name, tmp_path):
     """A fresh derive equals the checked-in files byte for byte, on any host and BLAS kernel (`make test` runs this
     under several OpenBLAS kernels). Exact comparison is the guarantee under test, not luck: W is correctly

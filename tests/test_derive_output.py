@@ -78,3 +78,30 @@ def test_derive_is_byte_identical_with_other_simd_loops_and_blas_kernel(tmp_path
     assert r.returncode == 0, r.stderr
     for f in ("manifest.json", "model.c"):
         assert (tmp_path / "o" / f).read_bytes() == (SHIPPED_GEN / "arm3" / f).read_bytes(), f
+
+
+# names OpenBLAS reports for a requested OPENBLAS_CORETYPE (0.3.31 of the numpy wheel runs Prescott as "Katmai")
+CORE_NAMES = {"haswell": {"haswell"}, "sandybridge": {"sandybridge"}, "prescott": {"prescott", "katmai"}}
+
+
+def test_openblas_runs_the_kernel_and_threads_asked_for():
+    """`make test-kernels` sets OPENBLAS_CORETYPE and OPENBLAS_NUM_THREADS: the loaded OpenBLAS honours both (else
+    those runs would test nothing). Without the variables: checks the library answers at all."""
+    import ctypes
+    import glob
+    import os
+
+    import numpy as np
+
+    libs = glob.glob(os.path.join(os.path.dirname(np.__file__) + ".libs", "*openblas*.so*"))
+    lib = ctypes.CDLL(libs[0]) if libs else None
+    get_core = getattr(lib, "scipy_openblas_get_corename64_", None)
+    get_threads = getattr(lib, "scipy_openblas_get_num_threads64_", None)
+    if get_core is None or get_threads is None:
+        pytest.skip("numpy is not linked to the scipy-openblas64 of the wheel")
+    get_core.restype, get_threads.restype = ctypes.c_char_p, ctypes.c_int
+    core = get_core().decode().lower()
+    want = os.environ.get("OPENBLAS_CORETYPE", "").lower()
+    assert core and (not want or core in CORE_NAMES.get(want, {want})), (want, core)
+    if os.environ.get("OPENBLAS_NUM_THREADS"):
+        assert get_threads() == int(os.environ["OPENBLAS_NUM_THREADS"])

@@ -122,6 +122,9 @@ def build_parser() -> argparse.ArgumentParser:
         add_run_commands = None
     if add_run_commands is not None:
         add_run_commands(sub)
+    from armguard.runtime.ros2.cli import add_ros2_commands
+
+    add_ros2_commands(sub)
     return ap
 
 

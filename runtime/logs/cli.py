@@ -9,6 +9,7 @@ import numpy as np
 
 from armguard.console import LOG, fixed, grid_table, kv_table, num
 from armguard.errors import InputError
+from armguard.runtime.logs.bags import add_bag_arguments, bag_options
 
 DEFAULT_DETECTOR = "momentum"   # chosen by measurement on a realistic Panda log (README "Logs"): see there
 
@@ -81,7 +82,7 @@ def _cmd_replay(args) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError(out, "--out", "exists and is not a folder")
-    log = read_log(args.log, n=model.n)
+    log = read_log(args.log, n=model.n, **bag_options(args, model))
     injections = [parse_injection(s, model.n) for s in (args.inject or [])]
     cal = load_calibration(args.thresholds, model) if args.thresholds else None
     a_hat = load_params(args.params, model) if args.params else (
@@ -116,7 +117,7 @@ def _cmd_identify(args) -> int:
     from armguard.runtime.model import load_model
 
     model = load_model(args.robot)
-    log = read_log(args.log, n=model.n)
+    log = read_log(args.log, n=model.n, **bag_options(args, model))
     if not np.all(np.isfinite(log.q)) or not np.all(np.isfinite(log.tau)):
         raise InputError(args.log, "q/tau", "non-finite samples; cut them out before identification")
     r = identify_log(log, model, cutoff_hz=args.cutoff, holdout=args.holdout)
@@ -126,8 +127,9 @@ def _cmd_identify(args) -> int:
 
 
 def add_log_commands(sub) -> None:
-    p = sub.add_parser("replay", help="run the collision monitor over a recorded log (CSV/NPZ)")
-    p.add_argument("log", help="CSV with header t,q1..qn,qd1..qn,tau1..taun (+qdes*,qddes*,qdddes*) or NPZ")
+    p = sub.add_parser("replay", help="run the collision monitor over a recorded log (CSV/NPZ/rosbag2)")
+    p.add_argument("log", help="CSV with header t,q1..qn,qd1..qn,tau1..taun (+qdes*,qddes*,qdddes*), NPZ, a rosbag2 "
+                   "folder or an .mcap file")
     p.add_argument("--robot", required=True, help="shipped robot or spec path")
     p.add_argument("--out", required=True, help="output folder (summary.json, residuals.png)")
     p.add_argument("--params", help="base parameters JSON from `armguard identify` (default: nominal spec)")
@@ -147,6 +149,7 @@ def add_log_commands(sub) -> None:
     p.add_argument("--observer-gain", type=float, default=50.0, help="momentum observer K_O, 1/s")
     p.add_argument("--arm-after", type=float, default=0.2, help="s before the rule is armed")
     p.add_argument("--no-plots", action="store_true")
+    add_bag_arguments(p)
     p.set_defaults(func=_cmd_replay)
     p = sub.add_parser("identify", help="least-squares base parameters from a log")
     p.add_argument("log")
@@ -154,4 +157,5 @@ def add_log_commands(sub) -> None:
     p.add_argument("--out", required=True, help="JSON to write (usable as --params)")
     p.add_argument("--cutoff", type=float, default=20.0, help="zero-phase low-pass cutoff, Hz")
     p.add_argument("--holdout", type=float, default=0.25, help="validation fraction (the log's end)")
+    add_bag_arguments(p)
     p.set_defaults(func=_cmd_identify)

@@ -21,6 +21,7 @@ import numpy as np
 
 from armguard.errors import InputError
 from armguard.fileio import atomic_write
+from armguard.runtime.logs.bags import bag_columns, is_bag
 
 GROUPS = ("q", "qd", "tau", "qdes", "qddes", "qdddes", "taud")
 ATTR = {"q": "q", "qd": "qd", "tau": "tau", "qdes": "q_des", "qddes": "qd_des", "qdddes": "qdd_des",
@@ -92,11 +93,14 @@ def _joints(cols: dict) -> int:
     return n
 
 
-def read_log(path, n: int | None = None, velocity_cutoff_hz: float = 50.0) -> RobotLog:
-    """Load a CSV or NPZ log; with n, check the joint count. qd is estimated when missing."""
+def read_log(path, n: int | None = None, velocity_cutoff_hz: float = 50.0, **bag) -> RobotLog:
+    """Load a CSV or NPZ log, or a rosbag2 folder / .mcap file (`bags.bag_columns`: bag = topic, joints, names);
+    with n, check the joint count. qd is estimated when missing."""
     path = Path(path)
     try:
-        if path.suffix == ".npz":
+        if is_bag(path):
+            cols = bag_columns(path, n, **bag)
+        elif path.suffix == ".npz":
             with np.load(path, allow_pickle=False) as z:
                 cols = {k: z[k] for k in z.files}
         else:

@@ -1,0 +1,235 @@
+"""The rclpy node of `armguard ros2 monitor`: JointState in, contact / collision flags, residuals and
+diagnostics out, with standard message types only (docs/ros2.md has the table).
+
+  subscribes  <joint_states>        sensor_msgs/JointState        sensor-data QoS (best effort, volatile,
+                                                                  keep last `queue`)
+              <desired> (optional)  trajectory_msgs/JointTrajectoryPoint  positions, velocities,
+                                                                  accelerations in the spec's joint order
+  publishes   ~/contact             std_msgs/Bool       every sample: some joint over its threshold now
+              ~/collision           std_msgs/Bool       every sample: the latched collision
+              ~/residual            sensor_msgs/JointState  every sample: effort = residual - mu, N m
+              ~/threshold           sensor_msgs/JointState  every sample: effort = threshold about mu, N m
+              ~/contact_joints      sensor_msgs/JointState  when the set over threshold changes: those
+                                                        joints, effort = their residual - mu
+              ~/collision_joints    sensor_msgs/JointState  at a detection (and empty at a reset); transient
+                                                        local: a late subscriber gets the last one
+              /diagnostics          diagnostic_msgs/DiagnosticArray  on every change and once a second:
+                                                        OK / WARN contact / ERROR collision or fault / STALE
+  services    ~/reset               std_srvs/Trigger    clear a latched collision or fault, forget history
+              ~/reload_thresholds   std_srvs/Trigger    re-read the file of parameter `thresholds` (idle only)
+
+Header stamps of the outputs are the joint state's (the sample they describe). The timing of every callback
+(entry -> after the last publish, and the middleware's receive stamp -> after the last publish) is kept for
+`stats()` (the benchmark's figures).
+"""
+
+from __future__ import annotations
+
+import time
+from array import array
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+from trajectory_msgs.msg import JointTrajectoryPoint
+
+from armguard.runtime.ros2.core import STALE
+
+STATS_CAP = 1 << 21     # samples of timing kept (35 min at 1 kHz)
+DRAIN = 100             # queued messages taken per executor wake-up
+
+
+def sensor_qos(depth: int) -> QoSProfile:
+    return QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+def _darray(x) -> array:
+    a = array("d")
+    a.frombytes(np.ascontiguousarray(x, float).tobytes())
+    return a
+
+
+class MonitorNode(Node):
+    """See the module docstring. core: MonitorCore; load_thresholds: path -> Calibration (raises InputError)."""
+
+    def __init__(self, core, load_thresholds, thresholds_path="", joint_states="/joint_states", desired=None,
+                 namespace="", name="armguard_monitor", queue=20, hardware_id=""):
+        super().__init__(name, namespace=namespace)
+        self.core, self._load = core, load_thresholds
+        self.declare_parameter("thresholds", str(thresholds_path))
+        self.joint_states = joint_states
+        reliable = QoSProfile(depth=10)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.p_contact = self.create_publisher(Bool, "~/contact", reliable)
+        self.p_collision = self.create_publisher(Bool, "~/collision", reliable)
+        self.p_residual = self.create_publisher(JointState, "~/residual", sensor_qos(10))
+        self.p_threshold = self.create_publisher(JointState, "~/threshold", sensor_qos(10))
+        self.p_contact_joints = self.create_publisher(JointState, "~/contact_joints", reliable)
+        self.p_collision_joints = self.create_publisher(JointState, "~/collision_joints", latched)
+        self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(Trigger, "~/reload_thresholds", self._on_reload)
+        self._sub = self.create_subscription(JointState, joint_states, self._on_joint_state, sensor_qos(queue))
+        self._desired = None
+        if desired:
+            self.create_subscription(JointTrajectoryPoint, desired, self._on_desired, QoSProfile(depth=10))
+        self.create_timer(1.0, self._heartbeat)
+        self._b_contact, self._b_collision = Bool(), Bool()
+        self._m_res, self._m_thr = JointState(), JointState()
+        self._named = False
+        self._was_collision = False
+        self._last_wall = None
+        self.diag_name = f"armguard: {self.get_fully_qualified_name()}"
+        self.hardware_id = hardware_id
+        self._cb = np.zeros(STATS_CAP, np.int64)        # ns, callback entry -> after the last publish
+        self._rx = np.zeros(STATS_CAP, np.int64)        # ns, middleware receive stamp -> after the last publish
+        self._k = 0
+        self._cpu0 = self._wall0 = self._cpu1 = self._wall1 = None
+
+    # ------------------------------------------------------------------ inputs
+    def _on_desired(self, msg) -> None:
+        p, v, a = (np.asarray(x, float) for x in (msg.positions, msg.velocities, msg.accelerations))
+        n = self.core.n
+        self._desired = (p, v, a) if len(p) == len(v) == len(a) == n else None
+
+    def _on_joint_state(self, msg, info) -> None:
+        """The executor's callback: this message, then the ones already queued behind it (at most DRAIN), taken
+        directly from the subscription: rclpy's Python executor costs more per wake-up than the monitor."""
+        self._handle(msg, info)
+        sub = self._sub
+        try:
+            with sub.handle:
+                for _ in range(DRAIN):
+                    r = sub.handle.take_message(JointState, False)
+                    if r is None:
+                        break
+                    self._handle(r[0], r[1])
+        except AttributeError:     # an rclpy without Subscription.handle.take_message: one message per wake-up
+            pass
+
+    def _handle(self, msg, info) -> None:
+        t_in = time.perf_counter_ns()
+        if self._cpu0 is None:
+            self._cpu0, self._wall0 = time.process_time(), time.perf_counter()
+        stamp = msg.header.stamp
+        if not self.core.feed(stamp.sec + stamp.nanosec * 1e-9, msg.name, msg.position, msg.velocity, msg.effort,
+                              self._desired):
+            return
+        self._publish(stamp)
+        k = self._k
+        if k < STATS_CAP:
+            self._cb[k] = time.perf_counter_ns() - t_in
+            self._rx[k] = time.time_ns() - info["received_timestamp"]
+            self._k = k + 1
+        self._cpu1, self._wall1 = time.process_time(), time.perf_counter()
+        self._last_wall = self._wall1
+
+    # ------------------------------------------------------------------ outputs
+    def _publish(self, stamp) -> None:
+        core = self.core
+        if not self._named and core.names is not None:
+            self._m_res.name = self._m_thr.name = list(core.names)
+            self._named = True
+        self._b_contact.data = core.contact
+        self.p_contact.publish(self._b_contact)
+        self._b_collision.data = core.collision
+        self.p_collision.publish(self._b_collision)
+        r = self._m_res
+        r.header.stamp = stamp
+        r.effort = _darray(core.dev)
+        self.p_residual.publish(r)
+        h = self._m_thr
+        h.header.stamp = stamp
+        h.effort = _darray(core.thr)
+        self.p_threshold.publish(h)
+        if core.changed:
+            self.p_contact_joints.publish(self._joints_msg(stamp, core.over))
+            if core.collision and not self._was_collision:
+                self.p_collision_joints.publish(self._joints_msg(stamp, core.collision_joints))
+            self._was_collision = core.collision
+            self.publish_diagnostics()
+
+    def _joints_msg(self, stamp, mask) -> JointState:
+        m = JointState()
+        m.header.stamp = stamp
+        idx = np.flatnonzero(mask)
+        m.name = [self.core.names[i] for i in idx]
+        m.effort = _darray(self.core.dev[idx])
+        return m
+
+    def publish_diagnostics(self, level=None, message=None) -> None:
+        core = self.core
+        s = DiagnosticStatus(name=self.diag_name, hardware_id=self.hardware_id,
+                             level=bytes([core.level if level is None else level]),
+                             message=core.message if message is None else message,
+                             values=[KeyValue(key=k, value=v) for k, v in core.values().items()])
+        a = DiagnosticArray(status=[s])
+        a.header.stamp = self.get_clock().now().to_msg()
+        self.p_diag.publish(a)
+
+    def _heartbeat(self) -> None:
+        if self._last_wall is not None and time.perf_counter() - self._last_wall > 1.0:
+            self.publish_diagnostics(STALE, f"no joint states on {self.joint_states} for "
+                                            f"{time.perf_counter() - self._last_wall:.1f} s; last: {self.core.message}")
+        elif self._last_wall is None:
+            self.publish_diagnostics(STALE, f"no joint states on {self.joint_states} yet")
+        else:
+            self.publish_diagnostics()
+
+    # ------------------------------------------------------------------ services
+    def _on_reset(self, request, response):
+        what = self.core.reset()
+        self._was_collision = False
+        m = JointState()
+        m.header.stamp = self.get_clock().now().to_msg()
+        self.p_collision_joints.publish(m)               # the latched message says: nothing now
+        response.success = True
+        response.message = (f"reset: cleared {what}; the monitor restarts at the next joint state and arms "
+                            f"{self.core.options.arm_after_s:g} s later")
+        self.get_logger().info(response.message)
+        self.publish_diagnostics()
+        return response
+
+    def _on_reload(self, request, response):
+        core = self.core
+        path = self.get_parameter("thresholds").value
+        if not core.idle:
+            why = "a fault is latched" if core.fault else "a collision is latched" if core.collision else \
+                "a joint is over its threshold"
+            response.success, response.message = False, f"not idle ({why}): thresholds kept; reset first"
+            return response
+        try:
+            cal = self._load(path)
+        except Exception as e:      # InputError and friends: keep the thresholds in force
+            response.success, response.message = False, f"thresholds kept: {e}"
+            return response
+        core.set_calibration(cal)
+        core.counts["reloads"] += 1
+        response.success = True
+        response.message = f"thresholds reloaded from {path}; the monitor restarts at the next joint state"
+        self.get_logger().info(response.message)
+        self.publish_diagnostics()
+        return response
+
+    # ------------------------------------------------------------------ figures
+    def stats(self) -> dict:
+        """Timing of the callbacks that published (ns -> ms): median, p99, max; CPU share of the process
+        (all its threads, DDS included) between the first and the last joint state, in one core's time."""
+        k = self._k
+        out = {"messages": int(k), **{key: int(v) for key, v in self.core.counts.items()},
+               "t_collision": self.core.t_collision,
+               "collision_joints": self.core.joint_names(self.core.collision_joints) if self.core.names else [],
+               "fault": self.core.fault}
+        for key, a in (("callback_ms", self._cb[:k]), ("receipt_to_publish_ms", self._rx[:k])):
+            if k:
+                out[key] = {"median": float(np.median(a)) * 1e-6, "p99": float(np.percentile(a, 99)) * 1e-6,
+                            "max": float(a.max()) * 1e-6}
+        if self._cpu0 is not None and self._wall1 > self._wall0:
+            out["wall_s"] = self._wall1 - self._wall0
+            out["cpu_share"] = (self._cpu1 - self._cpu0) / (self._wall1 - self._wall0)
+        return out

@@ -110,7 +110,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", help="output file (default: stdout)")
     p.set_defaults(func=_cmd_urdf)
     p = sub.add_parser("bench", help="benchmarks, written to JSON")
-    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "all"])
+    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "ros2",
+                                      "all"])
     p.add_argument("--out", default="bench", help="output file (.json) or folder")
     p.add_argument("--quick", action="store_true", help="small subset (tests and CI)")
     p.add_argument("--dask", metavar="ADDRESS", help="run the detection benchmark on a dask.distributed cluster")

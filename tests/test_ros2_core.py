@@ -9,7 +9,7 @@ import pytest
 
 from armguard.cli import main
 from armguard.runtime.bench.replay import synthetic_log
-from armguard.runtime.control.monitor import MonitorOptions
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.logs.inject import Injection, inject
 from armguard.runtime.logs.replay import replay, run_monitor
 from armguard.runtime.model import load_model
@@ -42,6 +42,18 @@ def _feed(core, log, order=None, names=NAMES):
     return np.array(contact)
 
 
+def _contact_reference(m, cal, opts, log):
+    """Per sample, a plain Monitor fed in spec order: its contact level if its Status has one, else armed and
+    some |r - mu| > threshold."""
+    mon = Monitor(m, cal, opts)
+    mu, out = np.asarray(cal.mu), []
+    for k in range(len(log.t)):
+        st = mon.update(log.t[k], log.q[k], log.qd[k], log.tau[k])
+        c = getattr(st, "contact", None)
+        out.append(bool(c) if c is not None else st.armed and bool(np.any(np.abs(st.residual - mu) > st.threshold)))
+    return np.array(out)
+
+
 def test_stamp_rule():
     g = gap_limit_s(1e-3)
     assert g == pytest.approx(0.010) and gap_limit_s(5e-3) == pytest.approx(0.015)
@@ -61,9 +73,7 @@ def test_core_is_replays_monitor_sample_by_sample(setup):
     contact = _feed(core, hit, perm)
     assert core.collision and core.t_collision == mon.status.t_detect
     assert np.array_equal(core.collision_joints, mon.status.joints)
-    armed = hit.t - hit.t[0] >= opts.arm_after_s - 1e-9
-    ref = armed & np.any(np.abs(R - np.asarray(cal.mu)) > T, axis=1)
-    assert np.array_equal(contact, ref) and contact.any()
+    assert np.array_equal(contact, _contact_reference(m, cal, opts, hit)) and contact.any()
     assert core.level == ERROR and "collision" in core.message and NAMES[np.flatnonzero(mon.status.joints)[0]] in \
         core.message
     clean = MonitorCore(m, cal, opts)

@@ -54,6 +54,7 @@ WHAT = {   # what each benchmark does, said before it starts (some take minutes)
     "replay": "the monitor over recorded logs, microseconds per sample",
     "detection": "the detection benchmark (calibrate, then push / free / payload cases, every detector)",
     "isolation": "isolation accuracy per link from exact joint torques plus calibrated noise, per rule",
+    "ros2": "the ROS 2 monitor node's cost per JointState at 1 kHz over localhost DDS (the ros2 extra)",
 }
 
 
@@ -91,6 +92,10 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
                                  robots=("arm3",) if quick else ("arm3", "panda"))
         elif item == "replay":
             from armguard.runtime.bench.replay import run
+
+            rows = run(quick=quick)
+        elif item == "ros2":
+            from armguard.runtime.ros2.bench import run
 
             rows = run(quick=quick)
         elif item == "isolation":

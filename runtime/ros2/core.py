@@ -48,9 +48,14 @@ def stamp_action(t: float, t_prev: float | None, gap_s: float) -> str:
 
 
 def flags(st, mu, dev, over) -> tuple[bool, bool]:
-    """(contact, collision) of a Status: contact = some |residual - mu| > threshold at this sample (armed);
-    collision = the latched alarm. Writes dev (n,) = residual - mu and over (n,) bool in place."""
+    """(contact, collision) of a Status: contact = the Monitor's own contact level when its Status has one
+    (Status.contact, Status.contact_joints), else some |residual - mu| > threshold at this sample (armed);
+    collision = the latched alarm. Writes dev (n,) = residual - mu and over (n,) bool (the contact joints)."""
     np.subtract(st.residual, mu, out=dev)
+    level = getattr(st, "contact", None)
+    if level is not None:
+        over[:] = st.contact_joints
+        return bool(level), st.alarm
     np.greater(np.abs(dev), st.threshold, out=over)
     if not st.armed:
         over[:] = False

@@ -8,7 +8,8 @@ diagnostics out, with standard message types only (docs/ros2.md has the table).
   publishes   ~/contact             std_msgs/Bool       every sample: some joint over its threshold now
               ~/collision           std_msgs/Bool       every sample: the latched collision
               ~/residual            sensor_msgs/JointState  every sample: effort = residual - mu, N m
-              ~/threshold           sensor_msgs/JointState  every sample: effort = threshold about mu, N m
+              ~/threshold           sensor_msgs/JointState  effort = threshold about mu, N m: when it
+                                                        changes, and once a second (transient local)
               ~/contact_joints      sensor_msgs/JointState  when the set over threshold changes: those
                                                         joints, effort = their residual - mu
               ~/collision_joints    sensor_msgs/JointState  at a detection (and empty at a reset); transient
@@ -68,7 +69,7 @@ class MonitorNode(Node):
         self.p_contact = self.create_publisher(Bool, "~/contact", reliable)
         self.p_collision = self.create_publisher(Bool, "~/collision", reliable)
         self.p_residual = self.create_publisher(JointState, "~/residual", sensor_qos(10))
-        self.p_threshold = self.create_publisher(JointState, "~/threshold", sensor_qos(10))
+        self.p_threshold = self.create_publisher(JointState, "~/threshold", latched)
         self.p_contact_joints = self.create_publisher(JointState, "~/contact_joints", reliable)
         self.p_collision_joints = self.create_publisher(JointState, "~/collision_joints", latched)
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
@@ -82,6 +83,7 @@ class MonitorNode(Node):
         self._b_contact, self._b_collision = Bool(), Bool()
         self._m_res, self._m_thr = JointState(), JointState()
         self._named = False
+        self._thr_sent = np.full(core.n, np.nan)
         self._was_collision = False
         self._last_wall = None
         self.diag_name = f"armguard: {self.get_fully_qualified_name()}"
@@ -143,16 +145,21 @@ class MonitorNode(Node):
         r.header.stamp = stamp
         r.effort = _darray(core.dev)
         self.p_residual.publish(r)
-        h = self._m_thr
-        h.header.stamp = stamp
-        h.effort = _darray(core.thr)
-        self.p_threshold.publish(h)
+        if not np.array_equal(core.thr, self._thr_sent):     # constant unless the threshold scales or bands
+            self._publish_threshold(stamp)
         if core.changed:
             self.p_contact_joints.publish(self._joints_msg(stamp, core.over))
             if core.collision and not self._was_collision:
                 self.p_collision_joints.publish(self._joints_msg(stamp, core.collision_joints))
             self._was_collision = core.collision
             self.publish_diagnostics()
+
+    def _publish_threshold(self, stamp) -> None:
+        h = self._m_thr
+        h.header.stamp = stamp
+        h.effort = _darray(self.core.thr)
+        self.p_threshold.publish(h)
+        self._thr_sent[:] = self.core.thr
 
     def _joints_msg(self, stamp, mask) -> JointState:
         m = JointState()
@@ -180,6 +187,8 @@ class MonitorNode(Node):
             self.publish_diagnostics(STALE, f"no joint states on {self.joint_states} yet")
         else:
             self.publish_diagnostics()
+            if self._named:
+                self._publish_threshold(self._m_res.header.stamp)
 
     # ------------------------------------------------------------------ services
     def _on_reset(self, request, response):

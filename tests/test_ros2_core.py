@@ -122,17 +122,10 @@ def test_contact_level_is_warn_and_not_latched(setup):
 
 
 def test_without_the_extra_ros2_says_what_to_install(monkeypatch, capsys):
-    """`armguard ros2 ...` with rclpy missing: exit 2 and the pip line."""
-    import builtins
+    """`armguard ros2 ...` with rclpy missing (None in sys.modules: its import raises): exit 2, the pip line."""
+    import sys
 
-    real = builtins.__import__
-
-    def no_rclpy(name, *a, **k):
-        if name.split(".")[0] == "rclpy":
-            raise ImportError("No module named 'rclpy'")
-        return real(name, *a, **k)
-
-    monkeypatch.setattr(builtins, "__import__", no_rclpy)
+    monkeypatch.setitem(sys.modules, "rclpy", None)
     for argv in (["ros2"], ["ros2", "monitor", "--robot", "panda", "--thresholds", "x.json"]):
         assert main(argv) == 2
         err = capsys.readouterr().err

@@ -5,8 +5,10 @@ diagnostics out, with standard message types only (docs/ros2.md has the table).
                                                                   keep last `queue`)
               <desired> (optional)  trajectory_msgs/JointTrajectoryPoint  positions, velocities,
                                                                   accelerations in the spec's joint order
-  publishes   ~/contact             std_msgs/Bool       every sample: some joint over its threshold now
-              ~/collision           std_msgs/Bool       every sample: the latched collision
+  publishes   ~/contact             std_msgs/Bool       on change and once a second (transient local):
+                                                        some joint over its threshold now
+              ~/collision           std_msgs/Bool       on change and once a second (transient local):
+                                                        the latched collision
               ~/residual            sensor_msgs/JointState  every sample: effort = residual - mu, N m
               ~/threshold           sensor_msgs/JointState  effort = threshold about mu, N m: when it
                                                         changes, and once a second (transient local)
@@ -30,14 +32,17 @@ import time
 from array import array
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
+from armguard.runtime.ros2.cdr import decode_joint_state
 from armguard.runtime.ros2.core import STALE
 
 STATS_CAP = 1 << 21     # samples of timing kept (35 min at 1 kHz)
@@ -66,8 +71,8 @@ class MonitorNode(Node):
         self.joint_states = joint_states
         reliable = QoSProfile(depth=10)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.p_contact = self.create_publisher(Bool, "~/contact", reliable)
-        self.p_collision = self.create_publisher(Bool, "~/collision", reliable)
+        self.p_contact = self.create_publisher(Bool, "~/contact", latched)
+        self.p_collision = self.create_publisher(Bool, "~/collision", latched)
         self.p_residual = self.create_publisher(JointState, "~/residual", sensor_qos(10))
         self.p_threshold = self.create_publisher(JointState, "~/threshold", latched)
         self.p_contact_joints = self.create_publisher(JointState, "~/contact_joints", reliable)
@@ -75,7 +80,9 @@ class MonitorNode(Node):
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/reload_thresholds", self._on_reload)
-        self._sub = self.create_subscription(JointState, joint_states, self._on_joint_state, sensor_qos(queue))
+        self._sub = self.create_subscription(JointState, joint_states, self._on_joint_state, sensor_qos(queue),
+                                             raw=True)
+        self._stamp = Time()
         self._desired = None
         if desired:
             self.create_subscription(JointTrajectoryPoint, desired, self._on_desired, QoSProfile(depth=10))
@@ -107,29 +114,35 @@ class MonitorNode(Node):
         try:
             with sub.handle:
                 for _ in range(DRAIN):
-                    r = sub.handle.take_message(JointState, False)
+                    r = sub.handle.take_message(JointState, True)
                     if r is None:
                         break
                     self._handle(r[0], r[1])
         except AttributeError:     # an rclpy without Subscription.handle.take_message: one message per wake-up
             pass
 
-    def _handle(self, msg, info) -> None:
+    def _handle(self, raw, info) -> None:
+        """One serialized JointState (`cdr.decode_joint_state`; rclpy's deserializer for anything else)."""
         t_in = time.perf_counter_ns()
         if self._cpu0 is None:
             self._cpu0, self._wall0 = time.process_time(), time.perf_counter()
-        stamp = msg.header.stamp
-        if not self.core.feed(stamp.sec + stamp.nanosec * 1e-9, msg.name, msg.position, msg.velocity, msg.effort,
-                              self._desired):
+            self._cpu1, self._wall1 = self._cpu0, self._wall0
+        d = decode_joint_state(raw)
+        if d is None:
+            m = deserialize_message(raw, JointState)
+            d = (m.header.stamp.sec, m.header.stamp.nanosec, m.name, m.position, m.velocity, m.effort)
+        sec, nsec, names, pos, vel, eff = d
+        if not self.core.feed(sec + nsec * 1e-9, names, pos, vel, eff, self._desired):
             return
+        stamp = self._stamp
+        stamp.sec, stamp.nanosec = sec, nsec
         self._publish(stamp)
         k = self._k
         if k < STATS_CAP:
             self._cb[k] = time.perf_counter_ns() - t_in
             self._rx[k] = time.time_ns() - info["received_timestamp"]
             self._k = k + 1
-        self._cpu1, self._wall1 = time.process_time(), time.perf_counter()
-        self._last_wall = self._wall1
+        self._last_wall = time.perf_counter()
 
     # ------------------------------------------------------------------ outputs
     def _publish(self, stamp) -> None:
@@ -137,10 +150,8 @@ class MonitorNode(Node):
         if not self._named and core.names is not None:
             self._m_res.name = self._m_thr.name = list(core.names)
             self._named = True
-        self._b_contact.data = core.contact
-        self.p_contact.publish(self._b_contact)
-        self._b_collision.data = core.collision
-        self.p_collision.publish(self._b_collision)
+        if core.contact != self._b_contact.data or core.collision != self._b_collision.data:
+            self._publish_flags()
         r = self._m_res
         r.header.stamp = stamp
         r.effort = _darray(core.dev)
@@ -154,6 +165,12 @@ class MonitorNode(Node):
             self._was_collision = core.collision
             self.publish_diagnostics()
 
+    def _publish_flags(self) -> None:
+        self._b_contact.data = self.core.contact
+        self.p_contact.publish(self._b_contact)
+        self._b_collision.data = self.core.collision
+        self.p_collision.publish(self._b_collision)
+
     def _publish_threshold(self, stamp) -> None:
         h = self._m_thr
         h.header.stamp = stamp
@@ -163,7 +180,7 @@ class MonitorNode(Node):
 
     def _joints_msg(self, stamp, mask) -> JointState:
         m = JointState()
-        m.header.stamp = stamp
+        m.header.stamp = Time(sec=stamp.sec, nanosec=stamp.nanosec)
         idx = np.flatnonzero(mask)
         m.name = [self.core.names[i] for i in idx]
         m.effort = _darray(self.core.dev[idx])
@@ -180,6 +197,11 @@ class MonitorNode(Node):
         self.p_diag.publish(a)
 
     def _heartbeat(self) -> None:
+        if self._last_wall is not None and self._last_wall > self._wall1:
+            # the process's CPU time, read here rather than per message (a call costs up to ~1 ms in a process
+            # with many threads, measured): the CPU share covers the first message to the last heartbeat after
+            # a message
+            self._cpu1, self._wall1 = time.process_time(), time.perf_counter()
         if self._last_wall is not None and time.perf_counter() - self._last_wall > 1.0:
             self.publish_diagnostics(STALE, f"no joint states on {self.joint_states} for "
                                             f"{time.perf_counter() - self._last_wall:.1f} s; last: {self.core.message}")
@@ -189,6 +211,7 @@ class MonitorNode(Node):
             self.publish_diagnostics()
             if self._named:
                 self._publish_threshold(self._m_res.header.stamp)
+        self._publish_flags()
 
     # ------------------------------------------------------------------ services
     def _on_reset(self, request, response):
@@ -202,6 +225,7 @@ class MonitorNode(Node):
                             f"{self.core.options.arm_after_s:g} s later")
         self.get_logger().info(response.message)
         self.publish_diagnostics()
+        self._publish_flags()
         return response
 
     def _on_reload(self, request, response):
@@ -228,7 +252,8 @@ class MonitorNode(Node):
     # ------------------------------------------------------------------ figures
     def stats(self) -> dict:
         """Timing of the callbacks that published (ns -> ms): median, p99, max; CPU share of the process
-        (all its threads, DDS included) between the first and the last joint state, in one core's time."""
+        (all its threads, DDS included) from the first joint state to the heartbeat after the last (at most
+        1 s later) or to this call, in cores."""
         k = self._k
         out = {"messages": int(k), **{key: int(v) for key, v in self.core.counts.items()},
                "t_collision": self.core.t_collision,
@@ -238,6 +263,8 @@ class MonitorNode(Node):
             if k:
                 out[key] = {"median": float(np.median(a)) * 1e-6, "p99": float(np.percentile(a, 99)) * 1e-6,
                             "max": float(a.max()) * 1e-6}
+        if self._last_wall is not None and self._last_wall > self._wall1:
+            self._cpu1, self._wall1 = time.process_time(), time.perf_counter()
         if self._cpu0 is not None and self._wall1 > self._wall0:
             out["wall_s"] = self._wall1 - self._wall0
             out["cpu_share"] = (self._cpu1 - self._cpu0) / (self._wall1 - self._wall0)

@@ -67,6 +67,7 @@ def test_bag_replay_summary_equals_the_csv(run, storage, tmp_path):
     _same(ref, _summary(d / f"bag_{storage}", tmp_path / storage))
 
 
+@pytest.mark.slow     # two identifications of a 7-joint log per storage
 @pytest.mark.parametrize("storage", ["sqlite3", "mcap"])
 def test_bag_identification_equals_the_csv(run, storage, tmp_path):
     d, log, m = run

@@ -35,6 +35,8 @@ from armguard.runtime.scenarios.build import paper_k  # noqa: E402
 from armguard.runtime.scenarios.scenario import load_scenario  # noqa: E402
 from armguard.runtime.simulation.loop import simulate  # noqa: E402
 
+pytestmark = pytest.mark.slow     # 35-60 s measured on this 2-core host at load 10-13 (simulation included)
+
 NAMES = [f"panda_joint{i + 1}" for i in range(7)]
 ARM = "1.0"          # s: the rule arms after the start-up transient of the run (both replay and the node)
 

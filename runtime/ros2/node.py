@@ -64,8 +64,8 @@ class MonitorNode(Node):
     """See the module docstring. core: MonitorCore; load_thresholds: path -> Calibration (raises InputError)."""
 
     def __init__(self, core, load_thresholds, thresholds_path="", joint_states="/joint_states", desired=None,
-                 namespace="", name="armguard_monitor", queue=20, hardware_id=""):
-        super().__init__(name, namespace=namespace)
+                 namespace="", name="armguard_monitor", queue=20, hardware_id="", context=None):
+        super().__init__(name, namespace=namespace, context=context)
         self.core, self._load = core, load_thresholds
         self.declare_parameter("thresholds", str(thresholds_path))
         self.joint_states = joint_states

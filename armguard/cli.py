@@ -117,8 +117,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", help="output file (default: stdout)")
     p.set_defaults(func=_cmd_urdf)
     p = sub.add_parser("bench", help="benchmarks, written to JSON")
-    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "all",
-                                    "report"], help="a benchmark, `all`, or `report` (the results page from --out)")
+    p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "ros2",
+                                    "all", "report"],
+                   help="a benchmark, `all` (every one but ros2), or `report` (the results page from --out)")
     p.add_argument("--out", default="bench/results", help="output file (.json) or folder (default bench/results, "
                                                          "ignored by git)")
     p.add_argument("--page", default="docs/results.md", help="`report`: the page to write (default docs/results.md)")
@@ -132,6 +133,9 @@ def build_parser() -> argparse.ArgumentParser:
         add_run_commands = None
     if add_run_commands is not None:
         add_run_commands(sub)
+    from armguard.runtime.ros2.cli import add_ros2_commands
+
+    add_ros2_commands(sub)
     return ap
 
 

@@ -130,10 +130,16 @@ def reactions_section(d) -> list[str]:
 
 
 def ros2_section(d) -> list[str]:
-    body = [[r.get("what", r.get("mode", "")), r.get("median_ms"), r.get("p99_ms"), r.get("cpu_share")]
-            for r in d.get("rows", [])]
-    return ["## ROS 2 monitor node", "", f"From `ros2.json`{_machine(d)}: `armguard bench ros2`.", "",
-            *_table(["what", "median, ms", "p99, ms", "CPU share"], body), ""]
+    body = []
+    for r in d.get("rows", []):
+        for what in ("callback_ms", "receipt_to_publish_ms"):
+            x = r.get(what) or {}
+            body.append([r.get("robot"), what.removesuffix("_ms").replace("_", " "), x.get("median"), x.get("p99"),
+                         r.get("cpu_share"), f"{r.get('taken')}/{r.get('published')}",
+                         max(r.get("load_avg_1min") or [float("nan")])])
+    return ["## ROS 2 monitor node (1 kHz JointState)", "", f"From `ros2.json`{_machine(d)}: `armguard bench ros2`.",
+            "", *_table(["robot", "latency", "median, ms", "p99, ms", "CPU share", "messages taken", "load, 1 min (max)"],
+                        body), ""]
 
 
 def detection_section(folder: Path) -> list[str]:

@@ -52,7 +52,8 @@ def _machine(d) -> str:
         return ""
     load = m.get("load_average_1_5_15")
     load_s = f", load {load[0]:.1f}" if load else ""
-    return f" ({m.get('cpu', '?')}, {m.get('cpus', '?')} CPUs, Python {m.get('python', '?')}, {m.get('date', '?')}{load_s})"
+    return (f" ({m.get('cpu', '?')}, {m.get('cpus', '?')} CPUs, Python {m.get('python', '?')}, "
+            f"{m.get('date', '?')}{load_s})")
 
 
 def kernels_section(d) -> list[str]:
@@ -138,8 +139,8 @@ def ros2_section(d) -> list[str]:
                          r.get("cpu_share"), f"{r.get('taken')}/{r.get('published')}",
                          max(r.get("load_avg_1min") or [float("nan")])])
     return ["## ROS 2 monitor node (1 kHz JointState)", "", f"From `ros2.json`{_machine(d)}: `armguard bench ros2`.",
-            "", *_table(["robot", "latency", "median, ms", "p99, ms", "CPU share", "messages taken", "load, 1 min (max)"],
-                        body), ""]
+            "", *_table(["robot", "latency", "median, ms", "p99, ms", "CPU share", "messages taken",
+                         "load, 1 min (max)"], body), ""]
 
 
 def detection_section(folder: Path) -> list[str]:
@@ -147,8 +148,9 @@ def detection_section(folder: Path) -> list[str]:
     if not p.is_file():
         return []
     lines = p.read_text().splitlines()
-    out, keep = ["## Detection benchmark (headline)", "",
-                 "Copied from `detection/report.md` (`armguard bench detection`); the full report is beside it.", ""], False
+    out = ["## Detection benchmark (headline)", "",
+           "Copied from `detection/report.md` (`armguard bench detection`); the full report is beside it.", ""]
+    keep = False
     for ln in lines[1:]:
         if ln.startswith("## "):
             keep = ln.startswith("## Headline")

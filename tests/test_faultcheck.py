@@ -54,6 +54,7 @@ def _stream(model, rng, fault, N=700):
         q[k:, j] += np.linspace(0, rng.uniform(0.01, 0.2), N - k)
     elif fault == "stuck":                         # frozen reading while the desired position moves on
         q[k:, j] = q[k, j]
+        qd[k + 1:, j] = 0.0                        # the velocity derived from the frozen reading
         q_des[k:, j] += np.linspace(0, rng.uniform(0.1, 0.5), N - k)
     elif fault == "tracking":
         q_des[k:, j] += rng.choice([-1, 1]) * rng.uniform(0.06, 0.2)

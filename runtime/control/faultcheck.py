@@ -189,12 +189,12 @@ class FaultCheck:
         call. prechecked=True skips the first two (`batch_ok` ran them). q_prev: the previous sample's q
         (None at the first)."""
         if prechecked:
-            return None if q_des is None else self._stuck(t, q, q_des, q_prev)
+            return None if q_des is None else self._stuck(t, q, q_des, q_prev, qd)
         if self._c is None:
             f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des) or self._consistency(t, dt, q, qd)
             if f is not None or q_des is None:
                 return f
-            return self._stuck(t, q, q_des, q_prev)
+            return self._stuck(t, q, q_des, q_prev, qd)
         if q_des is not None:
             np.concatenate((q, qd, tau, a_hat, q_des, qd_des, self._zn if q_prev is None else q_prev),
                            out=self._fin_des)
@@ -249,14 +249,16 @@ class FaultCheck:
             self._anchor_t = t
         return None
 
-    def _stuck(self, t, q, q_des, qp):
-        """Stuck encoder and tracking error (need the desired position q_des)."""
+    def _stuck(self, t, q, q_des, qp, qd=None):
+        """Stuck encoder (the module's rule) and tracking error (need the desired position q_des). qd: the
+        sample's velocity reading (None: derived from q, as the monitor does without one)."""
         o = self.opt
         if qp is None:
             self._changed_at[:] = t
             self._qdes_at_change[:] = q_des
             return None
-        # a reading frozen bit for bit while the desired position moved on: a stuck encoder
+        # a reading frozen bit for bit while the desired position moved on and away from it, and no
+        # independent velocity reading says the joint is still: a stuck encoder
         same = np.equal(q, qp, out=self._bn)
         if not _any(same):                      # every reading changed: the common case, 4 calls
             self._changed_at[:] = t
@@ -266,7 +268,10 @@ class FaultCheck:
             self._changed_at[moved] = t
             self._qdes_at_change[moved] = q_des[moved]
             stuck = ((t - self._changed_at >= o.stuck_s - TOL)
-                     & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel))
+                     & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel)
+                     & (np.abs(q_des - q) > o.stuck_travel))
+            if qd is not None:
+                stuck &= np.asarray(qd, float) == 0.0
             if stuck.any():
                 return "stuck", int(np.flatnonzero(stuck)[0])
         if o.tracking_max is not None:

@@ -120,12 +120,12 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
     return R[:done], T[:done], A[:done], done
 
 
-def _stuck_ahead(mon, t, q, q_des, upto) -> int:
-    """Run the stuck/tracking check (which needs only q, q_des and t) over samples [0, upto); the first that
+def _stuck_ahead(mon, t, q, qd, q_des, upto) -> int:
+    """Run the stuck/tracking check (which needs only q, qd, q_des and t) over samples [0, upto); the first that
     fails it, or upto. Running it again on that sample (the streaming full check) gives the same answer."""
     fc, qp = mon.faults, mon._q_prev
     for k in range(upto):
-        if fc._stuck(t[k], q[k], q_des[k], qp) is not None:
+        if fc._stuck(t[k], q[k], q_des[k], qp, qd[k]) is not None:
             return k
         qp = q[k]
     return upto
@@ -141,11 +141,11 @@ def _prechecks(mon, t, q, qd, tau, q_des, qd_des, upto) -> int:
                       qd_des[:upto] if des else None)
     if not des:
         return ok
-    s = _stuck_ahead(mon, t, q, q_des, ok)
+    s = _stuck_ahead(mon, t, q, qd, q_des, ok)
     if s < ok:                                       # stuck first: both states as after sample s - 1
         _restore(mon.faults, snap)
         mon.batch_ok(t[:s], q[:s], qd[:s], tau[:s], q_des[:s], qd_des[:s])
-        _stuck_ahead(mon, t, q, q_des, s)
+        _stuck_ahead(mon, t, q, qd, q_des, s)
     return s
 
 

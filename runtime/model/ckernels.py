@@ -269,9 +269,10 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int ha
     if (b[i] == qp[i]) any_same = 1;
     else { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; }
   }
-  if (any_same)
+  if (any_same)   /* frozen, the desired position moved on and is away from it, the velocity derived from q */
     for (i = 0; i < n; ++i)
-      if (t - s->changed_at[i] >= s->stuck_lim && fabs(qdes[i] - s->qdes_at[i]) > s->stuck_travel)
+      if (t - s->changed_at[i] >= s->stuck_lim && fabs(qdes[i] - s->qdes_at[i]) > s->stuck_travel
+          && fabs(qdes[i] - b[i]) > s->stuck_travel && b[n + i] == 0.0)
         return 10 * 1024 + i;
   double emax = 0.0; int emj = -1;
   for (i = 0; i < n; ++i) {

@@ -35,12 +35,49 @@ def run_summary(res, model, calibration=None) -> dict:
            "us_per_step": res.step_us.get("total"),
            "base_param_names": model.base_param_names, "a_hat": res.a_hat.tolist(),
            "a_true_readback": res.a_true.tolist(), "fault": getattr(res, "fault", None)}
+    out.update(alarm_report(res))
     if eps is not None and len(eps):
         out["residual_mean_Nm"] = eps.mean(axis=0).tolist()
         out["residual_sigma_Nm"] = eps.std(axis=0, ddof=1).tolist()
     if res.log.get("contact_force") is not None and len(res.log["contact_force"]):
         out["peak_contact_force_N"] = float(np.asarray(res.log["contact_force"]).max())
     return out
+
+
+def alarm_report(res) -> dict:
+    """summary.json's alarm fields: false_alarm (the rule fired at or before the first contact, or with none),
+    alarm_joints (1-based, the joints over their threshold when it fired) and reaction {kind, delay_ms, t_s}."""
+    fa = bool(getattr(res, "false_alarm", False))
+    joints = getattr(res, "alarm_joints", None)
+    return {"false_alarm": fa, "alarm_joints": None if not res.detected else joints,
+            "reaction": getattr(res, "reaction", None)}
+
+
+def _joints(js) -> str:
+    if not js:
+        return ""
+    return f" on joint{'s' if len(js) > 1 else ''} " + ", ".join(str(j) for j in js)
+
+
+def _detected_row(s: dict) -> str:
+    if not s["detected"]:
+        return "no"
+    at = f"{s['t_detect_s']:.3f} s{_joints(s.get('alarm_joints'))}"
+    if s.get("false_alarm"):
+        return f"FALSE ALARM at {at} ({'before the first contact' if s['t_contact_s'] is not None else 'no contact'})"
+    return f"yes at {at}"
+
+
+def _reaction_row(s: dict):
+    r = s.get("reaction")
+    if not r or not s["detected"]:
+        return None
+    if r["kind"] == "none":
+        return "none (the run went on tracking)"
+    if r.get("t_s") is None:
+        return f"{r['kind']}: not engaged" + (" (a fault braked the arm first)" if s.get("fault") else "")
+    return f"{r['kind']} at {r['t_s']:.3f} s" + (f" ({fixed(r['delay_ms'], 0)} ms after the alarm)"
+                                                 if r.get("delay_ms") else "")
 
 
 def run_table(s: dict, out) -> str:
@@ -52,8 +89,9 @@ def run_table(s: dict, out) -> str:
             ("time per step", fixed(s.get("us_per_step"), 1), "us"),
             ("contact", fixed(s["t_contact_s"], 3) if s["t_contact_s"] is not None else "none", "s"
              if s["t_contact_s"] is not None else ""),
-            ("detected", (f"yes at {s['t_detect_s']:.3f} s" if s["detected"] else "no"), ""),
+            ("detected", _detected_row(s), ""),
             ("delay after contact", fixed(s["delay_ms"], 1) if s["delay_ms"] is not None else None, "ms"),
+            ("reaction", _reaction_row(s), ""),
             ("peak contact force", fixed(s.get("peak_contact_force_N"), 2) if "peak_contact_force_N" in s else None,
              "N"),
             ("parameter error", fixed(100 * s["param_relative_error"], 2), "% (||a_hat - a|| / ||a||, a read back "
@@ -182,6 +220,10 @@ def _cmd_run(args) -> int:
     finally:
         lock.release()
     LOG.info(run_table(s, out))
+    if s.get("false_alarm"):
+        LOG.warning(f"false alarm at {res.t_detect:.3f} s{_joints(s.get('alarm_joints'))}, "
+                    + ("before the first contact" if res.t_contact is not None else "with no contact in the run")
+                    + (f"; reaction {s['reaction']['kind']}" if s.get("reaction") else ""))
     if res.fault is not None:
         LOG.warning(f"fault: {res.fault['kind']} on joint {res.fault['joint']} at {res.fault['t_s']:.3f} s; braked")
         return 4
@@ -214,7 +256,7 @@ def _plant_arg(args, model):
 def _cmd_calibrate(args) -> int:
     import dataclasses
 
-    from armguard.runtime.experiments.identify import identification_scenario, identify_robot
+    from armguard.runtime.experiments.identify import identification_scenario, identify_robot, plant_of
     from armguard.runtime.experiments.runs import calibrate_scenario
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
@@ -226,13 +268,15 @@ def _cmd_calibrate(args) -> int:
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
     LOG.info(f"calibrate {model.name}: identification on {args.identify:g} s of exciting motion, then "
              f"{args.repeats} collision-free calibration runs ...")
-    res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=progress_enabled())
+    named = plant_of(sc) if sc is not None else {}            # the plant the scenario names (spec, seed)
+    res, ident, setup = identify_robot(model, duration=args.identify, plant_spec=plant, progress=progress_enabled(),
+                                       plant=named)
     if not ident["converged"]:
         LOG.error(f"identification of {model.name} did not converge after {args.identify:g} s: "
                   + "; ".join(ident["reasons"]) + f". No thresholds written to {args.out}.")
         return 3
     if sc is None:
-        sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant)
+        sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant, plant=named)
     sc = calibration_view(sc, plant)
     cal = calibrate_scenario(sc, model, ident["a_hat"], detector=args.detector, repeats=args.repeats)
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
@@ -248,6 +292,7 @@ def calibrate_table(model, scenario, identify_s, ident, cal, out) -> str:
         ("identification", fixed(identify_s, 0), "s of exciting motion (Slotine-Li adaptive)"),
         ("held-out residual", fixed(100 * ident["heldout_prediction_residual"], 2), "%"),
         ("drift", num(ident["drift_rate_per_s"], 2), "1/s"),
+        ("plant", ident.get("plant"), ""),
         ("error vs plant", fixed(100 * ident["relative_error_vs_plant"], 2), "% (report only: the method never "
                                                                                "sees the plant)"),
         ("calibrated on", f"'{scenario}'", f"({cal.samples} samples)"),

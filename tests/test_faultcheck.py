@@ -98,3 +98,54 @@ def test_c_fault_check_equals_the_python_reference(robot, fault):
               "drift": {"consistency"}, "huge": {None}, "stuck": {"stuck"}, "tracking": {"tracking"}}[fault]
     assert expect <= kinds | {None}, kinds
     assert kinds - {None, "consistency", "velocity_limit", "position_limit"} <= expect, kinds
+
+
+def _still_stream(model, hold: bool, velocity: str, N=400):
+    """Joint 0 moves, then its reading freezes at sample 100 (a physically still joint) for the rest of the
+    stream. hold=True: the desired position, 0.06 rad behind the reading at the freeze (the puma560 wrist's case:
+    stiction stops the joint ahead of a decelerating desired), jumps to the frozen reading 5 ms later and stays
+    (a stop reaction holds the arm where it is measured); False: the desired moves on 0.3 rad
+    (stiction holds the joint while the desired leaves). velocity "fd": derived from q (0 while frozen);
+    "true": an independent velocity sensor reading a still joint (noise 0.01 rad/s)."""
+    n, rng = model.n, np.random.default_rng(3)
+    lim = model.spec.limits()
+    mid = (lim["q_min"] + lim["q_max"]) / 2
+    t = np.arange(1, N + 1) * 1e-3
+    q = np.tile(mid, (N, 1)).astype(float)
+    q[:100, 0] += np.linspace(-0.05, 0.0, 100)
+    q_des = q.copy()
+    if hold:
+        q_des[95:105, 0] += 0.06
+    else:
+        q_des[100:, 0] += np.linspace(0.0, 0.3, N - 100)
+    qd = np.gradient(q, t, axis=0) if velocity == "true" else np.vstack([np.zeros(n), np.diff(q, axis=0) / 1e-3])
+    if velocity == "true":
+        qd[100:, 0] = rng.normal(0, 0.01, N - 100)
+    return t, q, qd, np.zeros((N, n)), q_des
+
+
+@pytest.mark.parametrize("use_c", [True, False])
+@pytest.mark.parametrize("case", ["hold", "stiction_true_velocity", "stuck_fd"])
+def test_stuck_or_still(case, use_c):
+    """A still joint whose desired position is held at the reading, or whose independent velocity sensor says
+    it is still, is not a stuck encoder; a frozen reading with the velocity derived from it while the desired
+    moves away is (the old rule faulted on all three: the desired moved > stuck_travel since the freeze)."""
+    model = load_model("arm3")
+    hold, velocity = {"hold": (True, "fd"), "stiction_true_velocity": (False, "true"),
+                      "stuck_fd": (False, "fd")}[case]
+    t, q, qd, tau, q_des = _still_stream(model, hold, velocity)
+    if hold:
+        q_des[105:, 0] = q[105, 0]                 # the stop: hold at the measured position
+    fc = FaultCheck(model, MonitorOptions(), use_c=use_c)
+    assert (fc._c is not None) == use_c
+    got = None
+    for k in range(len(t)):
+        got = fc.check(t[k], 1e-3, q[k], qd[k], tau[k], model.nominal_base_params, q_des[k], np.zeros(model.n),
+                       q[k - 1] if k else None)
+        if got is not None:
+            break
+    if case == "stuck_fd":
+        assert got == ("stuck", 0) and 0.13 <= t[k] <= 0.2, (got, t[k])
+    else:
+        assert got is None or got[0] != "stuck", (got, t[k])
+        assert got is None, got

@@ -30,8 +30,33 @@ DRIFT_WINDOW_S = 10.0
 HELDOUT_S = 8.0
 
 
-def identification_scenario(robot, duration=60.0, seed=0, plant_spec=None, overrides=None):
+PLANT_KEYS = ("spec", "seed", "perturb")   # the [plant] entries that say which plant it is
+
+
+def plant_of(sc) -> dict:
+    """The [plant] entries of scenario `sc` that name its plant (spec, seed, perturb): what identification and
+    calibration must run on to look at the same plant."""
+    return {k: sc.plant[k] for k in PLANT_KEYS if k in sc.plant}
+
+
+def describe_plant(plant: dict | None) -> str:
+    """A plant table (plant_of) in words."""
+    from armguard.sim.perturb import DEFAULT_PLANT_SEED
+
+    pl = plant or {}
+    if pl.get("spec"):
+        return f"spec {pl['spec']}"
+    if not pl.get("perturb", True):
+        return "the nominal spec (unperturbed)"
+    return f"nominal perturbed (sim/perturb.py, seed {pl.get('seed', DEFAULT_PLANT_SEED)})"
+
+
+def identification_scenario(robot, duration=60.0, seed=0, plant_spec=None, overrides=None, plant=None):
+    """The `identify` scenario of `robot`; plant: [plant] entries naming the plant (plant_of), plant_spec: a
+    spec path (overrides plant's)."""
     sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=seed)
+    if plant:
+        sc = sc.replace(plant=dict(plant))
     if plant_spec:
         sc = sc.replace(plant={"spec": str(plant_spec)})
     for key, val in (overrides or {}).items():
@@ -67,9 +92,10 @@ def time_to(err_t, err, level) -> float | None:
     return float(err_t[above[-1] + 1])
 
 
-def identify_robot(model, duration=60.0, seed=0, plant_spec=None, overrides=None, progress=False):
-    """(RunResult, identification dict, setup dict). See the module docstring for `converged`."""
-    sc = identification_scenario(model.name, duration, seed, plant_spec, overrides)
+def identify_robot(model, duration=60.0, seed=0, plant_spec=None, overrides=None, progress=False, plant=None):
+    """(RunResult, identification dict, setup dict). See the module docstring for `converged`. plant: the
+    [plant] entries naming the plant to identify on (plant_of(scenario)); plant_spec overrides its spec."""
+    sc = identification_scenario(model.name, duration, seed, plant_spec, overrides, plant)
     res = simulate(sc, model=model, record=True, progress=progress)
     ctrl = build.LAST_CONTROLLERS[0]
     setup = build.controller_setup(ctrl)
@@ -104,7 +130,7 @@ def identify_robot(model, duration=60.0, seed=0, plant_spec=None, overrides=None
         "saturation_fraction": sat,
         "criteria": {"max_heldout_residual": MAX_HELDOUT_RESIDUAL, "max_drift_per_s": MAX_DRIFT_PER_S,
                      "max_saturation": MAX_SATURATION, "drift_window_s": DRIFT_WINDOW_S, "heldout_s": HELDOUT_S},
-        "plant": str(plant_spec) if plant_spec else "nominal perturbed (sim/perturb.py, default seed)",
+        "plant": describe_plant(plant_of(sc)),
         "relative_error_vs_plant": float(err[-1]),
         "relative_error_vs_plant_note": "||a_hat - a_b|| / ||a_b||, a_b read back from PyBullet: for the report, "
                                         "never used by the method",

@@ -51,10 +51,21 @@ class RunResult:
     a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
     monitor_options: MonitorOptions | None = None
     fast_steps: int = 0            # steps run by the fast loop (simulation.fastloop), of len(t)
+    alarm_joints: list | None = None   # joints (1-based) over their threshold when the rule fired
+    reaction: dict | None = None   # {kind, delay_ms, t_s}: the reaction to the alarm (t_s: when it engaged;
+                                   # None: not engaged, e.g. a fault braked the arm first)
+
+    @property
+    def false_alarm(self) -> bool:
+        """The rule fired at or before the first contact (or with none at all): a detection stamped at or
+        before the onset cannot have seen it."""
+        return self.detected and (self.t_contact is None or self.t_detect <= self.t_contact + 1e-9)
 
     @property
     def delay_ms(self) -> float | None:
-        if not self.detected or self.t_contact is None:
+        """Detection delay after the first contact, ms (> 0); None without a detection of a contact (no
+        alarm, no contact, or a false alarm)."""
+        if not self.detected or self.t_contact is None or self.false_alarm:
             return None
         return (self.t_detect - self.t_contact) * 1e3
 
@@ -117,7 +128,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     a_every = max(1, int(round(a_log_every / dt)))
     snaps = {min(max(int(round(ts / dt)) - 1, 0), N - 1): path for ts, path in snapshots}
     bar = _progress(N, progress)
-    t_detect, fault, adapt, k_end = None, None, True, None
+    t_detect, fault, adapt, k_end, alarm_joints = None, None, True, None, None
     zeros = np.zeros(n)
     fast = FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref) if fast_loop else None
     snap_ks = sorted(snaps)
@@ -150,6 +161,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
         rec.alarm[k] = st.active
         if st.detected_now:
             t_detect = (k + 1) * dt
+            alarm_joints = (np.flatnonzero(st.joints) + 1).tolist()
             react.detected(k)
             if stop_on_detect:
                 N = k + 1
@@ -195,9 +207,21 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
                     wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
                     a_monitor=mon.observer_estimate, monitor_options=opt,
                     armed={"t_s": mon.t_armed, "by": mon.armed_by},
-                    fast_steps=0 if fast is None else fast.calm_steps)
+                    fast_steps=0 if fast is None else fast.calm_steps, alarm_joints=alarm_joints,
+                    reaction=_reaction_record(react, dt, steps_done))
     plant.close()
     return res
+
+
+def _reaction_record(react, dt, steps_done) -> dict:
+    """{kind, delay_ms, t_s}: the scenario's reaction and the stamp (s) at which it engaged (None: it did not,
+    no alarm or a fault first). On a fault the arm brakes whatever the kind (reaction.py)."""
+    t_s = None
+    if react.k_detect is not None and react.kind != "none":
+        k = react.k_detect + react.delay_steps
+        if k < steps_done and (react.k_fault is None or k <= react.k_fault):
+            t_s = (k + 1) * dt
+    return {"kind": react.kind, "delay_ms": react.delay_steps * dt * 1e3, "t_s": t_s}
 
 
 def _add_faults(plant, sc) -> None:

@@ -215,6 +215,7 @@ def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector
         tau[k_bad, 2] = np.nan
     elif case == "stuck":
         q[k_bad:, 0] = q[k_bad, 0]
+        qd[k_bad + 1:, 0] = 0.0                        # the velocity derived from the frozen reading
     elif case == "velocity":
         qd[k_bad, 1] = 1e3
     for k in range(steps):

@@ -89,6 +89,7 @@ def test_c_fault_check_equals_the_python_reference(robot, fault):
             assert np.array_equal(fc._integral_qd, ref._integral_qd) and fc._anchor_t == ref._anchor_t
             assert np.array_equal(fc._changed_at, ref._changed_at)
             assert np.array_equal(fc._qdes_at_change, ref._qdes_at_change)
+            assert np.array_equal(fc._cand_at, ref._cand_at)
             if want is not None:
                 break
         kinds.add(None if want is None else want[0])
@@ -100,52 +101,67 @@ def test_c_fault_check_equals_the_python_reference(robot, fault):
     assert kinds - {None, "consistency", "velocity_limit", "position_limit"} <= expect, kinds
 
 
-def _still_stream(model, hold: bool, velocity: str, N=400):
-    """Joint 0 moves, then its reading freezes at sample 100 (a physically still joint) for the rest of the
-    stream. hold=True: the desired position, 0.06 rad behind the reading at the freeze (the puma560 wrist's case:
-    stiction stops the joint ahead of a decelerating desired), jumps to the frozen reading 5 ms later and stays
-    (a stop reaction holds the arm where it is measured); False: the desired moves on 0.3 rad
-    (stiction holds the joint while the desired leaves). velocity "fd": derived from q (0 while frozen);
-    "true": an independent velocity sensor reading a still joint (noise 0.01 rad/s)."""
+def _still_stream(model, case, N=450, j=1):
+    """Joint j (arm3's shoulder: gravity-loaded) moves, then its reading freezes at sample 100 (t = 0.1 s).
+
+    hold: the desired position, 0.06 rad behind the reading at the freeze (the puma560 wrist's case: stiction
+      stops the joint ahead of a decelerating desired), jumps to the frozen reading 5 ms later and stays (a stop
+      reaction holds the arm where it is measured);
+    still_true_velocity: the desired moves on 0.3 rad, an independent velocity sensor reads a still joint;
+    stiction: the desired moves on, the velocity is derived from q, the torque stays within gravity + 1.5 Fc^
+      (static friction can hold that), and the joint breaks free 0.1 s later;
+    stuck: the same, the torque grows past gravity + 2 Fc^ (the controller pushing a joint that does move);
+    stuck_weak: the torque stays within gravity + 1.5 Fc^ and the reading never moves again (a light wrist
+      runs away under a small torque: the measured puma560 joint 5 case)."""
     n, rng = model.n, np.random.default_rng(3)
+    a = np.array(model.nominal_base_params, float)
     lim = model.spec.limits()
     mid = (lim["q_min"] + lim["q_max"]) / 2
     t = np.arange(1, N + 1) * 1e-3
     q = np.tile(mid, (N, 1)).astype(float)
-    q[:100, 0] += np.linspace(-0.05, 0.0, 100)
+    q[:100, j] += np.linspace(-0.05, 0.0, 100)
+    if case == "stiction":
+        q[200:, j] += np.linspace(0.0, 0.2, N - 200)            # breaks free after 0.1 s
     q_des = q.copy()
-    if hold:
-        q_des[95:105, 0] += 0.06
+    if case == "hold":
+        q_des[95:105, j] += 0.06
+        q_des[105:, j] = q[105, j]
     else:
-        q_des[100:, 0] += np.linspace(0.0, 0.3, N - 100)
-    qd = np.gradient(q, t, axis=0) if velocity == "true" else np.vstack([np.zeros(n), np.diff(q, axis=0) / 1e-3])
-    if velocity == "true":
-        qd[100:, 0] = rng.normal(0, 0.01, N - 100)
-    return t, q, qd, np.zeros((N, n)), q_des
+        q_des[100:, j] = q[100, j] + np.linspace(0.0, 0.3, N - 100)
+    qd = np.vstack([np.zeros(n), np.diff(q, axis=0) / 1e-3])
+    if case == "still_true_velocity":
+        qd[100:, j] = rng.normal(0, 0.01, N - 100)
+    G = np.array([model.G(x, a) for x in q])
+    fc = a[model.base_param_names.index(f"Fc{j + 1}")]
+    tau = G.copy()
+    tau[100:, j] += (np.linspace(0.0, 30.0 * fc, N - 100) if case == "stuck" else 1.5 * fc)
+    return t, q, qd, tau, q_des, a
 
 
 @pytest.mark.parametrize("use_c", [True, False])
-@pytest.mark.parametrize("case", ["hold", "stiction_true_velocity", "stuck_fd"])
+@pytest.mark.parametrize("case", ["hold", "still_true_velocity", "stiction", "stuck", "stuck_weak"])
 def test_stuck_or_still(case, use_c):
-    """A still joint whose desired position is held at the reading, or whose independent velocity sensor says
-    it is still, is not a stuck encoder; a frozen reading with the velocity derived from it while the desired
-    moves away is (the old rule faulted on all three: the desired moved > stuck_travel since the freeze)."""
+    """A still joint is not a stuck encoder: its desired position held at the reading, an independent velocity
+    sensor saying it is still, or a torque beyond gravity that static friction can hold (the old rule faulted on
+    all three: the desired moved more than stuck_travel since the freeze). A frozen reading with the velocity
+    derived from it while the desired moves away is stuck when the torque goes beyond what friction holds (at
+    once), or when the torque stays small but the freeze lasts stuck_hold_s more (the light-wrist case)."""
     model = load_model("arm3")
-    hold, velocity = {"hold": (True, "fd"), "stiction_true_velocity": (False, "true"),
-                      "stuck_fd": (False, "fd")}[case]
-    t, q, qd, tau, q_des = _still_stream(model, hold, velocity)
-    if hold:
-        q_des[105:, 0] = q[105, 0]                 # the stop: hold at the measured position
-    fc = FaultCheck(model, MonitorOptions(), use_c=use_c)
+    t, q, qd, tau, q_des, a = _still_stream(model, case)
+    opts = MonitorOptions()
+    fc = FaultCheck(model, opts, use_c=use_c)
     assert (fc._c is not None) == use_c
     got = None
     for k in range(len(t)):
-        got = fc.check(t[k], 1e-3, q[k], qd[k], tau[k], model.nominal_base_params, q_des[k], np.zeros(model.n),
-                       q[k - 1] if k else None)
+        got = fc.check(t[k], 1e-3, q[k], qd[k], tau[k], a, q_des[k], np.zeros(model.n), q[k - 1] if k else None)
         if got is not None:
             break
-    if case == "stuck_fd":
-        assert got == ("stuck", 0) and 0.13 <= t[k] <= 0.2, (got, t[k])
+    # the reading froze at 0.1 s; the desired is 0.05 rad away from it after ~0.05 s; 30 ms frozen by then
+    t_cand = 0.1 + 0.05 / 0.3 * 0.35
+    if case == "stuck":
+        assert got == ("stuck", 1) and t_cand - 0.01 <= t[k] <= t_cand + 0.02, (got, t[k])
+    elif case == "stuck_weak":
+        assert got == ("stuck", 1), got
+        assert t[k] == pytest.approx(t_cand + opts.stuck_hold_s, abs=0.01), t[k]
     else:
-        assert got is None or got[0] != "stuck", (got, t[k])
-        assert got is None, got
+        assert got is None, (got, t[k])

@@ -45,10 +45,13 @@ KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau"
 
 class _CState(ctypes.Structure):
     """runtime.model.ckernels.FAULTCHECK's armguard_fc."""
-    _fields_ = [("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
+    _fields_ = ([("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
                 ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
                 ("cmax", ctypes.c_double), ("changed_at", _D), ("qdes_at", _D), ("stuck_lim", ctypes.c_double),
-                ("stuck_travel", ctypes.c_double), ("tracking_max", ctypes.c_double)]
+                ("stuck_travel", ctypes.c_double), ("tracking_max", ctypes.c_double), ("cand_at", _D),
+                ("fc_idx", ctypes.POINTER(ctypes.c_int)), ("stuck_torque", ctypes.c_double),
+                ("hold_lim", ctypes.c_double)]
+                + [(k, ctypes.c_void_p) for k in ("g", "g_arg", "g_res", "g_iw", "g_w", "g_q", "g_a", "g_out")])
 
 
 class FaultCheck:
@@ -80,6 +83,10 @@ class FaultCheck:
         self._integral_qd = np.zeros(n)
         self._changed_at = np.zeros(n)
         self._qdes_at_change = np.zeros(n)
+        self._cand_at = np.full(n, math.inf)   # since when each joint's other stuck conditions hold
+        # each joint's Coulomb level Fc_i in the estimate, and the model's gravity G(q, a_b) (the static hold)
+        self._fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(n)], np.int32)
+        self._G = getattr(model, "functions", {}).get("G")
         fn = getattr(getattr(model, "_lib", None), "armguard_faultcheck", None) if use_c else None
         self._c = None
         if fn is not None:
@@ -90,7 +97,13 @@ class FaultCheck:
                          anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
                          cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
                          qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
-                         stuck_travel=float(opt.stuck_travel), tracking_max=tmax)
+                         stuck_travel=float(opt.stuck_travel), tracking_max=tmax, cand_at=_ptr(self._cand_at),
+                         fc_idx=self._fc_idx.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
+                         stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
+            g = self._G
+            if g is not None:
+                st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g._args[:4]
+                st.g_q, st.g_a, st.g_out = (x.ctypes.data for x in (g.inputs[0], g.inputs[1], g.outputs[0]))
             st.buf = _ptr(self._fin_des)          # one buffer: without a desired state only its head is used
             self._cst, self._c, self._c_st = st, fn, ctypes.addressof(st)
             self._fin_head = self._fin_des[:3 * n + model.p_b]
@@ -101,6 +114,7 @@ class FaultCheck:
         self._anchor_t = None
         self._changed_at[:] = 0.0
         self._qdes_at_change[:] = 0.0
+        self._cand_at[:] = math.inf
 
     @property
     def _anchor_t(self):
@@ -189,12 +203,12 @@ class FaultCheck:
         call. prechecked=True skips the first two (`batch_ok` ran them). q_prev: the previous sample's q
         (None at the first)."""
         if prechecked:
-            return None if q_des is None else self._stuck(t, q, q_des, q_prev, qd)
+            return None if q_des is None else self._stuck(t, q, q_des, q_prev, qd, tau, a_hat)
         if self._c is None:
             f = self._stateless(dt, q, qd, tau, a_hat, q_des, qd_des) or self._consistency(t, dt, q, qd)
             if f is not None or q_des is None:
                 return f
-            return self._stuck(t, q, q_des, q_prev, qd)
+            return self._stuck(t, q, q_des, q_prev, qd, tau, a_hat)
         if q_des is not None:
             np.concatenate((q, qd, tau, a_hat, q_des, qd_des, self._zn if q_prev is None else q_prev),
                            out=self._fin_des)
@@ -249,31 +263,44 @@ class FaultCheck:
             self._anchor_t = t
         return None
 
-    def _stuck(self, t, q, q_des, qp, qd=None):
+    def _stuck(self, t, q, q_des, qp, qd=None, tau=None, a_hat=None):
         """Stuck encoder (the module's rule) and tracking error (need the desired position q_des). qd: the
-        sample's velocity reading (None: derived from q, as the monitor does without one)."""
+        sample's velocity reading (None: derived from q, as the monitor does without one); tau, a_hat: the
+        commanded torque and the estimate (None: no torque test, the hold time decides)."""
         o = self.opt
         if qp is None:
             self._changed_at[:] = t
             self._qdes_at_change[:] = q_des
+            self._cand_at[:] = math.inf
             return None
-        # a reading frozen bit for bit while the desired position moved on and away from it, and no
-        # independent velocity reading says the joint is still: a stuck encoder
         same = np.equal(q, qp, out=self._bn)
         if not _any(same):                      # every reading changed: the common case, 4 calls
             self._changed_at[:] = t
             self._qdes_at_change[:] = q_des
+            self._cand_at[:] = math.inf
         else:
             moved = ~same
             self._changed_at[moved] = t
             self._qdes_at_change[moved] = q_des[moved]
-            stuck = ((t - self._changed_at >= o.stuck_s - TOL)
-                     & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel)
-                     & (np.abs(q_des - q) > o.stuck_travel))
+            # frozen for stuck_s, the desired moved on and is away from the reading, the velocity derived from q
+            cand = (same & (t - self._changed_at >= o.stuck_s - TOL)
+                    & (np.abs(q_des - self._qdes_at_change) > o.stuck_travel)
+                    & (np.abs(q_des - q) > o.stuck_travel))
             if qd is not None:
-                stuck &= np.asarray(qd, float) == 0.0
-            if stuck.any():
-                return "stuck", int(np.flatnonzero(stuck)[0])
+                cand &= np.asarray(qd, float) == 0.0
+            self._cand_at[~cand] = math.inf
+            if cand.any():
+                start = cand & (self._cand_at == math.inf)
+                self._cand_at[start] = t
+                stuck = cand & (t - self._cand_at >= o.stuck_hold_s - TOL)
+                if tau is not None and self._G is not None and not stuck.all():
+                    # ... or the torque beyond gravity is more than a still joint's static friction holds
+                    a = np.asarray(a_hat, float)
+                    g = np.array(self._G(np.asarray(q, float), a), float).reshape(-1)
+                    fc = np.maximum(a[self._fc_idx], 0.0)
+                    stuck |= cand & (np.abs(np.asarray(tau, float) - g) > o.stuck_torque * fc)
+                if stuck.any():
+                    return "stuck", int(np.flatnonzero(stuck)[0])
         if o.tracking_max is not None:
             err = np.abs(q - q_des)
             if (err > o.tracking_max).any():

@@ -56,6 +56,8 @@ class MonitorOptions:
     stuck_s: float = 0.03                 # s of a bit-identical reading ...
     stuck_travel: float = 0.05            # rad ... while the desired position moved this far (stiction holds
                                           # a joint still for tens of ms at reversals, far less far)
+    stuck_torque: float = 2.0             # x Fc^: ... and |tau - G^(q)| beyond this static friction, or ...
+    stuck_hold_s: float = 0.15            # s: ... all that but the torque held this long (faultcheck.py)
     consistency_max: float = 0.03         # rad, |q - (q_anchor + integral of qd dt)|
     consistency_window_s: float = 0.2     # s between re-anchors of that integral
 

@@ -120,12 +120,12 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
     return R[:done], T[:done], A[:done], done
 
 
-def _stuck_ahead(mon, t, q, qd, q_des, upto) -> int:
-    """Run the stuck/tracking check (which needs only q, qd, q_des and t) over samples [0, upto); the first that
+def _stuck_ahead(mon, t, q, qd, tau, q_des, upto) -> int:
+    """Run the stuck/tracking check (which needs q, qd, tau, q_des and t) over samples [0, upto); the first that
     fails it, or upto. Running it again on that sample (the streaming full check) gives the same answer."""
     fc, qp = mon.faults, mon._q_prev
     for k in range(upto):
-        if fc._stuck(t[k], q[k], q_des[k], qp, qd[k]) is not None:
+        if fc._stuck(t[k], q[k], q_des[k], qp, qd[k], tau[k], mon.a_hat) is not None:
             return k
         qp = q[k]
     return upto
@@ -141,21 +141,22 @@ def _prechecks(mon, t, q, qd, tau, q_des, qd_des, upto) -> int:
                       qd_des[:upto] if des else None)
     if not des:
         return ok
-    s = _stuck_ahead(mon, t, q, qd, q_des, ok)
+    s = _stuck_ahead(mon, t, q, qd, tau, q_des, ok)
     if s < ok:                                       # stuck first: both states as after sample s - 1
         _restore(mon.faults, snap)
         mon.batch_ok(t[:s], q[:s], qd[:s], tau[:s], q_des[:s], qd_des[:s])
-        _stuck_ahead(mon, t, q, qd, q_des, s)
+        _stuck_ahead(mon, t, q, qd, tau, q_des, s)
     return s
 
 
 def _snapshot(fc):
-    return (fc._integral_qd.copy(), fc._anchor_t, fc._changed_at.copy(), fc._qdes_at_change.copy())
+    return (fc._integral_qd.copy(), fc._anchor_t, fc._changed_at.copy(), fc._qdes_at_change.copy(),
+            fc._cand_at.copy())
 
 
 def _restore(fc, snap):
     fc._integral_qd[:], fc._anchor_t = snap[0], snap[1]
-    fc._changed_at[:], fc._qdes_at_change[:] = snap[2], snap[3]
+    fc._changed_at[:], fc._qdes_at_change[:], fc._cand_at[:] = snap[2], snap[3], snap[4]
 
 
 def _prev(mon, t, q, m):

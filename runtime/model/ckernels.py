@@ -218,6 +218,12 @@ typedef struct {
   double* qdes_at;       /* (n): the desired position then */
   double stuck_lim;      /* stuck_s - TOL */
   double stuck_travel, tracking_max;   /* tracking_max: INFINITY when off */
+  double* cand_at;       /* (n): stamp since which a joint's other stuck conditions hold (INFINITY: not now) */
+  const int* fc_idx;     /* (n): index of Fc_i in a_hat */
+  double stuck_torque;   /* x Fc^: the torque beyond gravity friction can hold on a still joint */
+  double hold_lim;       /* stuck_hold_s - TOL */
+  armguard_fn g; const double** g_arg; double** g_res; long long* g_iw; double* g_w;   /* G(q, a_b) */
+  double* g_q; double* g_a; const double* g_out;   /* its input buffers (n, pb) and output (n) */
 } armguard_fc;
 
 int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int has_prev) {
@@ -260,7 +266,7 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int ha
   }
   if (!has_des) return 0;
   if (!has_prev) {
-    for (i = 0; i < n; ++i) { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; }
+    for (i = 0; i < n; ++i) { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; s->cand_at[i] = INFINITY; }
     return 0;
   }
   const double* qp = qdes + 2 * n;
@@ -269,11 +275,32 @@ int armguard_faultcheck(armguard_fc* s, double t, double dt, int has_des, int ha
     if (b[i] == qp[i]) any_same = 1;
     else { s->changed_at[i] = t; s->qdes_at[i] = qdes[i]; }
   }
-  if (any_same)   /* frozen, the desired position moved on and is away from it, the velocity derived from q */
-    for (i = 0; i < n; ++i)
-      if (t - s->changed_at[i] >= s->stuck_lim && fabs(qdes[i] - s->qdes_at[i]) > s->stuck_travel
-          && fabs(qdes[i] - b[i]) > s->stuck_travel && b[n + i] == 0.0)
-        return 10 * 1024 + i;
+  if (any_same) {  /* frozen, the desired position moved on and is away from it, the velocity derived from q */
+    int g_done = 0;
+    for (i = 0; i < n; ++i) {
+      if (!(b[i] == qp[i] && t - s->changed_at[i] >= s->stuck_lim && fabs(qdes[i] - s->qdes_at[i]) > s->stuck_travel
+            && fabs(qdes[i] - b[i]) > s->stuck_travel && b[n + i] == 0.0)) {
+        s->cand_at[i] = INFINITY;
+        continue;
+      }
+      if (s->cand_at[i] == INFINITY) s->cand_at[i] = t;
+      if (t - s->cand_at[i] >= s->hold_lim) return 10 * 1024 + i;
+      /* ... and the torque beyond gravity is more than static friction holds */
+      if (!s->g) continue;
+      if (!g_done) {
+        int k;
+        for (k = 0; k < n; ++k) s->g_q[k] = b[k];
+        for (k = 0; k < s->pb; ++k) s->g_a[k] = b[3 * n + k];
+        s->g(s->g_arg, s->g_res, s->g_iw, s->g_w, 0);
+        g_done = 1;
+      }
+      double fc = b[3 * n + s->fc_idx[i]];
+      if (!(fc > 0.0)) fc = 0.0;
+      if (fabs(b[2 * n + i] - s->g_out[i]) > s->stuck_torque * fc) return 10 * 1024 + i;
+    }
+  } else {
+    for (i = 0; i < n; ++i) s->cand_at[i] = INFINITY;
+  }
   double emax = 0.0; int emj = -1;
   for (i = 0; i < n; ++i) {
     double e = fabs(b[i] - qdes[i]);

@@ -118,3 +118,46 @@ def test_bad_fault_tables_are_named(tmp_path, text, field, capsys):
     assert e.value.field == field
     assert main(["run", "--scenario", str(sc), "--out", str(tmp_path / "o")]) == 2
     assert field in capsys.readouterr().err
+
+
+def _frozen_while_desired_moved(r, travel=0.05, stuck_s=0.03):
+    """Joints (0-based) whose reading stayed bit-identical for stuck_s while the desired position moved more than
+    `travel` since the freeze: where the former rule (frozen + desired travel) declared a stuck encoder."""
+    qm, qdes, t = r.log["q_meas"], r.log["q_des"], r.t
+    changed, at, hit = np.full(qm.shape[1], t[0]), qdes[0].copy(), set()
+    for k in range(1, len(t)):
+        moved = qm[k] != qm[k - 1]
+        changed[moved], at[moved] = t[k], qdes[k][moved]
+        hit |= set(np.flatnonzero(~moved & (t[k] - changed >= stuck_s - 1e-9) & (np.abs(qdes[k] - at) > travel)))
+    return hit
+
+
+@pytest.mark.parametrize("encoders", ["noise-free", "default"])
+def test_a_joint_held_by_stiction_is_not_a_stuck_encoder(encoders):
+    """puma560, the identify motion on a plant whose friction rose 30 % with a Stribeck effect (Fs = 1.5 Fc):
+    the wrist sticks while its desired position moves on (measured with noise-free encoders: the former rule,
+    frozen + desired travel, faulted on joint 4 at 0.279 s; frozen + desired travel and away from the reading,
+    on joint 5 at 0.837 s). The torque beyond gravity stays within 1.9 Fc^ < 2 Fc^ (static friction holds
+    it) and each hold ends within 64 ms, so no fault (scripts/stuck_vs_still.py --cases still,torque)."""
+    plant = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5}
+    if encoders == "noise-free":
+        plant["sensors"] = {"q_noise_quanta": 0.0}
+    sc = load_scenario("identify", "puma560").replace(duration=1.2, plant=plant)
+    r = simulate(sc)
+    assert r.fault is None, r.fault
+    if encoders == "noise-free":
+        assert {3, 4} <= _frozen_while_desired_moved(r)       # the stiction holds did happen
+
+
+def test_a_stuck_light_wrist_encoder_is_still_caught():
+    """puma560 joint 5's encoder frozen at 0.8 s: the light wrist runs away under a torque only 1.8 Fc^ beyond
+    gravity, which static friction could hold, so the torque does not tell; the freeze lasting stuck_hold_s
+    more does (measured 274 ms after the injection; the former rule: 82 ms)."""
+    f = {"kind": "stuck", "joint": 5, "start": 0.8, "duration": 0.7}
+    sc = load_scenario("identify", "puma560").replace(
+        duration=1.5, seed=4, controller={"initial": "true"}, detector={"kind": "none"}, faults=(f,),
+        trajectory={"kind": "fourier", "period": 4.0, "amplitude": 0.4, "candidates": 1},
+        plant={"sensors": {"counts_per_rev": 131072, "velocity": "fd", "delay_steps": 1}})
+    r = simulate(sc)
+    assert r.fault is not None and r.fault["kind"] == "stuck" and r.fault["joint"] == 5, r.fault
+    assert 0.8 < r.fault["t_s"] <= 0.8 + 0.35

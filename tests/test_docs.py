@@ -89,18 +89,39 @@ def _fake_run():
                            step_us={"total": 1.0}, fault=None)
 
 
+def _summary_table(path) -> set:
+    """The field names of the `### summary.json...` section's table in a markdown file."""
+    text = path.read_text()
+    sec = text[text.index("### summary.json"):]
+    sec = sec[:sec.index("\n## ", 1)] if "\n## " in sec[1:] else sec
+    return {tok for line in sec.splitlines() if line.startswith("| `")
+            for tok in re.findall(r"`([a-zA-Z_0-9]+)`", line.split(" | ")[0])}
+
+
 def test_readme_documents_every_summary_field():
+    """summary.json's fields are the README's table plus docs/reactions.md's (the alarm and the reaction)."""
     from armguard.runtime.cli import run_summary
 
     s = run_summary(_fake_run(), SimpleNamespace(base_param_names=["a", "b", "c"]))
-    readme = (ROOT / "README.md").read_text()
-    sec = readme[readme.index("### summary.json"):]
-    sec = sec[:sec.index("\n## ", 1)] if "\n## " in sec[1:] else sec
-    documented = {tok for line in sec.splitlines() if line.startswith("| `")
-                  for tok in re.findall(r"`([a-zA-Z_0-9]+)`", line.split(" | ")[0])}
-    assert set(s) <= documented, f"README's summary.json table lacks {sorted(set(s) - documented)}"
-    assert documented <= set(s), f"README's summary.json table names fields run_summary lacks: " \
+    documented = _summary_table(ROOT / "README.md") | _summary_table(ROOT / "docs" / "reactions.md")
+    assert set(s) <= documented, f"the summary.json tables lack {sorted(set(s) - documented)}"
+    assert documented <= set(s), f"the summary.json tables name fields run_summary lacks: " \
                                  f"{sorted(documented - set(s))}"
+
+
+def test_summary_alarm_fields_schema():
+    """The alarm fields' types: a false alarm with its joints and reaction, and a quiet run."""
+    from armguard.runtime.cli import run_summary
+
+    names = SimpleNamespace(base_param_names=["a", "b", "c"])
+    fake = _fake_run()
+    fake.detected, fake.t_detect, fake.t_contact, fake.false_alarm = True, 0.2, 0.8, True
+    fake.alarm_joints, fake.reaction = [2], {"kind": "stop", "delay_ms": 0.0, "t_s": 0.2}
+    s = run_summary(fake, names)
+    assert s["false_alarm"] is True and s["alarm_joints"] == [2] and s["delay_ms"] is None
+    assert set(s["reaction"]) == {"kind", "delay_ms", "t_s"}
+    q = run_summary(_fake_run(), names)
+    assert q["false_alarm"] is False and q["alarm_joints"] is None
 
 
 def test_no_committed_file_is_ignored():

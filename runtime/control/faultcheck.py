@@ -7,13 +7,33 @@ A fault is (kind, joint) with joint 0-based or None:
   nonfinite_desired    NaN or inf in the desired q_d or qd_d
   consistency          |q - (q_anchor + sum qd dt)| > consistency_max, re-anchored every consistency_window_s
                        (a jump, or a position reading that disagrees with the velocity reading)
-  stuck                a reading frozen bit for bit for stuck_s while the desired position moved by more than
-                       stuck_travel since it last changed (stiction holds a joint still far less far)
+  stuck                a stuck encoder, told from a joint that is physically still (below)
   tracking             |q - q_d| > tracking_max (when set)
 The first five are stateless; the consistency integral depends only on the samples themselves. `batch_ok` runs
 both over a whole log at once (a replay); stuck and tracking stay sample by sample.
+
+Stuck encoder or still joint. A still joint (held by stiction, pinned against a wall, held by a stop) reads
+bit-identical on a noise-free encoder, as a stuck one does. Joint j is a *candidate* when all hold:
+  (a) its reading q_j has not changed, bit for bit, for stuck_s;
+  (b) the desired position moved on, |q_d,j - q_d,j(at the last change)| > stuck_travel, and is away from the
+      reading now, |q_d,j - q_j| > stuck_travel (a stop reaction holds q_d at the measured position: no candidate);
+  (c) the velocity reading is exactly 0, i.e. derived from the frozen position (a finite difference, or the
+      monitor's own when the caller gives none). An independent velocity sensor that reads anything else says
+      the joint is still or not: the consistency check, which integrates it against q, is then the judge.
+A candidate is a stuck encoder when
+  (d) the commanded torque beyond the model's gravity is more than static friction can hold on a still joint,
+      |tau_j - G^_j(q, a_hat)| > stuck_torque Fc^_j  (Fc^_j the estimate's Coulomb level, N m), or
+  (e) it stays a candidate for stuck_hold_s (a light joint runs away under a torque friction could hold).
+The physics: a still joint's friction holds at most Fs (Fs/Fc ~ 1-2, Stribeck), so |tau - G| <= Fs up to the
+others' coupling; beyond it the joint must move, unless a contact holds it -- and that contact the collision
+detector sees first, whose reaction (stop) then holds q_d at the reading, ending (b). With one encoder and a
+finite-difference velocity nothing else tells them apart: measured (scripts/stuck_vs_still.py --cases torque)
+a puma560 wrist held by stiction on a plant with Stribeck shows up to 1.9 Fc^, a stuck puma560 wrist encoder
+whose joint runs away 1.8 Fc^; (e) catches the latter, the holds end within 64 ms. A joint pinned against a
+wall while the arm keeps pushing, with no detector or no reaction, is therefore a stuck fault (fail safe).
 NaN never passes silently (`NaN > thr` is False, so the comparisons are written to fail on NaN).
-Units: s, rad, rad/s, N m. Options: the Monitor's MonitorOptions (q_margin, qd_factor, ...).
+Units: s, rad, rad/s, N m. Options: the Monitor's MonitorOptions (q_margin, qd_factor, stuck_s, stuck_travel,
+stuck_torque, stuck_hold_s, ...).
 """
 
 from __future__ import annotations

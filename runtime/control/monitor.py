@@ -32,8 +32,8 @@ not average out (README, Known limits).
 
 Faults (fail safe, checked before anything else): a non-finite q, qd, tau, desired state, residual or
 estimate; q beyond [q_min - q_margin, q_max + q_margin]; |qd| > qd_factor qd_max; a non-increasing stamp;
-a position reading that has not changed (bit for bit) for stuck_s while the desired position moved by
-more than stuck_travel since it last changed; a tracking error |q - q_d| > tracking_max (when set); q
+a stuck encoder (a reading frozen bit for bit while the desired position moves away, told from a joint held
+still by its torque and velocity; faultcheck.py); a tracking error |q - q_d| > tracking_max (when set); q
 inconsistent with the integral of qd (|q - q_anchor - sum qd dt| beyond consistency_max, re-anchored every
 consistency_window_s: a jump or a reading that disagrees with the velocity). A fault latches: status.fault =
 {"kind", "joint" (1-based), "t_s"}; NaN never passes silently (`NaN > thr` is False, so it is tested first).

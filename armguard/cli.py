@@ -49,6 +49,12 @@ def _cmd_urdf(args) -> int:
     return urdf_cli(args.robot, args.out)
 
 
+def _cmd_import(args) -> int:
+    from armguard.derive.urdf_import import cmd_import
+
+    return cmd_import(args)
+
+
 def _cmd_bench(args) -> int:
     from armguard.runtime.bench.run import run_bench
 
@@ -109,6 +115,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("robot")
     p.add_argument("-o", "--out", help="output file (default: stdout)")
     p.set_defaults(func=_cmd_urdf)
+    p = sub.add_parser("import", help="convert a URDF (serial chain of revolute joints) into a robot spec TOML")
+    p.add_argument("urdf", help="the URDF file")
+    p.add_argument("--out", required=True, help="spec TOML to write")
+    p.add_argument("--base", help="first link of the chain (default: the URDF's root)")
+    p.add_argument("--tip", help="last link of the chain (default: where the single chain ends; joints below the "
+                                 "tip are locked at q = 0 and merged)")
+    p.add_argument("--snap", action="store_true", help="set angles within 1e-3 rad of a multiple of pi/2 to it")
+    p.set_defaults(func=_cmd_import)
     p = sub.add_parser("bench", help="benchmarks, written to JSON")
     p.add_argument("what", choices=["kernels", "derive", "loop", "compile", "replay", "detection", "isolation", "all"])
     p.add_argument("--out", default="bench", help="output file (.json) or folder")

@@ -23,6 +23,15 @@ A spec file looks like::
     Fv = 1.0; Fc = 1.0               # N m s/rad, N m
     source = "..."                   # optional per-link override of [sources]
 
+Optional top-level ``base_pose = [x, y, z, roll, pitch, yaw]`` (m, rad; URDF rpy order, R = Rz(yaw) Ry(pitch)
+Rx(roll)) places DH frame 0 in the robot's mounting frame (e.g. the URDF base link a spec was imported from).
+It is kinematics only: the dynamics live in DH frame 0, where ``gravity`` is given.
+
+Physical checks on every link (a spec that no body can have is refused): mass > 0; the inertia about the COM
+positive definite, its principal moments obeying the triangle inequality (a + b >= c, relative tolerance
+TRIANGLE_TOL) and the smallest at least INERTIA_FLOOR * mass * (1 m)^2, i.e. a radius of gyration of at
+least 1 mm about every axis (an inertia of 1e-300 kg m^2 is a placeholder, not a link).
+
 For the standard convention the row of link i is (alpha_i, a_i, d_i, theta_i) and
 T_{i-1,i} = Rz(q_i + theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i); joint i turns about z_{i-1}.
 For the modified convention the row of link i is (alpha_{i-1}, a_{i-1}, d_i, theta_i) and
@@ -51,12 +60,15 @@ ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 SHIPPED = ("planar2", "arm3", "puma560", "ur5", "panda")
 GENERATED_DIR = Path(__file__).resolve().parent.parent / "generated"
 MAX_JOINTS = 20
+INERTIA_FLOOR = 1e-6      # kg m^2 per kg: smallest principal moment about the COM >= this * mass (r_gyr >= 1 mm)
+TRIANGLE_TOL = 1e-6       # relative: principal moments a + b >= c (1 - TRIANGLE_TOL); rounded CAD values pass
+JOINT_LIMIT_MAX = 4.0 * math.pi   # rad: two turns each way (multi-turn joints); beyond, degrees by mistake
 # Beyond these a value is a typo or a unit mistake, not a robot (SI units).
 LIMITS = {"length": 100.0, "mass": 1e4, "inertia": 1e4, "qd_max": 1e3, "tau_max": 1e6, "Fv": 1e5,
           "gravity": 100.0}
 
 _TOP_REQUIRED = {"name": str, "convention": str, "gravity": list, "link": list, "sources": dict}
-_TOP_OPTIONAL = {"description": str}
+_TOP_OPTIONAL = {"description": str, "base_pose": list}
 _SOURCE_KEYS = {"dh", "inertial", "friction", "limits"}
 _LINK_REQUIRED = {
     "name": str, "joint": str, "alpha": float, "a": float, "d": float, "theta": float,
@@ -121,6 +133,7 @@ class RobotSpec:
     description: str
     path: str
     sha256: str
+    base_pose: tuple = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)   # DH frame 0 in the mounting frame: x y z (m) r p y (rad)
 
     @property
     def n(self) -> int:
@@ -141,10 +154,15 @@ class RobotSpec:
 
 
 def resolve(robot: str | Path) -> Path:
-    """A shipped robot name (e.g. 'panda') or a path to a spec TOML -> the TOML path."""
+    """A shipped robot name (e.g. 'panda'), a path to a spec TOML, or a URDF (imported into the user cache)
+    -> the TOML path."""
     p = Path(robot)
     if str(robot) == "":
         raise SpecError(p, "name", "empty robot name")
+    if p.suffix.lower() == ".urdf":        # imported once into the user cache (derive/urdf_import.py)
+        from armguard.derive.urdf_import import cached_spec
+
+        return cached_spec(p)
     if p.suffix == ".toml" or p.exists():
         return p
     if not V.IDENTIFIER.fullmatch(str(robot)):
@@ -212,6 +230,11 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
         raise SpecError(path, "convention",
                         f"unknown convention {data['convention']!r} (use one of {', '.join(CONVENTIONS)})")
     gravity = _vector(path, "gravity", data["gravity"], 3)
+    base_pose = _vector(path, "base_pose", data.get("base_pose", [0.0] * 6), 6)
+    for k in range(3):
+        V.number(path, f"base_pose[{k}]", base_pose[k], -LIMITS["length"], LIMITS["length"], unit="m")
+    for k in range(3, 6):
+        V.angle(path, f"base_pose[{k}]", base_pose[k])
     if math.hypot(*gravity) > LIMITS["gravity"]:
         raise SpecError(path, "gravity", f"|g| = {math.hypot(*gravity):.4g} m/s^2 is beyond physical sense "
                                          f"(> {LIMITS['gravity']:g})")
@@ -241,20 +264,23 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
         inertia = _vector(path, where + "inertia", tab["inertia"], 6)
         vals = {k: float(tab[k]) for k, t in _LINK_REQUIRED.items() if t is float}
         _check_link_ranges(path, where, tab, vals, com)
-        _check_inertia(path, where + "inertia", inertia)
+        _check_inertia(path, where + "inertia", inertia, vals["mass"])
         links.append(Link(name=tab["name"], joint=tab["joint"], com=com, inertia=inertia,
                           source=tab.get("source", ""), **vals))
     return RobotSpec(name=data["name"], convention=data["convention"], gravity=gravity,
                      links=tuple(links), sources=dict(data["sources"]),
-                     description=data.get("description", ""), path=str(path), sha256=sha)
+                     description=data.get("description", ""), path=str(path), sha256=sha, base_pose=base_pose)
 
 
 def _check_link_ranges(path, where, tab, vals, com):
-    """Ranges, in SI units: what no real arm has is refused (angles beyond +-2 pi are degrees by mistake)."""
+    """Ranges, in SI units: what no real arm has is refused (DH angles beyond +-2 pi and joint limits beyond two
+    turns are degrees by mistake; a limit of +-6.2832 is +-2 pi rounded, and accepted)."""
     if not isinstance(tab["name"], str) or not tab["name"].strip():
         raise SpecError(path, where + "name", "must be a non-empty string")
-    for key in ("alpha", "theta", "q_min", "q_max"):
+    for key in ("alpha", "theta"):
         V.angle(path, where + key, vals[key])
+    for key in ("q_min", "q_max"):
+        _joint_limit(path, where + key, vals[key])
     for key in ("a", "d"):
         V.number(path, where + key, vals[key], -LIMITS["length"], LIMITS["length"], unit="m")
     if vals["mass"] <= 0:
@@ -312,7 +338,14 @@ def generated_dir_for(spec: RobotSpec, for_write: bool = False) -> Path:
     return sp.parent / f"{sp.stem}.generated"
 
 
-def _check_inertia(path, field, inertia):
+def _joint_limit(path, field, x):
+    """A joint limit (rad) within two turns; far beyond 2 pi it is degrees by mistake (the hint says so)."""
+    if abs(x) > JOINT_LIMIT_MAX:
+        hint = f" (degrees by mistake? {x:g} deg = {math.radians(x):.6g} rad)" if abs(x) <= 1440 else ""
+        raise SpecError(path, field, f"must be within +-4 pi rad (two turns), got {x!r}{hint}")
+
+
+def _check_inertia(path, field, inertia, mass):
     big = max(abs(x) for x in inertia)
     if big > LIMITS["inertia"]:
         raise SpecError(path, field, f"entry {big:.4g} kg m^2 is beyond physical sense (> {LIMITS['inertia']:g})")
@@ -325,7 +358,11 @@ def _check_inertia(path, field, inertia):
     if c > LIMITS["inertia"]:
         raise SpecError(path, field, f"principal moment {c:.4g} kg m^2 is beyond physical sense "
                                      f"(> {LIMITS['inertia']:g})")
-    tol = 1e-9 * c
-    if a + b < c - tol:
-        raise SpecError(path, field, f"principal moments {[a, b, c]} break the triangle inequality "
-                                     "(no physical body has them)")
+    if a + b < c * (1.0 - TRIANGLE_TOL):
+        raise SpecError(path, field, f"principal moments {[a, b, c]} kg m^2 break the triangle inequality "
+                                     f"a + b >= c (relative tolerance {TRIANGLE_TOL:g}; no physical body has them)")
+    floor = INERTIA_FLOOR * mass
+    if a < floor:
+        raise SpecError(path, field, f"smallest principal moment {a:.4g} kg m^2 is below the floor {floor:.4g} "
+                                     f"= {INERTIA_FLOOR:g} m^2 x mass {mass:g} kg (radius of gyration < 1 mm: "
+                                     "a placeholder, not a physical link)")

@@ -254,9 +254,10 @@ def _source_hash() -> str:
     return h.hexdigest()
 
 
-def cached_spec(path) -> Path:
-    """The spec imported from the URDF `path` (defaults: root to the single chain's end, no snapping), written once
-    into `<cache>/urdf/<stem>-<hash>/<stem>.toml` (hash of the URDF's bytes and the importer's source)."""
+def cached_spec(path, base: str | None = None, tip: str | None = None, snap: bool = False) -> Path:
+    """The spec imported from the URDF `path` (as a robot argument: the defaults, root to the single chain's end,
+    no snapping), written once into `<cache>/urdf/<stem>-<hash>/<stem>.toml`; the hash covers the URDF's bytes,
+    the options and the importer's source."""
     from armguard.fileio import atomic_write_text
     from armguard.runtime.model.compile import cache_dir
 
@@ -265,11 +266,12 @@ def cached_spec(path) -> Path:
         raw = path.read_bytes()
     except OSError as e:
         raise URDFError(path, "<file>", f"cannot read: {e.strerror}") from None
-    key = hashlib.sha256(raw + _source_hash().encode()).hexdigest()[:16]
+    opts = json.dumps([base, tip, bool(snap)]).encode()
+    key = hashlib.sha256(raw + opts + _source_hash().encode()).hexdigest()[:16]
     stem = re.sub(r"[^A-Za-z0-9_]", "_", path.stem) or "robot"
     out = cache_dir() / "urdf" / f"{stem}-{key}" / f"{stem}.toml"
     if not out.is_file():
-        imp = import_urdf(path)
+        imp = import_urdf(path, base=base, tip=tip, snap=snap)
         from armguard.console import LOG
 
         for w in imp.warnings:
@@ -278,13 +280,13 @@ def cached_spec(path) -> Path:
     return out
 
 
-def ensure_derived(path) -> Path:
-    """cached_spec(path), with its model derived beside it when missing or stale (one process at a time)."""
+def ensure_derived(path, base: str | None = None, tip: str | None = None, snap: bool = False) -> Path:
+    """cached_spec(path, ...), with its model derived beside it when missing or stale (one process at a time)."""
     import fcntl
 
     from armguard.derive.spec import generated_dir_for, load_spec
 
-    spec_path = cached_spec(path)
+    spec_path = cached_spec(path, base=base, tip=tip, snap=snap)
     spec = load_spec(spec_path)
     gen = generated_dir_for(spec)
 

@@ -123,6 +123,11 @@ def _near_quarter(x: float) -> tuple[float, float]:
     return k * math.pi / 2, x - k * math.pi / 2
 
 
+def _quarter_name(q: float) -> str:
+    k = round(q / (math.pi / 2))
+    return {0: "0", 1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(k, f"{k} pi/2")
+
+
 def read_urdf(path, snap: bool = False):
     """Parse `path`; returns (robot, warnings). Angles near k pi/2 are reported (and with `snap` set to it)."""
     path = Path(path)
@@ -144,7 +149,8 @@ def read_urdf(path, snap: bool = False):
             q, err = _near_quarter(float(x))
             if EXACT_TOL < abs(err) <= SNAP_TOL:
                 fix = f"snapped to {q:.17g}" if snap else "kept as written (--snap makes it exact)"
-                warnings.append(f"{where}[{k}] = {x!r} is {q / (math.pi / 2):+.0f} pi/2 {err:+.3g} rad: {fix}")
+                warnings.append(f"{where}[{k}] = {x!r} rad is {_quarter_name(q)} {err:+.2e} rad (error {abs(err):.1e}"
+                                f" m per m of reach if {_quarter_name(q)} was meant): {fix}")
                 if snap:
                     pose.rpy[k] = q
     return robot, warnings

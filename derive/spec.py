@@ -62,7 +62,7 @@ GENERATED_DIR = Path(__file__).resolve().parent.parent / "generated"
 MAX_JOINTS = 20
 INERTIA_FLOOR = 1e-6      # kg m^2 per kg: smallest principal moment about the COM >= this * mass (r_gyr >= 1 mm)
 TRIANGLE_TOL = 1e-6       # relative: principal moments a + b >= c (1 - TRIANGLE_TOL); rounded CAD values pass
-JOINT_LIMIT_MAX = 4.0 * math.pi   # rad: two turns each way (multi-turn joints); beyond, degrees by mistake
+JOINT_LIMIT_TOL = 1e-3    # rad: a joint limit may pass 2 pi by this (+-6.2832 is +-2 pi rounded)
 # Beyond these a value is a typo or a unit mistake, not a robot (SI units).
 LIMITS = {"length": 100.0, "mass": 1e4, "inertia": 1e4, "qd_max": 1e3, "tau_max": 1e6, "Fv": 1e5,
           "gravity": 100.0}
@@ -273,8 +273,8 @@ def _build(path: Path, data: dict, sha: str) -> RobotSpec:
 
 
 def _check_link_ranges(path, where, tab, vals, com):
-    """Ranges, in SI units: what no real arm has is refused (DH angles beyond +-2 pi and joint limits beyond two
-    turns are degrees by mistake; a limit of +-6.2832 is +-2 pi rounded, and accepted)."""
+    """Ranges, in SI units: what no real arm has is refused (DH angles beyond +-2 pi, joint limits beyond
+    +-(2 pi + JOINT_LIMIT_TOL): +-6.2832 is +-2 pi rounded and accepted; far beyond is degrees by mistake)."""
     if not isinstance(tab["name"], str) or not tab["name"].strip():
         raise SpecError(path, where + "name", "must be a non-empty string")
     for key in ("alpha", "theta"):
@@ -339,13 +339,16 @@ def generated_dir_for(spec: RobotSpec, for_write: bool = False) -> Path:
 
 
 def _joint_limit(path, field, x):
-    """A joint limit (rad) within two turns; far beyond 2 pi it is degrees by mistake (the hint says so)."""
-    if abs(x) > JOINT_LIMIT_MAX:
-        hint = f" (degrees by mistake? {x:g} deg = {math.radians(x):.6g} rad)" if abs(x) <= 1440 else ""
-        raise SpecError(path, field, f"must be within +-4 pi rad (two turns), got {x!r}{hint}")
+    """A joint limit (rad) within +-2 pi (rounding up to JOINT_LIMIT_TOL allowed); the "degrees by mistake?" hint
+    only for values far beyond (over two turns), which are degrees, not a rounded 2 pi."""
+    if abs(x) > V.TWO_PI + JOINT_LIMIT_TOL:
+        far = 2 * V.TWO_PI < abs(x) <= 720
+        hint = f" (degrees by mistake? {x:g} deg = {math.radians(x):.6g} rad)" if far else ""
+        raise SpecError(path, field, f"must be within +-2 pi rad (+-6.2832 accepted), got {x!r}{hint}")
 
 
-def _check_inertia(path, field, inertia, mass):
+def _check_inertia(path, field, inertia, mass=None):
+    """PD, triangle inequality, and with `mass` (kg) the floor INERTIA_FLOOR * mass (module docstring)."""
     big = max(abs(x) for x in inertia)
     if big > LIMITS["inertia"]:
         raise SpecError(path, field, f"entry {big:.4g} kg m^2 is beyond physical sense (> {LIMITS['inertia']:g})")
@@ -361,7 +364,7 @@ def _check_inertia(path, field, inertia, mass):
     if a + b < c * (1.0 - TRIANGLE_TOL):
         raise SpecError(path, field, f"principal moments {[a, b, c]} kg m^2 break the triangle inequality "
                                      f"a + b >= c (relative tolerance {TRIANGLE_TOL:g}; no physical body has them)")
-    floor = INERTIA_FLOOR * mass
+    floor = INERTIA_FLOOR * mass if mass is not None else 0.0
     if a < floor:
         raise SpecError(path, field, f"smallest principal moment {a:.4g} kg m^2 is below the floor {floor:.4g} "
                                      f"= {INERTIA_FLOOR:g} m^2 x mass {mass:g} kg (radius of gyration < 1 mm: "

@@ -291,10 +291,12 @@ def ensure_derived(path, base: str | None = None, tip: str | None = None, snap: 
     gen = generated_dir_for(spec)
 
     def fresh() -> bool:
+        from armguard.validate import load_manifest
+
         try:
-            m = json.loads((gen / "manifest.json").read_text())
+            m = load_manifest(gen / "manifest.json", spec)      # the format this runtime reads, of this spec
             return (gen / "model.c").is_file() and m["hashes"]["spec_sha256"] == spec.sha256
-        except (OSError, ValueError, KeyError, TypeError):
+        except (OSError, ValueError, KeyError, TypeError):      # InputError is a ValueError
             return False
 
     if fresh():

@@ -70,3 +70,53 @@ def test_shipped_specs_load_and_cite_sources(robot):
     assert spec.n == len(spec.links) >= 2
     assert all(spec.sources[k].strip() for k in ("dh", "inertial", "friction", "limits"))
     assert spec.true_params().shape == (12 * spec.n,)
+
+
+# --- physical checks, joint-limit hint --------------------------------------------------------------------------
+
+PLANAR2_L1_INERTIA = "inertia = [0.004, 0.1667, 0.1667, 0.0, 0.0, 0.0]"
+
+
+@pytest.mark.parametrize("inertia,words", [
+    ("[1e-300, 1e-300, 1e-300, 0.0, 0.0, 0.0]", "below the floor"),     # a placeholder, not a link
+    ("[1e-7, 1e-7, 1e-7, 0.0, 0.0, 0.0]", "below the floor"),           # 2 kg with r_gyr 0.2 mm
+    ("[0.01, 0.01, 0.0201, 0.0, 0.0, 0.0]", "triangle"),               # a + b < c by 0.5 %
+])
+def test_unphysical_inertia_refused(tmp_path, inertia, words):
+    assert PLANAR2_L1_INERTIA in GOOD
+    path = tmp_path / "bad.toml"
+    path.write_text(GOOD.replace(PLANAR2_L1_INERTIA, f"inertia = {inertia}", 1))
+    with pytest.raises(SpecError) as err:
+        load_spec(path)
+    assert err.value.field == "link[1].inertia" and words in str(err.value) and str(path) in str(err.value)
+
+
+def test_thin_plate_on_the_triangle_edge_accepted(tmp_path):
+    """a + b = c (a flat plate) written with rounding passes: the tolerance is relative, 1e-6."""
+    path = tmp_path / "plate.toml"
+    path.write_text(GOOD.replace(PLANAR2_L1_INERTIA, "inertia = [0.01, 0.02, 0.030000001, 0.0, 0.0, 0.0]", 1))
+    load_spec(path)
+
+
+@pytest.mark.parametrize("value", [6.2832, 6.28318530718, -6.2832])
+def test_two_pi_joint_limits_accepted(tmp_path, value):
+    key = "q_max = 3.14159" if value > 0 else "q_min = -3.14159"
+    assert key in GOOD
+    path = tmp_path / "lim.toml"
+    path.write_text(GOOD.replace(key, f"{key.split('=')[0]}= {value}", 1))
+    assert value in (load_spec(path).links[0].q_max, load_spec(path).links[0].q_min)
+
+
+@pytest.mark.parametrize("value,hint", [(7.0, False), (170.0, True)])
+def test_degrees_hint_only_far_beyond_two_pi(tmp_path, value, hint):
+    path = tmp_path / "lim.toml"
+    path.write_text(GOOD.replace("q_max = 3.14159", f"q_max = {value}", 1))
+    with pytest.raises(SpecError) as err:
+        load_spec(path)
+    assert err.value.field == "link[1].q_max" and "2 pi" in str(err.value)
+    assert ("degrees by mistake" in str(err.value)) == hint
+
+
+def test_shipped_robots_and_plants_pass_the_physical_checks():
+    for path in sorted((ROOT / "robots").glob("*.toml")) + sorted((ROOT / "robots" / "plants").glob("*.toml")):
+        load_spec(path)

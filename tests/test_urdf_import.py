@@ -66,9 +66,9 @@ def pin_q(pm, q):
     return qp
 
 
-def world_frames(spec, q, T_base=np.eye(4)):
+def world_frames(spec, q, T_base=None):
     """DH frames 1..n in the URDF root frame: T_root_base @ base_pose @ T_0i(q)."""
-    T0 = T_base @ transform(spec.base_pose[:3], spec.base_pose[3:])
+    T0 = (np.eye(4) if T_base is None else T_base) @ transform(spec.base_pose[:3], spec.base_pose[3:])
     return [T0 @ np.array(T) for T in fk_numeric(spec, q)]
 
 

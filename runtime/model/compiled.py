@@ -176,7 +176,7 @@ def load_model(robot="arm3", generated_dir: Path | str | None = None) -> Model:
     Raises SpecError for a bad spec and StaleModelError when generated code is missing or stale.
     """
     if generated_dir is None and str(robot).lower().endswith(".urdf"):
-        from armguard.derive.urdf_import import ensure_derived    # imported and derived into the user cache
+        from armguard.derive.urdf_import import ensure_derived  # imported and derived into the user cache
 
         robot = ensure_derived(robot)
     spec = load_spec(robot)

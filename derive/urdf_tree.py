@@ -30,6 +30,7 @@ from armguard.errors import InputError
 
 SNAP_TOL = 1e-3          # rad: an angle this close to k pi/2 (and not on it) is reported, snapped with --snap
 EXACT_TOL = 1e-13        # rad: closer than this is the multiple itself written in floating point
+PRINT_TOL = 1e-9         # rad: closer than this is the multiple written to ~11 digits (one summary line)
 MOVING = ("revolute", "continuous", "prismatic", "floating", "planar")
 SUPPORTED = ("revolute", "continuous")
 
@@ -138,7 +139,7 @@ def read_urdf(path, snap: bool = False):
     except UnicodeDecodeError:
         raise URDFError(path, "<file>", "not UTF-8 text") from None
     robot = _parse(path, text)
-    warnings = []
+    warnings, tiny = [], []
     poses = [(f"joint '{j.name}' origin rpy", j.origin) for j in robot.joints]
     poses += [(f"link '{lk.name}' inertial origin rpy", lk.inertial.origin) for lk in robot.links
               if lk.inertial is not None]
@@ -147,12 +148,20 @@ def read_urdf(path, snap: bool = False):
             continue
         for k, x in enumerate(pose.rpy):
             q, err = _near_quarter(float(x))
-            if EXACT_TOL < abs(err) <= SNAP_TOL:
+            if not EXACT_TOL < abs(err) <= SNAP_TOL:
+                continue
+            if abs(err) <= PRINT_TOL:
+                tiny.append(abs(err))
+            else:
                 fix = f"snapped to {q:.17g}" if snap else "kept as written (--snap makes it exact)"
-                warnings.append(f"{where}[{k}] = {x!r} rad is {_quarter_name(q)} {err:+.2e} rad (error {abs(err):.1e}"
-                                f" m per m of reach if {_quarter_name(q)} was meant): {fix}")
-                if snap:
-                    pose.rpy[k] = q
+                warnings.append(f"{where}[{k}] = {x!r} rad is {_quarter_name(q)} {err:+.2e} rad (error "
+                                f"{abs(err):.1e} m per m of reach if {_quarter_name(q)} was meant): {fix}")
+            if snap:
+                pose.rpy[k] = q
+    if tiny:
+        fix = "snapped" if snap else "kept as written (--snap makes them exact)"
+        warnings.append(f"{len(tiny)} angles are multiples of pi/2 written to 11-12 digits (at most {max(tiny):.1e} "
+                        f"rad off): {fix}")
     return robot, warnings
 
 

@@ -7,74 +7,31 @@ tip) are locked at q = 0 with pin.buildReducedModel, which merges their bodies a
 """
 
 import math
-from importlib.metadata import PackageNotFoundError, distribution
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from armguard.cli import main
-from armguard.derive.kinematics import fk_numeric
 from armguard.derive.spec import SpecError, load_spec
+from armguard.derive.urdf_check import ARMS, dynamics_errors, kinematics_errors, pin_model, robots_dir, world_frames
 from armguard.derive.urdf_import import ensure_derived, import_urdf
-from armguard.derive.urdf_tree import URDFError, transform
+from armguard.derive.urdf_tree import URDFError
 
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("urdf_parser_py")
-
-
-def _robots_dir() -> Path:
-    try:
-        d = Path(distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots"))
-    except PackageNotFoundError:
-        pytest.skip("example-robot-data is not installed (pip install 'armguard[compare]')")
-    return d
-
-
-# name: (file under example-robot-data/robots, --tip); the first four are derived and compared in dynamics
-ARMS = {
-    "panda": ("panda_description/urdf/panda.urdf", "panda_hand"),       # fingers (prismatic) locked below the tip
-    "ur5": ("ur_description/urdf/ur5_robot.urdf", None),
-    "kinova": ("kinova_description/robots/kinova.urdf", None),           # continuous joints, rpy of pi and pi/2
-    "xarm7": ("xarm_description/urdf/xarm7.urdf", None),                 # 7 DoF, rpy 1.5708 (not pi/2)
-    "ur10": ("ur_description/urdf/ur10_robot.urdf", None),
-    "z1": ("z1_description/urdf/z1.urdf", "link06"),                     # gripper joint locked below the tip
-    "talos_arm": ("talos_data/robots/talos_left_arm.urdf", "arm_left_7_link"),   # first axis along x, offset
-}
-DYNAMICS = ("panda", "ur5", "kinova", "xarm7")
-
-
-def pin_model(urdf: Path, spec):
-    """Pinocchio's model of `urdf` with every joint the spec lacks locked at q = 0 (bodies merged)."""
-    full = pin.buildModelFromUrdf(str(urdf))
-    names = [lk.name for lk in spec.links]
-    lock = [j for j in range(1, full.njoints) if full.names[j] not in names]
-    pm = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-    assert [pm.names[j] for j in range(1, pm.njoints)] == names
-    return pm
-
-
-def pin_q(pm, q):
-    """Pinocchio's configuration for joint angles q (continuous joints are (cos, sin) there)."""
-    qp = pin.neutral(pm)
-    for i in range(len(q)):
-        jm = pm.joints[i + 1]
-        if jm.nq == 2:
-            qp[jm.idx_q:jm.idx_q + 2] = [math.cos(q[i]), math.sin(q[i])]
-        else:
-            qp[jm.idx_q] = q[i]
-    return qp
-
-
-def world_frames(spec, q, T_base=None):
-    """DH frames 1..n in the URDF root frame: T_root_base @ base_pose @ T_0i(q)."""
-    T0 = (np.eye(4) if T_base is None else T_base) @ transform(spec.base_pose[:3], spec.base_pose[3:])
-    return [T0 @ np.array(T) for T in fk_numeric(spec, q)]
+# derived and compared in dynamics (all ARMS in kinematics); the 7-DoF ones take 25-40 s each to derive and
+# compile on a cold cache (a loaded 2-core host), so they are left out of `make test-fast`
+SLOW = pytest.mark.slow
+DYNAMICS = [pytest.param("panda", marks=SLOW), "ur5", "kinova", pytest.param("xarm7", marks=SLOW)]
 
 
 @pytest.fixture(scope="module")
 def erd():
-    return _robots_dir()
+    d = robots_dir()
+    if d is None:
+        pytest.skip("example-robot-data is not installed (pip install 'armguard[compare]')")
+    return d
 
 
 def _spec(erd, arm, tmp_path):
@@ -90,25 +47,7 @@ def test_kinematics_and_bodies_agree_with_pinocchio(erd, arm, tmp_path):
     """Per joint: axis direction and a point on it, COM position (m) and mass (kg) match Pinocchio's to 1e-12."""
     urdf, spec, imp = _spec(erd, arm, tmp_path)
     assert imp.check < 1e-12
-    pm = pin_model(urdf, spec)
-    pd = pm.createData()
-    rng = np.random.default_rng(7)
-    worst = dict(axis=0.0, on_axis=0.0, com=0.0, mass=0.0)
-    for _ in range(10):
-        q = rng.uniform(-math.pi, math.pi, spec.n)
-        qp = pin_q(pm, q)
-        pin.computeJointJacobians(pm, pd, qp)
-        pin.forwardKinematics(pm, pd, qp)
-        J = pin.getJointJacobian(pm, pd, pm.njoints - 1, pin.ReferenceFrame.WORLD)
-        for i, (T, lk) in enumerate(zip(world_frames(spec, q), spec.links)):
-            w, v0 = J[3:, i], J[:3, i]           # joint axis (world) and the velocity of the point at the origin
-            z, o = T[:3, 2], T[:3, 3]
-            worst["axis"] = max(worst["axis"], abs(z - w).max())
-            worst["on_axis"] = max(worst["on_axis"], abs(np.cross(o, w) - v0).max())   # o on the axis line
-            inert = pm.inertias[i + 1]
-            c_pin = pd.oMi[i + 1].act(inert.lever)
-            worst["com"] = max(worst["com"], abs(T[:3, :3] @ np.array(lk.com) + o - c_pin).max())
-            worst["mass"] = max(worst["mass"], abs(lk.mass - inert.mass))
+    worst = kinematics_errors(urdf, spec)
     assert max(worst.values()) < 1e-12, worst
 
 
@@ -125,22 +64,7 @@ def test_dynamics_agree_with_pinocchio(derived):
     """H, C qd, G and inverse dynamics (N m) against crba, computeCoriolisMatrix, computeGeneralizedGravity and
     rnea at random states: <= 1e-9."""
     urdf, m = derived
-    pm = pin_model(urdf, m.spec)
-    pd = pm.createData()
-    rng = np.random.default_rng(3)
-    worst = dict(H=0.0, Cqd=0.0, G=0.0, tau=0.0)
-    for _ in range(25):
-        q = rng.uniform(-math.pi, math.pi, m.n)
-        qd, qdd = rng.uniform(-2, 2, (2, m.n))
-        qp = pin_q(pm, q)
-        H = pin.crba(pm, pd, qp)
-        H = np.triu(H) + np.triu(H, 1).T
-        Cqd = pin.computeCoriolisMatrix(pm, pd, qp, qd) @ qd
-        worst["H"] = max(worst["H"], abs(m.H(q) - H).max())
-        worst["Cqd"] = max(worst["Cqd"], abs(m.C(q, qd) @ qd - Cqd).max())
-        worst["G"] = max(worst["G"], abs(m.G(q) - pin.computeGeneralizedGravity(pm, pd, qp)).max())
-        worst["tau"] = max(worst["tau"], abs(m.inverse_dynamics(q, qd, qdd, friction=False)
-                                             - pin.rnea(pm, pd, qp, qd, qdd)).max())
+    worst = dynamics_errors(urdf, m)
     print(f"{m.name}: max |armguard - pinocchio| {worst}")
     assert max(worst.values()) <= 1e-9, worst
 

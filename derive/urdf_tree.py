@@ -263,7 +263,10 @@ def serial_chain(path, robot, base: str | None = None, tip: str | None = None) -
                                                        "supported (a serial chain of rotary joints)")
         if getattr(j, "mimic", None) is not None:
             raise URDFError(path, f"joint '{j.name}'", "is a mimic joint: not supported on the chain")
-    above = [parent_joint[a] for a in _ancestors(base, parent_joint) if parent_joint[a].type in MOVING]
+    above, at = [], base
+    while at in parent_joint:
+        above += [parent_joint[at]] if parent_joint[at].type in MOVING else []
+        at = parent_joint[at].parent
     if above:
         warnings.append(f"moving joints above the base link '{base}' are taken at q = 0: "
                         + ", ".join(j.name for j in above))
@@ -300,14 +303,6 @@ def serial_chain(path, robot, base: str | None = None, tip: str | None = None) -
         Tj = T[j.child]
         axes.append((Tj[:3, 3].copy(), Tj[:3, :3] @ _axis(path, j)))
     return Chain(base=base, tip=tip, joints=moving, axes=axes, bodies=bodies, T_base=T[base], warnings=warnings)
-
-
-def _ancestors(name, parent_joint) -> list:
-    out = []
-    while name in parent_joint:
-        name = parent_joint[name].parent
-        out.append(name)
-    return [a for a in out if a in parent_joint]
 
 
 def _below(name, tip, parent_joint) -> bool:

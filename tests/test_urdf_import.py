@@ -179,20 +179,27 @@ def test_prismatic_and_branching_refused(tmp_path):
 
 
 def test_base_and_tip_select_a_sub_chain(erd, tmp_path):
-    """UR5 from shoulder_link to forearm_link: 2 joints; the wrist (below the tip) locked and merged. Dynamics
-    and kinematics match Pinocchio's model with the other joints locked at 0."""
+    """UR5 from upper_arm_link (pitched by pi/2: gravity is not along its z) to wrist_2_link: 3 joints; the pan
+    and lift joints above the base and wrist_3 below the tip locked at 0. Dynamics and kinematics match
+    Pinocchio's model with the same joints locked."""
     from armguard.runtime import load_model
 
     urdf = erd / ARMS["ur5"][0]
-    m = load_model(ensure_derived(urdf, base="shoulder_link", tip="forearm_link"))
-    assert [lk.name for lk in m.spec.links] == ["shoulder_lift_joint", "elbow_joint"]
+    imp = import_urdf(urdf, base="upper_arm_link", tip="wrist_2_link")
+    assert any("above the base" in w and "shoulder_lift_joint" in w and "shoulder_pan_joint" in w
+               for w in imp.warnings)
+    assert any("wrist_3_joint" in w and "locked" in w for w in imp.warnings)
+    m = load_model(ensure_derived(urdf, base="upper_arm_link", tip="wrist_2_link"))
+    assert [lk.name for lk in m.spec.links] == ["elbow_joint", "wrist_1_joint", "wrist_2_joint"]
+    assert abs(m.spec.gravity[2]) < 9.8                 # gravity in DH frame 0 is not along its z
     pm = pin_model(urdf, m.spec)
     pd = pm.createData()
     pin.framesForwardKinematics(pm, pd, pin.neutral(pm))
-    T_base = pd.oMf[pm.getFrameId("shoulder_link")].homogeneous
+    T_base = pd.oMf[pm.getFrameId("upper_arm_link")].homogeneous
+    assert max(kinematics_errors(urdf, m.spec, T_base=T_base).values()) < 1e-12
     rng = np.random.default_rng(5)
     for _ in range(5):
-        q, qd, qdd = rng.uniform(-2, 2, (3, 2))
+        q, qd, qdd = rng.uniform(-2, 2, (3, 3))
         pin.forwardKinematics(pm, pd, q)
         for i, T in enumerate(world_frames(m.spec, q, T_base)):
             c = T[:3, :3] @ np.array(m.spec.links[i].com) + T[:3, 3]

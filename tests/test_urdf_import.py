@@ -1,4 +1,4 @@
-"""URDF import (derive/urdf_import.py): kinematics and dynamics against Pinocchio on the same URDF, and the traps.
+"""URDF import (armguard/urdf/to_spec.py): kinematics and dynamics against Pinocchio on the same URDF, and the traps.
 
 The arms are example-robot-data's URDFs (pip package `example-robot-data`, in the compare extra). Each arm is
 imported and derived once into the user cache (urdf_import.ensure_derived), so a second session reuses it.
@@ -14,9 +14,9 @@ import pytest
 
 from armguard.cli import main
 from armguard.derive.spec import SpecError, load_spec
-from armguard.derive.urdf_check import ARMS, dynamics_errors, kinematics_errors, pin_model, robots_dir, world_frames
-from armguard.derive.urdf_import import ensure_derived, import_urdf
-from armguard.derive.urdf_tree import URDFError
+from armguard.urdf.check import ARMS, dynamics_errors, kinematics_errors, pin_model, robots_dir, world_frames
+from armguard.urdf.to_spec import ensure_derived, import_urdf
+from armguard.urdf.tree import URDFError
 
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("urdf_parser_py")

@@ -1,6 +1,6 @@
 """An imported URDF against Pinocchio on the same file: kinematics, bodies and dynamics (a check, not a runtime part).
 
-`python -m armguard.derive.urdf_check [ARM ...]` imports example-robot-data's arms (table ARMS), derives and
+`python -m armguard.urdf.check [ARM ...]` imports example-robot-data's arms (table ARMS), derives and
 compiles each in a fresh cache (timed), and prints the largest differences from Pinocchio over random states:
 H (crba), C qd (computeCoriolisMatrix), G (computeGeneralizedGravity), inverse dynamics (rnea), all N m or
 kg m^2; per joint the axis direction, a point of the axis and the COM position (m) and the mass (kg). Needs the
@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from armguard.derive.kinematics import fk_numeric
-from armguard.derive.urdf_tree import transform
+from armguard.urdf.tree import transform
 
 # name: (file under example-robot-data's robots/, --tip)
 ARMS = {
@@ -129,11 +129,16 @@ def dynamics_errors(urdf, model, states: int = 25, seed: int = 3) -> dict:
 
 def main(argv=None) -> int:
     """Print, per arm: joints, import / derive / compile wall time (s, a fresh cache), largest errors."""
+    import argparse
     import os
     import tempfile
     import time
 
-    arms = (argv if argv is not None else sys.argv[1:]) or list(ARMS)
+    ap = argparse.ArgumentParser(prog="python -m armguard.urdf.check", description=main.__doc__)
+    ap.add_argument("arms", nargs="*", metavar="ARM", help=f"of {', '.join(ARMS)} (default: all)")
+    arms = ap.parse_args(argv).arms or list(ARMS)
+    if set(arms) - set(ARMS):
+        ap.error(f"unknown arm(s) {sorted(set(arms) - set(ARMS))} (known: {', '.join(ARMS)})")
     root = robots_dir()
     if root is None:
         print("example-robot-data is not installed (pip install 'armguard[compare]')", file=sys.stderr)
@@ -142,8 +147,8 @@ def main(argv=None) -> int:
         os.environ["ARMGUARD_CACHE"] = tmp        # cold: nothing derived or compiled before
         from armguard.derive.pipeline import derive_robot
         from armguard.derive.spec import load_spec
-        from armguard.derive.urdf_import import import_urdf
         from armguard.runtime import load_model
+        from armguard.urdf.to_spec import import_urdf
 
         print(f"{'arm':10s} {'n':>2s} {'import':>7s} {'derive':>7s} {'compile':>8s}   max |armguard - Pinocchio|")
         for arm in arms:

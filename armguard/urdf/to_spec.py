@@ -4,7 +4,7 @@
 in .urdf (`load_spec`, `load_model`, `--robot`, `armguard run arm.urdf`), which imports into the user cache
 (`cached_spec`) and, for `load_model`, derives there (`ensure_derived`).
 
-The conversion. urdf_tree gives, in the base link's frame at q = 0, every joint's axis line (point p_i, unit
+The conversion. armguard.urdf.tree gives, in the base link's frame at q = 0, every joint's axis line (point p_i, unit
 direction z_i, sign kept) and the rigid body it moves. The modified-DH frame i has z_i on axis i and x_i on the
 common normal from axis i to axis i+1 (intersecting axes: x_i = +-z_i x z_{i+1}, the sign closer to x_{i-1};
 parallel axes: the perpendicular through the previous normal's foot, so d_i = 0); frame 0 has z_0 on the base
@@ -16,7 +16,7 @@ composed rows are checked against the frames (1e-12) before anything is written.
 link is the spec's `base_pose`; gravity (-9.81 m/s^2 along the URDF root's z) is expressed in frame 0.
 
 Bodies: each joint's link plus every link fixed to it (and, below the tip, every link on a locked joint) merged
-(urdf_tree.Body.merge), then expressed in its DH frame: COM R_i^T (c - o_i), inertia R_i^T I R_i.
+(tree.Body.merge), then expressed in its DH frame: COM R_i^T (c - o_i), inertia R_i^T I R_i.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armguard.derive.urdf_tree import URDFError, matrix_rpy, read_urdf, serial_chain
+from armguard.urdf.tree import URDFError, matrix_rpy, read_urdf, serial_chain
 
 GRAVITY = 9.81           # m/s^2, along -z of the URDF root link (URDF has no gravity; this is ROS's and Pinocchio's)
 CHECK_TOL = 1e-12        # m and rad: the DH rows must reproduce the frames to this
@@ -247,10 +247,12 @@ def import_urdf(path, base: str | None = None, tip: str | None = None, snap: boo
 # --- the user cache: a URDF named as a robot ------------------------------------------------------------------
 
 def _source_hash() -> str:
+    from armguard.derive import spec
+
     here = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    for name in ("urdf_import.py", "urdf_tree.py", "spec.py"):
-        h.update((here / name).read_bytes())
+    for f in (here / "to_spec.py", here / "tree.py", Path(spec.__file__)):
+        h.update(f.read_bytes())
     return h.hexdigest()
 
 

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 6b72d5be89be1004e3484f7bd2c284539f74259a562ebcd6e74526221e389cb0
+ * input hash (sha256 of spec + derivation source): 169c10ef65131dc0e70a811557931bd404d504c893653bd9e5dc93feb8a31d6a
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

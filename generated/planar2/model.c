@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): c45c4984cee25a111296cd96a1271510a014b2873a259c29a5e34374d3e6df87
+ * input hash (sha256 of spec + derivation source): 7a2c25c40f35ae6af9f6d8345d9fff7a2360cfcf61afee2b15feaed0d64f9e53
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 2302abc966dd453a5ca9aa1dfa28536e7f67a5d7b316472b9282c4b81c5bcecc
+ * input hash (sha256 of spec + derivation source): e8291bbd271b91d74657e32fac16e7626921f40783de306a9e5656b96fddc30c
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

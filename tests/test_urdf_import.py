@@ -20,7 +20,7 @@ from armguard.urdf.tree import URDFError
 
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("urdf_parser_py")
-# derived and compared in dynamics (all ARMS in kinematics); the 7-DoF ones take 25-40 s each to derive and
+# derived and compared in dynamics (all ARMS in kinematics); the 7-DoF ones take 40-50 s each to derive and
 # compile on a cold cache (a loaded 2-core host), so they are left out of `make test-fast`
 SLOW = pytest.mark.slow
 DYNAMICS = [pytest.param("panda", marks=SLOW), "ur5", "kinova", pytest.param("xarm7", marks=SLOW)]

@@ -152,9 +152,20 @@ def test_unphysical_inertia_refused(tmp_path, capsys, inertia, words):
     assert words in capsys.readouterr().err and not out.exists()
 
 
-def test_negative_mass_refused(tmp_path):
+def test_negative_mass_and_non_finite_origin_refused(tmp_path):
     with pytest.raises(URDFError, match="l2.*mass"):
         import_urdf(_two_link(tmp_path, mass2=-1.0))
+    with pytest.raises(URDFError) as e:
+        import_urdf(_two_link(tmp_path, rpy2="nan 0 0"))
+    assert e.value.field == "joint 'j2' origin rpy" and "finite" in str(e.value)
+
+
+def test_names_cannot_break_the_toml(tmp_path):
+    """A link name with a newline (&#10; in XML) stays inside its comment or string."""
+    body = _link("base") + _link("l1&#10;evil = 1") + _joint("j1", "base", "l1&#10;evil = 1")
+    imp = import_urdf(_urdf(tmp_path, body, "inj"))
+    (tmp_path / "inj.toml").write_text(imp.text)
+    assert load_spec(tmp_path / "inj.toml").n == 1
 
 
 def test_prismatic_and_branching_refused(tmp_path):

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.errors import one_line
 from armguard.urdf.tree import URDFError, matrix_rpy, read_urdf, serial_chain
 
 GRAVITY = 9.81           # m/s^2, along -z of the URDF root link (URDF has no gravity; this is ROS's and Pinocchio's)
@@ -118,7 +119,7 @@ def check_rows(frames, rows) -> float:
     for k, row in enumerate(rows, 1):
         T = T @ _row_T(*row)
         worst = max(worst, float(np.abs(T - frames[k]).max()))
-    if worst > CHECK_TOL:
+    if not worst <= CHECK_TOL:
         raise RuntimeError(f"URDF -> DH conversion check failed: {worst:.3g} > {CHECK_TOL:g} (a bug; please report)")
     return worst
 
@@ -232,7 +233,8 @@ def import_urdf(path, base: str | None = None, tip: str | None = None, snap: boo
             f"Fv = {_num(fv)}", f"Fc = {_num(fc)}",
             f"source = {json.dumps(link_src)}",
         ]
-    text = "\n".join(lines) + "\n"
+    # comments carry URDF names: one line each, whatever the file put in them
+    text = "\n".join(one_line(ln) if ln.startswith("#") else ln for ln in lines) + "\n"
     import tomllib
 
     try:

@@ -144,7 +144,13 @@ def read_urdf(path, snap: bool = False):
     poses += [(f"link '{lk.name}' inertial origin rpy", lk.inertial.origin) for lk in robot.links
               if lk.inertial is not None]
     for where, pose in poses:
-        if pose is None or pose.rpy is None:
+        if pose is None:
+            continue
+        for key in ("xyz", "rpy"):
+            v = getattr(pose, key)
+            if v is not None and not (len(v) == 3 and all(math.isfinite(float(x)) for x in v)):
+                raise URDFError(path, where.replace("rpy", key), f"must be 3 finite numbers, got {list(v)}")
+        if pose.rpy is None:
             continue
         for k, x in enumerate(pose.rpy):
             q, err = _near_quarter(float(x))

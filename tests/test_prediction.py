@@ -113,10 +113,10 @@ def test_projection_kernel_equals_the_python_loop():
 
 def test_a_one_by_one_solve_is_a_division():
     """project_lower's one-bound shortcut (and its C kernel) divides where the general loop calls
-    np.linalg.solve on the 1 x 1 system: the two must agree bit for bit (LAPACK's gesv divides; a build that
-    multiplied by the reciprocal would differ at round-off, and this test says so)."""
+    np.linalg.solve on the 1 x 1 system: the two agree to round-off. Not bit for bit: that depends on the LAPACK
+    build and kernel (OpenBLAS's trsm may multiply by the reciprocal, <= 1 ulp away)."""
     rng = np.random.default_rng(0)
     A = rng.uniform(0.1, 10.0, 5000) * np.exp(rng.normal(size=5000) * 5)
     B = rng.normal(size=5000) * np.exp(rng.normal(size=5000) * 5)
     got = np.array([np.linalg.solve(np.array([[a]]), np.array([b]))[0] for a, b in zip(A, B)])
-    assert np.array_equal(got, B / A)
+    np.testing.assert_allclose(got, B / A, rtol=4.5e-16, atol=0)    # 2 ulp

@@ -196,3 +196,26 @@ def base_parameters(d: Derivation) -> BaseParams:
     return BaseParams(base_idx=base_idx, dep_idx=dep_idx, K_d=K_d,
                       names=tuple(names[i] for i in base_idx), expressions=tuple(exprs),
                       fit_error=fit, rank_gap=gap, grid_offset=grid_offset)
+
+
+def _main(argv=None) -> None:
+    """`python -m armguard.derive.base [robot ...]`: the margins of the decisions above, one line a robot."""
+    import sys
+
+    from armguard.derive.regressor import derive
+    from armguard.derive.spec import SHIPPED, load_spec
+
+    print(f"{'robot':10s} {'p_b':>4s} {'min kept':>9s} {'max dropped':>11s} {'K_d offset':>10s} {'K_d roundoff':>12s} "
+          f"{'fit':>9s}   (|R_kk| / s; rule: kept >= {KEEP_MIN:g}, dropped <= {DROP_MAX:g}; grid "
+          f"{10.0 ** -K_DECIMALS:g}, fit bound {FIT_BOUND:g})")
+    for robot in (argv if argv is not None else sys.argv[1:]) or SHIPPED:
+        d = derive(load_spec(robot))
+        bp = base_parameters(d)
+        W = stacked_regressor(d, max(60, N_SAMPLES_PER_PARAM * 12 * d.n), np.random.default_rng(SEED))
+        ro = kd_roundoff(W[:, list(bp.base_idx)], bp.K_d) if bp.dep_idx else 0.0
+        print(f"{d.spec.name:10s} {len(bp.names):4d} {bp.rank_gap[0]:9.2e} {bp.rank_gap[1]:11.2e} "
+              f"{bp.grid_offset:10.1e} {ro:12.1e} {bp.fit_error:9.1e}")
+
+
+if __name__ == "__main__":
+    _main()

@@ -8,7 +8,7 @@ mpmath (pure integer arithmetic, 113 bits, then rounded once to the nearest doub
 regressor W bit-identical on every host, for a given NumPy version (whose PCG64 stream and uniform
 transform draw the states).
 
-Cost: ~10 us a value; W of the Panda takes 3 n N = 5 292 of them (~60 ms).
+Cost: 10-25 us a value; W of the Panda takes 3 n N = 5 292 of them (0.05-0.13 s measured).
 """
 
 from __future__ import annotations

@@ -49,7 +49,7 @@ class Program:
     def lambdify(self, args, outputs, correctly_rounded: bool = False):
         """NumPy function of `args` (lists of symbols) computing `outputs`, through SymPy's printer.
 
-        correctly_rounded: sin, cos and tanh from `crmath` (the same bits on every host, ~10 us a value)
+        correctly_rounded: sin, cos and tanh from `crmath` (the same bits on every host, 10-25 us a value)
         instead of NumPy's CPU-dispatched loops; any other function in the program is refused then."""
         used = _needed(self.assigns, outputs)
 

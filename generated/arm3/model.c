@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 3701b5b4c4ba16a70a8451ad5b7607eb07262a4f93392a4fa8f03f7d86754cde
+ * input hash (sha256 of spec + derivation source): cdda86310c19a116be643f794b285c93303ee8b3aeceefd05580e35ea844a7a0
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

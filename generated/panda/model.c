@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): 6077d381c557cff5737d117bb1712cb370d0439d8e50514c76b088fb929e98d8
+ * input hash (sha256 of spec + derivation source): 3b980b7d3f7be448c76b9ed82537fb75b85505f4e6ffce99c861d2e1f149122b
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

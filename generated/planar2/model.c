@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 0106b74ebe01df46cf962fb02a4a0e8da46ab27d7238fdfee6fa575b7866e051
+ * input hash (sha256 of spec + derivation source): 2a2d2593fa921dd9bd1360d864370f47e6752f81e1cbd01d5c6253a2359980d1
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): 5ad12dd6a7a6c5ef1f0af10160627b07ca09e1712d5a9197d4e3982e06bb7d14
+ * input hash (sha256 of spec + derivation source): 7733c4d9bad0ba9d82a9640bd81edcdbe92adeec628a291cde6f595c10be7fa8
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

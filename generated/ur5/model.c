@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): a61a3de0e9931346fb3e38c4145667b644fbacb0b5a3f88b986bf31c33edd410
+ * input hash (sha256 of spec + derivation source): f00a5120d631ed7ca18cf58ec5932337697903e25ffdb0e69c8fac9533a85931
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

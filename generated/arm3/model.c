@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 0b6c7bdc38abb197b12482bd327c9f561b7d485a368c3a70841a93b71da9d921
+ * input hash (sha256 of spec + derivation source): 77e25f2a55939869475db3c9662f825ae7b1ee420f7b86588619a8ef0a74eeed
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): d480ff78090a1ce8a0c806d84c4f7537e396b7c23c7460644d877c4371106cc1
+ * input hash (sha256 of spec + derivation source): 493194e52f87efca3bf0b9145f81a152be2792453fccdd643e1f3cf5849f4afa
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): baf06952eda3f1b02e687cca8b1a8fafc1e3042c983c4c3c4f5b7ecbb820f9bd
+ * input hash (sha256 of spec + derivation source): a725235b38c48dc9ac6f9ee54a4deeb4b99726b0d9af76a338350a0ddc90e87d
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -9,6 +9,7 @@ from armguard.runtime.control.monitor import MonitorOptions
 from armguard.runtime.logs.inject import Injection, contact_torque, inject, parse_injection
 from armguard.runtime.logs.io import RobotLog, degrade, read_log, run_log, write_log
 from armguard.runtime.logs.replay import replay, run_monitor
+from armguard.runtime.logs.signals import gap_limit
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
@@ -247,7 +248,10 @@ def test_batched_consistency_and_stuck_checks_equal_streaming(arm3, case):
     R, T, A, mon, _ = run_monitor(log, arm3, opts)
     ref = Monitor(arm3, None, opts)
     rows = []
+    lim = gap_limit(t)
     for k in range(len(t)):
+        if k and t[k] - t[k - 1] > lim:            # a gap: replay restarts the monitor there (a new segment)
+            ref.restart()
         st = ref.update(t[k], q[k], qd[k], tau[k], q_des[k], qd_des[k], qdd_des[k])
         if st.fault is not None:
             break

@@ -204,6 +204,17 @@ class Monitor:
         st.residual[:] = 0.0
         st.threshold[:] = self.rule.thr
 
+    def restart(self) -> None:
+        """A segment boundary (a gap in the samples): the observer, the filters, the persistence, the
+        fault checks' history and the arming delay start again from the next sample, as after reset(); the
+        latched detection (alarm, t_detect, joints) and a fault are kept."""
+        st = self.status
+        kept = (st.alarm, st.t_detect, st.joints.copy(), st.fault)
+        self.reset()
+        st.alarm, st.t_detect, st.fault = kept[0], kept[1], kept[3]
+        st.joints[:] = kept[2]
+        self.rule.detected = kept[0]        # the first detection stays the latched one
+
     # ------------------------------------------------------------------ the hot path
     def update(self, t, q, qd, tau, q_des=None, qd_des=None, qdd_des=None, tau_ref=None, held=None,
                prechecked=False, momentum_terms=None) -> Status:

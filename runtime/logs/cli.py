@@ -19,8 +19,8 @@ def _options(args, model, log):
 
     det = args.detector
     if det == "residual" and not log.has_desired:
-        raise InputError(log.path, "qdes1", "the paper's residual needs the desired trajectory "
-                         "(qdes*, qddes*, qdddes*)")
+        raise InputError(log.path, "q_des1", "the paper's residual needs the desired trajectory "
+                         "(q_des*, optionally qd_des*, qdd_des*)")
     k = paper_k(model.n) if args.k is None else float(args.k)
     pre = getattr(args, "prefilter_ms", 0.0) or 0.0
     if not (np.isfinite(pre) and 0.0 <= pre <= 1000.0):
@@ -36,8 +36,11 @@ def replay_table(s: dict, out) -> str:
     head = kv_table([
         ("log", f"{s['samples']} samples, {fixed(dur, 2)} s", f"(median step {num(s['median_step_ms'], 3)} ms)"),
         ("detector", s["detector"], ""),
-        ("calibrated on", f"first {fixed(s['calibrated_until_s'], 2)} s" if s.get("calibrated_until_s") else
-         "thresholds file", ""),
+        ("segments", f"{s['segments']} ({s['gaps']} gaps > {num(s['gap_rule_ms'], 3)} ms, "
+         f"{fixed(s['gaps_total_s'], 2)} s in all)", "monitor restarted and re-armed after each gap"),
+        ("calibrated on", f"first {fixed(s['calibrated_until_s'], 2)} s of the log: {fixed(s['calibration_used_s'], 2)}"
+         f" s used ({s['calibration_samples']} samples)" if s.get("calibration_used_s") is not None else
+         "thresholds file", "after each segment's arming, outside labels" if s.get("calibration_used_s") else ""),
         ("false alarms", str(s["false_alarms"]), f"({num(s['false_alarms_per_hour'], 3)} per hour of quiet log)"),
         ("time per sample", fixed(s["us_per_sample"], 1), "us" + (f"  ({num(dur / wall, 3)}x real time)"
                                                                   if wall else "")),
@@ -47,6 +50,14 @@ def replay_table(s: dict, out) -> str:
     rows = [[str(i + 1), num(s["mu_Nm"][i], 3), num(s["sigma_cal_Nm"][i], 3), num(s["k"][i], 3), num(sig[i], 3)]
             for i in range(n)]
     text = head + "\n" + grid_table(["joint", "mu, N m", "sigma (cal.), N m", "k", "sigma (quiet log), N m"], rows)
+    lab = s.get("labelled")
+    if lab:
+        d = lab["delay_ms"]
+        text += "\n" + kv_table([
+            ("collisions", f"{lab['detected']} of {lab['collisions']} detected", f"(column {lab['column']!r})"),
+            ("delay", f"median {fixed(d['median'], 1)} ms, p90 {fixed(d['p90'], 1)} ms", "from the label's onset"),
+            ("false alarms", str(lab["false_alarms"]), f"({num(lab['false_alarms_per_min'], 3)} per min of label 0)")],
+            "against the log's labels")
     inj = s["injections"]
     if inj:
         rows = [[str(j + 1), str(i.get("link")), num(i.get("force_N"), 3), fixed(i.get("start"), 3),
@@ -74,7 +85,7 @@ def _cmd_replay(args) -> int:
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.inject import parse_injection
     from armguard.runtime.logs.io import read_log
-    from armguard.runtime.logs.replay import plot, replay
+    from armguard.runtime.logs.replay import plot, replay, write_samples
     from armguard.runtime.model import load_model
 
     model = load_model(args.robot)
@@ -94,12 +105,13 @@ def _cmd_replay(args) -> int:
     opts = _options(args, model, log)
     try:
         res = replay(log, model, opts, a_hat=a_hat, calibration=cal, calibrate_until=None if cal else until,
-                     injections=injections)
+                     injections=injections, labels=args.labels)
     except ValueError as e:
         raise InputError(args.log, "--calibrate-until", str(e)) from None
     s = {"log": str(args.log), "robot": model.name, "params": args.params, **res.summary}
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "summary.json", s)
+    write_samples(res, out / "samples.npz")
     if not args.no_plots:
         plot(res, injections, out / "residuals.png", f"{Path(args.log).name}: {opts.detector} residual vs threshold")
     LOG.info(replay_table(s, out))
@@ -127,9 +139,9 @@ def _cmd_identify(args) -> int:
 
 def add_log_commands(sub) -> None:
     p = sub.add_parser("replay", help="run the collision monitor over a recorded log (CSV/NPZ)")
-    p.add_argument("log", help="CSV with header t,q1..qn,qd1..qn,tau1..taun (+qdes*,qddes*,qdddes*) or NPZ")
+    p.add_argument("log", help="CSV, header t,q1..qn,qd1..qn,tau1..taun (+q_des*, qd_des*, qdd_des*, labels), or NPZ")
     p.add_argument("--robot", required=True, help="shipped robot or spec path")
-    p.add_argument("--out", required=True, help="output folder (summary.json, residuals.png)")
+    p.add_argument("--out", required=True, help="output folder (summary.json, samples.npz, residuals.png)")
     p.add_argument("--params", help="base parameters JSON from `armguard identify` (default: nominal spec)")
     p.add_argument("--detector", choices=["momentum", "residual", "id"], default=DEFAULT_DETECTOR,
                    help=f"residual to monitor (default {DEFAULT_DETECTOR}, the best on logs by measurement)")
@@ -146,6 +158,8 @@ def add_log_commands(sub) -> None:
                         "more against the fixed k (use a k calibrated on quiet data)")
     p.add_argument("--observer-gain", type=float, default=50.0, help="momentum observer K_O, 1/s")
     p.add_argument("--arm-after", type=float, default=0.2, help="s before the rule is armed")
+    p.add_argument("--labels", metavar="COLUMN", help="score against the log's 0/1 collision column "
+                   "(summary.json 'labelled'; rule in docs/logs.md)")
     p.add_argument("--no-plots", action="store_true")
     p.set_defaults(func=_cmd_replay)
     p = sub.add_parser("identify", help="least-squares base parameters from a log")

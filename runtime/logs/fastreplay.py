@@ -61,6 +61,8 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
     # the C loop over the samples that passed every check run ahead
     t_prev = mon._t_prev
     dt = np.diff(t[:ok], prepend=(t[0] - o.dt0) if t_prev is None else t_prev) if ok else np.zeros(0)
+    if ok and t_prev is None:
+        dt[0] = o.dt0                                # exactly as update() takes it (not t0 - (t0 - dt0))
     t0 = t[0] if mon._t0 is None else mon._t0
     armed = np.ascontiguousarray((t[:ok] - t0) >= o.arm_after_s - TOL, np.uint8) if mon.detect else \
         np.zeros(ok, np.uint8)

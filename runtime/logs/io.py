@@ -1,35 +1,42 @@
-"""Robot logs: CSV or NPZ with `t, q1..qn, qd1..qn, tau1..taun` (+ optional `qdes*, qddes*, qdddes*`, `taud*`).
+"""Robot logs: CSV or NPZ with `t, q1..qn, qd1..qn, tau1..taun` (+ optional desired trajectory, `taud*`, labels).
 
-  t        s, strictly increasing (irregular stamps and gaps are fine: every consumer takes dt from t)
-  q_i      rad, measured joint positions
-  qd_i     rad/s, measured joint velocities (optional: estimated from q when missing, `estimate_velocity`)
-  tau_i    N m, joint torques (commanded or measured; a real arm's include friction)
-  qdes_i, qddes_i, qdddes_i   desired position, velocity, acceleration (rad, rad/s, rad/s^2), optional,
-                              needed by the paper's residual
-  taud_i   N m, the controller's reference torque tau_d (optional; written by `armguard run`)
+  t          s, strictly increasing (irregular stamps are fine: every consumer takes dt from t). A step
+             longer than 3 median steps is a gap: a segment boundary (`signals.segments`), never interpolated
+  q_i        rad, measured joint positions
+  qd_i       rad/s, measured joint velocities (optional: estimated from q per segment when missing)
+  tau_i      N m, joint torques (commanded or measured, e.g. from motor currents; a real arm's include friction)
+  q_des_i    rad, desired position      (old name: qdes_i)
+  qd_des_i   rad/s, desired velocity    (old name: qddes_i: the old `qddes` is the desired *velocity*)
+  qdd_des_i  rad/s^2, desired acceleration (old name: qdddes_i; optional: differentiated from qd_des per
+             segment when absent; qd_des likewise from q_des)
+  taud_i     N m, the controller's reference torque tau_d (optional; written by `armguard run`; also tau_d_i)
+  any other column (e.g. a 0/1 collision label) is kept in RobotLog.extra by name
 
-NPZ: the same keys as arrays of shape (N,) (or (N, n) arrays under q, qd, tau, qdes, qddes, qdddes, taud).
-Bad files raise InputError(path, field, problem). Writes are atomic. numpy only.
+NPZ: the same keys as arrays of shape (N,) (or (N, n) arrays under q, qd, tau, q_des, qd_des, qdd_des, taud,
+or the old qdes, qddes, qdddes). Files are written with the new names. Bad files raise InputError(path,
+field, problem). Writes are atomic. numpy only.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from armguard.errors import InputError
 from armguard.fileio import atomic_write
+from armguard.runtime.logs.signals import derivative, estimate_velocity, lowpass_uniform, uniform_grid  # noqa: F401
 
-GROUPS = ("q", "qd", "tau", "qdes", "qddes", "qdddes", "taud")
-ATTR = {"q": "q", "qd": "qd", "tau": "tau", "qdes": "q_des", "qddes": "qd_des", "qdddes": "qdd_des",
-        "taud": "tau_ref"}
+# attribute -> accepted column prefixes, the first one written
+NAMES = {"q": ("q",), "qd": ("qd",), "tau": ("tau",), "q_des": ("q_des", "qdes"), "qd_des": ("qd_des", "qddes"),
+         "qdd_des": ("qdd_des", "qdddes"), "tau_ref": ("taud", "tau_d")}
+GROUPS = tuple(NAMES)
 
 
 @dataclass
 class RobotLog:
-    """A log in memory; arrays (N, n) except t (N,). Optional groups are None."""
+    """A log in memory; arrays (N, n) except t (N,). Optional groups are None. extra: {name: (N,)}."""
 
     t: np.ndarray
     q: np.ndarray
@@ -41,6 +48,8 @@ class RobotLog:
     tau_ref: np.ndarray | None = None
     path: str = ""
     qd_estimated: bool = False
+    extra: dict = field(default_factory=dict)
+    derived: tuple = ()          # desired groups differentiated on reading (not written back)
 
     @property
     def n(self) -> int:
@@ -51,36 +60,46 @@ class RobotLog:
         return self.q_des is not None and self.qd_des is not None and self.qdd_des is not None
 
     def columns(self) -> dict:
-        """{name: (N,) array} in the file's column order."""
+        """{name: (N,) array} in the file's column order (new names)."""
         out = {"t": self.t}
         for g in GROUPS:
-            a = getattr(self, ATTR[g])
-            if a is not None and not (g == "qd" and self.qd_estimated):
+            a = getattr(self, g)
+            if a is not None and not (g == "qd" and self.qd_estimated) and g not in self.derived:
                 for i in range(self.n):
-                    out[f"{g}{i + 1}"] = a[:, i]
+                    out[f"{NAMES[g][0]}{i + 1}"] = a[:, i]
+        out.update(self.extra)
         return out
 
     def select(self, mask) -> "RobotLog":
-        """The samples where mask (N,) bool is true."""
-        kw = {ATTR[g]: (None if getattr(self, ATTR[g]) is None else getattr(self, ATTR[g])[mask]) for g in GROUPS}
-        return RobotLog(t=self.t[mask], path=self.path, qd_estimated=self.qd_estimated, **kw)
+        """The samples where mask (N,) bool (or an index array) selects."""
+        kw = {g: (None if getattr(self, g) is None else getattr(self, g)[mask]) for g in GROUPS}
+        return RobotLog(t=self.t[mask], path=self.path, qd_estimated=self.qd_estimated,
+                        extra={k: v[mask] for k, v in self.extra.items()}, derived=self.derived, **kw)
 
 
-def _group(cols: dict, g: str, n: int, path, required: bool):
-    names = [f"{g}{i + 1}" for i in range(n)]
-    if g in cols and np.ndim(cols[g]) == 2:
-        a = np.asarray(cols[g], float)
-        if a.shape[1] != n:
-            raise InputError(path, g, f"needs {n} columns, got {a.shape[1]}")
-        return a
-    have = [nm in cols for nm in names]
-    if not any(have):
+def _group(cols: dict, attr: str, n: int, path, required: bool):
+    found = []
+    for g in NAMES[attr]:
+        names = [f"{g}{i + 1}" for i in range(n)]
+        if g in cols and np.ndim(cols[g]) == 2:
+            a = np.asarray(cols[g], float)
+            if a.shape[1] != n:
+                raise InputError(path, g, f"needs {n} columns, got {a.shape[1]}")
+            found.append((g, a, [g]))
+            continue
+        have = [nm in cols for nm in names]
+        if not any(have):
+            continue
+        if not all(have):
+            raise InputError(path, names[have.index(False)], "missing (the group is incomplete)")
+        found.append((g, np.column_stack([np.asarray(cols[nm], float) for nm in names]), names))
+    if len(found) > 1:
+        raise InputError(path, found[1][0] + "1", f"and {found[0][0]}1 name the same quantity: keep one")
+    if not found:
         if required:
-            raise InputError(path, names[0], "missing")
-        return None
-    if not all(have):
-        raise InputError(path, names[have.index(False)], "missing (the group is incomplete)")
-    return np.column_stack([np.asarray(cols[nm], float) for nm in names])
+            raise InputError(path, f"{NAMES[attr][0]}1", "missing")
+        return None, []
+    return found[0][1], found[0][2]
 
 
 def _joints(cols: dict) -> int:
@@ -127,15 +146,29 @@ def read_log(path, n: int | None = None, velocity_cutoff_hz: float = 50.0) -> Ro
         raise InputError(path, "t", "has non-finite stamps")
     if not np.all(np.diff(t) > 0):
         k = int(np.flatnonzero(np.diff(t) <= 0)[0])
-        raise InputError(path, "t", f"must be strictly increasing (row {k + 2}: {t[k + 1]!r} after {t[k]!r})")
-    g = {ATTR[name]: _group(cols, name, nj, path, name in ("q", "tau")) for name in GROUPS}
+        raise InputError(path, "t", f"must be strictly increasing: sample {k + 1} (0-based; CSV line {k + 3}) has "
+                         f"t = {t[k + 1]!r} after {t[k]!r} (out-of-order or repeated stamp; sort or cut the log)")
+    g, used = {}, {"t"}
+    for attr in GROUPS:
+        g[attr], names = _group(cols, attr, nj, path, attr in ("q", "tau"))
+        used.update(names)
     for name, a in g.items():
         if a is not None and a.shape[0] != len(t):
             raise InputError(path, name, f"has {a.shape[0]} rows, t has {len(t)}")
-    desired = [g["q_des"] is not None, g["qd_des"] is not None, g["qdd_des"] is not None]
-    if any(desired) and not all(desired):
-        raise InputError(path, "qdes", "the desired trajectory needs qdes*, qddes* and qdddes* together")
-    log = RobotLog(t=t, path=str(path), **g)
+    extra = {}
+    for name, a in cols.items():
+        if name not in used and np.ndim(a) == 1:
+            if len(a) != len(t):
+                raise InputError(path, name, f"has {len(a)} rows, t has {len(t)}")
+            extra[name] = np.asarray(a, float)
+    derived = []
+    if g["q_des"] is None and (g["qd_des"] is not None or g["qdd_des"] is not None):
+        raise InputError(path, "q_des1", "the desired trajectory needs q_des* (qd_des*, qdd_des* are optional)")
+    if g["q_des"] is not None and g["qd_des"] is None:
+        g["qd_des"], derived = derivative(t, g["q_des"]), derived + ["qd_des"]
+    if g["q_des"] is not None and g["qdd_des"] is None:
+        g["qdd_des"], derived = derivative(t, g["qd_des"]), derived + ["qdd_des"]
+    log = RobotLog(t=t, path=str(path), extra=extra, derived=tuple(derived), **g)
     if log.qd is None:
         log.qd = estimate_velocity(t, log.q, velocity_cutoff_hz)
         log.qd_estimated = True
@@ -153,39 +186,6 @@ def write_log(path, log: RobotLog, compress: bool = True) -> Path:
     data = np.column_stack(list(cols.values()))
     return atomic_write(path, lambda tmp: np.savetxt(tmp, data, delimiter=",", header=",".join(cols),
                                                      comments="", fmt="%.17g"))
-
-
-# ------------------------------------------------------------------ zero-phase filtering on irregular stamps
-def uniform_grid(t, dt=None):
-    """A uniform grid over [t0, t_end] at dt (default: the median step), s."""
-    dt = float(np.median(np.diff(t))) if dt is None else float(dt)
-    return np.arange(t[0], t[-1] + 0.5 * dt, dt), dt
-
-
-def lowpass_uniform(x, dt, cutoff_hz, order: int = 4):
-    """Zero-phase low-pass of x (N, ...) sampled at dt: |H(f)|^2 = 1 / (1 + (f / fc)^(2 order)) applied in
-    the frequency domain (the magnitude of a forward-backward Butterworth, no phase), with odd-reflection
-    padding against edge effects."""
-    x = np.asarray(x, float)
-    N = x.shape[0]
-    pad = min(N - 1, max(int(3.0 / (cutoff_hz * dt)), 8))
-    head = 2 * x[0] - x[pad:0:-1]
-    tail = 2 * x[-1] - x[-2:-pad - 2:-1]
-    y = np.concatenate([head, x, tail], axis=0)
-    f = np.fft.rfftfreq(y.shape[0], dt)
-    H = 1.0 / (1.0 + (f / cutoff_hz) ** (2 * order))
-    Y = np.fft.rfft(y, axis=0) * H.reshape((-1,) + (1,) * (y.ndim - 1))
-    return np.fft.irfft(Y, n=y.shape[0], axis=0)[pad:pad + N]
-
-
-def estimate_velocity(t, q, cutoff_hz: float = 50.0):
-    """qd (N, n) rad/s from positions q (N, n) rad at stamps t (N,) s: resampled to the median step, zero-phase
-    low-passed at cutoff_hz, differentiated (central differences), interpolated back to t."""
-    tu, dt = uniform_grid(t)
-    qu = np.column_stack([np.interp(tu, t, q[:, i]) for i in range(q.shape[1])])
-    qf = lowpass_uniform(qu, dt, cutoff_hz)
-    vu = np.gradient(qf, dt, axis=0)
-    return np.column_stack([np.interp(t, tu, vu[:, i]) for i in range(q.shape[1])])
 
 
 # ------------------------------------------------------------------ from a simulated run

@@ -53,7 +53,7 @@ def test_noisy_irregular_log_beats_the_nominal_spec(arm3, tmp_path):
     d = json.loads((tmp_path / "p.json").read_text())
     v, nom = np.array(d["validation_rms_Nm"]), np.array(d["nominal_rms_Nm"])
     assert np.all(v < nom), (v, nom)
-    assert d["condition_number"] > 1 and d["samples_validation"] > 100
+    assert d["excitation"]["unexcited_joints"] == [] and d["samples_validation"] > 100 and d["verdict"] == "ok"
     a = load_params(tmp_path / "p.json", arm3)
     assert _err(a, r.a_true) < _err(arm3.true_base_params, r.a_true)
     sc = load_scenario("converge").replace(duration=0.3)

@@ -67,16 +67,26 @@ def replay_table(s: dict, out) -> str:
 
 
 def identify_table(r: dict, model, log, out) -> str:
-    """The result of `armguard identify`: fit figures, then validation RMS per joint against the nominal spec."""
+    """The result of `armguard identify`: fit figures, the excitation, then held-out RMS per joint against the
+    nominal spec."""
+    ex = r["excitation"]
+    sv = ex["singular_values"]
     head = kv_table([
-        ("base parameters", str(model.p_b), ""),
-        ("fit / validation", f"{r['samples_fit']} / {r['samples_validation']}", "samples"),
-        ("condition number", num(r["condition_number"], 3), ""),
+        ("base parameters", str(model.p_b), f"({sum(p['excited'] for p in ex['params'])} excited: posterior std "
+                                           "< 0.5 prior std)"),
+        ("fit / held out", f"{r['samples_fit']} / {r['samples_validation']}",
+         f"rows (split at {fixed(r['t_split_s'], 2)} s)"),
+        ("segments", f"{r['segments_used']} used, {r['segments_skipped']} too short", "(gaps end a segment)"),
+        ("whitened regressor", f"singular values {num(max(sv), 3)} .. {num(min(sv), 3)}",
+         f"({ex['directions_excited']} of {len(sv)} directions > 1: data outweigh the prior)"),
+        ("prior", f"std {r['prior']['rel']} x parameter scale", "(kept at the nominal spec where not excited)"),
         ("low-pass cutoff", num(r["cutoff_hz"], 3), "Hz (zero-phase)"),
         ("written to", str(out), "")], f"identified {model.name} from {log}")
-    rows = [[str(i + 1), num(v, 3), num(nm, 3)]
-            for i, (v, nm) in enumerate(zip(r["validation_rms_Nm"], r["nominal_rms_Nm"]))]
-    return head + "\n" + grid_table(["joint", "validation RMS, N m", "nominal spec RMS, N m"], rows)
+    rows = [[str(i + 1), "yes" if j["excited"] else "NO", ", ".join(j["excited_params"][:4]) or "-",
+             num(v, 3), num(nm, 3)]
+            for i, (j, v, nm) in enumerate(zip(ex["joints"], r["validation_rms_Nm"], r["nominal_rms_Nm"]))]
+    return head + "\n" + grid_table(["joint", "excited", "excited params", "held-out RMS, N m",
+                                     "nominal spec RMS, N m"], rows)
 
 
 def _cmd_replay(args) -> int:
@@ -123,17 +133,23 @@ def _cmd_replay(args) -> int:
 
 def _cmd_identify(args) -> int:
     from armguard.fileio import atomic_write_text
-    from armguard.runtime.logs.identify import identify_log
+    from armguard.runtime.logs.identify import WORSE_TOL, identify_log
     from armguard.runtime.logs.io import read_log
     from armguard.runtime.model import load_model
 
     model = load_model(args.robot)
     log = read_log(args.log, n=model.n)
-    if not np.all(np.isfinite(log.q)) or not np.all(np.isfinite(log.tau)):
-        raise InputError(args.log, "q/tau", "non-finite samples; cut them out before identification")
-    r = identify_log(log, model, cutoff_hz=args.cutoff, holdout=args.holdout)
+    r = identify_log(log, model, cutoff_hz=args.cutoff, holdout=args.holdout, consistent=args.consistent)
     atomic_write_text(Path(args.out), json.dumps(r, indent=1) + "\n")
     LOG.info(identify_table(r, model, args.log, args.out))
+    for w in r["warnings"]:
+        LOG.warning(f"warning: {w}")
+    if r["verdict"] != "ok":
+        un = r["excitation"]["unexcited_joints"]
+        LOG.error(f"the fit predicts the held-out part worse than the nominal spec (by > {WORSE_TOL:.0%}) on joint(s) "
+                  f"{', '.join(map(str, r['worse_joints']))}; joints the fitted part does not excite: "
+                  f"{', '.join(map(str, un)) if un else 'none'}. Use the nominal spec, or a log that moves them.")
+        return 3
     return 0
 
 
@@ -162,10 +178,13 @@ def add_log_commands(sub) -> None:
                    "(summary.json 'labelled'; rule in docs/logs.md)")
     p.add_argument("--no-plots", action="store_true")
     p.set_defaults(func=_cmd_replay)
-    p = sub.add_parser("identify", help="least-squares base parameters from a log")
+    p = sub.add_parser("identify", help="base parameters from a log (with the nominal spec as prior); exit 3 "
+                                          "when the held-out fit is worse than the nominal spec")
     p.add_argument("log")
     p.add_argument("--robot", required=True)
     p.add_argument("--out", required=True, help="JSON to write (usable as --params)")
-    p.add_argument("--cutoff", type=float, default=20.0, help="zero-phase low-pass cutoff, Hz")
-    p.add_argument("--holdout", type=float, default=0.25, help="validation fraction (the log's end)")
+    p.add_argument("--cutoff", type=float, default=20.0, help="zero-phase low-pass cutoff, Hz (below Nyquist)")
+    p.add_argument("--holdout", type=float, default=0.25, help="held-out fraction in (0, 1) (the log's end)")
+    p.add_argument("--consistent", action="store_true",
+                   help="keep H(q) >= 0.5 H_nom(q) at the fitted poses (inertia floor)")
     p.set_defaults(func=_cmd_identify)

@@ -1,86 +1,205 @@
-"""Base parameters from a log by weighted least squares on the compiled regressor (eq. 2: tau = Y(q, qd, qdd) a_b).
+"""Base parameters from a log, with a prior: a Bayesian (ridge) fit on the compiled regressor, eq. 2:
+tau = Y(q, qd, qdd) a_b, that keeps at the nominal spec what the log does not excite, and says so.
 
-Steps (Gautier & Khalil's standard recipe):
-  1. resample the log onto a uniform grid at its median step (irregular stamps, gaps), s;
-  2. zero-phase low-pass q and tau with the same filter (|H|^2 = 1/(1 + (f/fc)^8), cutoff_hz), then
-     qd, qdd by central differences of the filtered q (quantised positions are cleaner than noisy velocities);
-  3. drop edge_s at both ends, keep every `decimate`-th sample; leave out the rows (sample, joint i) where
-     |qd_i| < min_speed (Coulomb reversals);
-  4. split in time: the last `holdout` fraction is validation, never fitted;
-  5. ordinary least squares, then per-joint weights 1/sigma_i from its residual (two-step WLS), with a small
-     ridge pull towards the nominal spec (ridge x mean diagonal of the weighted normal matrix) so that
-     directions the log does not excite stay at their nominal values instead of wandering;
-  6. report validation RMS per joint for the fit and for the nominal spec, and the condition number of the
-     weighted regressor (columns scaled to unit norm).
-Physical consistency (positive-definite link inertias) is not imposed.
-Output JSON: base_params, base_param_names, validation_rms_Nm, nominal_rms_Nm, condition_number, ... ;
-usable as `--params` for replay and as the initial estimate of a simulated run (`load_params`).
+Rows (`rows`, per segment: `signals.segments`, nothing interpolated across a gap):
+  1. each segment is resampled at the log's median step (small holes only: a gap ends the segment), q and
+     tau are zero-phase low-passed with the same filter (|H|^2 = 1/(1 + (f/fc)^8), cutoff_hz), qd, qdd are
+     central differences of the filtered q; edge_s is dropped at both ends of every segment (filter edges);
+  2. every sample is kept, the still ones too (gravity is information). Coulomb friction's column, sign(qd_i)
+     (the regressor's tanh(qd_i / 1 mm/s)), is replaced by a smooth sign tanh(qd_f,i / V_SIGN) of the
+     filtered velocity, V_SIGN = 0.01 rad/s: the low-passed torque has no sharp step at a reversal.
+     Measured on arm3's 24 s noise-free log (tests/test_identify_log.py): parameter error 1.1 % (V_SIGN
+     0.005: 1.2 %; the regressor's 1 mm/s: 3.0 %; the sign of the logged velocity low-passed like the torque:
+     3.9 %; the former rule, rows with |qd_i| < 0.1 rad/s dropped: 2 %, with gravity's rows lost);
+  3. samples are kept every `decimate` (default: a quarter of the cutoff's period); the last `holdout`
+     fraction of them in time is held out, never fitted.
+Fit (`fit`): a ~ N(a_nom, S) a priori, S = diag(s_j^2), s_j = prior_rel max(|a_nom_j|, a_scale_j) where
+a_scale_j is the value whose column would carry 10 % of the log's RMS torque (so a nominal zero has room);
+rows of joint i have noise N(0, c sigma_i^2), sigma_i the fit's RMS residual on joint i (iterated, 3x) and
+c = max(1, 1 / (2 fc dt_row)) the rows per independent sample of a signal band-limited to fc. Posterior:
+  Lambda = sum_i A_i^T A_i / (c sigma_i^2) + S^-1,  a = Lambda^-1 (sum_i A_i^T b_i / (c sigma_i^2) + S^-1 a_nom)
+standard error sqrt(diag Lambda^-1). The prior's weight is thus S^-1 against the data's, both in the same
+units, scaled to the measured noise. Excitation: the singular values of the whitened regressor
+[A_i / (sqrt(c) sigma_i)] S^(1/2) (a value > 1: the data outweigh the prior along that direction) and, per
+parameter, shrink_j = posterior std / prior std; a parameter is excited when shrink_j < 0.5 (the data
+at least tripled its precision). A joint is unexcited when it moved less than MIN_RANGE rad in the fitted
+part or none of its own parameters (names ending in its number) is excited.
+Optional (consistent=True): the inertia floor H(q, a) >= rho H_nom(q) at the fitted poses
+(`control.consistency.InertiaFloor`, in the posterior covariance's metric).
+Output JSON: base_params, base_param_names, validation_rms_Nm, nominal_rms_Nm, excitation, verdict, warnings,
+...; usable as `--params` for replay and as the initial estimate of a simulated run (`load_params`).
+Units: s, rad, rad/s, rad/s^2, N m.
 """
 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 
 from armguard.errors import InputError
-from armguard.runtime.logs.io import lowpass_uniform, uniform_grid
+from armguard.runtime.logs.identify_checks import friction_sign_warnings, unit_warnings
+from armguard.runtime.logs.signals import lowpass_uniform, median_step, segments, uniform_grid
+
+PRIOR_REL = 0.3      # prior std as a fraction of a parameter's scale
+SHRINK_EXCITED = 0.5  # posterior / prior std below this: the log excites the parameter
+MIN_RANGE = 0.05     # rad: a joint moving less in the fitted part is unexcited
+V_SIGN = 0.01       # rad/s, the smooth sign of Coulomb friction in the fit: tanh(qd / V_SIGN)
+WORSE_TOL = 0.02     # the fit is "worse" on a joint when its held-out RMS exceeds the nominal's by > 2 %
 
 
-def _stack(model, q, qd, qdd):
-    return np.stack([model.regressor(q[k], qd[k], qdd[k]) for k in range(len(q))])
+def _interp(tu, t, x):
+    return np.column_stack([np.interp(tu, t, x[:, i]) for i in range(x.shape[1])])
 
 
-def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int = 5, holdout: float = 0.25,
-                 edge_s: float = 0.3, ridge: float = 1e-6, weighted: bool = True, min_speed: float = 0.1) -> dict:
-    """Weighted least squares for the base parameters from a RobotLog; see the module docstring."""
+def check_options(log, cutoff_hz, holdout):
+    """InputError (exit 2) for a held-out fraction outside (0, 1) or a cutoff outside (0, Nyquist)."""
+    if not (np.isfinite(holdout) and 0.0 < holdout < 1.0):
+        raise InputError(log.path, "--holdout", f"must be a fraction in (0, 1) (the held-out part judges the fit "
+                                                f"against the nominal spec), got {holdout}")
+    nyq = 0.5 / median_step(log.t)
+    if not (np.isfinite(cutoff_hz) and 0.0 < cutoff_hz < nyq):
+        raise InputError(log.path, "--cutoff", f"must be in (0, {nyq:.4g}) Hz (the Nyquist frequency of the "
+                                               f"log's median step {median_step(log.t) * 1e3:.4g} ms), got {cutoff_hz}")
+
+
+def rows(log, model, cutoff_hz=20.0, edge_s=0.3, decimate=None) -> dict:
+    """The regression rows of a log (see the module docstring): t (M,) s, q, qd, qdd, tau (M, n), sgn (M, n)
+    (the smooth friction sign), segment (M,), dt_row (s between kept rows), segments_used/skipped."""
     t = log.t
-    tu, dt = uniform_grid(t)
+    dt = median_step(t)
+    step = max(int(decimate), 1) if decimate else max(int(round(1.0 / (4.0 * cutoff_hz * dt))), 1)
+    out = {k: [] for k in ("t", "q", "qd", "qdd", "tau", "sgn", "segment")}
+    used = skipped = 0
+    for j, (a, b) in enumerate(segments(t)):
+        ts = t[a:b]
+        if ts[-1] - ts[0] < 2 * edge_s + 10 * step * dt:
+            skipped += 1
+            continue
+        tu, _ = uniform_grid(ts, dt)
+        qf = lowpass_uniform(_interp(tu, ts, log.q[a:b]), dt, cutoff_hz)
+        tf = lowpass_uniform(_interp(tu, ts, log.tau[a:b]), dt, cutoff_hz)
+        qdf = np.gradient(qf, dt, axis=0)
+        qddf = np.gradient(qdf, dt, axis=0)
+        sgn = np.tanh(qdf / V_SIGN)
+        keep = np.flatnonzero((tu >= tu[0] + edge_s) & (tu <= tu[-1] - edge_s))[::step]
+        for k, x in (("t", tu), ("q", qf), ("qd", qdf), ("qdd", qddf), ("tau", tf), ("sgn", sgn)):
+            out[k].append(x[keep])
+        out["segment"].append(np.full(len(keep), j))
+        used += 1
+    if not used:
+        raise InputError(log.path, "t", f"no segment longer than {2 * edge_s + 10 * step * dt:.2f} s between gaps")
+    r = {k: np.concatenate(v) for k, v in out.items()}
+    r.update(dt_row=step * dt, segments_used=used, segments_skipped=skipped, step=step)
+    return r
+
+
+def regressor_rows(model, r) -> np.ndarray:
+    """Y (M, n, p_b) of the rows, with Coulomb's columns Fc_i replaced by the smooth sign on row i."""
+    Y = np.ascontiguousarray(model.regressor(r["q"], r["qd"], r["qdd"]))
+    for i in range(model.n):
+        j = model.base_param_names.index(f"Fc{i + 1}")
+        Y[:, i, j] = r["sgn"][:, i]
+    return Y
+
+
+def param_joint(name: str) -> int:
+    """1-based joint of a base parameter from its name's trailing number (ZZ2 -> 2)."""
+    m = re.search(r"(\d+)$", name)
+    return int(m.group(1)) if m else 0
+
+
+def fit(Y, tau, a_nom, c=1.0, prior_rel=PRIOR_REL, iters=3):
+    """The posterior mean (p,), covariance (p, p), prior std (p,), noise sigma (n,) (see the module docstring).
+    Y (M, n, p), tau (M, n)."""
+    M, n, p = Y.shape
+    rms_tau = float(np.sqrt(np.mean(tau**2))) or 1.0
+    col = np.sqrt(np.mean(Y**2, axis=(0, 1)))
+    scale = np.where(col > 0, 0.1 * rms_tau / np.where(col > 0, col, 1.0), np.abs(a_nom) + 1.0)
+    s = prior_rel * np.maximum(np.abs(a_nom), scale)
+    sigma = np.maximum(tau.std(axis=0), 1e-9)
+    for _ in range(iters):
+        w = 1.0 / (c * sigma**2)
+        L = np.einsum("kip,kiq,i->pq", Y, Y, w) + np.diag(1.0 / s**2)
+        rhs = np.einsum("kip,ki,i->p", Y, tau, w) + a_nom / s**2
+        a = np.linalg.solve(L, rhs)
+        sigma = np.maximum(np.sqrt(np.mean((tau - np.einsum("kip,p->ki", Y, a)) ** 2, axis=0)), 1e-9)
+    w = 1.0 / (c * sigma**2)
+    L = np.einsum("kip,kiq,i->pq", Y, Y, w) + np.diag(1.0 / s**2)
+    cov = np.linalg.inv(L)
+    cov = 0.5 * (cov + cov.T)
+    return a, cov, s, sigma
+
+
+def excitation(model, Y, sigma, c, s, cov, q_fit) -> dict:
+    """The excitation report: singular values of the whitened regressor, per-parameter shrink, per joint."""
     n = model.n
-    qu = np.column_stack([np.interp(tu, t, log.q[:, i]) for i in range(n)])
-    tauu = np.column_stack([np.interp(tu, t, log.tau[:, i]) for i in range(n)])
-    qf = lowpass_uniform(qu, dt, cutoff_hz)
-    tf = lowpass_uniform(tauu, dt, cutoff_hz)
-    qdf = np.gradient(qf, dt, axis=0)
-    qddf = np.gradient(qdf, dt, axis=0)
-    inner = (tu >= tu[0] + edge_s) & (tu <= tu[-1] - edge_s)
-    keep = np.flatnonzero(inner)[::max(int(decimate), 1)]
-    if len(keep) < 4 * model.p_b // n + 10:
-        raise InputError(log.path, "t", f"too short for identification ({len(keep)} samples after filtering)")
-    split = int(len(keep) * (1.0 - holdout))
-    fit, val = keep[:split], keep[split:]
-    Yf, Yv = _stack(model, qf[fit], qdf[fit], qddf[fit]), _stack(model, qf[val], qdf[val], qddf[val])
-    tf_fit, tf_val = tf[fit], tf[val]
-    # near a velocity reversal of joint i its Coulomb torque jumps within ~ms: the low-pass of tau_i and the
-    # regressor of the low-passed motion disagree there (measured on arm3, noise-free: 11 % parameter error at
-    # 5 Hz, 4 % at 10 Hz, 1 % at 20 Hz with every row); the rows (sample, joint i) with |qd_i| < min_speed
-    # are left out of the fit and of the validation (friction is per joint: only row i carries it)
-    m_fit, m_val = np.abs(qdf[fit]) >= min_speed, np.abs(qdf[val]) >= min_speed
-    a_nom = model.nominal_base_params.copy()          # the nominal spec's values (what the integrator believes)
-    w = np.ones(n)
-    a = a_nom
-    for it in range(2 if weighted else 1):
-        A = (Yf * w[None, :, None])[m_fit]
-        b = (tf_fit * w)[m_fit]
-        M = A.T @ A
-        lam = ridge * np.trace(M) / model.p_b
-        a = np.linalg.solve(M + lam * np.eye(model.p_b), A.T @ b + lam * a_nom)
-        res = np.where(m_fit, tf_fit - np.einsum("kij,j->ki", Yf, a), np.nan)
-        w = 1.0 / np.maximum(np.nanstd(res, axis=0), 1e-9)
-    A = (Yf * w[None, :, None])[m_fit]
-    cn = np.linalg.norm(A, axis=0)
-    cond = float(np.linalg.cond(A / np.where(cn > 0, cn, 1.0)))
+    A = (Y / (np.sqrt(c) * sigma)[None, :, None]).reshape(-1, Y.shape[2]) * s[None, :]
+    sv = np.linalg.svd(A, compute_uv=False)
+    se = np.sqrt(np.diag(cov))
+    shrink = se / s
+    names = list(model.base_param_names)
+    params = [{"name": nm, "joint": param_joint(nm), "std_error": float(se[j]), "prior_std": float(s[j]),
+               "shrink": float(shrink[j]), "excited": bool(shrink[j] < SHRINK_EXCITED)}
+              for j, nm in enumerate(names)]
+    rng = q_fit.max(axis=0) - q_fit.min(axis=0) if len(q_fit) else np.zeros(n)
+    joints = []
+    for i in range(n):
+        own = [p for p in params if p["joint"] == i + 1]
+        ok = bool(rng[i] >= MIN_RANGE and any(p["excited"] for p in own))
+        joints.append({"joint": i + 1, "range_rad": float(rng[i]), "excited": ok,
+                       "excited_params": [p["name"] for p in own if p["excited"]]})
+    return {"singular_values": sv.tolist(), "directions_excited": int(np.sum(sv > 1.0)),
+            "params": params, "joints": joints,
+            "unexcited_joints": [j["joint"] for j in joints if not j["excited"]]}
 
-    def rms(aa):
-        e = np.where(m_val, tf_val - np.einsum("kij,j->ki", Yv, aa), np.nan)
-        return np.sqrt(np.nanmean(e**2, axis=0))
 
-    return {"format": 1, "robot": model.name, "base_param_names": list(model.base_param_names),
-            "base_params": a.tolist(), "validation_rms_Nm": rms(a).tolist(), "nominal_rms_Nm": rms(a_nom).tolist(),
-            "condition_number": cond, "weights": w.tolist(), "samples_fit": int(len(fit)), "rows_fit": int(m_fit.sum()),
-            "samples_validation": int(len(val)), "cutoff_hz": cutoff_hz, "median_step_ms": dt * 1e3,
-            "ridge": ridge, "min_speed_rad_s": min_speed, "log": str(log.path)}
+def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = None, holdout: float = 0.25,
+                 edge_s: float = 0.3, prior_rel: float = PRIOR_REL, consistent: bool = False) -> dict:
+    """The fit and its report for a RobotLog (see the module docstring). InputError on bad options or a log
+    too short; never returns a non-finite figure."""
+    check_options(log, cutoff_hz, holdout)
+    if not (np.all(np.isfinite(log.q)) and np.all(np.isfinite(log.tau))):
+        raise InputError(log.path, "q/tau", "non-finite samples; cut them out before identification")
+    r = rows(log, model, cutoff_hz, edge_s, decimate)
+    M = len(r["t"])
+    split = int(round(M * (1.0 - holdout)))
+    if split < max(model.p_b // model.n + 5, 10) or M - split < 10:
+        raise InputError(log.path, "t", f"too short for identification ({M} rows after filtering, {split} to fit)")
+    Y = regressor_rows(model, r)
+    fi, va = slice(0, split), slice(split, M)
+    c = max(1.0, 1.0 / (2.0 * cutoff_hz * r["dt_row"]))
+    a_nom = np.array(model.nominal_base_params, float)
+    a, cov, s, sigma = fit(Y[fi], r["tau"][fi], a_nom, c, prior_rel)
+    floor_steps = 0
+    if consistent:
+        from armguard.runtime.logs.identify_checks import inertia_floor
+
+        a, floor_steps = inertia_floor(model, a, r["q"][fi], cov)
+    ex = excitation(model, Y[fi], sigma, c, s, cov, r["q"][fi])
+
+    def rms(aa, sl):
+        return np.sqrt(np.mean((r["tau"][sl] - np.einsum("kip,p->ki", Y[sl], aa)) ** 2, axis=0))
+
+    val, nom = rms(a, va), rms(a_nom, va)
+    figures = np.concatenate([a, val, nom, sigma, ex["singular_values"]])
+    if not np.all(np.isfinite(figures)):
+        raise InputError(log.path, "q/tau", "the fit produced non-finite figures (degenerate log)")
+    worse = [i + 1 for i in range(model.n) if val[i] > nom[i] * (1.0 + WORSE_TOL)]
+    warnings = unit_warnings(log, model.spec.limits()) + friction_sign_warnings(model, a, ex)
+    return {"format": 2, "robot": model.name, "base_param_names": list(model.base_param_names),
+            "base_params": a.tolist(), "validation_rms_Nm": val.tolist(), "nominal_rms_Nm": nom.tolist(),
+            "fit_rms_Nm": rms(a, fi).tolist(), "noise_sigma_Nm": sigma.tolist(),
+            "verdict": "worse_than_nominal" if worse else "ok", "worse_joints": worse,
+            "excitation": ex, "warnings": warnings,
+            "prior": {"kind": "gaussian", "rel": prior_rel, "std": s.tolist(), "rows_per_independent_sample": c},
+            "consistent": bool(consistent), "inertia_floor_steps": int(floor_steps),
+            "samples_fit": int(split), "samples_validation": int(M - split), "t_split_s": float(r["t"][split]),
+            "segments_used": r["segments_used"], "segments_skipped": r["segments_skipped"],
+            "cutoff_hz": cutoff_hz, "median_step_ms": median_step(log.t) * 1e3, "row_step_ms": r["dt_row"] * 1e3,
+            "log": str(log.path)}
 
 
 def load_params(path, model) -> np.ndarray:

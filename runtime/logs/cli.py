@@ -10,7 +10,16 @@ import numpy as np
 from armguard.console import LOG, fixed, grid_table, kv_table, num
 from armguard.errors import InputError
 
+MIN_PERSIST_STEPS = 1.5        # median steps: two consecutive samples (the rule adds each sample's dt)
 DEFAULT_DETECTOR = "momentum"   # chosen by measurement on a realistic Panda log (README "Logs"): see there
+
+
+def persistence_s(requested_s: float, dt: float) -> float:
+    """The rule's persistence on a log of median step dt (s): the requested time, but at least MIN_PERSIST_STEPS
+    median steps, so that two consecutive samples over the threshold are needed (one sample is no evidence that
+    a condition persists). 1 kHz logs keep the 5 ms default; a 100 Hz log gets 15 ms (measured on arm3, 100 Hz:
+    3 false alarms and 3 of 6 contacts scored at 5 ms, 0 and 6 of 6 at 15 ms; docs/logs.md)."""
+    return max(float(requested_s), MIN_PERSIST_STEPS * dt)
 
 
 def _options(args, model, log):
@@ -25,8 +34,9 @@ def _options(args, model, log):
     pre = getattr(args, "prefilter_ms", 0.0) or 0.0
     if not (np.isfinite(pre) and 0.0 <= pre <= 1000.0):
         raise InputError(log.path, "--prefilter-ms", f"must be a number of ms in [0, 1000], got {pre}")
-    return MonitorOptions(detector=det, k=k, persistence_s=args.persistence_ms * 1e-3,
-                          observer_gain=args.observer_gain, dt0=float(np.median(np.diff(log.t))),
+    dt = float(np.median(np.diff(log.t)))
+    return MonitorOptions(detector=det, k=k, persistence_s=persistence_s(args.persistence_ms * 1e-3, dt),
+                          observer_gain=args.observer_gain, dt0=dt,
                           arm_after_s=args.arm_after, prefilter_s=pre * 1e-3 or None)
 
 
@@ -167,7 +177,8 @@ def add_log_commands(sub) -> None:
     p.add_argument("--inject", action="append", metavar="link=L,force=N,start=S,duration=D,direction=x|y|z",
                    help="add the joint torques of a contact force at link L's frame origin (repeatable)")
     p.add_argument("--k", type=float, help="threshold in sigmas, all joints (default 4, 3, 3, ...)")
-    p.add_argument("--persistence-ms", type=float, default=5.0)
+    p.add_argument("--persistence-ms", type=float, default=5.0,
+                   help="ms the condition must hold (at least 1.5 median steps: two consecutive samples)")
     p.add_argument("--prefilter-ms", type=float, default=0.0,
                    help="causal moving average of the residual before the rule, ms (0: off). With finite-"
                         "difference velocities 8 ms lowers sigma several-fold; the slow model error then weighs "

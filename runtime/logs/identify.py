@@ -15,15 +15,20 @@ Rows (`rows`, per segment: `signals.segments`, nothing interpolated across a gap
      fraction of them in time is held out, never fitted.
 Fit (`fit`): a ~ N(a_nom, S) a priori, S = diag(s_j^2), s_j = prior_rel max(|a_nom_j|, a_scale_j) where
 a_scale_j is the value whose column would carry 10 % of the log's RMS torque (so a nominal zero has room);
-rows of joint i have noise N(0, c sigma_i^2), sigma_i the fit's RMS residual on joint i (iterated, 3x) and
-c = max(1, 1 / (2 fc dt_row)) the rows per independent sample of a signal band-limited to fc. Posterior:
-  Lambda = sum_i A_i^T A_i / (c sigma_i^2) + S^-1,  a = Lambda^-1 (sum_i A_i^T b_i / (c sigma_i^2) + S^-1 a_nom)
+rows of joint i have noise N(0, c_i sigma_i^2), sigma_i the fit's RMS residual on joint i and c_i its rows
+per independent sample (the residual's integrated autocorrelation time in rows: model error and colored
+torque noise are not white), both re-estimated from the fit's residual (3 passes). Posterior:
+  Lambda = sum_i A_i^T A_i / (c_i sigma_i^2) + S^-1,  a = Lambda^-1 (sum_i A_i^T b_i / (c_i sigma_i^2) + S^-1 a_nom)
 standard error sqrt(diag Lambda^-1). The prior's weight is thus S^-1 against the data's, both in the same
-units, scaled to the measured noise. Excitation: the singular values of the whitened regressor
-[A_i / (sqrt(c) sigma_i)] S^(1/2) (a value > 1: the data outweigh the prior along that direction) and, per
-parameter, shrink_j = posterior std / prior std; a parameter is excited when shrink_j < 0.5 (the data
-at least tripled its precision). A joint is unexcited when it moved less than MIN_RANGE rad in the fitted
-part or none of its own parameters (names ending in its number) is excited.
+units, scaled to the measured noise. A joint that moves less than MIN_RANGE rad in the fitted part holds
+its parameters (names ending in its number) at the nominal values outright: the fixed pose of a still joint
+lets the other joints' rows pin combinations of them that do not hold at other poses (measured on arm3 with
+its last joint still: 230 N m held-out RMS on that joint against the nominal spec's 4.7 when they were
+fitted). Excitation: the singular values of the whitened regressor [A_i / (sqrt(c_i) sigma_i)] S^(1/2)
+(a value > 1: the data outweigh the prior along that direction) and, per parameter, shrink_j = posterior
+std / prior std; a parameter is excited when shrink_j < 0.5 (the data at least tripled its precision).
+A joint is unexcited when it moved less than MIN_RANGE rad in the fitted part or none of its own
+parameters (names ending in its number) is excited.
 Optional (consistent=True): the inertia floor H(q, a) >= rho H_nom(q) at the fitted poses
 (`control.consistency.InertiaFloor`, in the posterior covariance's metric).
 Output JSON: base_params, base_param_names, validation_rms_Nm, nominal_rms_Nm, excitation, verdict, warnings,
@@ -111,38 +116,67 @@ def param_joint(name: str) -> int:
     return int(m.group(1)) if m else 0
 
 
-def fit(Y, tau, a_nom, c=1.0, prior_rel=PRIOR_REL, iters=3):
-    """The posterior mean (p,), covariance (p, p), prior std (p,), noise sigma (n,) (see the module docstring).
-    Y (M, n, p), tau (M, n)."""
+def correlation_rows(e, max_lag: int = 400) -> np.ndarray:
+    """(n,) rows per independent sample of the residuals e (M, n): the integrated autocorrelation time
+    1 + 2 sum_k rho_k, summed up to the first lag where rho_k < 0.05 (at least 1)."""
+    M, n = e.shape
+    out = np.ones(n)
+    for i in range(n):
+        x = e[:, i] - e[:, i].mean()
+        v = float(x @ x)
+        if v <= 0 or M < 4:
+            continue
+        f = np.fft.rfft(x, 2 * M)
+        ac = np.fft.irfft(f * np.conj(f))[:min(max_lag, M - 1) + 1] / v
+        stop = np.flatnonzero(ac[1:] < 0.05)
+        k = int(stop[0]) + 1 if len(stop) else len(ac)
+        out[i] = max(1.0, 1.0 + 2.0 * float(ac[1:k].sum()))
+    return out
+
+
+def fit(Y, tau, a_nom, fixed=None, prior_rel=PRIOR_REL, iters=3):
+    """The posterior mean (p,), covariance (p, p), prior std (p,), noise sigma (n,) and rows per independent
+    sample c (n,) (see the module docstring). Y (M, n, p), tau (M, n); fixed (p,) bool: parameters held at
+    a_nom (not fitted; their posterior is their prior)."""
     M, n, p = Y.shape
+    fixed = np.zeros(p, bool) if fixed is None else np.asarray(fixed, bool)
     rms_tau = float(np.sqrt(np.mean(tau**2))) or 1.0
     col = np.sqrt(np.mean(Y**2, axis=(0, 1)))
     scale = np.where(col > 0, 0.1 * rms_tau / np.where(col > 0, col, 1.0), np.abs(a_nom) + 1.0)
     s = prior_rel * np.maximum(np.abs(a_nom), scale)
-    sigma = np.maximum(tau.std(axis=0), 1e-9)
-    for _ in range(iters):
+    free = ~fixed
+    Yf, sf, af = Y[:, :, free], s[free], a_nom[free]
+    b = tau - np.einsum("kip,p->ki", Y[:, :, fixed], a_nom[fixed])
+    sigma, c = np.maximum(tau.std(axis=0), 1e-9), np.ones(n)
+    a = a_nom.copy()
+    for it in range(iters + 1):
         w = 1.0 / (c * sigma**2)
-        L = np.einsum("kip,kiq,i->pq", Y, Y, w) + np.diag(1.0 / s**2)
-        rhs = np.einsum("kip,ki,i->p", Y, tau, w) + a_nom / s**2
-        a = np.linalg.solve(L, rhs)
-        sigma = np.maximum(np.sqrt(np.mean((tau - np.einsum("kip,p->ki", Y, a)) ** 2, axis=0)), 1e-9)
-    w = 1.0 / (c * sigma**2)
-    L = np.einsum("kip,kiq,i->pq", Y, Y, w) + np.diag(1.0 / s**2)
-    cov = np.linalg.inv(L)
-    cov = 0.5 * (cov + cov.T)
-    return a, cov, s, sigma
+        L = np.einsum("kip,kiq,i->pq", Yf, Yf, w) + np.diag(1.0 / sf**2)
+        if it == iters:
+            break
+        rhs = np.einsum("kip,ki,i->p", Yf, b, w) + af / sf**2
+        a[free] = np.linalg.solve(L, rhs)
+        e = b - np.einsum("kip,p->ki", Yf, a[free])
+        sigma = np.maximum(np.sqrt(np.mean(e**2, axis=0)), 1e-9)
+        c = correlation_rows(e)
+    cov = np.diag(s**2)
+    Lf = np.linalg.inv(L)
+    cov[np.ix_(free, free)] = 0.5 * (Lf + Lf.T)
+    return a, cov, s, sigma, c
 
 
-def excitation(model, Y, sigma, c, s, cov, q_fit) -> dict:
+def excitation(model, Y, sigma, c, s, cov, q_fit, fixed) -> dict:
     """The excitation report: singular values of the whitened regressor, per-parameter shrink, per joint."""
     n = model.n
     A = (Y / (np.sqrt(c) * sigma)[None, :, None]).reshape(-1, Y.shape[2]) * s[None, :]
+    A = A[:, ~fixed]
     sv = np.linalg.svd(A, compute_uv=False)
     se = np.sqrt(np.diag(cov))
     shrink = se / s
     names = list(model.base_param_names)
     params = [{"name": nm, "joint": param_joint(nm), "std_error": float(se[j]), "prior_std": float(s[j]),
-               "shrink": float(shrink[j]), "excited": bool(shrink[j] < SHRINK_EXCITED)}
+               "shrink": float(shrink[j]), "excited": bool(shrink[j] < SHRINK_EXCITED and not fixed[j]),
+               "held_at_nominal": bool(fixed[j])}
               for j, nm in enumerate(names)]
     rng = q_fit.max(axis=0) - q_fit.min(axis=0) if len(q_fit) else np.zeros(n)
     joints = []
@@ -170,15 +204,17 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
         raise InputError(log.path, "t", f"too short for identification ({M} rows after filtering, {split} to fit)")
     Y = regressor_rows(model, r)
     fi, va = slice(0, split), slice(split, M)
-    c = max(1.0, 1.0 / (2.0 * cutoff_hz * r["dt_row"]))
     a_nom = np.array(model.nominal_base_params, float)
-    a, cov, s, sigma = fit(Y[fi], r["tau"][fi], a_nom, c, prior_rel)
+    q_fit = r["q"][fi]
+    still = np.flatnonzero(q_fit.max(axis=0) - q_fit.min(axis=0) < MIN_RANGE) + 1
+    fixed = np.array([param_joint(nm) in still for nm in model.base_param_names])
+    a, cov, s, sigma, c = fit(Y[fi], r["tau"][fi], a_nom, fixed, prior_rel)
     floor_steps = 0
     if consistent:
         from armguard.runtime.logs.identify_checks import inertia_floor
 
         a, floor_steps = inertia_floor(model, a, r["q"][fi], cov)
-    ex = excitation(model, Y[fi], sigma, c, s, cov, r["q"][fi])
+    ex = excitation(model, Y[fi], sigma, c, s, cov, q_fit, fixed)
 
     def rms(aa, sl):
         return np.sqrt(np.mean((r["tau"][sl] - np.einsum("kip,p->ki", Y[sl], aa)) ** 2, axis=0))
@@ -194,7 +230,9 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
             "fit_rms_Nm": rms(a, fi).tolist(), "noise_sigma_Nm": sigma.tolist(),
             "verdict": "worse_than_nominal" if worse else "ok", "worse_joints": worse,
             "excitation": ex, "warnings": warnings,
-            "prior": {"kind": "gaussian", "rel": prior_rel, "std": s.tolist(), "rows_per_independent_sample": c},
+            "prior": {"kind": "gaussian", "rel": prior_rel, "std": s.tolist(),
+                      "rows_per_independent_sample": c.tolist(),
+                      "held_at_nominal": [nm for nm, f in zip(model.base_param_names, fixed) if f]},
             "consistent": bool(consistent), "inertia_floor_steps": int(floor_steps),
             "samples_fit": int(split), "samples_validation": int(M - split), "t_split_s": float(r["t"][split]),
             "segments_used": r["segments_used"], "segments_skipped": r["segments_skipped"],

@@ -8,7 +8,7 @@ the monitor with the rule off; mu, sigma of the residual of the samples at least
 segment, outside labelled collisions; `calibration_used_s` is the time those samples cover). Injected contacts
 (`inject.py`) are added to the logged torques. Scoring:
   false_alarms   alarm episodes (rising edges of the rule's condition) that start after the calibration
-                 window and outside every injection window (+ grace_s)
+                 window and outside every injection window and labelled collision (+ GRACE_S)
   injections     per injection: detected (an episode starts within [start, start + duration + grace_s];
                  one already up at the start does not count), delay_ms from the injection's start
   residual_sigma_Nm  per joint, after the calibration window, outside injections
@@ -24,7 +24,7 @@ import numpy as np
 from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.logs import fastreplay
-from armguard.runtime.logs.scoring import alarm_episodes, label_mask, rising, score_labels
+from armguard.runtime.logs.scoring import alarm_episodes, label_intervals, label_mask, rising, score_labels
 from armguard.runtime.logs.signals import GAP_FACTOR, gap_limit, segment_ids, segments
 
 GRACE_S = 0.2
@@ -183,7 +183,8 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
     t = log.t[:len(R)]
     res = ReplayResult(t=t, residual=R, threshold=T, active=A, mu=np.asarray(calibration.mu), fault=st.fault,
                        t_detect=st.t_detect, calibration=calibration, tau_ext=tau_ext, wall_s=wall)
-    res.summary = score(res, log, injections, t_cal_end, options)
+    windows = [] if label is None else label_intervals(t, label[:len(t)])
+    res.summary = score(res, log, injections, t_cal_end, options, windows)
     res.summary["calibration_used_s"] = cal_used
     res.summary["calibration_samples"] = int(calibration.samples)
     if label is not None:
@@ -193,15 +194,17 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
     return res
 
 
-def score(res, log, injections, t_cal_end, options) -> dict:
+def score(res, log, injections, t_cal_end, options, windows=()) -> dict:
+    """The summary's figures; windows: labelled collisions [(onset, offset)] s, left out like injections."""
     t, A = res.t, res.active
     starts = episodes(t, A)
+    spans = [(inj.start, inj.start + inj.duration) for inj in injections] + [(a, b) for a, b in windows]
     in_inj = np.zeros(len(t), bool)
-    for inj in injections:
-        in_inj |= (t >= inj.start) & (t < inj.start + inj.duration + GRACE_S)
+    for a, b in spans:
+        in_inj |= (t >= a) & (t < b + GRACE_S)
 
     def inside(ts):
-        return any(inj.start <= ts < inj.start + inj.duration + GRACE_S for inj in injections)
+        return any(a <= ts < b + GRACE_S for a, b in spans)
     fa = [float(s) for s in starts if s >= t_cal_end and not inside(s)]
     inj_out = []
     for inj in injections:

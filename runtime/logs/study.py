@@ -1,0 +1,105 @@
+"""The log study: identify and replay on degraded simulated logs of every shipped arm, through the CLI.
+
+    python -m armguard.runtime.logs.study [--robots planar2,arm3,...] [--rates 100,1000] [--seconds 40]
+
+Per arm and sample rate, two runs of `degrade.simulated_log` (perturbed plant with a tool the spec lacks):
+  identification log  the last joint held still for the first 55 % of the run; degraded (`degrade_real`:
+                      gaps of 20 ms .. 0.8 s, 1 % dropped rows, motor-current torque noise); `armguard
+                      identify --holdout 0.5` (the fitted half never moves the last joint)
+  monitoring log      another run (all joints move), degraded the same way, with contacts of CONTACT_N at the
+                      last link in its last 60 % and their 0/1 `collision` column; `armguard replay
+                      --params <identified> --calibrate-until <40 %> --labels collision`
+Printed: identify's held-out RMS against the nominal spec's (excited joints: the largest ratio fit/nominal;
+the others: the largest ratio), its exit status and unexcited joints; replay's segments, faults, false alarms
+(rising edges outside labels, and scored by the label rule), contacts detected and the median delay.
+Runtime: about 1-2 min per arm and rate on one core (the UR5's simulation is the slowest).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROBOTS = ("planar2", "arm3", "puma560", "ur5", "panda")
+CONTACT_N = 60.0
+
+
+def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
+    from armguard.cli import main
+    from armguard.runtime.logs.degrade import contact_plan, degrade_real, simulated_log
+    from armguard.runtime.logs.io import write_log
+    from armguard.runtime.model import load_model
+
+    model = load_model(robot)
+    n = model.n
+    wd = Path(workdir or tempfile.mkdtemp(prefix=f"logstudy-{robot}-"))
+    base, _ = simulated_log(robot, seconds, seed, still_joint=n, still_until=0.55, model=model)
+    ilog = degrade_real(base, model.spec, rate_hz, seed=seed + 10)
+    write_log(wd / "ident.npz", ilog)
+    rc_id = main(["identify", str(wd / "ident.npz"), "--robot", robot, "--out", str(wd / "params.json"),
+                  "--holdout", "0.5"])
+    d = json.loads((wd / "params.json").read_text())
+    val, nom = np.array(d["validation_rms_Nm"]), np.array(d["nominal_rms_Nm"])
+    un = d["excitation"]["unexcited_joints"]
+    exc = [i for i in range(n) if i + 1 not in un]
+    mon, _ = simulated_log(robot, seconds, seed + 1, model=model)
+    plan = contact_plan(0.45 * seconds, seconds - 1.0, 6, n, CONTACT_N, seed=seed)
+    mlog = degrade_real(mon, model.spec, rate_hz, seed=seed + 20, contacts=plan)
+    write_log(wd / "monitor.npz", mlog)
+    rc_rep = main(["replay", str(wd / "monitor.npz"), "--robot", robot, "--out", str(wd / "replay"),
+                   "--params", str(wd / "params.json"), "--calibrate-until", str(0.4 * seconds),
+                   "--labels", "collision", "--no-plots"])
+    s = json.loads((wd / "replay" / "summary.json").read_text())
+    lab = s["labelled"]
+    return {"robot": robot, "rate_hz": rate_hz, "identify_exit": rc_id, "unexcited": un,
+            "excited_ratio_max": float(np.max(val[exc] / nom[exc])) if exc else None,
+            "other_ratio_max": float(np.max(val[[i - 1 for i in un]] / nom[[i - 1 for i in un]])) if un else None,
+            "val_rms": val.tolist(), "nom_rms": nom.tolist(),
+            "replay_exit": rc_rep, "segments": s["segments"], "gaps": s["gaps"], "fault": s["fault"],
+            "false_alarms": s["false_alarms"], "labelled": lab, "minutes": s["duration_s"] / 60.0,
+            "calibration_used_s": s["calibration_used_s"], "workdir": str(wd)}
+
+
+def table(rows) -> str:
+    from armguard.console import grid_table, num
+
+    head = ["arm", "Hz", "identify exit", "unexcited", "held-out / nominal RMS (excited, max)",
+            "(others, max)", "segments (gaps)", "faults", "false alarms", "contacts detected", "delay median, ms"]
+    out = []
+    for r in rows:
+        lab = r["labelled"]
+        out.append([r["robot"], str(int(r["rate_hz"])), str(r["identify_exit"]),
+                    ",".join(map(str, r["unexcited"])) or "-", num(r["excited_ratio_max"], 3),
+                    num(r["other_ratio_max"], 3) if r["other_ratio_max"] is not None else "-",
+                    f"{r['segments']} ({r['gaps']})", "0" if r["fault"] is None else r["fault"]["kind"],
+                    f"{r['false_alarms']} / {lab['false_alarms']}", f"{lab['detected']} / {lab['collisions']}",
+                    num(lab["delay_ms"]["median"], 3) if lab["delay_ms"]["median"] is not None else "-"])
+    return grid_table(head, out)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--robots", default=",".join(ROBOTS))
+    p.add_argument("--rates", default="100,1000")
+    p.add_argument("--seconds", type=float, default=40.0)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", help="also write the rows here")
+    a = p.parse_args(argv)
+    rows = []
+    for robot in a.robots.split(","):
+        for rate in a.rates.split(","):
+            rows.append(study(robot, float(rate), a.seconds, a.seed))
+            print(table(rows[-1:]), file=sys.stderr, flush=True)
+    print(table(rows))
+    if a.json:
+        Path(a.json).write_text(json.dumps(rows, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -8,7 +8,9 @@ Per arm and sample rate, two runs of `degrade.simulated_log` (perturbed plant wi
                       identify --holdout 0.5` (the fitted half never moves the last joint)
   monitoring log      another run (all joints move), degraded the same way, with contacts of CONTACT_N at the
                       last link in its last 60 % and their 0/1 `collision` column; `armguard replay
-                      --params <identified> --calibrate-until <40 %> --labels collision`
+                      --params <identified> --calibrate-until <40 %> --labels collision`, the parameters
+                      from `armguard identify` on the whole identification log (default holdout 0.25: the
+                      last joint moves in its fitted part; the nominal spec if that exits 3)
 Printed: identify's held-out RMS against the nominal spec's (excited joints: the largest ratio fit/nominal;
 the others: the largest ratio), its exit status and unexcited joints; replay's segments, faults, false alarms
 (rising edges outside labels, and scored by the label rule), contacts detected and the median delay.
@@ -47,12 +49,17 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
     val, nom = np.array(d["validation_rms_Nm"]), np.array(d["nominal_rms_Nm"])
     un = d["excitation"]["unexcited_joints"]
     exc = [i for i in range(n) if i + 1 not in un]
+    # the parameters the monitor runs on: identify on the whole identification log (its last quarter held out,
+    # so the last joint moves in the fitted part); the nominal spec if that fit is refused
+    rc_full = main(["identify", str(wd / "ident.npz"), "--robot", robot, "--out", str(wd / "params_full.json")])
+    params = ["--params", str(wd / "params_full.json")] if rc_full == 0 else []
+    full = json.loads((wd / "params_full.json").read_text())
     mon, _ = simulated_log(robot, seconds, seed + 1, model=model)
     plan = contact_plan(0.45 * seconds, seconds - 1.0, 6, n, CONTACT_N, seed=seed)
     mlog = degrade_real(mon, model.spec, rate_hz, seed=seed + 20, contacts=plan)
     write_log(wd / "monitor.npz", mlog)
     rc_rep = main(["replay", str(wd / "monitor.npz"), "--robot", robot, "--out", str(wd / "replay"),
-                   "--params", str(wd / "params.json"), "--calibrate-until", str(0.4 * seconds),
+                   *params, "--calibrate-until", str(0.4 * seconds),
                    "--labels", "collision", "--no-plots"])
     s = json.loads((wd / "replay" / "summary.json").read_text())
     lab = s["labelled"]
@@ -60,6 +67,8 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
             "excited_ratio_max": float(np.max(val[exc] / nom[exc])) if exc else None,
             "other_ratio_max": float(np.max(val[[i - 1 for i in un]] / nom[[i - 1 for i in un]])) if un else None,
             "val_rms": val.tolist(), "nom_rms": nom.tolist(),
+            "identify_full_exit": rc_full, "full_val_over_nom": (np.array(full["validation_rms_Nm"])
+                                                                 / np.array(full["nominal_rms_Nm"])).tolist(),
             "replay_exit": rc_rep, "segments": s["segments"], "gaps": s["gaps"], "fault": s["fault"],
             "false_alarms": s["false_alarms"], "labelled": lab, "minutes": s["duration_s"] / 60.0,
             "calibration_used_s": s["calibration_used_s"], "workdir": str(wd)}

@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from armguard.errors import InputError
-from armguard.runtime.logs.identify_checks import friction_sign_warnings, unit_warnings
+from armguard.runtime.logs.identify_checks import friction_sign_warnings, torque_sign_warnings, unit_warnings
 from armguard.runtime.logs.signals import lowpass_uniform, median_step, segments, uniform_grid
 
 PRIOR_REL = 0.3      # prior std as a fraction of a parameter's scale
@@ -224,7 +224,8 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
     if not np.all(np.isfinite(figures)):
         raise InputError(log.path, "q/tau", "the fit produced non-finite figures (degenerate log)")
     worse = [i + 1 for i in range(model.n) if val[i] > nom[i] * (1.0 + WORSE_TOL)]
-    warnings = unit_warnings(log, model.spec.limits()) + friction_sign_warnings(model, a, ex)
+    warnings = (unit_warnings(log, model.spec.limits()) + torque_sign_warnings(Y, r["tau"], a_nom)
+                + friction_sign_warnings(model, a, ex))
     return {"format": 2, "robot": model.name, "base_param_names": list(model.base_param_names),
             "base_params": a.tolist(), "validation_rms_Nm": val.tolist(), "nominal_rms_Nm": nom.tolist(),
             "fit_rms_Nm": rms(a, fi).tolist(), "noise_sigma_Nm": sigma.tolist(),

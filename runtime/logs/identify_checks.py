@@ -9,6 +9,9 @@ differentiated per segment, zero-phase low-passed at 20 Hz):
 by 57.3 (the position in degrees).
 friction_sign_warnings(model, a, ex): an excited friction parameter (Fv_i or Fc_i) fitted negative, which a
 reversed torque sign on joint i produces (a motor's friction always opposes its motion).
+torque_sign_warnings(Y, tau, a_nom): joint i's logged torque is explained far better by the nominal spec
+with its sign flipped: RMS(-tau_i - Y_i a_nom) < FLIP_RATIO x RMS(tau_i - Y_i a_nom). The nominal spec is
+not fitted to the log, so a flipped joint cannot hide in the fit (its rows only get a large noise sigma).
 inertia_floor(model, a, q, P): H(q, a) >= rho H_nom(q) at the poses q (`control.consistency.InertiaFloor`).
 """
 
@@ -20,6 +23,7 @@ from armguard.runtime.logs.signals import derivative
 
 DEG = 180.0 / np.pi
 RATIO_TOL = 0.15
+FLIP_RATIO = 0.5
 
 
 def velocity_ratio(log) -> np.ndarray:
@@ -71,6 +75,17 @@ def friction_sign_warnings(model, a, ex) -> list[str]:
             out.append(f"joint {i + 1}: friction fitted negative ({', '.join(bad)}): is the torque sign of joint "
                        f"{i + 1} reversed in the log?")
     return out
+
+
+def torque_sign_warnings(Y, tau, a_nom) -> list[str]:
+    """Warnings for joints whose torque the nominal spec explains much better with the sign flipped. Y (M, n,
+    p), tau (M, n), a_nom (p,)."""
+    pred = np.einsum("kip,p->ki", Y, a_nom)
+    keep = np.sqrt(np.mean((tau - pred) ** 2, axis=0))
+    flip = np.sqrt(np.mean((-tau - pred) ** 2, axis=0))
+    return [f"joint {i + 1}: the nominal spec explains the torque with its sign flipped (RMS {flip[i]:.4g} against "
+            f"{keep[i]:.4g} N m): is the torque sign of joint {i + 1} reversed in the log?"
+            for i in range(tau.shape[1]) if flip[i] < FLIP_RATIO * keep[i]]
 
 
 def inertia_floor(model, a, q, P, rho=None, poses: int = 200, passes: int = 3):

@@ -102,7 +102,8 @@ def test_label_scoring_rule():
     s = score_labels(t, act, lab.astype(float))
     assert (s["collisions"], s["detected"], s["false_alarms"]) == (3, 2, 1)
     assert s["delay_ms"]["median"] == pytest.approx(165.0) and s["false_alarm_times_s"] == pytest.approx([9.5])
-    assert s["false_alarms_per_min"] == pytest.approx(1 / (0.01 * (1000 - lab.sum() - 1) / 60.0))  # each sample's step to the next
+    # per minute of label-0 time: each sample's step to the next
+    assert s["false_alarms_per_min"] == pytest.approx(1 / (0.01 * (1000 - lab.sum() - 1) / 60.0))
     assert score_labels(t, act, lab.astype(float), t_from=6.0)["collisions"] == 1
 
 

@@ -75,20 +75,33 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
 
 
 def table(rows) -> str:
+    """The study's table: one row per arm and rate, then the totals of the monitoring logs."""
     from armguard.console import grid_table, num
 
-    head = ["arm", "Hz", "identify exit", "unexcited", "held-out / nominal RMS (excited, max)",
-            "(others, max)", "segments (gaps)", "faults", "false alarms", "contacts detected", "delay median, ms"]
+    def ms(x):
+        return "-" if x is None else num(x, 3)
+
+    head = ["arm", "Hz", "identify exit", "unexcited", "held-out / nominal RMS: excited (max)", "others (max)",
+            "whole-log fit / nominal (max)", "segments (gaps)", "faults", "false alarms: edges / scored",
+            "per min", "contacts detected", "delay median / p90, ms"]
     out = []
     for r in rows:
         lab = r["labelled"]
         out.append([r["robot"], str(int(r["rate_hz"])), str(r["identify_exit"]),
-                    ",".join(map(str, r["unexcited"])) or "-", num(r["excited_ratio_max"], 3),
-                    num(r["other_ratio_max"], 3) if r["other_ratio_max"] is not None else "-",
+                    ",".join(map(str, r["unexcited"])) or "-",
+                    ms(r["excited_ratio_max"]), ms(r["other_ratio_max"]),
+                    ms(max(r["full_val_over_nom"])) + ("" if r["identify_full_exit"] == 0 else " (exit 3)"),
                     f"{r['segments']} ({r['gaps']})", "0" if r["fault"] is None else r["fault"]["kind"],
-                    f"{r['false_alarms']} / {lab['false_alarms']}", f"{lab['detected']} / {lab['collisions']}",
-                    num(lab["delay_ms"]["median"], 3) if lab["delay_ms"]["median"] is not None else "-"])
-    return grid_table(head, out)
+                    f"{r['false_alarms']} / {lab['false_alarms']}", num(lab["false_alarms_per_min"], 3),
+                    f"{lab['detected']} / {lab['collisions']}",
+                    f"{ms(lab['delay_ms']['median'])} / {ms(lab['delay_ms']['p90'])}"])
+    minutes = sum(r["labelled"]["quiet_minutes"] for r in rows)
+    fa = sum(r["labelled"]["false_alarms"] for r in rows)
+    det, col = sum(r["labelled"]["detected"] for r in rows), sum(r["labelled"]["collisions"] for r in rows)
+    faults = sum(r["fault"] is not None for r in rows)
+    total = (f"{len(rows)} monitoring logs: {faults} faults, {fa} scored false alarms in {minutes:.2f} min of label 0 "
+             f"({fa / minutes if minutes else 0.0:.3g} per min), {det} of {col} contacts detected")
+    return grid_table(head, out) + "\n" + total
 
 
 def main(argv=None) -> int:
@@ -98,7 +111,11 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=float, default=40.0)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="also write the rows here")
+    p.add_argument("--from-json", help="print the table of rows written before by --json (no runs)")
     a = p.parse_args(argv)
+    if a.from_json:
+        print(table(json.loads(Path(a.from_json).read_text())))
+        return 0
     rows = []
     for robot in a.robots.split(","):
         for rate in a.rates.split(","):

@@ -59,3 +59,17 @@ def test_noisy_irregular_log_beats_the_nominal_spec(arm3, tmp_path):
     sc = load_scenario("converge").replace(duration=0.3)
     res = simulate(sc, model=arm3, a0=a, detector="none", record=False)
     assert res.fault is None and np.allclose(res.a_log[0], a)
+
+
+def test_smooth_coulomb_sign_beats_the_regressors_sharp_one(arm3, monkeypatch):
+    """Every row kept: tanh(qd_f / 0.01 rad/s) for Coulomb's column against the regressor's tanh(qd_f / 1e-3):
+    the smooth sign recovers the plant's parameters better (noise-free log)."""
+    import armguard.runtime.logs.identify as ident
+
+    r = _run(arm3)
+    log = run_log(r)
+    smooth = _err(np.array(identify_log(log, arm3)["base_params"]), r.a_true)
+    monkeypatch.setattr(ident, "V_SIGN", 1e-3)
+    sharp = _err(np.array(identify_log(log, arm3)["base_params"]), r.a_true)
+    print(f"parameter error: smooth sign {smooth:.4f}, sharp sign {sharp:.4f}")
+    assert smooth < 0.75 * sharp, (smooth, sharp)

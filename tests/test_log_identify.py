@@ -72,6 +72,10 @@ def test_still_joint_held_at_nominal_and_excited_joints_beat_it(arm3, still_log,
         if nm.endswith("3"):
             assert a[j] == a_nom[j], nm
     assert sorted(d["prior"]["held_at_nominal"]) == sorted(nm for nm in names if nm.endswith("3"))
+    # fitted instead of held, the still joint's parameters predict it far worse than the nominal spec
+    free = identify_log(log, arm3, holdout=0.5, hold_still=False)
+    print(f"joint 3 held-out RMS: held {v[2]:.3f}, fitted {free['validation_rms_Nm'][2]:.3f}, nominal {nom[2]:.3f} N m")
+    assert free["validation_rms_Nm"][2] > 3 * nom[2] and free["verdict"] == "worse_than_nominal"
     r = rows(log, arm3)
     segs = segments(log.t)
     inside = np.zeros(len(r["t"]), bool)

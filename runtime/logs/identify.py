@@ -7,10 +7,8 @@ Rows (`rows`, per segment: `signals.segments`, nothing interpolated across a gap
      central differences of the filtered q; edge_s is dropped at both ends of every segment (filter edges);
   2. every sample is kept, the still ones too (gravity is information). Coulomb friction's column, sign(qd_i)
      (the regressor's tanh(qd_i / 1 mm/s)), is replaced by a smooth sign tanh(qd_f,i / V_SIGN) of the
-     filtered velocity, V_SIGN = 0.01 rad/s: the low-passed torque has no sharp step at a reversal.
-     Measured on arm3's 24 s noise-free log (tests/test_identify_log.py): parameter error 1.1 % (V_SIGN
-     0.005: 1.2 %; the regressor's 1 mm/s: 3.0 %; the sign of the logged velocity low-passed like the torque:
-     3.9 %; the former rule, rows with |qd_i| < 0.1 rad/s dropped: 2 %, with gravity's rows lost);
+     filtered velocity, V_SIGN = 0.01 rad/s: the low-passed torque has no sharp step at a reversal
+     (tests/test_log_identify.py compares it with the regressor's own sign on a noise-free arm3 run);
   3. samples are kept every `decimate` (default: a quarter of the cutoff's period); the last `holdout`
      fraction of them in time is held out, never fitted.
 Fit (`fit`): a ~ N(a_nom, S) a priori, S = diag(s_j^2), s_j = prior_rel max(|a_nom_j|, a_scale_j) where
@@ -22,13 +20,13 @@ torque noise are not white), both re-estimated from the fit's residual (3 passes
 standard error sqrt(diag Lambda^-1). The prior's weight is thus S^-1 against the data's, both in the same
 units, scaled to the measured noise. A joint that moves less than MIN_RANGE rad in the fitted part holds
 its parameters (names ending in its number) at the nominal values outright: the fixed pose of a still joint
-lets the other joints' rows pin combinations of them that do not hold at other poses (measured on arm3 with
-its last joint still: 230 N m held-out RMS on that joint against the nominal spec's 4.7 when they were
-fitted). Excitation: the singular values of the whitened regressor [A_i / (sqrt(c_i) sigma_i)] S^(1/2)
-(a value > 1: the data outweigh the prior along that direction) and, per parameter, shrink_j = posterior
-std / prior std; a parameter is excited when shrink_j < 0.5 (the data at least tripled its precision).
-A joint is unexcited when it moved less than MIN_RANGE rad in the fitted part or none of its own
-parameters (names ending in its number) is excited.
+lets the other joints' rows pin combinations of them that do not hold at other poses (fitted on arm3 with
+its last joint still, they predict that joint several times worse than the nominal spec:
+tests/test_log_identify.py). Excitation: the singular values of the whitened regressor
+[A_i / (sqrt(c_i) sigma_i)] S^(1/2) (a value > 1: the data outweigh the prior along that direction) and,
+per parameter, shrink_j = posterior std / prior std; a parameter is excited when shrink_j < 0.5 (the data
+at least tripled its precision). A joint is unexcited when it moved less than MIN_RANGE rad in the fitted
+part or none of its own parameters (names ending in its number) is excited.
 Optional (consistent=True): the inertia floor H(q, a) >= rho H_nom(q) at the fitted poses
 (`control.consistency.InertiaFloor`, in the posterior covariance's metric).
 Output JSON: base_params, base_param_names, validation_rms_Nm, nominal_rms_Nm, excitation, verdict, warnings,
@@ -191,9 +189,11 @@ def excitation(model, Y, sigma, c, s, cov, q_fit, fixed) -> dict:
 
 
 def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = None, holdout: float = 0.25,
-                 edge_s: float = 0.3, prior_rel: float = PRIOR_REL, consistent: bool = False) -> dict:
+                 edge_s: float = 0.3, prior_rel: float = PRIOR_REL, consistent: bool = False,
+                 hold_still: bool = True) -> dict:
     """The fit and its report for a RobotLog (see the module docstring). InputError on bad options or a log
-    too short; never returns a non-finite figure."""
+    too short; never returns a non-finite figure. hold_still=False fits the still joints' parameters too (for
+    comparison only: tests/test_log_identify.py)."""
     check_options(log, cutoff_hz, holdout)
     if not (np.all(np.isfinite(log.q)) and np.all(np.isfinite(log.tau))):
         raise InputError(log.path, "q/tau", "non-finite samples; cut them out before identification")
@@ -207,7 +207,7 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
     a_nom = np.array(model.nominal_base_params, float)
     q_fit = r["q"][fi]
     still = np.flatnonzero(q_fit.max(axis=0) - q_fit.min(axis=0) < MIN_RANGE) + 1
-    fixed = np.array([param_joint(nm) in still for nm in model.base_param_names])
+    fixed = np.array([hold_still and param_joint(nm) in still for nm in model.base_param_names])
     a, cov, s, sigma, c = fit(Y[fi], r["tau"][fi], a_nom, fixed, prior_rel)
     floor_steps = 0
     if consistent:

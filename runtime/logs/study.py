@@ -14,6 +14,8 @@ Per arm and sample rate, two runs of `degrade.simulated_log` (perturbed plant wi
 Printed: identify's held-out RMS against the nominal spec's (excited joints: the largest ratio fit/nominal;
 the others: the largest ratio), its exit status and unexcited joints; replay's segments, faults, false alarms
 (rising edges outside labels, and scored by the label rule), contacts detected and the median delay.
+Then the replay's defaults against two variants on the same monitoring log (`ablations`): the friction band
+off, and a 5 ms persistence without the two-sample minimum.
 Runtime: about 1-2 min per arm and rate on one core (the UR5's simulation is the slowest).
 """
 
@@ -63,6 +65,7 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
                    "--labels", "collision", "--no-plots"])
     s = json.loads((wd / "replay" / "summary.json").read_text())
     lab = s["labelled"]
+    variants = ablations(mlog, model, wd / "params_full.json" if rc_full == 0 else None, 0.4 * seconds)
     return {"robot": robot, "rate_hz": rate_hz, "identify_exit": rc_id, "unexcited": un,
             "excited_ratio_max": float(np.max(val[exc] / nom[exc])) if exc else None,
             "other_ratio_max": float(np.max(val[[i - 1 for i in un]] / nom[[i - 1 for i in un]])) if un else None,
@@ -71,7 +74,41 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
                                                                  / np.array(full["nominal_rms_Nm"])).tolist(),
             "replay_exit": rc_rep, "segments": s["segments"], "gaps": s["gaps"], "fault": s["fault"],
             "false_alarms": s["false_alarms"], "labelled": lab, "minutes": s["duration_s"] / 60.0,
-            "calibration_used_s": s["calibration_used_s"], "workdir": str(wd)}
+            "calibration_used_s": s["calibration_used_s"], "variants": variants, "workdir": str(wd)}
+
+
+def ablations(log, model, params, until) -> dict:
+    """The replay's defaults against two variants on the same log: the friction band off, and the requested
+    5 ms persistence without the two-sample minimum: {name: [edges, scored false alarms, detected]}."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from armguard.runtime.logs.cli import _options
+    from armguard.runtime.logs.identify import load_params
+    from armguard.runtime.logs.replay import replay
+
+    a_hat = None if params is None else load_params(params, model)
+    base = dict(detector="momentum", k=None, persistence_ms=5.0, observer_gain=50.0, arm_after=0.2,
+                prefilter_ms=0.0)
+    out = {}
+    for name, band, pers in (("default", "auto", None), ("band off", "off", None), ("5 ms persistence", "auto", 5e-3)):
+        o = _options(SimpleNamespace(**base, reversal_band=band), model, log)
+        if pers is not None:
+            o = replace(o, persistence_s=pers)
+        s = replay(log, model, o, a_hat=a_hat, calibrate_until=until, labels="collision").summary
+        out[name] = [s["false_alarms"], s["labelled"]["false_alarms"], s["labelled"]["detected"]]
+    return out
+
+
+def variants_table(rows) -> str:
+    """Scored false alarms and contacts detected per replay variant (`ablations`)."""
+    from armguard.console import grid_table
+
+    names = list(rows[0]["variants"])
+    head = ["arm", "Hz"] + [f"{nm}: false alarms (edges / scored), detected" for nm in names]
+    body = [[r["robot"], str(int(r["rate_hz"]))] + [f"{v[0]} / {v[1]}, {v[2]} of 6" for v in r["variants"].values()]
+            for r in rows]
+    return grid_table(head, body)
 
 
 def table(rows) -> str:
@@ -114,14 +151,15 @@ def main(argv=None) -> int:
     p.add_argument("--from-json", help="print the table of rows written before by --json (no runs)")
     a = p.parse_args(argv)
     if a.from_json:
-        print(table(json.loads(Path(a.from_json).read_text())))
+        rows = json.loads(Path(a.from_json).read_text())
+        print(table(rows) + "\n\n" + variants_table(rows))
         return 0
     rows = []
     for robot in a.robots.split(","):
         for rate in a.rates.split(","):
             rows.append(study(robot, float(rate), a.seconds, a.seed))
             print(table(rows[-1:]), file=sys.stderr, flush=True)
-    print(table(rows))
+    print(table(rows) + "\n\n" + variants_table(rows))
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=1) + "\n")
     return 0

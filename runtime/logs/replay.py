@@ -12,6 +12,9 @@ segment, outside labelled collisions; `calibration_used_s` is the time those sam
   injections     per injection: detected (an episode starts within [start, start + duration + grace_s];
                  one already up at the start does not count), delay_ms from the injection's start
   residual_sigma_Nm  per joint, after the calibration window, outside injections
+  labelled       with `labels` (a 0/1 column): collisions, detected, false alarms, delays by the rule of
+                 `scoring` (1 s refractory episodes, 0.1 s matching)
+Per-sample output: `write_samples` (samples.npz: residual, threshold, active, alarm starts, segment, label).
 """
 
 from __future__ import annotations

@@ -126,6 +126,11 @@ def test_replay_labels_and_per_sample_output(arm3, run, tmp_path, capsys):
     assert len(z["active"]) == len(z["t"]) == len(z["label"]) == len(z["segment"]) == len(log.t)
     assert np.allclose(z["t"][z["alarm_start"]], s["alarm_episodes_s"])
     assert s["segments"] == z["segment"].max() + 1
+    # the log has q_des only: the paper's residual runs on qd_des, qdd_des differentiated per segment
+    assert main(["replay", str(path), "--robot", "arm3", "--out", str(tmp_path / "res"), "--calibrate-until", "4",
+                 "--detector", "residual", "--no-plots"]) == 0
+    sr = json.loads((tmp_path / "res" / "summary.json").read_text())
+    assert sr["derived_desired"] == ["qd_des", "qdd_des"] and sr["fault"] is None and sr["detector"] == "residual"
     assert main(["replay", str(path), "--robot", "arm3", "--out", str(tmp_path / "x"), "--labels", "nope"]) == 2
     assert "nope" in capsys.readouterr().err and not (tmp_path / "x").exists()
     bad = log.select(np.ones(len(log.t), bool))

@@ -65,8 +65,9 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
                    "--labels", "collision", "--no-plots"])
     s = json.loads((wd / "replay" / "summary.json").read_text())
     lab = s["labelled"]
-    variants = ablations(mlog, model, wd / "params_full.json" if rc_full == 0 else None, 0.4 * seconds)
-    return {"robot": robot, "rate_hz": rate_hz, "identify_exit": rc_id, "unexcited": un,
+    variants = ablations(wd / "monitor.npz", model, wd / "params_full.json" if rc_full == 0 else None,
+                         0.4 * seconds)
+    return {"robot": robot, "rate_hz": rate_hz, "seconds": seconds, "identify_exit": rc_id, "unexcited": un,
             "excited_ratio_max": float(np.max(val[exc] / nom[exc])) if exc else None,
             "other_ratio_max": float(np.max(val[[i - 1 for i in un]] / nom[[i - 1 for i in un]])) if un else None,
             "val_rms": val.tolist(), "nom_rms": nom.tolist(),
@@ -77,16 +78,19 @@ def study(robot, rate_hz, seconds=40.0, seed=0, workdir=None) -> dict:
             "calibration_used_s": s["calibration_used_s"], "variants": variants, "workdir": str(wd)}
 
 
-def ablations(log, model, params, until) -> dict:
-    """The replay's defaults against two variants on the same log: the friction band off, and the requested
-    5 ms persistence without the two-sample minimum: {name: [edges, scored false alarms, detected]}."""
+def ablations(path, model, params, until) -> dict:
+    """The replay's defaults against two variants on the same log file (read as `replay` reads it): the
+    friction band off, and the requested 5 ms persistence without the two-sample minimum:
+    {name: [edges, scored false alarms, detected]}."""
     from dataclasses import replace
     from types import SimpleNamespace
 
     from armguard.runtime.logs.cli import _options
     from armguard.runtime.logs.identify import load_params
+    from armguard.runtime.logs.io import read_log
     from armguard.runtime.logs.replay import replay
 
+    log = read_log(path, n=model.n)
     a_hat = None if params is None else load_params(params, model)
     base = dict(detector="momentum", k=None, persistence_ms=5.0, observer_gain=50.0, arm_after=0.2,
                 prefilter_ms=0.0)
@@ -149,9 +153,20 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="also write the rows here")
     p.add_argument("--from-json", help="print the table of rows written before by --json (no runs)")
+    p.add_argument("--redo-variants", action="store_true",
+                   help="with --from-json: replay the variants again on the logs in the rows' work folders")
     a = p.parse_args(argv)
     if a.from_json:
         rows = json.loads(Path(a.from_json).read_text())
+        if a.redo_variants:
+            from armguard.runtime.model import load_model
+
+            for r in rows:
+                wd = Path(r["workdir"])
+                r["variants"] = ablations(wd / "monitor.npz", load_model(r["robot"]), wd / "params_full.json"
+                                          if r["identify_full_exit"] == 0 else None,
+                                          0.4 * r.get("seconds", round(r["minutes"] * 60.0)))
+            Path(a.from_json).write_text(json.dumps(rows, indent=1) + "\n")
         print(table(rows) + "\n\n" + variants_table(rows))
         return 0
     rows = []

@@ -1,4 +1,4 @@
-"""Issue 11: base parameters identified from a log (weighted least squares on the compiled regressor)."""
+"""Base parameters identified from a log (weighted least squares on the compiled regressor)."""
 
 import json
 

@@ -1,4 +1,4 @@
-"""Issue 11: a replayed log runs the same monitor as the loop; injected contacts; irregular stamps."""
+"""A replayed log runs the same monitor as the loop; injected contacts; irregular stamps."""
 
 import numpy as np
 import pytest

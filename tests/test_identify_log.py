@@ -1,4 +1,4 @@
-"""Base parameters identified from a log (weighted least squares on the compiled regressor)."""
+"""Base parameters identified from a log (a fit on the compiled regressor with the nominal spec as prior)."""
 
 import json
 

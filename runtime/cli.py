@@ -274,7 +274,7 @@ def _cmd_params(args) -> int:
 def _cmd_demo(args) -> int:
     from armguard.runtime.experiments.demo import demo
 
-    return demo(Path(args.out), identify_s=args.identify)
+    return demo(Path(args.out), identify_s=args.identify, n_seeds=args.seeds, jobs=args.jobs)
 
 
 def add_run_commands(sub) -> None:
@@ -308,9 +308,12 @@ def add_run_commands(sub) -> None:
     p = sub.add_parser("params", help="a_hat against the true base parameters of a run")
     p.add_argument("run_dir")
     p.set_defaults(func=_cmd_params)
-    p = sub.add_parser("demo", help="the paper-cup experiment on arm3, without and with detection")
+    p = sub.add_parser("demo", help="the paper-cup experiment on arm3, without and with detection, on 10 plants")
     p.add_argument("--out", default="runs/demo")
-    p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
+    p.add_argument("--identify", type=float, default=20.0, help="identification time per plant, s (default 20)")
+    p.add_argument("--seeds", type=int, default=10, help="plants (perturbation seeds 1..N, 1 = the default "
+                                                        "plant), default 10")
+    p.add_argument("--jobs", type=int, help="worker processes for the other plants (default 2, at most the cores)")
     p.set_defaults(func=_cmd_demo)
     from armguard.runtime.logs.cli import add_log_commands
 

@@ -25,14 +25,13 @@ The penalty contact is frictionless. Stability of the explicit spring needs k h^
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import pybullet as p
 
-from armguard.sim.kinematics import forward_kinematics
-from armguard.sim.urdf import DEFAULT_RADIUS
+# the demo's placement lives beside the cup (no PyBullet there: the scenario loader validates with it)
+from armguard.sim.cup_placement import CupPlacement, cup_placement, default_cup_placement  # noqa: F401
 
 # ISO/TS 15066:2016 Annex A, Table A.2: effective spring constants of body regions, N/mm
 # (also in Behrens et al., Front. Robot. AI 8:667818, 2022, which reviews the data behind it).
@@ -343,54 +342,3 @@ class FreeObject(SoftObject):
 
     def outcome(self) -> dict:
         return {"peak_force": self.peak_force, "displacement": self.displacement(), "mass": self.mass}
-
-
-@dataclass(frozen=True)
-class CupPlacement:
-    """Where the demo's cup stands and the joint-space sweep through it.
-
-    position (x, y) m and stand_top m (world); q_start, q_end (n,) rad: the straight joint-space path
-    whose motion presses the last link down onto the cup; q_touch: where the link meets the cup top.
-    """
-
-    position: tuple[float, float]
-    stand_top: float
-    q_start: tuple[float, ...]
-    q_end: tuple[float, ...]
-    q_touch: tuple[float, ...]
-
-    def cup(self, **kwargs) -> PaperCup:
-        """A PaperCup at this placement (kwargs go to PaperCup)."""
-        return PaperCup(position=self.position, stand_top=self.stand_top, **kwargs)
-
-
-def cup_placement(spec, q_start, q_end, q_touch, s: float, radius: float = DEFAULT_RADIUS,
-                  cup_height: float = 0.09) -> CupPlacement:
-    """Place a cup so that the last link's capsule (radius m) just touches its top at q_touch.
-
-    The touch point is s (0..1) of the way along the last link, from the origin of DH frame n-1 to that
-    of frame n, on the capsule's underside.
-    """
-    fr = forward_kinematics(spec, q_touch)
-    a, b = fr[-2][:3, 3], fr[-1][:3, 3]
-    pt = a + s * (b - a)
-    top = pt[2] - radius
-    return CupPlacement(position=(float(pt[0]), float(pt[1])), stand_top=float(top - cup_height),
-                        q_start=tuple(q_start), q_end=tuple(q_end), q_touch=tuple(q_touch))
-
-
-def default_cup_placement(spec) -> CupPlacement:
-    """The demo's cup for arm3: the forearm comes down onto the cup's top like the paper's arm.
-
-    Waist q1 = 0, upper arm tilted forward (q2 = -0.4 rad); the elbow turns from q3 = -0.65 rad
-    (forearm 33 deg above horizontal) to q3 = -1.30 rad (7 deg below). The forearm is horizontal at
-    q3 = -1.17 rad, where its underside touches the cup top 0.30 m out from the elbow: cup axis at
-    x = 0.475 m, y = 0, stand top at z = 0.601 m (cup top 0.691 m). After touch the path would press
-    ~4 cm further down: the cup (20 N after 8 mm at 2.5 N/mm) is crushed unless the arm stops within
-    a few mm of touching it.
-    """
-    if spec.name != "arm3":
-        raise ValueError(f"no default cup placement for {spec.name!r} (use cup_placement)")
-    q_start, q_end = (0.0, -0.4, -0.65), (0.0, -0.4, -1.30)
-    q_touch = (0.0, -0.4, -math.pi / 2 + 0.4)
-    return cup_placement(spec, q_start, q_end, q_touch, s=0.30 / 0.48)

@@ -69,12 +69,12 @@ def test_cup_crushed_without_detection():
         assert out["crushed"] and out["peak_force"] > CUP_CRUSH_FORCE
         assert plant.log.first_link["cup"] == 3
         t_touch = plant.log.first_contact["cup"]
-        assert 1.0 < t_touch < out["crush_time"] < T_SWEEP
+        assert 0.5 < t_touch < out["crush_time"] < T_SWEEP
         # the force rises over millimetres: ~crush_force / stiffness = 8 mm of travel takes tens of ms
         assert out["crush_time"] - t_touch > 0.02
         assert out["displacement"] < 0.01
-        # after the crush the cup no longer pushes on the arm
-        assert not plant.log.in_contact
+        # after the crush the cup no longer pushes on the arm (the sweep goes on down towards its stand)
+        assert cup._contact.apply(cup.name) == []
 
 
 def test_cup_spared_by_an_instant_stop():

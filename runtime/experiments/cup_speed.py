@@ -21,13 +21,14 @@ from armguard.runtime.experiments.reactions import (
     quintic_time,
 )
 
-CUP_Q_END = (0.0, -0.4, -2.0)    # rad: the cup path pressed on past the cup (cup.toml's path ends at -1.30)
+CUP_Q_START = (0.0, -0.4, -0.65)  # rad: this study's start (forearm 33 deg above horizontal), as recorded
+CUP_Q_END = (0.0, -0.4, -2.0)     # rad: pressed on past the cup
+CUP_AS_RECORDED = ({"kind": "cup", "collapse": True},)   # the cup gives way once crushed (bench/cup_speed.json)
 
 
 def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="residual", prefilter_ms=None) -> list:
     """The cup scenario (arm3, cup at its default placement: forearm horizontal at q3 = -1.17 rad) with the
-    forearm's move q_start -> CUP_Q_END in T s (T varied). cup.toml's own path (to q3 = -1.30) presses too
-    little: measured, the soft servo leaves the cup at 19.5 N (spared) at 0.14 m/s with no reaction at all.
+    forearm's move CUP_Q_START -> CUP_Q_END in T s (T varied), the cup collapsing once crushed.
     Returns rows: crushed or spared per reaction and speed."""
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
@@ -36,17 +37,17 @@ def cup_rows(T_list, reactions=REACTIONS, quick=False, log=print, detector="resi
     from armguard.sim.world import default_cup_placement
 
     model = load_model("arm3")
-    base = load_scenario("cup")
+    base = load_scenario("cup").replace(obstacles=CUP_AS_RECORDED)
     pl = default_cup_placement(model.spec)
     fr = forward_kinematics(model.spec, np.array(pl.q_touch))
     pt = fr[2][:3, 3] + 0.30 / 0.48 * (fr[3][:3, 3] - fr[2][:3, 3])     # the forearm point above the cup's axis
     local = fr[3][:3, :3].T @ (pt - fr[3][:3, 3])
-    q0 = np.array(pl.q_start)
+    q0 = np.array(CUP_Q_START)
     frac = float((np.array(pl.q_touch) - q0)[2] / (np.array(CUP_Q_END) - q0)[2])
     out = []
     for T in T_list:
         start = base.trajectory.get("start_delay", 0.5)
-        tr = {"kind": "waypoints", "points": [list(pl.q_start), list(CUP_Q_END)], "segment_time": float(T),
+        tr = {"kind": "waypoints", "points": [list(CUP_Q_START), list(CUP_Q_END)], "segment_time": float(T),
               "start_delay": start}
         sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
                                  duration=round(start + quintic_time(frac) * T + 0.8, 3))
@@ -88,11 +89,11 @@ def cup_why(T, log=print) -> dict:
     from armguard.sim.world import default_cup_placement
 
     model = load_model("arm3")
-    base = load_scenario("cup")
+    base = load_scenario("cup").replace(obstacles=CUP_AS_RECORDED)
     pl = default_cup_placement(model.spec)
-    q0 = np.array(pl.q_start)
+    q0 = np.array(CUP_Q_START)
     frac = float((np.array(pl.q_touch) - q0)[2] / (np.array(CUP_Q_END) - q0)[2])
-    tr = {"kind": "waypoints", "points": [list(pl.q_start), list(CUP_Q_END)], "segment_time": float(T),
+    tr = {"kind": "waypoints", "points": [list(CUP_Q_START), list(CUP_Q_END)], "segment_time": float(T),
           "start_delay": base.trajectory.get("start_delay", 0.5)}
     sc = dataclasses.replace(base, controller={"kind": "adaptive"}, trajectory=tr,
                              duration=round(tr["start_delay"] + quintic_time(frac) * T + 0.8, 3))

@@ -16,10 +16,13 @@ from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 
 
-def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False):
+def identify(robot="arm3", duration=60.0, seed=0, model=None, progress=False, plant_seed=None):
     """Adaptive identification on the 'identify' scenario (from the nominal model, against the default
-    perturbed plant, realistic sensors); returns the RunResult (a_hat, a_log, a_true read back)."""
+    perturbed plant -- or the one of `plant_seed` --, realistic sensors); returns the RunResult (a_hat, a_log,
+    a_true read back)."""
     sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=seed)
+    if plant_seed is not None:
+        sc = sc.replace(plant={"seed": int(plant_seed)})
     return simulate(sc, model=model, progress=progress, record=False)
 
 
@@ -81,17 +84,21 @@ def residual_table(sc, model, a_hat, duration=40.0, measure_after=24.0, change=T
     return out
 
 
-def cup_experiment(robot="arm3", identify_s=60.0, progress=False, model=None, seed=0, snapshot_dir=None):
+def cup_experiment(robot="arm3", identify_s=60.0, progress=False, model=None, seed=0, snapshot_dir=None,
+                   plant_seed=None, table=True):
     """The demo: identify, calibrate on the cup task without the cup, then run with the cup twice.
 
+    plant_seed: the plant (the nominal spec perturbed, sim/perturb.py; None: the default seed), the same for
+    identification, calibration and the cup runs. table: also the Tables I-II analogue (80 s of simulation).
     Returns (summary dict, {'without': RunResult, 'with': RunResult, 'identify': RunResult}, calibration).
     """
     model = model or load_model(robot)
-    ident = identify(robot, duration=identify_s, seed=seed, model=model, progress=progress)
+    ident = identify(robot, duration=identify_s, seed=seed, model=model, progress=progress, plant_seed=plant_seed)
     sc = load_scenario("cup", robot_override=robot)
+    if plant_seed is not None:
+        sc = sc.replace(plant={"seed": int(plant_seed)})
     cal = calibrate_scenario(sc, model, ident.a_hat)
     eps_samples = {}
-    table = residual_table(sc, model, np.array(cal.a_hat), samples=eps_samples)
     runs = {"identify": ident, "table_eps": eps_samples}
     def snaps(tag):
         if snapshot_dir is None:
@@ -104,18 +111,20 @@ def cup_experiment(robot="arm3", identify_s=60.0, progress=False, model=None, se
     err = np.linalg.norm(ident.a_hat - ident.a_true) / np.linalg.norm(ident.a_true)
     summary = {
         "robot": robot,
+        "plant_seed": plant_seed,
         "without_detection": {"cup_crushed": bool(wo.get("crushed")), "peak_contact_force_N": wo.get("peak_force"),
-                              "cup_displacement_m": wo.get("displacement")},
+                              "cup_displacement_m": wo.get("displacement"), "t_contact_s": runs["without"].t_contact},
         "with_detection": {"cup_crushed": bool(wi.get("crushed")), "detected": runs["with"].detected,
                            "delay_ms": runs["with"].delay_ms, "peak_contact_force_N": wi.get("peak_force"),
                            "cup_displacement_m": wi.get("displacement"),
                            "t_contact_s": runs["with"].t_contact, "t_detect_s": runs["with"].t_detect},
         "crush_force_N": wo.get("crush_force"),
-        "residual_table": table,
         "thresholds_Nm": (np.array(cal.sigma) * np.array(sc.detector.get("k"))).tolist(),
         "calibration": {"mu_Nm": list(cal.mu), "sigma_Nm": list(cal.sigma), "samples": cal.samples},
         "identification": {"duration_s": identify_s, "relative_error_final": float(err)},
     }
+    if table:
+        summary["residual_table"] = residual_table(sc, model, np.array(cal.a_hat), samples=eps_samples)
     return summary, runs, cal
 
 

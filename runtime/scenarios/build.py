@@ -114,7 +114,7 @@ def build_plant(sc, spec, gui=False):
     from armguard.sim.world import FreeObject, PaperCup, RigidWall, SoftObject, default_cup_placement
 
     pl = sc.plant
-    spec = plant_spec(sc, spec)
+    nominal, spec = spec, plant_spec(sc, spec)
     if pl.get("friction", True):
         st = pl.get("stribeck", 0.0)
         friction = Friction.from_spec(spec, scale_v=np.asarray(pl.get("friction_scale_v", 1.0)),
@@ -139,12 +139,12 @@ def build_plant(sc, spec, gui=False):
                              name=f"event{i}"))
     for i, ob in enumerate(sc.obstacles, 1):
         kind = ob["kind"]
-        kw = {k: ob[k] for k in ("crush_force", "stiffness") if k in ob}
+        kw = {k: ob[k] for k in ("crush_force", "stiffness", "collapse") if k in ob}
         if kind == "cup":
             if "position" in ob:
                 thing = PaperCup(position=tuple(ob["position"]), stand_top=ob["stand_top"], name=f"cup{i}", **kw)
-            else:
-                thing = default_cup_placement(spec).cup(name=f"cup{i}", **kw)
+            else:       # world geometry from the kinematics, which the plant shares with the nominal spec
+                thing = default_cup_placement(nominal).cup(name=f"cup{i}", **kw)
         elif kind == "wall":
             thing = RigidWall(center=tuple(ob["center"]), half_extents=tuple(ob["half_extents"]), name=f"wall{i}")
         elif kind == "free":

@@ -77,14 +77,14 @@ RANGES = {
     ("obstacle", "crush_force"): (0.0, 1e5, True, "N"),
     ("obstacle", "stiffness"): (0.0, 1e9, True, "N/m"),
     ("obstacle", "mass"): (0.0, 1e3, True, "kg"),
-    ("obstacle", "stand_top"): (-100.0, 100.0, False, "m"),
+    ("obstacle", "stand_top"): (0.0, 100.0, True, "m (the stand's top above the floor z = 0)"),
     ("calibration", "skip"): (0.0, None, False, "s"),
 }
 INTS = {("trajectory", "harmonics"): (1, 50), ("trajectory", "candidates"): (1, 200),
         ("plant", "substeps"): (1, 100), ("plant.sensors", "counts_per_rev"): (2, 2**40),
         ("plant.sensors", "delay_steps"): (0, 10_000), ("event", "link"): (1, 20), ("", "seed"): (0, 2**63 - 1)}
 VEC3 = {("plant.payload", "com"): 10.0, ("event", "direction"): 1e6, ("event", "point"): 10.0,
-        ("obstacle", "position"): 100.0, ("obstacle", "center"): 100.0, ("obstacle", "half_extents"): 100.0}
+        ("obstacle", "center"): 100.0, ("obstacle", "half_extents"): 100.0}
 
 
 def _table_ranges(path, where, table, key):
@@ -170,8 +170,30 @@ def check_ranges(path, data: dict) -> None:
         for key in need:
             if key not in ob:
                 raise ScenarioError(path, f"obstacle[{i}].{key}", f"missing (needed by a {ob['kind']})")
+        _check_cup_position(path, i, ob)
         if "half_extents" in ob and min(ob["half_extents"]) <= 0:
             raise ScenarioError(path, f"obstacle[{i}].half_extents", "must be positive")
+
+
+def _check_cup_position(path, i, ob):
+    """A cup's `position` is [x, y] m, its axis on the floor plane; the cup stands on a stand whose top is at
+    z = stand_top m. Either both are given or neither (then the default placement, from arm3's kinematics)."""
+    fld = f"obstacle[{i}]"
+    if "position" in ob and ob["kind"] != "cup":
+        raise ScenarioError(path, f"{fld}.position", f"is a cup's field; a {ob['kind']} is placed by center")
+    if "stand_top" in ob and ob["kind"] != "cup":
+        raise ScenarioError(path, f"{fld}.stand_top", f"is a cup's field, not a {ob['kind']}'s")
+    if ob["kind"] != "cup":
+        return
+    if "stand_top" in ob and "position" not in ob:
+        raise ScenarioError(path, f"{fld}.position", "missing (needed with stand_top; or leave both out for the "
+                                                     "default placement)")
+    if "position" in ob:
+        pos = ob["position"]
+        if isinstance(pos, list) and len(pos) != 2:
+            raise ScenarioError(path, f"{fld}.position", f"must have 2 entries, [x, y] m of the cup's axis (its height "
+                                                         f"is stand_top), got {len(pos)}")
+        V.vector(path, f"{fld}.position", pos, 2, -100.0, 100.0, unit="m")
 
 
 def _check_trajectory_shape(path, tr, duration, dt):

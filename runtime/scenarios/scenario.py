@@ -54,7 +54,8 @@ SCHEMA = {
     "event": {"shape": str, "link": int, "magnitude": NUM, "direction": list, "point": list, "start": NUM,
               "duration": NUM, "hold": NUM},
     "obstacle": {"kind": str, "position": list, "stand_top": NUM, "crush_force": NUM, "stiffness": NUM,
-                 "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM},
+                 "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM,
+                 "collapse": bool},
     "calibration": {"skip": NUM},
     "fault": {"kind": str, "joint": int, "start": NUM, "duration": NUM, "magnitude": NUM},
 }
@@ -276,13 +277,21 @@ def _check_against_robot(sc: Scenario):
     for i, f in enumerate(sc.faults, 1):
         if f["joint"] > n:
             raise ScenarioError(sc.path, f"fault[{i}].joint", f"must be in 1..{n}, got {f['joint']}")
-    if sc.trajectory["kind"] == "cup_path" and spec.name != "arm3":
-        raise ScenarioError(sc.path, "trajectory.kind", f"'cup_path' has a default placement for arm3 only, "
-                                                        f"not {spec.name}; use waypoints")
+    from armguard.sim.cup_placement import default_cup_mismatch
+
+    why = None
+    if sc.trajectory["kind"] == "cup_path" or any(ob["kind"] == "cup" and "position" not in ob
+                                                   for ob in sc.obstacles):
+        why = default_cup_mismatch(spec)
+    if sc.trajectory["kind"] == "cup_path" and why:
+        raise ScenarioError(sc.path, "trajectory.kind", f"'cup_path' is the sweep of arm3's default cup placement, "
+                                                        f"computed from arm3's kinematics; {spec.name}: {why}; "
+                                                        "use waypoints")
     for i, ob in enumerate(sc.obstacles, 1):
-        if ob["kind"] == "cup" and "position" not in ob and spec.name != "arm3":
+        if ob["kind"] == "cup" and "position" not in ob and why:
             raise ScenarioError(sc.path, f"obstacle[{i}].position", f"missing: the default cup placement is "
-                                                                    f"for arm3, not {spec.name}")
+                                                                    f"computed from arm3's kinematics; "
+                                                                    f"{spec.name}: {why}")
     for i, ev in enumerate(sc.events, 1):
         if not 1 <= ev["link"] <= n:
             raise ScenarioError(sc.path, f"event[{i}].link", f"must be in 1..{n}, got {ev['link']}")

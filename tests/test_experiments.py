@@ -44,18 +44,52 @@ def test_tables_adaptive_unbiased_pdff_biased(identified, arm3):
     assert max(t["pdff"]["abs_mean_over_sigma"]) >= 0.5, t["pdff"]
 
 
-def test_paper_cup_spared_with_detection_and_pressed_harder_without(arm3):
-    """The cup experiment on the default perturbed plant. Before the plant was separated from the nominal
-    model the cup was crushed without detection (22.8 N); on the perturbed plant the arm presses it with
-    18.8-19.2 N without detection, just under the 20 N crush force (measured), so "crushed without" is no
-    longer asserted; the detection must still come after contact, spare the cup and lower the peak force."""
-    s, runs, cal = cup_experiment("arm3", identify_s=60.0, model=arm3)
-    wo, wi = s["without_detection"], s["with_detection"]
+def test_paper_cup_crushed_without_detection_spared_with_it_with_margin(arm3):
+    """The demo's plant (default seed) through the demo's pipeline (identification from the nominal model,
+    calibration on the cup-free task): without detection the cup is crushed with >= 25 % over its crush force,
+    with detection (stop) it is spared with >= 25 % under it; the detection comes after contact."""
+    from armguard.runtime.experiments.cup_seeds import MARGIN_CRUSHED, MARGIN_SPARED, trial_row
+    from armguard.runtime.experiments.demo import DEFAULT_IDENTIFY_S
+
+    s, runs, cal = cup_experiment("arm3", identify_s=DEFAULT_IDENTIFY_S, model=arm3, table=False)
+    wo, wi, fc = s["without_detection"], s["with_detection"], s["crush_force_N"]
+    assert fc == 20.0
+    assert wo["cup_crushed"] and wo["peak_contact_force_N"] >= MARGIN_CRUSHED * fc      # measured 30.3 N
     assert not wi["cup_crushed"] and wi["detected"]
-    assert wi["peak_contact_force_N"] < s["crush_force_N"]
-    assert wi["peak_contact_force_N"] < wo["peak_contact_force_N"] - 2.0     # measured: 14.5-15.7 vs 18.8-19.2 N
+    assert wi["peak_contact_force_N"] <= MARGIN_SPARED * fc                                # measured 10.4 N
     assert runs["with"].t_detect > runs["with"].t_contact                 # a detection, not a false alarm
     assert 0 < wi["delay_ms"] < 100
+    assert trial_row(s)["agrees"]
+
+
+def _summary(without_peak, without_crushed, with_peak, with_crushed, t_contact=1.84, t_detect=1.86):
+    return {"plant_seed": 3, "crush_force_N": 20.0, "identification": {"relative_error_final": 0.004},
+            "without_detection": {"cup_crushed": without_crushed, "peak_contact_force_N": without_peak},
+            "with_detection": {"cup_crushed": with_crushed, "peak_contact_force_N": with_peak, "detected": True,
+                               "t_contact_s": t_contact, "t_detect_s": t_detect, "delay_ms": 20.0}}
+
+
+@pytest.mark.parametrize("args,agrees", [((30.0, True, 10.0, False), True), ((25.0, True, 15.0, False), True),
+                                         ((24.9, True, 10.0, False), False), ((30.0, True, 15.1, False), False),
+                                         ((30.0, False, 10.0, False), False), ((30.0, True, 10.0, True), False)])
+def test_cup_seed_agreement_rule(args, agrees):
+    from armguard.runtime.experiments.cup_seeds import spread, trial_row
+
+    assert trial_row(_summary(*args))["agrees"] is agrees
+    assert not trial_row(_summary(30.0, True, 10.0, False, t_detect=1.80))["agrees"]     # a false alarm
+    sp = spread([trial_row(_summary(30.0, True, 10.0, False)), trial_row(_summary(27.0, True, 12.0, False))])
+    assert sp["agree"] == 2 and sp["margin_without"] == pytest.approx(0.35) and sp["margin_with"] == pytest.approx(0.4)
+
+
+@pytest.mark.slow   # 10 plants x (20 s identification + calibration + 2 cup runs) on 2 processes: ~30-90 s
+def test_paper_cup_outcome_holds_on_10_plant_seeds():
+    from armguard.runtime.experiments.cup_seeds import DEMO_SEEDS, spread, sweep
+    from armguard.runtime.experiments.demo import DEFAULT_IDENTIFY_S
+
+    rows, _ = sweep(DEMO_SEEDS, DEFAULT_IDENTIFY_S, jobs=2)
+    sp = spread(rows)
+    assert sp["agree"] == 10, rows
+    assert sp["margin_without"] >= 0.25 and sp["margin_with"] >= 0.25, sp
 
 
 @pytest.mark.xfail(strict=True, reason="known limit under the honest defaults (perturbed plant, nominal start, "

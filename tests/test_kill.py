@@ -49,7 +49,33 @@ def _cheap_plots(monkeypatch):
     ns["cheap_plots"]()
 
 
-WRAPPER = CHEAP_PLOTS + r'''
+CHEAP_TABLE = r'''
+def cheap_table():
+    """The demo's Tables I-II analogue (80 s of simulation) as a stand-in of the same shape: what a kill or an
+    interrupt leaves behind does not depend on it."""
+    import numpy as np
+    import armguard.runtime.experiments.runs as R
+
+    def table(sc, model, a_hat, samples=None, **kw):
+        e = np.random.default_rng(0).standard_normal((200, model.n))
+        if samples is not None:
+            samples.update(adaptive=e, pdff=e + 1.0)
+        row = {"mean_Nm": [0.0] * model.n, "sigma_Nm": [1.0] * model.n, "abs_mean_over_sigma": [0.0] * model.n}
+        return {"adaptive": row, "pdff": row}
+    R.residual_table = table
+'''
+
+
+def _cheap_table(monkeypatch):
+    import armguard.runtime.experiments.runs as R
+
+    ns = {}
+    exec(CHEAP_TABLE, ns)
+    monkeypatch.setattr(R, "residual_table", R.residual_table)        # restored after the test
+    ns["cheap_table"]()
+
+
+WRAPPER = CHEAP_PLOTS + CHEAP_TABLE + r'''
 import os, signal, sys, pathlib
 import armguard.fileio as F
 
@@ -89,6 +115,8 @@ elif point in ("before_swap", "after_swap"):
     F._exchange = exchange
 if os.environ.get("ARMGUARD_TEST_CHEAP_PLOTS"):
     cheap_plots()
+if os.environ.get("ARMGUARD_TEST_CHEAP_TABLE"):
+    cheap_table()
 from armguard.cli import main
 sys.exit(main(sys.argv[2:]))
 '''
@@ -185,3 +213,96 @@ def test_sigkill_during_run(tmp_path, monkeypatch):
     assert main(["run", "--scenario", str(scs["old"]), "--out", str(out)]) == 0   # stale lock: taken over
     assert _run_state(out) == "old"
     assert {p.name for p in tmp_path.iterdir()} == mine                          # orphans cleaned
+
+
+DEMO_FILES = {"summary.json", "thresholds.json", "fig4_eps_hist_adaptive.png", "fig5_tau_a_vs_tau_d.png",
+              "table1_eps_hist_adaptive.png", "fig6_eps_hist_pdff.png", "fig7_collision_with_detection.png",
+              "fig7_collision_without_detection.png", "params_convergence.png", "with_before_contact.png",
+              "with_after.png", "without_before_contact.png", "without_after.png"}
+
+
+def _demo_state(out: Path):
+    """The identification time (s) of the complete demo in out, or None if out is absent."""
+    if not out.exists():
+        return None
+    assert {p.name for p in out.iterdir()} == DEMO_FILES
+    s = json.loads((out / "summary.json").read_text())
+    assert len(s["plant_seeds"]["rows"]) == 1
+    return s["identification"]["duration_s"]
+
+
+def test_sigkill_during_demo(tmp_path, monkeypatch):
+    """One old complete demo; then a new one killed after its 2nd file, before the exchange, after it: the folder
+    is the old or the new complete demo, never a mix; the next demo cleans up what the killed ones left."""
+    from armguard.cli import main
+
+    monkeypatch.setenv("ARMGUARD_TEST_CHEAP_PLOTS", "1")
+    monkeypatch.setenv("ARMGUARD_TEST_CHEAP_TABLE", "1")
+    _cheap_plots(monkeypatch)
+    _cheap_table(monkeypatch)
+    out = tmp_path / "demo"
+    cheap = ["--seeds", "1", "--jobs", "1", "--out", str(out)]
+    assert main(["demo", "--identify", "1", *cheap]) == 0
+    assert _demo_state(out) == 1.0
+    for point, want in (("write:2", 1.0), ("before_swap:1", 1.0), ("after_swap:1", 1.5)):
+        proc = _killed(tmp_path, point, ["demo", "--identify", "1.5", *cheap])
+        assert proc.returncode == -signal.SIGKILL, proc.stderr
+        assert _demo_state(out) == want, point
+        leftovers = {p.name for p in tmp_path.iterdir()} - {"demo", "wrapper.py"}
+        assert leftovers and all(n.startswith(".demo.") for n in leftovers)   # the killed demo's staging / lock
+    assert main(["demo", "--identify", "1", *cheap]) == 0                     # stale lock taken over
+    assert _demo_state(out) == 1.0
+    assert {p.name for p in tmp_path.iterdir()} == {"demo", "wrapper.py"}     # orphans cleaned
+
+
+def _interrupted_demo(tmp_path, out: Path):
+    """`armguard demo` with 2 worker processes, sent SIGINT (Ctrl-C: to its whole process group) while it runs.
+    Returns (exit status, stderr, whether any process of its group outlived it)."""
+    import os
+    import time
+
+    w = tmp_path / "wrapper.py"
+    w.write_text(WRAPPER)
+    env = {**os.environ, "ARMGUARD_TEST_CHEAP_PLOTS": "1", "ARMGUARD_TEST_CHEAP_TABLE": "1"}
+    proc = subprocess.Popen([sys.executable, str(w), "none:0", "demo", "--identify", "2", "--seeds", "3", "--jobs",
+                             "2", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, start_new_session=True)
+    t0 = time.monotonic()
+    while not list(tmp_path.glob(f".{out.name}.staging-*")) and time.monotonic() - t0 < 120:
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    time.sleep(2.0)                          # the workers are running their plants by now
+    assert proc.poll() is None
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    alive = True
+    for _ in range(50):                      # nothing of the process group is left (workers terminated)
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            alive = False
+            break
+        time.sleep(0.1)
+    if alive:
+        os.killpg(proc.pid, signal.SIGKILL)
+    return proc.returncode, err, alive
+
+
+def test_ctrl_c_during_demo_keeps_the_old_folder(tmp_path):
+    out = tmp_path / "demo"
+    out.mkdir()
+    (out / "summary.json").write_text('{"old": true}')
+    (out / "fig4_eps_hist_adaptive.png").write_text("old figure")
+    code, err, alive = _interrupted_demo(tmp_path, out)
+    assert code == 130 and "interrupted" in err, err
+    assert not alive
+    assert {p.name: p.read_text() for p in out.iterdir()} == {"summary.json": '{"old": true}',
+                                                              "fig4_eps_hist_adaptive.png": "old figure"}
+    assert {p.name for p in tmp_path.iterdir()} == {"demo", "wrapper.py"}     # no staging folder, no lock
+
+
+def test_ctrl_c_during_first_demo_leaves_no_folder(tmp_path):
+    out = tmp_path / "demo"
+    code, err, alive = _interrupted_demo(tmp_path, out)
+    assert code == 130 and not alive, err
+    assert {p.name for p in tmp_path.iterdir()} == {"wrapper.py"}            # no empty folder, nothing beside

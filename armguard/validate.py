@@ -8,6 +8,7 @@ environment (compiler, cache folder), `EnvironmentProblem` (exit 3). Nothing her
 - `load_manifest`: a generated `manifest.json` read and checked against its robot spec before use.
 - `check_environment`: `$CC` parses, the compile cache folder exists (or can be made) and is writable.
 - `check_out_dir`: an output folder the CLI may write (checked before any simulation runs).
+- `check_out_file`, `is_thresholds_file`: an output file; calibrate replaces only a previous thresholds file.
 """
 
 from __future__ import annotations
@@ -259,8 +260,12 @@ def check_out_dir(out, field: str = "--out", marker: str | None = None, allowed:
     return out
 
 
-def check_out_file(out, field: str = "--out") -> Path:
-    """An output file we may write (atomically, beside itself): not a folder, in a writable folder."""
+def check_out_file(out, field: str = "--out", replaces=None, what: str = "") -> Path:
+    """An output file we may write (atomically, beside itself): not a folder, in a writable folder.
+
+    replaces: when given, a predicate on an existing file's path; an existing file it does not recognise (e.g.
+    a user's text file where a thresholds file goes) is not replaced: InputError naming `what` it should be.
+    """
     out = Path(out)
     if str(out) == "" or out.name in ("", ".", ".."):
         raise InputError(out, field, "must name a file")
@@ -273,4 +278,24 @@ def check_out_file(out, field: str = "--out") -> Path:
         raise InputError(out, field, f"cannot be written: {anc} is not writable")
     if out.exists() and not os.access(out, os.W_OK):
         raise InputError(out, field, "exists and is not writable")
+    if replaces is not None and (out.exists() or out.is_symlink()) and not replaces(out):
+        raise InputError(out, field, f"exists and is not {what or 'a file this command writes'}; refusing to "
+                                     "replace it (remove it or choose another file)")
     return out
+
+
+THRESHOLDS_KEYS = ("robot", "detector", "mu", "sigma")
+MAX_THRESHOLDS_BYTES = 64 << 20
+
+
+def is_thresholds_file(path) -> bool:
+    """True if `path` is a regular file holding a JSON object with a thresholds file's keys (robot, detector,
+    mu, sigma: what `armguard calibrate` writes), i.e. one that calibrate may replace."""
+    p = Path(path)
+    try:
+        if p.is_symlink() or not p.is_file() or p.stat().st_size > MAX_THRESHOLDS_BYTES:
+            return False
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and all(k in data for k in THRESHOLDS_KEYS)

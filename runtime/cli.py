@@ -218,9 +218,10 @@ def _cmd_calibrate(args) -> int:
     from armguard.runtime.experiments.runs import calibrate_scenario
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
-    from armguard.validate import check_out_file
+    from armguard.validate import check_out_file, is_thresholds_file
 
-    out = check_out_file(args.out, "--out")
+    # written by Calibration.save (temp file + rename); an existing file only if it is a thresholds file
+    out = check_out_file(args.out, "--out", replaces=is_thresholds_file, what="an armguard thresholds file")
     model = load_model(args.robot)
     plant = _plant_arg(args, model)
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
@@ -300,7 +301,8 @@ def add_run_commands(sub) -> None:
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot)")
     p.add_argument("--calibrate-s", type=float, default=10.0, help="length of each calibration run without "
                                                                    "--scenario, s (default 10)")
-    p.add_argument("--out", required=True, help="thresholds JSON to write")
+    p.add_argument("--out", required=True, help="thresholds JSON to write (an existing file is replaced only if it "
+                                                "is a thresholds file)")
     p.add_argument("--detector", choices=["residual", "momentum"], default="residual")
     p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
     p.add_argument("--repeats", type=int, default=3)

@@ -82,7 +82,8 @@ RANGES = {
 }
 INTS = {("trajectory", "harmonics"): (1, 50), ("trajectory", "candidates"): (1, 200),
         ("plant", "substeps"): (1, 100), ("plant.sensors", "counts_per_rev"): (2, 2**40),
-        ("plant.sensors", "delay_steps"): (0, 10_000), ("event", "link"): (1, 20), ("", "seed"): (0, 2**63 - 1)}
+        ("plant.sensors", "delay_steps"): (0, 10_000), ("event", "link"): (1, 20), ("", "seed"): (0, 2**63 - 1),
+        ("plant", "seed"): (0, 2**63 - 1)}
 VEC3 = {("plant.payload", "com"): 10.0, ("event", "direction"): 1e6, ("event", "point"): 10.0,
         ("obstacle", "center"): 100.0, ("obstacle", "half_extents"): 100.0}
 

@@ -181,6 +181,10 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     for sub in ("sensors", "payload"):
         if sub in plant:
             _check(path, f"plant.{sub}.", plant[sub], f"plant.{sub}")
+    for table in ("event", "obstacle"):
+        for i, entry in enumerate(data.get(table, []), 1):
+            if not isinstance(entry, dict):
+                raise ScenarioError(path, f"{table}[{i}]", f"must be a table ([[{table}]]), got {entry!r}")
     for i, ev in enumerate(data.get("event", []), 1):
         _check(path, f"event[{i}].", ev, "event")
         for key in ("shape", "link", "magnitude", "start"):
@@ -220,7 +224,7 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
                   obstacles=tuple(data.get("obstacle", [])), calibration=data.get("calibration", {}),
                   description=data.get("description", ""), path=str(path),
                   faults=_faults(path, data.get("fault", []), float(data["duration"])))
-    _check_against_robot(sc)
+    _check_against_robot(sc, robot_from_file=robot_override is None)
     return sc
 
 
@@ -260,11 +264,16 @@ def _check_memory(sc: Scenario, n: int):
                                                  "the free memory, at most 8)")
 
 
-def _check_against_robot(sc: Scenario):
+def _check_against_robot(sc: Scenario, robot_from_file: bool = True):
     from armguard.derive.spec import load_spec
     from armguard.runtime.scenarios.build import trajectory_for
 
-    spec = load_spec(sc.robot)
+    try:
+        spec = load_spec(sc.robot)
+    except InputError as e:
+        if robot_from_file and not Path(sc.robot).exists():    # the scenario names no robot we know
+            raise ScenarioError(sc.path, "robot", e.problem) from None
+        raise
     n = spec.n
     _check_memory(sc, n)
     per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain"),

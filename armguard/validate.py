@@ -299,3 +299,40 @@ def is_thresholds_file(path) -> bool:
     except (OSError, UnicodeDecodeError, ValueError, RecursionError):
         return False
     return isinstance(data, dict) and all(k in data for k in THRESHOLDS_KEYS)
+
+
+# --- command-line numbers (argparse `type=`: a bad value is argparse's one-line error, exit 2) ------------
+
+MAX_ARG_SECONDS = 36000.0       # 10 h of simulated time per run
+
+
+def arg_seconds(text: str, lo: float = 0.0) -> float:
+    """A duration argument: a finite number of seconds in (lo, MAX_ARG_SECONDS] ([lo, ...] for lo > 0)."""
+    import argparse
+
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
+    if not math.isfinite(x) or not (x >= lo if lo > 0 else x > 0.0) or x > MAX_ARG_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be in {'[' if lo > 0 else '('}{lo:g}, {MAX_ARG_SECONDS:g}] s, "
+                                         f"got {text!r}")
+    return x
+
+
+def arg_run_seconds(text: str) -> float:
+    """A calibration run's length: at least 1 s (the first 0.2 s of a run are skipped as transient)."""
+    return arg_seconds(text, lo=1.0)
+
+
+def arg_count(text: str, hi: int = 1000) -> int:
+    """A count argument: an integer in 1..hi."""
+    import argparse
+
+    try:
+        k = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+    if not 1 <= k <= hi:
+        raise argparse.ArgumentTypeError(f"must be in 1..{hi}, got {k}")
+    return k

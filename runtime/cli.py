@@ -279,6 +279,8 @@ def _cmd_demo(args) -> int:
 
 
 def add_run_commands(sub) -> None:
+    from armguard.validate import arg_count, arg_run_seconds, arg_seconds
+
     p = sub.add_parser("run", help="simulate a scenario (writes summary.json, log.npz, armlog.npz; figures "
                                    "with --plots)")
     p.add_argument("robot", nargs="?", default=None, help="shipped robot or spec path (default: the scenario's)")
@@ -299,23 +301,24 @@ def add_run_commands(sub) -> None:
     p.add_argument("robot")
     p.add_argument("--scenario", help="task to calibrate on (default: exciting motion of the robot)")
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot)")
-    p.add_argument("--calibrate-s", type=float, default=10.0, help="length of each calibration run without "
+    p.add_argument("--calibrate-s", type=arg_run_seconds, default=10.0, help="length of each calibration run without "
                                                                    "--scenario, s (default 10)")
     p.add_argument("--out", required=True, help="thresholds JSON to write (an existing file is replaced only if it "
                                                 "is a thresholds file)")
     p.add_argument("--detector", choices=["residual", "momentum"], default="residual")
-    p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--identify", type=arg_seconds, default=60.0, help="identification time, s (default 60)")
+    p.add_argument("--repeats", type=arg_count, default=3)
     p.set_defaults(func=_cmd_calibrate)
     p = sub.add_parser("params", help="a_hat against the true base parameters of a run")
     p.add_argument("run_dir")
     p.set_defaults(func=_cmd_params)
     p = sub.add_parser("demo", help="the paper-cup experiment on arm3, without and with detection, on 10 plants")
     p.add_argument("--out", default="runs/demo")
-    p.add_argument("--identify", type=float, default=20.0, help="identification time per plant, s (default 20)")
-    p.add_argument("--seeds", type=int, default=10, help="plants (perturbation seeds 1..N, 1 = the default "
+    p.add_argument("--identify", type=arg_seconds, default=20.0, help="identification time per plant, s (default 20)")
+    p.add_argument("--seeds", type=arg_count, default=10, help="plants (perturbation seeds 1..N, 1 = the default "
                                                         "plant), default 10")
-    p.add_argument("--jobs", type=int, help="worker processes for the other plants (default 2, at most the cores)")
+    p.add_argument("--jobs", type=arg_count, help="worker processes for the other plants (default 2, at most the "
+                                                  "cores)")
     p.set_defaults(func=_cmd_demo)
     from armguard.runtime.logs.cli import add_log_commands
 

@@ -141,3 +141,20 @@ def test_calibrate_cli_writes_over_its_own_file(tmp_path):
                  "--out", str(out)]) == 0
     assert json.loads(out.read_text())["robot"] == "planar2" and first
     assert {p.name for p in tmp_path.iterdir()} == {"thr.json"}                        # no temp file left
+
+
+@pytest.mark.parametrize("argv,flag", [
+    (["demo", "--identify", "-1"], "--identify"), (["demo", "--identify", "nan"], "--identify"),
+    (["demo", "--seeds", "0"], "--seeds"), (["demo", "--jobs", "0"], "--jobs"),
+    (["calibrate", "planar2", "--out", "x.json", "--identify", "0"], "--identify"),
+    (["calibrate", "planar2", "--out", "x.json", "--repeats", "0"], "--repeats"),
+    (["calibrate", "planar2", "--out", "x.json", "--calibrate-s", "0.001"], "--calibrate-s"),
+])
+def test_bad_numbers_on_the_command_line(tmp_path, monkeypatch, capsys, argv, flag):
+    """Used to end in internal errors (an empty identification, NaN steps, a calibration of no samples)."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    assert e.value.code == 2
+    assert f"argument {flag}:" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

@@ -80,7 +80,7 @@ def default_cup_placement(spec) -> CupPlacement:
     like the paper's arm.
 
     Waist q1 = 0, upper arm tilted forward (q2 = -0.4 rad); the elbow turns from q3 = -0.95 rad (forearm
-    12 deg above horizontal, its underside 5 cm above the cup) to q3 = -1.50 rad (20 deg below). The forearm is
+    13 deg above horizontal, its underside 6.5 cm above the cup) to q3 = -1.50 rad (19 deg below). The forearm is
     horizontal at q3 = -1.17 rad, where its underside touches the cup top 0.30 m out from the elbow: cup axis at
     x = 0.475 m, y = 0, stand top at z = 0.601 m (cup top 0.691 m). Past the touch the path would press the
     forearm ~10 cm further down: the cup (20 N after 8 mm at 2.5 N/mm) is crushed unless the arm stops within

@@ -63,10 +63,11 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = DEFAULT_IDENTIFY_S, 
     seeds = [DEFAULT_PLANT_SEED] + [s for s in (list(DEMO_SEEDS) + list(range(11, 11 + n_seeds)))
                                     if s != DEFAULT_PLANT_SEED][:max(0, n_seeds - 1)]
     model = load_model("arm3")
-    LOG.info(f"armguard demo: arm3 on {len(seeds)} plant(s) (the nominal spec perturbed, seeds "
-             f"{', '.join(map(str, seeds))}); on each: identify {identify_s:g} s (Slotine-Li adaptive, from the "
-             f"nominal model), calibrate on the cup-free task, then the cup without and with detection "
-             f"({jobs} process{'es' if jobs > 1 else ''}) ...")
+    LOG.info(f"armguard demo: arm3 on {len(seeds)} plant{'s' if len(seeds) > 1 else ''} (the nominal spec "
+             f"perturbed, seeds {', '.join(map(str, seeds))}); on each: identify {identify_s:g} s (Slotine-Li "
+             f"adaptive, from the nominal model), calibrate on the cup-free task, then the cup without and with "
+             f"detection" + (f" (the other plants in {jobs} worker process{'es' if jobs > 1 else ''})"
+                             if len(seeds) > 1 else "") + " ...")
     from armguard.fileio import staged_dir
 
     lock = lock_run_out(out)

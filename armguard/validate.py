@@ -8,6 +8,7 @@ environment (compiler, cache folder), `EnvironmentProblem` (exit 3). Nothing her
 - `load_manifest`: a generated `manifest.json` read and checked against its robot spec before use.
 - `check_environment`: `$CC` parses, the compile cache folder exists (or can be made) and is writable.
 - `check_out_dir`: an output folder the CLI may write (checked before any simulation runs).
+- `check_out_file`, `is_thresholds_file`: an output file; calibrate replaces only a previous thresholds file.
 """
 
 from __future__ import annotations
@@ -259,8 +260,12 @@ def check_out_dir(out, field: str = "--out", marker: str | None = None, allowed:
     return out
 
 
-def check_out_file(out, field: str = "--out") -> Path:
-    """An output file we may write (atomically, beside itself): not a folder, in a writable folder."""
+def check_out_file(out, field: str = "--out", replaces=None, what: str = "") -> Path:
+    """An output file we may write (atomically, beside itself): not a folder, in a writable folder.
+
+    replaces: when given, a predicate on an existing file's path; an existing file it does not recognise (e.g.
+    a user's text file where a thresholds file goes) is not replaced: InputError naming `what` it should be.
+    """
     out = Path(out)
     if str(out) == "" or out.name in ("", ".", ".."):
         raise InputError(out, field, "must name a file")
@@ -273,4 +278,61 @@ def check_out_file(out, field: str = "--out") -> Path:
         raise InputError(out, field, f"cannot be written: {anc} is not writable")
     if out.exists() and not os.access(out, os.W_OK):
         raise InputError(out, field, "exists and is not writable")
+    if replaces is not None and (out.exists() or out.is_symlink()) and not replaces(out):
+        raise InputError(out, field, f"exists and is not {what or 'a file this command writes'}; refusing to "
+                                     "replace it (remove it or choose another file)")
     return out
+
+
+THRESHOLDS_KEYS = ("robot", "detector", "mu", "sigma")
+MAX_THRESHOLDS_BYTES = 64 << 20
+
+
+def is_thresholds_file(path) -> bool:
+    """True if `path` is a regular file holding a JSON object with a thresholds file's keys (robot, detector,
+    mu, sigma: what `armguard calibrate` writes), i.e. one that calibrate may replace."""
+    p = Path(path)
+    try:
+        if p.is_symlink() or not p.is_file() or p.stat().st_size > MAX_THRESHOLDS_BYTES:
+            return False
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and all(k in data for k in THRESHOLDS_KEYS)
+
+
+# --- command-line numbers (argparse `type=`: a bad value is argparse's one-line error, exit 2) ------------
+
+MAX_ARG_SECONDS = 36000.0       # 10 h of simulated time per run
+
+
+def arg_seconds(text: str, lo: float = 0.0) -> float:
+    """A duration argument: a finite number of seconds in (lo, MAX_ARG_SECONDS] ([lo, ...] for lo > 0)."""
+    import argparse
+
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
+    if not math.isfinite(x) or not (x >= lo if lo > 0 else x > 0.0) or x > MAX_ARG_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be in {'[' if lo > 0 else '('}{lo:g}, {MAX_ARG_SECONDS:g}] s, "
+                                         f"got {text!r}")
+    return x
+
+
+def arg_run_seconds(text: str) -> float:
+    """A calibration run's length: at least 1 s (the first 0.2 s of a run are skipped as transient)."""
+    return arg_seconds(text, lo=1.0)
+
+
+def arg_count(text: str, hi: int = 1000) -> int:
+    """A count argument: an integer in 1..hi."""
+    import argparse
+
+    try:
+        k = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+    if not 1 <= k <= hi:
+        raise argparse.ArgumentTypeError(f"must be in 1..{hi}, got {k}")
+    return k

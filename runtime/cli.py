@@ -260,9 +260,10 @@ def _cmd_calibrate(args) -> int:
     from armguard.runtime.experiments.runs import calibrate_scenario
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
-    from armguard.validate import check_out_file
+    from armguard.validate import check_out_file, is_thresholds_file
 
-    out = check_out_file(args.out, "--out")
+    # written by Calibration.save (temp file + rename); an existing file only if it is a thresholds file
+    out = check_out_file(args.out, "--out", replaces=is_thresholds_file, what="an armguard thresholds file")
     model = load_model(args.robot)
     plant = _plant_arg(args, model)
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
@@ -319,10 +320,12 @@ def _cmd_params(args) -> int:
 def _cmd_demo(args) -> int:
     from armguard.runtime.experiments.demo import demo
 
-    return demo(Path(args.out), identify_s=args.identify)
+    return demo(Path(args.out), identify_s=args.identify, n_seeds=args.seeds, jobs=args.jobs)
 
 
 def add_run_commands(sub) -> None:
+    from armguard.validate import arg_count, arg_run_seconds, arg_seconds
+
     p = sub.add_parser("run", help="simulate a scenario (writes summary.json, log.npz, armlog.npz; figures "
                                    "with --plots)")
     p.add_argument("robot", nargs="?", default=None, help="shipped robot or spec path (default: the scenario's)")
@@ -343,19 +346,24 @@ def add_run_commands(sub) -> None:
     p.add_argument("robot")
     p.add_argument("--scenario", help="task to calibrate on (default: exciting motion of the robot)")
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot)")
-    p.add_argument("--calibrate-s", type=float, default=10.0, help="length of each calibration run without "
+    p.add_argument("--calibrate-s", type=arg_run_seconds, default=10.0, help="length of each calibration run without "
                                                                    "--scenario, s (default 10)")
-    p.add_argument("--out", required=True, help="thresholds JSON to write")
+    p.add_argument("--out", required=True, help="thresholds JSON to write (an existing file is replaced only if it "
+                                                "is a thresholds file)")
     p.add_argument("--detector", choices=["residual", "momentum"], default="residual")
-    p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--identify", type=arg_seconds, default=60.0, help="identification time, s (default 60)")
+    p.add_argument("--repeats", type=arg_count, default=3)
     p.set_defaults(func=_cmd_calibrate)
     p = sub.add_parser("params", help="a_hat against the true base parameters of a run")
     p.add_argument("run_dir")
     p.set_defaults(func=_cmd_params)
-    p = sub.add_parser("demo", help="the paper-cup experiment on arm3, without and with detection")
+    p = sub.add_parser("demo", help="the paper-cup experiment on arm3, without and with detection, on 10 plants")
     p.add_argument("--out", default="runs/demo")
-    p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
+    p.add_argument("--identify", type=arg_seconds, default=20.0, help="identification time per plant, s (default 20)")
+    p.add_argument("--seeds", type=arg_count, default=10, help="plants (perturbation seeds 1..N, 1 = the default "
+                                                        "plant), default 10")
+    p.add_argument("--jobs", type=arg_count, help="worker processes for the other plants (default 2, at most the "
+                                                  "cores)")
     p.set_defaults(func=_cmd_demo)
     from armguard.runtime.logs.cli import add_log_commands
 

@@ -54,7 +54,8 @@ SCHEMA = {
     "event": {"shape": str, "link": int, "magnitude": NUM, "direction": list, "point": list, "start": NUM,
               "duration": NUM, "hold": NUM},
     "obstacle": {"kind": str, "position": list, "stand_top": NUM, "crush_force": NUM, "stiffness": NUM,
-                 "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM},
+                 "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM,
+                 "collapse": bool},
     "calibration": {"skip": NUM},
     "fault": {"kind": str, "joint": int, "start": NUM, "duration": NUM, "magnitude": NUM},
 }
@@ -180,6 +181,10 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
     for sub in ("sensors", "payload"):
         if sub in plant:
             _check(path, f"plant.{sub}.", plant[sub], f"plant.{sub}")
+    for table in ("event", "obstacle"):
+        for i, entry in enumerate(data.get(table, []), 1):
+            if not isinstance(entry, dict):
+                raise ScenarioError(path, f"{table}[{i}]", f"must be a table ([[{table}]]), got {entry!r}")
     for i, ev in enumerate(data.get("event", []), 1):
         _check(path, f"event[{i}].", ev, "event")
         for key in ("shape", "link", "magnitude", "start"):
@@ -219,7 +224,7 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
                   obstacles=tuple(data.get("obstacle", [])), calibration=data.get("calibration", {}),
                   description=data.get("description", ""), path=str(path),
                   faults=_faults(path, data.get("fault", []), float(data["duration"])))
-    _check_against_robot(sc)
+    _check_against_robot(sc, robot_from_file=robot_override is None)
     return sc
 
 
@@ -259,11 +264,16 @@ def _check_memory(sc: Scenario, n: int):
                                                  "the free memory, at most 8)")
 
 
-def _check_against_robot(sc: Scenario):
+def _check_against_robot(sc: Scenario, robot_from_file: bool = True):
     from armguard.derive.spec import load_spec
     from armguard.runtime.scenarios.build import trajectory_for
 
-    spec = load_spec(sc.robot)
+    try:
+        spec = load_spec(sc.robot)
+    except InputError as e:
+        if robot_from_file and not Path(sc.robot).exists():    # the scenario names no robot we know
+            raise ScenarioError(sc.path, "robot", e.problem) from None
+        raise
     n = spec.n
     _check_memory(sc, n)
     per_joint = [("controller", k) for k in ("lam", "kd", "kp")] + [("detector", "k"), ("detector", "observer_gain"),
@@ -276,13 +286,21 @@ def _check_against_robot(sc: Scenario):
     for i, f in enumerate(sc.faults, 1):
         if f["joint"] > n:
             raise ScenarioError(sc.path, f"fault[{i}].joint", f"must be in 1..{n}, got {f['joint']}")
-    if sc.trajectory["kind"] == "cup_path" and spec.name != "arm3":
-        raise ScenarioError(sc.path, "trajectory.kind", f"'cup_path' has a default placement for arm3 only, "
-                                                        f"not {spec.name}; use waypoints")
+    from armguard.sim.cup_placement import default_cup_mismatch
+
+    why = None
+    if sc.trajectory["kind"] == "cup_path" or any(ob["kind"] == "cup" and "position" not in ob
+                                                   for ob in sc.obstacles):
+        why = default_cup_mismatch(spec)
+    if sc.trajectory["kind"] == "cup_path" and why:
+        raise ScenarioError(sc.path, "trajectory.kind", f"'cup_path' is the sweep of arm3's default cup placement, "
+                                                        f"computed from arm3's kinematics; {spec.name}: {why}; "
+                                                        "use waypoints")
     for i, ob in enumerate(sc.obstacles, 1):
-        if ob["kind"] == "cup" and "position" not in ob and spec.name != "arm3":
+        if ob["kind"] == "cup" and "position" not in ob and why:
             raise ScenarioError(sc.path, f"obstacle[{i}].position", f"missing: the default cup placement is "
-                                                                    f"for arm3, not {spec.name}")
+                                                                    f"computed from arm3's kinematics; "
+                                                                    f"{spec.name}: {why}")
     for i, ev in enumerate(sc.events, 1):
         if not 1 <= ev["link"] <= n:
             raise ScenarioError(sc.path, f"event[{i}].link", f"must be in 1..{n}, got {ev['link']}")

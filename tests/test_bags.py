@@ -1,6 +1,7 @@
 """rosbag2 (sqlite3, MCAP) and lone .mcap files as logs: the same replay summary and identification as the CSV of
 the same simulated Panda run; joint names mapped by name; bad bags named with exit status 2."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -28,6 +29,9 @@ def run(tmp_path_factory):
     m = load_model("panda")
     sc = load_scenario("converge").replace(robot="panda", duration=4.0, seed=3)
     log = run_log(simulate(sc, model=m, detector="none"))
+    # a JointState bag carries no desired trajectory: the CSV it is compared with leaves it out too (replay's
+    # defaults depend on it, e.g. the reversal band)
+    log = dataclasses.replace(log, q_des=None, qd_des=None, qdd_des=None)
     write_log(d / "run.csv", log)
     for st in ("sqlite3", "mcap"):
         write_bag(d / f"bag_{st}", log, st, names=NAMES)

@@ -97,13 +97,9 @@ class InertiaFloor:
 
 
 def _bound_H(model):
-    """(q buffer, a buffer, H buffer, call) for model's H, bound once per model and shared by its floors: the
-    library has a fixed number of fast call slots, and a benchmark builds hundreds of controllers."""
-    h = getattr(model, "_inertia_floor_H", None)
-    if h is None:
-        f = model.functions["H"]
-        qb, ab = np.zeros(model.n), np.zeros(model.p_b)
-        Hb = np.zeros((model.n, model.n), order="F")
-        h = (qb, ab, Hb, f.bind(qb, ab, out=Hb))
-        model._inertia_floor_H = h
-    return h
+    """(q buffer, a buffer, H buffer, call) for model's H, bound to this floor's own arrays (a fast call slot
+    of the library while the floor lives; with every slot taken, the 5-argument entry: the same bits)."""
+    f = model.functions["H"]
+    qb, ab = np.zeros(model.n), np.zeros(model.p_b)
+    Hb = np.zeros((model.n, model.n), order="F")
+    return qb, ab, Hb, f.bind(qb, ab, out=Hb)

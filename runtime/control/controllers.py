@@ -114,18 +114,19 @@ class AdaptiveController:
         self.adapt_enabled = bool(adapt_enabled)
         self.lower = None if bounds is None else np.asarray(bounds[0], float)
         self.pred_stats = np.zeros(3)    # sum |e|^2, sum |tau_f|^2, samples (after the filter warm-up)
-        self.f = model.functions["adaptive_step"]
-        b = self.f.inputs   # q qd q_des qd_des qdd_des a_hat lam kd gamma_inv dt adapt
-        b[5][:] = a0
-        b[6][:] = lam
-        b[7][:] = kd
+        # this controller's own workspace of the fused step: its estimate and gains live in its input buffers
+        self.f = model.functions["adaptive_step"].workspace()
+        b = self.inputs = self.f.inputs
+        b.a_hat[:] = a0
+        b.lam[:] = lam
+        b.kd[:] = kd
         gamma_inv = np.asarray(gamma_inv, float)
         self.gamma_matrix = gamma_inv if gamma_inv.ndim == 2 else None
-        b[8][:] = 1.0 if self.gamma_matrix is not None else gamma_inv
-        b[9][:] = dt
-        b[10][:] = 1.0
-        b[11][:] = -np.inf if bounds is None else bounds[0]
-        b[12][:] = np.inf if tau_max is None else tau_max
+        b.gamma_inv[:] = 1.0 if self.gamma_matrix is not None else gamma_inv
+        b.dt[:] = dt
+        b.adapt[:] = 1.0
+        b.a_min[:] = -np.inf if bounds is None else bounds[0]
+        b.tau_max[:] = np.inf if tau_max is None else tau_max
         self._b = b
         self._load_state = _state_loader(self.f)
         self.tau_a, self.tau_d, self.s, self._a_next, self.eps, self.tau_cmd = self.f.outputs
@@ -135,7 +136,8 @@ class AdaptiveController:
 
     @property
     def a_hat(self) -> np.ndarray:
-        return self._b[5]
+        """The estimate (p_b,), live: this controller's buffer, updated in place by step()."""
+        return self._b.a_hat
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
         adapt = adapt and self.adapt_enabled
@@ -157,22 +159,23 @@ class AdaptiveController:
 
     def _finish(self, fresh, adapt):
         b, pr = self._b, self.prediction
-        b[10][0] = 1.0 if adapt else 0.0
+        a_hat = b.a_hat
+        b.adapt[0] = 1.0 if adapt else 0.0
         self.f.raw()
         ls = self.ls
         if ls is not None and adapt:
-            # the C step used Gamma^-1 = 1: b[5] - a_next = dt Y_SL^T s (before the lower bound); with no
+            # the C step used Gamma^-1 = 1: a_hat - a_next = dt Y_SL^T s (before the lower bound); with no
             # tracking term (track_weight 0, the default) that is a_next = a_hat, without the 3-4 us matvec
             # (a non-finite step comes from non-finite inputs, which the monitor faults on in this sample)
             if ls.track_gain == 0.0:
-                self._a_next[:] = b[5]
+                self._a_next[:] = a_hat
             else:
-                self._a_next[:] = b[5] - ls.track_gain * (ls.P @ (b[5] - self._a_next))
+                self._a_next[:] = a_hat - ls.track_gain * (ls.P @ (a_hat - self._a_next))
         elif self.gamma_matrix is not None and adapt:
             # the C step used Gamma^-1 = I (a_next = max(a - dt Y^T s, a_min)); apply the full matrix here
-            self._a_next[:] = np.maximum(b[5] - self.gamma_matrix @ (b[5] - self._a_next), b[11])
+            self._a_next[:] = np.maximum(a_hat - self.gamma_matrix @ (a_hat - self._a_next), b.a_min)
         if fresh and pr.ready:
-            e = pr.error(b[5])
+            e = pr.error(a_hat)
             ps = self.pred_stats
             ps[0] += e @ e
             ps[1] += pr.tau_f @ pr.tau_f
@@ -191,24 +194,24 @@ class AdaptiveController:
                     np.maximum(self._a_next, self.lower, out=self._a_next)
         if self.upper is not None:
             np.minimum(self._a_next, self.upper, out=self._a_next)
-        b[5][:] = self._a_next
+        a_hat[:] = self._a_next
         return self.tau_a, self.tau_d, self.s
 
     def _consistent(self, P):
-        """The inertia floor's projection of a_next at the current q (b[0]) in the law's metric P; the
+        """The inertia floor's projection of a_next at the current q (inputs.q) in the law's metric P; the
         friction bound is applied after it (the floor's step does not touch friction columns, but P couples)."""
         if self.inertia_floor is not None:
-            self.inertia_floor.project(self._a_next, self._b[0], P)
+            self.inertia_floor.project(self._a_next, self._b.q, P)
 
     @property
     def kd(self) -> np.ndarray:
         """K_D (n,), N m s/rad (read-only copy)."""
-        return self._b[7].copy()
+        return self._b.kd.copy()
 
     @property
     def lam(self) -> np.ndarray:
         """Lambda (n,), 1/s (read-only copy)."""
-        return self._b[6].copy()
+        return self._b.lam.copy()
 
 
 class PDFFController:
@@ -218,11 +221,11 @@ class PDFFController:
 
     def __init__(self, model: Model, a_bar, kp, kd, dt: float):
         self.model, self.dt = model, float(dt)
-        self.f = model.functions["pdff_step"]
-        b = self.f.inputs   # q qd q_des qd_des qdd_des a_bar kp kd
-        b[5][:] = a_bar
-        b[6][:] = kp
-        b[7][:] = kd
+        self.f = model.functions["pdff_step"].workspace()      # its own buffers (a_bar and the gains)
+        b = self.inputs = self.f.inputs
+        b.a_bar[:] = a_bar
+        b.kp[:] = kp
+        b.kd[:] = kd
         self._b = b
         self._load_state = _state_loader(self.f)
         self.tau_a, self.tau_d = self.f.outputs
@@ -231,7 +234,13 @@ class PDFFController:
 
     @property
     def a_hat(self) -> np.ndarray:
-        return self._b[5]
+        """The constant parameters a_bar (p_b,) (this controller's buffer)."""
+        return self._b.a_bar
+
+    @property
+    def kd(self) -> np.ndarray:
+        """K_D (n,), N m s/rad (read-only copy)."""
+        return self._b.kd.copy()
 
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
         self._load_state(q, qd, q_des, qd_des, qdd_des)
@@ -259,7 +268,7 @@ class _CtrlStep:
 
     @classmethod
     def bind(cls, ctrl):
-        fn = getattr(ctrl.model._lib, "armguard_ctrl_step", None)
+        fn = getattr(ctrl.model.lib, "armguard_ctrl_step", None)
         pr, ls = ctrl.prediction, ctrl.ls
         if (fn is None or ctrl.gamma_matrix is not None or ctrl.upper is not None
                 or (ls is not None and ls.track_gain != 0.0) or (pr is not None and pr._cprep is None)):
@@ -271,13 +280,14 @@ class _CtrlStep:
         fn.argtypes = [ctypes.c_void_p, ctypes.c_int]
         f, b, pr = ctrl.f, ctrl._b, ctrl.prediction
         addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
+        arg, res, iw, w = f.work
         st = _CTRL(n=ctrl.model.n, has_pr=pr is not None, ls_hold=ctrl.ls is not None, f=f.fn_address,
-                   arg=f._args[0], res=f._args[1], iw=f._args[2], w=f._args[3], q=addr(b[0]), adapt=addr(b[10]),
-                   a_hat=addr(b[5]), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
+                   arg=arg, res=res, iw=iw, w=w, q=addr(b.q), adapt=addr(b.adapt),
+                   a_hat=addr(b.a_hat), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
         if pr is not None:
             st.qbuf, st.tbuf, st.E, st.Lq, st.Lt, st.tick = (addr(pr._qbuf), addr(pr._tbuf), pr.E, pr._Lq,
                                                              pr._Lt, pr._tick)
-        self._st, self._pr, self._keep = st, pr, (b, ctrl._a_next, ctrl.tau_cmd)
+        self._st, self._pr, self._keep = st, pr, (f, b, ctrl._a_next, ctrl.tau_cmd)
         self.fn, self.addr = fn, ctypes.addressof(st)
 
     def sync(self) -> int:
@@ -307,7 +317,7 @@ class ProjectLowerC:
 
     @classmethod
     def bind(cls, model, a, lower, P, max_iter: int = 50):
-        fn = getattr(getattr(model, "_lib", None), "armguard_project_lower", None)
+        fn = getattr(getattr(model, "lib", None), "armguard_project_lower", None)
         ok = all(isinstance(x, np.ndarray) and x.dtype == np.float64 and x.flags.c_contiguous for x in (a, lower, P))
         if fn is None or not ok or P.shape != (len(a), len(a)) or lower.shape != a.shape:
             return None

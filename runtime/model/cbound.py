@@ -8,7 +8,7 @@ import ctypes
 
 import numpy as np
 
-from armguard.runtime.model.cfunction import CFunction, _addr
+from armguard.runtime.model.cfunction import CFunction, _addr, slot_pool
 
 
 class Bound:
@@ -24,17 +24,9 @@ class Bound:
         self._arg = (ctypes.c_void_p * f._sz_arg)(*[_addr(x) for x in xs])
         self._res = (ctypes.c_void_p * f._sz_res)(*[_addr(o) for o in outs])
         self._iw, self._w = np.zeros_like(f._iw), np.zeros_like(f._w)
-        lib = f._lib
-        k = getattr(lib, "armguard_next_slot", 0)
-        if k < 64 and f._bind_fn(k, f.fn_address, ctypes.addressof(self._arg), ctypes.addressof(self._res),
-                                 _addr(self._iw), _addr(self._w)) == 0:
-            lib.armguard_next_slot = k + 1
-            call = getattr(lib, f"armguard_call{k}")
-            call.argtypes, call.restype = [], ctypes.c_int
-            self._call = call
-        else:                     # every slot taken: the 5-argument entry (slower call, same result)
-            args = (ctypes.addressof(self._arg), ctypes.addressof(self._res), _addr(self._iw), _addr(self._w), 0)
-            self._call = lambda: f._fn(*args)
+        self._call = slot_pool(f._lib).call(f._fn, f._bind_fn, f.fn_address,
+                                            (ctypes.addressof(self._arg), ctypes.addressof(self._res),
+                                             _addr(self._iw), _addr(self._w)), self)
         self.raw = self._call
 
     def __call__(self) -> None:

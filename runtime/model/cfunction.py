@@ -1,8 +1,10 @@
 """One generated CasADi function called through ctypes: a checked path, an unchecked fast path, a batch path.
 
 Buffers: every input has its own C buffer (`inputs[i]`, flat float64, column-major for matrices) and every
-output too (`outputs[i]`); `raw()` runs C on whatever is in the buffers (the controllers fill the buffers
-themselves and call `raw()`). Three ways in:
+output too (`outputs[i]`), named from the manifest (`inputs.a_hat`, `outputs.tau_a`); `raw()` runs C on
+whatever is in the buffers. `model.functions[name]` is shared by every user of the robot in the process (its
+buffers are the checked calls' scratch); a caller that keeps state in the buffers between calls (a
+controller's estimate and gains, an observer's terms) takes its own copy, `f.workspace()`. Ways in:
 
 - ``f(*xs, out=None)``: checked. The argument count must match (a missing argument is named, never
   taken from the previous call), no argument may be None, every shape must match (the argument is named)
@@ -21,15 +23,18 @@ themselves and call `raw()`). Three ways in:
 - ``f.plan(N)``: a BatchPlan, the batch path on fixed buffers for a hot loop: fill ``plan.inputs[i]``
   ((N, *shape) arrays), call ``plan.run()`` (unchecked), read ``plan.outputs[j]`` ((N, *shape) views).
 
-Not thread-safe: one set of buffers per function (per loaded library); the threaded batch gives each of its
-threads its own.
+Not thread-safe: one set of buffers per CFunction (a workspace has its own); the threaded batch gives each of
+its threads its own.
 """
 
 from __future__ import annotations
 
+import copy
 import ctypes
+import functools
 import math
 import os
+import weakref
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -74,6 +79,68 @@ def _addr(a: np.ndarray) -> int:
     return a.__array_interface__["data"][0]
 
 
+class Buffers(list):
+    """A function's input or output buffers: a list (``inputs[5]``) whose entries are also named from the
+    manifest (``inputs.a_hat``). Each entry is a flat float64 array (column-major for a matrix)."""
+
+    def __init__(self, arrays, names):
+        super().__init__(arrays)
+        self._index = {nm: i for i, nm in enumerate(names)}
+
+    def __getattr__(self, name):
+        try:
+            return self[self._index[name]]
+        except KeyError:
+            raise AttributeError(f"no buffer named {name!r} (the function's are {', '.join(self._index)})") from None
+
+    @property
+    def names(self) -> list[str]:
+        return list(self._index)
+
+
+SLOTS = 64   # armguard_call0 .. armguard_call63 (runtime/model/ckernels.py ARMGUARD_SLOTS)
+
+
+class SlotPool:
+    """The fast call slots of one loaded library (`armguard_bind` / `armguard_call<k>`): a no-argument
+    trampoline per slot, ~4x cheaper to call from ctypes than the 5-argument CasADi entry. A slot is taken by a
+    CFunction or Bound and given back when its owner is garbage-collected; with every slot taken, the call
+    falls back to the 5-argument entry (same result, slower)."""
+
+    def __init__(self, lib):
+        self._lib, self._free = lib, list(range(SLOTS - 1, -1, -1))
+
+    @property
+    def free(self) -> int:
+        return len(self._free)
+
+    def _give(self, k: int) -> None:
+        self._free.append(k)
+
+    def call(self, fn, bind, fn_address: int, work, owner):
+        """A no-argument callable running fn(arg, res, iw, w, 0) for work = (arg, res, iw, w) (addresses),
+        returning the generated code's status; valid while `owner` lives."""
+        while self._free:
+            k = self._free.pop()
+            if bind(k, fn_address, *work) == 0:
+                call = self._lib[f"armguard_call{k}"]        # a new function object (not the CDLL's cached one)
+                call.argtypes, call.restype = [], ctypes.c_int
+                weakref.finalize(owner, self._give, k)
+                return call
+        arg, res, iw, w = work
+        return functools.partial(fn, arg, res, iw, w, 0)
+
+
+_POOLS: dict = {}    # library handle -> SlotPool
+
+
+def slot_pool(lib) -> SlotPool:
+    pool = _POOLS.get(lib._handle)
+    if pool is None:
+        pool = _POOLS[lib._handle] = SlotPool(lib)
+    return pool
+
+
 class CFunction:
     """A generated function bound to preallocated buffers; see the module docstring for the three paths.
 
@@ -81,7 +148,7 @@ class CFunction:
     inputs, outputs (flat C buffers), raw (bound no-argument C call, returns the CasADi status).
     """
 
-    def __init__(self, lib: ctypes.CDLL, sig: dict, slot: int):
+    def __init__(self, lib: ctypes.CDLL, sig: dict, slot: int | None = None):
         self.name = sig["name"]
         self.sig = sig
         fn = getattr(lib, self.name)
@@ -100,55 +167,72 @@ class CFunction:
         self.n_in, self.n_out = len(self.in_shapes), len(self.out_shapes)
         self._sz_arg = max(self._sz_arg, self.n_in)
         self._sz_res = max(self._sz_res, self.n_out)
-        # all inputs in one block, strict (finite) arguments first: one sum checks them all
-        sizes = [r * c for r, c in self.in_shapes]
-        order = sorted(range(self.n_in), key=lambda i: self.in_names[i] in ALLOW_INF)
-        self._block = np.zeros(max(sum(sizes), 1))
-        self.inputs = [None] * self.n_in
-        off = 0
-        for i in order:
-            self.inputs[i] = self._block[off:off + sizes[i]]
-            off += sizes[i]
-        self._n_strict = sum(sizes[i] for i in order if self.in_names[i] not in ALLOW_INF)
-        self._strict = self._block[:self._n_strict]
-        self._loose = [i for i in order if self.in_names[i] in ALLOW_INF]
-        self._mv = [memoryview(b) for b in self.inputs]
-        self.outputs = [np.zeros(r * c) for r, c in self.out_shapes]
-        self._arg = (ctypes.c_void_p * self._sz_arg)(*[_addr(b) for b in self.inputs])
-        self._res = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
-        self._res_out = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
-        self._out_bound = [None] * self.n_out          # caller arrays the out= slot writes into
-        self._iw = np.zeros(max(sz_iw, 1), dtype=np.int64)
-        self._w = np.zeros(max(sz_w, 1))
-        self._args = (ctypes.addressof(self._arg), ctypes.addressof(self._res),
-                      _addr(self._iw), _addr(self._w), 0)
-        self._views = [self._view(b, s) for b, s in zip(self.outputs, self.out_shapes)]
+        self._sz_iw, self._sz_w = sz_iw, sz_w
         self.fn_address = ctypes.cast(fn, ctypes.c_void_p).value
         bind = lib.armguard_bind
         bind.argtypes = [ctypes.c_int] + [ctypes.c_void_p] * 5
         bind.restype = ctypes.c_int
         self._lib, self._bind_fn = lib, bind
-        lib.armguard_next_slot = max(getattr(lib, "armguard_next_slot", 0), 2 * slot + 2)
-        self.raw = self._trampoline(lib, bind, 2 * slot, self._args[0], self._args[1])
-        self._raw_out = self._trampoline(lib, bind, 2 * slot + 1, self._args[0], ctypes.addressof(self._res_out))
-        # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
         self._batch = lib.armguard_batch
         self._batch.restype = ctypes.c_long
         self._batch.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 8 + [ctypes.c_long]
-        self._b_arg = (ctypes.c_void_p * self._sz_arg)()
-        self._b_res = (ctypes.c_void_p * self._sz_res)()
         self._batch_mt = lib.armguard_batch_threads
         self._batch_mt.restype = ctypes.c_long
         self._batch_mt.argtypes = ([ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 4
                                    + [ctypes.c_longlong] * 4 + [ctypes.c_long, ctypes.c_int])
         self._sz_work = (self._sz_arg, self._sz_res, sz_iw, sz_w)
+        self._alloc()
 
-    def _trampoline(self, lib, bind, k, arg, res):
-        if bind(k, self.fn_address, arg, res, self._args[2], self._args[3]) != 0:
-            raise RuntimeError(f"no free call slot for {self.name} (the library has 32)")
-        call = getattr(lib, f"armguard_call{k}")
-        call.argtypes, call.restype = [], ctypes.c_int
-        return call
+    def workspace(self) -> "CFunction":
+        """The same function on buffers of its own: what a controller or monitor keeps its state in.
+
+        The Model's own CFunction (``model.functions[name]``) is shared by everyone who uses that robot in the
+        process, and its buffers are scratch for the checked calls; a caller that keeps values in the buffers
+        between calls (an estimate, gains) takes a workspace. Same methods; its fast call slots go back to the
+        library when it is garbage-collected."""
+        ws = copy.copy(self)
+        ws._alloc()
+        return ws
+
+    def _alloc(self) -> None:
+        """This object's buffers, C pointer arrays and fast call slots (see `workspace`)."""
+        # all inputs in one block, strict (finite) arguments first: one sum checks them all
+        sizes = [r * c for r, c in self.in_shapes]
+        order = sorted(range(self.n_in), key=lambda i: self.in_names[i] in ALLOW_INF)
+        self._block = np.zeros(max(sum(sizes), 1))
+        inputs = [None] * self.n_in
+        off = 0
+        for i in order:
+            inputs[i] = self._block[off:off + sizes[i]]
+            off += sizes[i]
+        self.inputs = Buffers(inputs, self.in_names)
+        self._n_strict = sum(sizes[i] for i in order if self.in_names[i] not in ALLOW_INF)
+        self._strict = self._block[:self._n_strict]
+        self._loose = [i for i in order if self.in_names[i] in ALLOW_INF]
+        self._mv = [memoryview(b) for b in self.inputs]
+        self.outputs = Buffers([np.zeros(r * c) for r, c in self.out_shapes], self.out_names)
+        self._arg = (ctypes.c_void_p * self._sz_arg)(*[_addr(b) for b in self.inputs])
+        self._res = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
+        self._res_out = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
+        self._out_bound = [None] * self.n_out          # caller arrays the out= slot writes into
+        self._iw = np.zeros(max(self._sz_iw, 1), dtype=np.int64)
+        self._w = np.zeros(max(self._sz_w, 1))
+        self._args = (ctypes.addressof(self._arg), ctypes.addressof(self._res),
+                      _addr(self._iw), _addr(self._w), 0)
+        self._views = [self._view(b, s) for b, s in zip(self.outputs, self.out_shapes)]
+        pool = slot_pool(self._lib)
+        self.raw = pool.call(self._fn, self._bind_fn, self.fn_address, self._args[:4], self)
+        self._raw_out = pool.call(self._fn, self._bind_fn, self.fn_address,
+                                  (self._args[0], ctypes.addressof(self._res_out)) + self._args[2:4], self)
+        # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
+        self._b_arg = (ctypes.c_void_p * self._sz_arg)()
+        self._b_res = (ctypes.c_void_p * self._sz_res)()
+
+    @property
+    def work(self) -> tuple[int, int, int, int]:
+        """(arg, res, iw, w): the C addresses of this object's pointer arrays and work arrays, for a kernel
+        that calls the generated function itself (`fn_address`) on this object's buffers."""
+        return self._args[:4]
 
     def bind(self, *xs, out) -> "Bound":
         """A no-argument call of this function on the caller's arrays (see the module docstring)."""

@@ -69,6 +69,11 @@ class StaleModelError(RuntimeError):
 class Model:
     """A robot's compiled dynamics on base parameters a_b (p_b,). SI units: rad, rad/s, rad/s^2, N m.
 
+    The robot's description, immutable: its attributes cannot be rebound and its arrays are read-only.
+    `load_model` returns one Model per compiled library, shared in the process; state (an estimate, gains,
+    a filter) lives with the controller or monitor that owns it, in its own workspace
+    (`functions[name].workspace()`).
+
     Attributes: n, name, spec, manifest, param_names (p,), base_param_names (p_b,), nominal_params (p,) and
     nominal_base_params (p_b,) (the spec's values: the nominal model, never the simulated plant's; the old
     names true_params / true_base_params are aliases kept for compatibility), friction_mask (p_b,) bool (True
@@ -95,6 +100,28 @@ class Model:
         self.time_ns = self._lib.armguard_time_ns
         self.time_ns.restype = ctypes.c_double
         self.time_ns.argtypes = [ctypes.c_void_p] * 5 + [ctypes.c_long]
+        for a in (self._base_idx, self._dep_idx, self.K_d, self.nominal_params, self.nominal_base_params,
+                  self.friction_mask):
+            a.flags.writeable = False
+        self._frozen = True
+
+    def __setattr__(self, name, value):
+        if getattr(self, "_frozen", False):
+            raise AttributeError(f"Model {self.name} is immutable (its description); '{name}' cannot be set. "
+                                 "State belongs to the controller or monitor (a workspace of its own)")
+        object.__setattr__(self, name, value)
+
+    @property
+    def lib(self) -> ctypes.CDLL:
+        """The loaded library (its hand-written kernels are looked up by name, e.g. `lib.armguard_tick`)."""
+        return self._lib
+
+    def kernel(self, name: str, restype=None, argtypes=()):
+        """The library's C function `name` typed for ctypes, or None when the library lacks it."""
+        fn = getattr(self._lib, name, None)
+        if fn is not None:
+            fn.restype, fn.argtypes = restype, list(argtypes)
+        return fn
 
     def _no_lazy(self):
         raise RuntimeError(f"{self.name}: the library {self.lib_path.name} lacks a function and no lazy "

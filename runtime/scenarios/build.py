@@ -223,9 +223,9 @@ LAST_CONTROLLERS: list = []
 
 def controller_setup(ctrl) -> dict:
     """What the method was given, as used: a0 (p_b,), kd, lam (n,), gamma_inv (p_b,) or (p_b, p_b)."""
-    b = ctrl._b
-    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b[8]
-    out = {"a0": ctrl.a0.tolist(), "kd": b[7].tolist(), "lam": b[6].tolist(), "gamma_inv": np.asarray(gi).tolist()}
+    b = ctrl.inputs
+    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b.gamma_inv
+    out = {"a0": ctrl.a0.tolist(), "kd": b.kd.tolist(), "lam": b.lam.tolist(), "gamma_inv": np.asarray(gi).tolist()}
     if getattr(ctrl, "ls", None) is not None:
         out["composite"] = {"kind": "ls", "P0_diag": np.diag(ctrl.ls.P0).tolist(),
                             "sigma_e_Nm": ctrl.ls.sigma_e.tolist(), "forgetting_per_s": ctrl.ls.beta,

@@ -43,8 +43,9 @@ demo: $(STAMP)  ## the paper-cup experiment on the default arm (arm3), written t
 reactions: $(STAMP)  ## contact force per reaction (clamp, impact; arm3, panda) and the cup against speed -> bench/
 	$(VPY) -m armguard.runtime.experiments.reactions --out bench
 
-lint: $(STAMP)  ## ruff
+lint: $(STAMP)  ## ruff, and the import layers (tests/importgraph.py: its counts, then import-linter's contracts)
 	$(VPY) -m ruff check armguard derive runtime sim tests
+	$(VPY) tests/importgraph.py lint
 
 clean:  ## remove the venv and caches
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -34,6 +34,13 @@ def atomic_write_text(path, text: str) -> Path:
     return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
 
 
+def write_json(path, obj) -> Path:
+    """Atomic JSON write (indent 1, a final newline): temp file in the same folder, then rename."""
+    import json
+
+    return atomic_write_text(path, json.dumps(obj, indent=1) + "\n")
+
+
 def atomic_write_bytes(path, data: bytes) -> Path:
     return atomic_write(path, lambda tmp: Path(tmp).write_bytes(data))
 

@@ -43,6 +43,7 @@ import numpy as np
 
 from armguard import validate as V
 from armguard.errors import InputError
+from armguard.paths import cache_dir
 
 CONVENTIONS = ("standard", "modified")
 JOINT_TYPES = ("revolute",)
@@ -287,8 +288,6 @@ def source_tree() -> bool:
 def user_generated_dir(name: str) -> Path:
     """generated/<name>/ in the user cache ($ARMGUARD_CACHE, else ~/.cache/armguard): where `armguard derive`
     writes a shipped robot when the package is installed (never into site-packages)."""
-    from armguard.runtime.model.compile import cache_dir
-
     return cache_dir() / "generated" / name
 
 

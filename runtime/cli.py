@@ -15,8 +15,7 @@ import numpy as np
 
 from armguard.console import LOG, fixed, grid_table, kv_table, num, progress_enabled
 from armguard.errors import InputError
-from armguard.fileio import atomic_write
-from armguard.runtime.bench.run import write_json
+from armguard.fileio import atomic_write, write_json
 
 
 def _save_npz(path: Path, **arrays):

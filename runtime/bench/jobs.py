@@ -92,13 +92,15 @@ def id_residual(run, model, a_fix, bandwidth: float = ID_BANDWIDTH, prefilter_ms
 # --- jobs (run in workers) -------------------------------------------------------------------------
 
 def identify_job(robot: str, duration: float) -> dict:
-    """experiments.identify; if it has not converged (error > 0.3), a fallback on the benchmark's task
-    motion from a 10 %-off estimate (measured: panda's identification trajectory saturates its torques)."""
-    from armguard.runtime.experiments.runs import identify
+    """The 'identify' scenario (as experiments.runs.identify runs it); if it has not converged (error > 0.3), a
+    fallback on the benchmark's task motion from a 10 %-off estimate (measured: panda's identification
+    trajectory saturates its torques)."""
+    from armguard.runtime.scenarios.scenario import load_scenario
     from armguard.runtime.simulation.loop import simulate
 
     model = _model(robot)
-    r = identify(robot, duration=duration, model=model)
+    sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=0)
+    r = simulate(sc, model=model, record=False)
     err = M.param_error(r.a_log, r.a_true)
     out = {"robot": robot, "duration_s": duration, "method": "experiments.identify (converge, 50 % off)",
            "t": r.a_log_t[::10].tolist(), "error": np.nan_to_num(err[::10], nan=1e9).tolist()}

@@ -292,14 +292,16 @@ def run(robots, quick=False, casadi=True) -> list[dict]:
 def ratios(rows) -> list[dict]:
     """Same-run ratios of measured rows, per robot and function (medians; each side a row of this run):
     single_loop / batch (the batch's throughput gain; issue 13: >= 10), batch_large / batch_threads (the
-    threads' gain), python_fast / c and python_bound / c (the Python call's cost in units of the kernel's own)."""
+    threads' gain), python_fast / c and python_bound / c (the Python call's cost in units of the kernel's own),
+    pinocchio / python_checked (the checked API against Pinocchio's construction; regressor_sl: >= 8)."""
     out = []
     keys = sorted({(r["robot"], r["function"]) for r in rows})
     for robot, fn in keys:
         us = {r["mode"]: r["median_us"] for r in rows if r["robot"] == robot and r["function"] == fn}
         for num, den, target in (("single_loop", "batch", 10.0), ("batch_large", "batch_threads", None),
                                  ("python_fast", "c", None),
-                                 ("python_bound", "c", None), ("python_bound_raw", "c", None)):
+                                 ("python_bound", "c", None), ("python_bound_raw", "c", None),
+                                 ("pinocchio", "python_checked", 8.0 if fn == "regressor_sl" else None)):
             if num in us and den in us and us[den] > 0:
                 out.append({"robot": robot, "function": fn, "ratio": f"{num} / {den}", "value": us[num] / us[den],
                             "target": target})

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import tempfile
@@ -10,12 +9,7 @@ import time
 from pathlib import Path
 
 from armguard.derive.spec import SHIPPED
-from armguard.fileio import atomic_write_text
-
-
-def write_json(path: Path, obj) -> None:
-    """Atomic JSON write: temp file in the same folder, then rename."""
-    atomic_write_text(path, json.dumps(obj, indent=1) + "\n")
+from armguard.fileio import write_json  # noqa: F401  (re-exported: the bench's writer)
 
 
 def _machine() -> dict:

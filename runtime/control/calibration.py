@@ -51,7 +51,7 @@ class Calibration:
     controller: str = ""                 # the controller the residual was calibrated under ("" = unrecorded)
 
     def save(self, path) -> None:
-        from armguard.runtime.bench.run import write_json
+        from armguard.fileio import write_json
 
         write_json(Path(path), asdict(self))
 

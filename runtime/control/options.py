@@ -5,6 +5,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
+PAPER_K = (4.0, 3.0)   # paper sec. IV-B: 4 sigma on joint 1, 3 sigma on the others
+
+
+def paper_k(n: int) -> np.ndarray:
+    """The paper's threshold multiples (n,): 4 sigma on joint 1, 3 sigma on the others."""
+    return np.array([PAPER_K[0]] + [PAPER_K[1]] * (n - 1))
+
 
 @dataclass
 class MonitorOptions:
@@ -62,8 +71,6 @@ class MonitorOptions:
     @classmethod
     def from_detector_table(cls, d: dict, dt: float, kind: str, n: int, **over) -> "MonitorOptions":
         """Options from a scenario's [detector] table, with the loop's step-count rounding at period dt."""
-        from armguard.runtime.scenarios.build import paper_k
-
         pers = max(1, int(round(d.get("persistence_ms", 5.0) * 1e-3 / dt)))
         lag = d.get("reference_lag_s")
         suspect = d.get("k_suspect", 2.0) if (d.get("antimasking") or lag) else None

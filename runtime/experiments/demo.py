@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from armguard.console import LOG, progress_enabled, vector
-from armguard.runtime.bench.run import write_json
+from armguard.fileio import write_json
 
 
 def demo(out: Path = Path("runs/demo"), identify_s: float = 60.0) -> int:

@@ -37,8 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.fileio import write_json
 from armguard.runtime.bench import calibstats as CS
-from armguard.runtime.bench.run import write_json
 
 REACTIONS = ("none", "stop", "brake", "float", "reflex")
 DAMPED = ("float+D", "reflex+D")     # the same laws with joint damping D = the controller's K_D (nominal gains)

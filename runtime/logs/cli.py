@@ -69,7 +69,7 @@ def identify_table(r: dict, model, log, out) -> str:
 
 
 def _cmd_replay(args) -> int:
-    from armguard.runtime.bench.run import write_json
+    from armguard.fileio import write_json
     from armguard.runtime.control.calibration import load_calibration
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.inject import parse_injection

@@ -79,6 +79,21 @@ def _addr(a: np.ndarray) -> int:
     return a.__array_interface__["data"][0]
 
 
+class _Chk(ctypes.Structure):
+    """armguard_chk (runtime/model/ckernels.py): one CFunction's checked call."""
+    _fields_ = ([(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "block")]
+                + [("n_strict", ctypes.c_long), ("n_all", ctypes.c_long), ("out", ctypes.c_void_p),
+                   ("rows", ctypes.c_void_p), ("r", ctypes.c_long), ("c", ctypes.c_long)])
+
+
+def _checked_entry(lib):
+    """`armguard_checked` of the library, typed (None for a library built without it)."""
+    fn = getattr(lib, "armguard_checked", None)
+    if fn is not None and fn.argtypes is None:
+        fn.restype, fn.argtypes = ctypes.c_int, [ctypes.c_void_p]
+    return fn
+
+
 class Buffers(list):
     """A function's input or output buffers: a list (``inputs[5]``) whose entries are also named from the
     manifest (``inputs.a_hat``). Each entry is a flat float64 array (column-major for a matrix)."""
@@ -117,9 +132,10 @@ class SlotPool:
     def _give(self, k: int) -> None:
         self._free.append(k)
 
-    def call(self, fn, bind, fn_address: int, work, owner):
+    def call(self, fn, bind, fn_address: int, work, owner, fallback=None):
         """A no-argument callable running fn(arg, res, iw, w, 0) for work = (arg, res, iw, w) (addresses),
-        returning the generated code's status; valid while `owner` lives."""
+        returning the generated code's status; valid while `owner` lives. Without a free slot: `fallback`, or
+        the 5-argument call."""
         while self._free:
             k = self._free.pop()
             if bind(k, fn_address, *work) == 0:
@@ -127,6 +143,8 @@ class SlotPool:
                 call.argtypes, call.restype = [], ctypes.c_int
                 weakref.finalize(owner, self._give, k)
                 return call
+        if fallback is not None:
+            return fallback
         arg, res, iw, w = work
         return functools.partial(fn, arg, res, iw, w, 0)
 
@@ -165,6 +183,7 @@ class CFunction:
         self.in_shapes = [tuple(a["shape"]) for a in sig["inputs"]]
         self.out_shapes = [tuple(a["shape"]) for a in sig["outputs"]]
         self.n_in, self.n_out = len(self.in_shapes), len(self.out_shapes)
+        self._vec_shapes = [(r,) if c == 1 else None for r, c in self.in_shapes]
         self._sz_arg = max(self._sz_arg, self.n_in)
         self._sz_res = max(self._sz_res, self.n_out)
         self._sz_iw, self._sz_w = sz_iw, sz_w
@@ -210,6 +229,7 @@ class CFunction:
         self._strict = self._block[:self._n_strict]
         self._loose = [i for i in order if self.in_names[i] in ALLOW_INF]
         self._mv = [memoryview(b) for b in self.inputs]
+        self._mv_vec = tuple(zip(self._mv, self._vec_shapes))
         self.outputs = Buffers([np.zeros(r * c) for r, c in self.out_shapes], self.out_names)
         self._arg = (ctypes.c_void_p * self._sz_arg)(*[_addr(b) for b in self.inputs])
         self._res = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
@@ -227,6 +247,17 @@ class CFunction:
         # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
         self._b_arg = (ctypes.c_void_p * self._sz_arg)()
         self._b_res = (ctypes.c_void_p * self._sz_res)()
+        # the checked call's finiteness test, call and (one matrix output) row-major copy: one C call
+        r0, c0 = self.out_shapes[0]
+        self._rows = np.zeros((r0, c0)) if self.n_out == 1 and c0 > 1 else None
+        self._chk = _checked_entry(self._lib)
+        if self._chk is not None:
+            self._chk_st = _Chk(f=self.fn_address, arg=self._args[0], res=self._args[1], iw=self._args[2],
+                                w=self._args[3], block=_addr(self._block), n_strict=self._n_strict, n_all=sum(sizes),
+                                out=_addr(self.outputs[0]), rows=None if self._rows is None else _addr(self._rows),
+                                r=r0, c=c0)
+            self._chk_addr = ctypes.addressof(self._chk_st)
+        self._chk_call = None          # the checked call's trampoline, bound at the first checked call
 
     @property
     def work(self) -> tuple[int, int, int, int]:
@@ -326,6 +357,20 @@ class CFunction:
                 raise ValueError(f"{self.name}(): argument '{self.in_names[i]}' has NaN entries at "
                                  f"{np.flatnonzero(np.isnan(self.inputs[i])).tolist()}")
 
+    def _checked_call(self):
+        """The no-argument checked call (`armguard_checked` through a call slot), bound once."""
+        chk = self._chk
+        if chk is None:                   # a library without it: the test in Python, then the call
+            def call():
+                self._check_finite()
+                return self.raw()
+        else:
+            adapter = ctypes.cast(self._lib.armguard_checked_slot, ctypes.c_void_p).value
+            call = slot_pool(self._lib).call(None, self._bind_fn, adapter, (self._chk_addr, None, None, None), self,
+                                             fallback=functools.partial(chk, self._chk_addr))
+        self._chk_call = call
+        return call
+
     def _status(self, rc):
         if rc:
             raise RuntimeError(f"{self.name}: the generated code returned status {rc}")
@@ -333,11 +378,23 @@ class CFunction:
     def __call__(self, *xs, out=None):
         if len(xs) != self.n_in:
             raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
-        for i, x in enumerate(xs):
-            self._put(i, x)
-        self._check_finite()
-        self._status(self.raw())
+        i = 0
+        for x, (m, v) in zip(xs, self._mv_vec):
+            # a float64 vector of the right shape: straight into the buffer (the common case), else converted
+            if type(x) is np.ndarray and x.shape == v and x.dtype is _F64:
+                m[:] = x
+            else:
+                self._put(i, x)
+            i += 1
+        rc = (self._chk_call or self._checked_call())()      # the finiteness test and the call, in C
+        if rc:
+            if rc < 0:
+                self._check_finite()       # names the argument and the entries
+                raise ValueError(f"{self.name}(): a non-finite argument")
+            self._status(rc)
         if out is None:
+            if self._rows is not None:
+                return self._rows.copy()
             if self.n_out == 1:
                 return self._views[0].copy()
             return tuple(v.copy() for v in self._views)

@@ -123,6 +123,39 @@ ARMGUARD_TRAMPOLINE(48) ARMGUARD_TRAMPOLINE(49) ARMGUARD_TRAMPOLINE(50) ARMGUARD
 ARMGUARD_TRAMPOLINE(52) ARMGUARD_TRAMPOLINE(53) ARMGUARD_TRAMPOLINE(54) ARMGUARD_TRAMPOLINE(55)
 ARMGUARD_TRAMPOLINE(56) ARMGUARD_TRAMPOLINE(57) ARMGUARD_TRAMPOLINE(58) ARMGUARD_TRAMPOLINE(59)
 ARMGUARD_TRAMPOLINE(60) ARMGUARD_TRAMPOLINE(61) ARMGUARD_TRAMPOLINE(62) ARMGUARD_TRAMPOLINE(63)
+/* The checked call's test and call in one (`CFunction.__call__`): the input block's strict entries [0, n_strict)
+   must be finite and the bound entries [n_strict, n_all) (a_min, tau_max: +-inf means no bound) not NaN, tested on
+   the IEEE bits (whatever the math flags); then the call, and the output copied row-major into `rows` (one
+   matrix output of r x c; NULL: none). Returns -1 on a bad input (Python names it), else the function's status. */
+#include <stdint.h>
+#include <string.h>
+typedef struct {
+  armguard_fn f; const double** arg; double** res; long long* iw; double* w;
+  const double* block; long n_strict, n_all; const double* out; double* rows; long r, c;
+} armguard_chk;
+int armguard_checked(const armguard_chk* s) {
+  const uint64_t E = 0x7ff0000000000000ULL, M = 0x000fffffffffffffULL;
+  uint64_t u;
+  for (long i = 0; i < s->n_strict; ++i) {
+    memcpy(&u, s->block + i, 8);
+    if ((u & E) == E) return -1;
+  }
+  for (long i = s->n_strict; i < s->n_all; ++i) {
+    memcpy(&u, s->block + i, 8);
+    if ((u & E) == E && (u & M)) return -1;
+  }
+  int rc = s->f(s->arg, s->res, s->iw, s->w, 0);
+  if (rc == 0 && s->rows)
+    for (long i = 0; i < s->r; ++i)
+      for (long j = 0; j < s->c; ++j) s->rows[i * s->c + j] = s->out[j * s->r + i];
+  return rc;
+}
+/* armguard_checked in a call slot's shape (armguard_bind's f, with the armguard_chk struct as `arg`): the checked
+   call through a no-argument trampoline. */
+int armguard_checked_slot(const double** arg, double** res, long long* iw, double* w, int mem) {
+  (void)res; (void)iw; (void)w; (void)mem;
+  return armguard_checked((const armguard_chk*)(const void*)arg);
+}
 """
 
 

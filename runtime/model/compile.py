@@ -31,6 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from armguard.paths import cache_dir
 from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the build's flags)
     CFLAGS,
     HOT,
@@ -73,13 +74,6 @@ class CompileError(RuntimeError):
 
 
 ORPHAN_AGE_S = 24 * 3600.0
-
-
-def cache_dir() -> Path:
-    if os.environ.get("ARMGUARD_CACHE"):
-        return Path(os.environ["ARMGUARD_CACHE"])
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "armguard"
 
 
 def _writable_dir(d: Path) -> str | None:

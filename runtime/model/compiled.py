@@ -148,7 +148,8 @@ class Model:
     @staticmethod
     def _call(f, xs, out):
         """Checked single call, or one C loop over N states when q is (N, n)."""
-        if np.ndim(xs[0]) == 2:
+        x0 = xs[0]
+        if (x0.ndim if type(x0) is np.ndarray else np.ndim(x0)) == 2:
             return f.batch(*xs, out=out)
         return f(*xs, out=out)
 
@@ -160,6 +161,8 @@ class Model:
         """eq. (3): Slotine-Li regressor (n, p_b): Y_SL a_b = H qr_dd + C(q, qd) qr_d + G + f(qr_d).
 
         q rad, qd, qr_d rad/s, qr_dd rad/s^2, each (n,), or (N, n) for N states -> (N, n, p_b)."""
+        if out is None and type(q) is np.ndarray and q.ndim == 1:
+            return self._Ysl(q, qd, qr_d, qr_dd)      # the checked call (its tests in C)
         return self._call(self._Ysl, (q, qd, qr_d, qr_dd), out)
 
     def inverse_dynamics(self, q, qd, qdd, a_b=None, friction=True, out=None) -> np.ndarray:

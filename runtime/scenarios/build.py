@@ -22,13 +22,8 @@ from armguard.runtime.control.controllers import (
     trajectory_kd,
 )
 from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule
+from armguard.runtime.control.options import PAPER_K, paper_k  # noqa: F401  (re-exported)
 from armguard.runtime.scenarios.trajectory import exciting, waypoints
-
-PAPER_K = (4.0, 3.0)   # paper sec. IV-B: 4 sigma on joint 1, 3 sigma on the others
-
-
-def paper_k(n: int) -> np.ndarray:
-    return np.array([PAPER_K[0]] + [PAPER_K[1]] * (n - 1))
 
 
 def _vec(v, n, default):

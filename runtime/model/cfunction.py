@@ -183,7 +183,7 @@ class CFunction:
         self.in_shapes = [tuple(a["shape"]) for a in sig["inputs"]]
         self.out_shapes = [tuple(a["shape"]) for a in sig["outputs"]]
         self.n_in, self.n_out = len(self.in_shapes), len(self.out_shapes)
-        self._vec_shapes = [(r,) if c == 1 else None for r, c in self.in_shapes]
+        self._vectors_only = all(c == 1 for _, c in self.in_shapes)
         self._sz_arg = max(self._sz_arg, self.n_in)
         self._sz_res = max(self._sz_res, self.n_out)
         self._sz_iw, self._sz_w = sz_iw, sz_w
@@ -229,7 +229,6 @@ class CFunction:
         self._strict = self._block[:self._n_strict]
         self._loose = [i for i in order if self.in_names[i] in ALLOW_INF]
         self._mv = [memoryview(b) for b in self.inputs]
-        self._mv_vec = tuple(zip(self._mv, self._vec_shapes))
         self.outputs = Buffers([np.zeros(r * c) for r, c in self.out_shapes], self.out_names)
         self._arg = (ctypes.c_void_p * self._sz_arg)(*[_addr(b) for b in self.inputs])
         self._res = (ctypes.c_void_p * self._sz_res)(*[_addr(b) for b in self.outputs])
@@ -378,14 +377,18 @@ class CFunction:
     def __call__(self, *xs, out=None):
         if len(xs) != self.n_in:
             raise TypeError(_count_msg(self.name, self.in_names, len(xs)))
-        i = 0
-        for x, (m, v) in zip(xs, self._mv_vec):
-            # a float64 vector of the right shape: straight into the buffer (the common case), else converted
-            if type(x) is np.ndarray and x.shape == v and x.dtype is _F64:
-                m[:] = x
-            else:
+        if self._vectors_only:
+            # memoryview assignment takes exactly a float64 vector of the buffer's length (format "d", one
+            # dimension; strided is fine) and raises on anything else, which then goes through _put
+            try:
+                for m, x in zip(self._mv, xs):
+                    m[:] = x
+            except (TypeError, ValueError, NotImplementedError):
+                for i, x in enumerate(xs):
+                    self._put(i, x)
+        else:
+            for i, x in enumerate(xs):
                 self._put(i, x)
-            i += 1
         rc = (self._chk_call or self._checked_call())()      # the finiteness test and the call, in C
         if rc:
             if rc < 0:

@@ -94,7 +94,7 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
     for name, f in m.functions.items():
         ins = _inputs(m, f, rng)
         f(*ins)
-        raw = [m.time_ns(f.fn_address, *f._args[:4], 1000) / 1e3 for _ in range(max(number // 200, 10))]
+        raw = [m.time_ns(f.fn_address, *f.work, 1000) / 1e3 for _ in range(max(number // 200, 10))]
         rows.append({"robot": robot, "function": name, "mode": "c", "median_us": statistics.median(raw),
                      "min_us": min(raw),
                      "n_instructions": f.sig["n_instructions"],

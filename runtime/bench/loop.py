@@ -143,7 +143,7 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
         bare, plant = [], []
         for _ in range(repeats):          # interleaved, so both see the same machine load
             bare.append(bare_pybullet_us(robot, seconds))
-            plant.append(realtime_factor(robot, seconds=seconds, mode="fall", kernels=model._lib))
+            plant.append(realtime_factor(robot, seconds=seconds, mode="fall", kernels=model.lib))
         rows.append({"robot": robot, "mode": "bare_pybullet", "us_per_step": statistics.median(bare),
                      "realtime_factor": 1e3 / statistics.median(bare),
                      "how": f"setJointMotorControlArray + stepSimulation + getJointStates, {seconds} s, "

@@ -123,7 +123,7 @@ class FilteredPrediction:
             self._idx = (self._fv.astype(np.int64), self._fc.astype(np.int64))
             self._scratch = (np.zeros(n), np.zeros(n), np.zeros((n, pb)), np.zeros((n, pb)))
             self._vbytes = self.valid.view(np.uint8)
-            raw_in, raw_out = self._plan._in_raw, self._plan._out_raw
+            raw_in, raw_out = self._plan.raw_inputs, self._plan.raw_outputs
             ptr = {"fv": self._idx[0], "fc": self._idx[1], "qbuf": self._qbuf, "tbuf": self._tbuf,
                    "Q": raw_in[0], "QD": raw_in[1], "QDD": raw_in[2], "R": raw_out[0], "p1": self.p1,
                    "w2": self.w2, "n1": self.n1, "n2": self.n2, "t1": self.t1, "t2": self.t2, "s1": self.s1,
@@ -139,6 +139,25 @@ class FilteredPrediction:
     @property
     def ready(self) -> bool:
         return self._k > self._warm
+
+    @property
+    def on_c(self) -> bool:
+        """Whether the filters run on the library's C kernels (armguard_cp_prepare / armguard_cp_filter)."""
+        return self._cprep is not None
+
+    def rings(self) -> tuple[np.ndarray, np.ndarray, int, int]:
+        """(q ring (Lq, n), torque ring (Lt, n), Lq, Lt): the buffers update() writes, row tick % L holding the
+        sample of that tick (for a kernel that writes them itself, then calls `sample`)."""
+        return self._qbuf, self._tbuf, self._Lq, self._Lt
+
+    @property
+    def tick(self) -> int:
+        """Control periods seen so far (update() calls)."""
+        return self._tick
+
+    @tick.setter
+    def tick(self, value: int) -> None:
+        self._tick = int(value)
 
     def update(self, q_meas, tau_prev) -> bool:
         """Advance by one control period; returns True when a new filtered sample was made."""

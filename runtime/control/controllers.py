@@ -271,7 +271,7 @@ class _CtrlStep:
         fn = getattr(ctrl.model.lib, "armguard_ctrl_step", None)
         pr, ls = ctrl.prediction, ctrl.ls
         if (fn is None or ctrl.gamma_matrix is not None or ctrl.upper is not None
-                or (ls is not None and ls.track_gain != 0.0) or (pr is not None and pr._cprep is None)):
+                or (ls is not None and ls.track_gain != 0.0) or (pr is not None and not pr.on_c)):
             return None
         return cls(fn, ctrl)
 
@@ -285,14 +285,14 @@ class _CtrlStep:
                    arg=arg, res=res, iw=iw, w=w, q=addr(b.q), adapt=addr(b.adapt),
                    a_hat=addr(b.a_hat), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
         if pr is not None:
-            st.qbuf, st.tbuf, st.E, st.Lq, st.Lt, st.tick = (addr(pr._qbuf), addr(pr._tbuf), pr.E, pr._Lq,
-                                                             pr._Lt, pr._tick)
+            qbuf, tbuf, Lq, Lt = pr.rings()
+            st.qbuf, st.tbuf, st.E, st.Lq, st.Lt, st.tick = addr(qbuf), addr(tbuf), pr.E, Lq, Lt, pr.tick
         self._st, self._pr, self._keep = st, pr, (f, b, ctrl._a_next, ctrl.tau_cmd)
         self.fn, self.addr = fn, ctypes.addressof(st)
 
     def sync(self) -> int:
         """The filter's tick after the kernel advanced it, written back to the filter; returns it."""
-        self._pr._tick = self._st.tick
+        self._pr.tick = self._st.tick
         return self._st.tick
 
 

@@ -31,7 +31,7 @@ ACT = 65536
 
 def _kernel(mon, name):
     """A monitor kernel of the model library, int name(struct*, double t, double dt), typed for ctypes."""
-    fn = getattr(mon.model._lib, name)
+    fn = getattr(mon.model.lib, name)
     fn.restype = ctypes.c_int
     fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
     return fn
@@ -51,7 +51,7 @@ class FusedResidual:
         o = mon.opt
         return (o.detector in ("residual", "none") and mon._crule is not None and mon.a_ref is None and mon._pre is None
                 and mon.observer_alongside is None and o.noise_adapt_s is None and mon.faults._c is not None
-                and getattr(mon.model._lib, "armguard_monitor_residual", None) is not None)
+                and getattr(mon.model.lib, "armguard_monitor_residual", None) is not None)
 
     def __init__(self, mon):
         fn = _kernel(mon, "armguard_monitor_residual")
@@ -152,7 +152,7 @@ class FusedMomentum(FusedResidual):
         return (o.detector == "momentum" and mon._crule is not None and mon._pre is None
                 and o.noise_adapt_s is None and mon.faults._c is not None and mon.observer is not None
                 and mon.observer.f.leading_inputs(3) is not None
-                and getattr(mon.model._lib, "armguard_monitor_momentum", None) is not None)
+                and getattr(mon.model.lib, "armguard_monitor_momentum", None) is not None)
 
     def __init__(self, mon):
         fn = _kernel(mon, "armguard_monitor_momentum")
@@ -208,7 +208,7 @@ class FusedResidualX(FusedResidual):
         return (o.detector in ("residual", "none") and mon._crule is not None and mon.a_ref is None
                 and (mon._pre is not None or obs is not None) and mon.n >= 2 and o.noise_adapt_s is None
                 and mon.faults._c is not None and (obs is None or obs.f.leading_inputs(3) is not None)
-                and getattr(mon.model._lib, "armguard_monitor_residual_x", None) is not None)
+                and getattr(mon.model.lib, "armguard_monitor_residual_x", None) is not None)
 
     def __init__(self, mon):
         fn = _kernel(mon, "armguard_monitor_residual_x")

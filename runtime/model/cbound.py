@@ -8,7 +8,8 @@ import ctypes
 
 import numpy as np
 
-from armguard.runtime.model.cfunction import CFunction, _addr, slot_pool
+from armguard.runtime.model.cfunction import CFunction, slot_pool
+from armguard.runtime.model.cfunction import address as _addr
 
 
 class Bound:
@@ -21,10 +22,11 @@ class Bound:
 
     def __init__(self, f: CFunction, xs, outs):
         self.f, self.inputs, self.outputs = f, xs, outs
-        self._arg = (ctypes.c_void_p * f._sz_arg)(*[_addr(x) for x in xs])
-        self._res = (ctypes.c_void_p * f._sz_res)(*[_addr(o) for o in outs])
-        self._iw, self._w = np.zeros_like(f._iw), np.zeros_like(f._w)
-        self._call = slot_pool(f._lib).call(f._fn, f._bind_fn, f.fn_address,
+        sz_arg, sz_res, sz_iw, sz_w = f.sizes
+        self._arg = (ctypes.c_void_p * sz_arg)(*[_addr(x) for x in xs])
+        self._res = (ctypes.c_void_p * sz_res)(*[_addr(o) for o in outs])
+        self._iw, self._w = np.zeros(sz_iw, dtype=np.int64), np.zeros(sz_w)
+        self._call = slot_pool(f.library).call(f.entry, f.fn_address,
                                             (ctypes.addressof(self._arg), ctypes.addressof(self._res),
                                              _addr(self._iw), _addr(self._w)), self)
         self.raw = self._call
@@ -46,21 +48,23 @@ class BatchPlan:
     def __init__(self, f: CFunction, N: int):
         self.f, self.N = f, int(N)
         N = self.N
-        self._in_raw = [np.zeros((N, c, r)) for r, c in f.in_shapes]
+        # raw_inputs / raw_outputs: the C-side buffers, (N, cols, rows) = column-major per state
+        self.raw_inputs = [np.zeros((N, c, r)) for r, c in f.in_shapes]
         self.inputs = [a.reshape(N, r) if c == 1 else a.transpose(0, 2, 1)
-                       for a, (r, c) in zip(self._in_raw, f.in_shapes)]
-        self._out_raw = [np.zeros((N, c, r)) for r, c in f.out_shapes]
+                       for a, (r, c) in zip(self.raw_inputs, f.in_shapes)]
+        self.raw_outputs = [np.zeros((N, c, r)) for r, c in f.out_shapes]
         self.outputs = [o.reshape(N, r) if c == 1 else o.transpose(0, 2, 1)
-                        for o, (r, c) in zip(self._out_raw, f.out_shapes)]
-        self._in_base = (ctypes.c_void_p * f.n_in)(*[_addr(a) for a in self._in_raw])
+                        for o, (r, c) in zip(self.raw_outputs, f.out_shapes)]
+        self._in_base = (ctypes.c_void_p * f.n_in)(*[_addr(a) for a in self.raw_inputs])
         self._in_step = (ctypes.c_longlong * f.n_in)(*[r * c for r, c in f.in_shapes])
-        self._out_base = (ctypes.c_void_p * f.n_out)(*[_addr(o) for o in self._out_raw])
+        self._out_base = (ctypes.c_void_p * f.n_out)(*[_addr(o) for o in self.raw_outputs])
         self._out_step = (ctypes.c_longlong * f.n_out)(*[r * c for r, c in f.out_shapes])
-        self._b_arg = (ctypes.c_void_p * f._sz_arg)()
-        self._b_res = (ctypes.c_void_p * f._sz_res)()
-        self._iw = np.zeros_like(f._iw)
-        self._w = np.zeros_like(f._w)
-        self._call = f._batch
+        sz_arg, sz_res, sz_iw, sz_w = f.sizes
+        self._b_arg = (ctypes.c_void_p * sz_arg)()
+        self._b_res = (ctypes.c_void_p * sz_res)()
+        self._iw = np.zeros(sz_iw, dtype=np.int64)
+        self._w = np.zeros(sz_w)
+        self._call = f.batch_entry
         self._args = (f.fn_address, f.n_in, f.n_out, self._in_base, self._in_step, self._out_base, self._out_step,
                       self._b_arg, self._b_res, _addr(self._iw), _addr(self._w), N)
 

@@ -124,6 +124,10 @@ class SlotPool:
 
     def __init__(self, lib):
         self._lib, self._free = lib, list(range(SLOTS - 1, -1, -1))
+        bind = lib.armguard_bind
+        bind.argtypes = [ctypes.c_int] + [ctypes.c_void_p] * 5
+        bind.restype = ctypes.c_int
+        self._bind = bind
 
     @property
     def free(self) -> int:
@@ -132,13 +136,13 @@ class SlotPool:
     def _give(self, k: int) -> None:
         self._free.append(k)
 
-    def call(self, fn, bind, fn_address: int, work, owner, fallback=None):
+    def call(self, fn, fn_address: int, work, owner, fallback=None):
         """A no-argument callable running fn(arg, res, iw, w, 0) for work = (arg, res, iw, w) (addresses),
         returning the generated code's status; valid while `owner` lives. Without a free slot: `fallback`, or
         the 5-argument call."""
         while self._free:
             k = self._free.pop()
-            if bind(k, fn_address, *work) == 0:
+            if self._bind(k, fn_address, *work) == 0:
                 call = self._lib[f"armguard_call{k}"]        # a new function object (not the CDLL's cached one)
                 call.argtypes, call.restype = [], ctypes.c_int
                 weakref.finalize(owner, self._give, k)
@@ -149,14 +153,20 @@ class SlotPool:
         return functools.partial(fn, arg, res, iw, w, 0)
 
 
-_POOLS: dict = {}    # library handle -> SlotPool
+_POOLS: dict = {}    # id(library) -> SlotPool (a pool holds its library: loaded libraries stay loaded)
 
 
 def slot_pool(lib) -> SlotPool:
-    pool = _POOLS.get(lib._handle)
+    """The fast call slots of a loaded library (one pool per library in the process)."""
+    pool = _POOLS.get(id(lib))
     if pool is None:
-        pool = _POOLS[lib._handle] = SlotPool(lib)
+        pool = _POOLS[id(lib)] = SlotPool(lib)
     return pool
+
+
+def address(a: np.ndarray) -> int:
+    """The address of an array's first element (for a C struct or call that reads or writes it)."""
+    return a.__array_interface__["data"][0]
 
 
 class CFunction:
@@ -188,10 +198,7 @@ class CFunction:
         self._sz_res = max(self._sz_res, self.n_out)
         self._sz_iw, self._sz_w = sz_iw, sz_w
         self.fn_address = ctypes.cast(fn, ctypes.c_void_p).value
-        bind = lib.armguard_bind
-        bind.argtypes = [ctypes.c_int] + [ctypes.c_void_p] * 5
-        bind.restype = ctypes.c_int
-        self._lib, self._bind_fn = lib, bind
+        self._lib = lib
         self._batch = lib.armguard_batch
         self._batch.restype = ctypes.c_long
         self._batch.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 8 + [ctypes.c_long]
@@ -240,9 +247,9 @@ class CFunction:
                       _addr(self._iw), _addr(self._w), 0)
         self._views = [self._view(b, s) for b, s in zip(self.outputs, self.out_shapes)]
         pool = slot_pool(self._lib)
-        self.raw = pool.call(self._fn, self._bind_fn, self.fn_address, self._args[:4], self)
-        self._raw_out = pool.call(self._fn, self._bind_fn, self.fn_address,
-                                  (self._args[0], ctypes.addressof(self._res_out)) + self._args[2:4], self)
+        self.raw = pool.call(self._fn, self.fn_address, self._args[:4], self)
+        self._raw_out = pool.call(self._fn, self.fn_address, (self._args[0], ctypes.addressof(self._res_out))
+                                  + self._args[2:4], self)
         # batch: its own pointer arrays, so a batch call never disturbs the buffers of the single calls
         self._b_arg = (ctypes.c_void_p * self._sz_arg)()
         self._b_res = (ctypes.c_void_p * self._sz_res)()
@@ -257,6 +264,26 @@ class CFunction:
                                 r=r0, c=c0)
             self._chk_addr = ctypes.addressof(self._chk_st)
         self._chk_call = None          # the checked call's trampoline, bound at the first checked call
+
+    @property
+    def library(self) -> ctypes.CDLL:
+        """The loaded library this function lives in."""
+        return self._lib
+
+    @property
+    def entry(self):
+        """The generated function's own 5-argument C entry, typed for ctypes: entry(arg, res, iw, w, mem)."""
+        return self._fn
+
+    @property
+    def sizes(self) -> tuple[int, int, int, int]:
+        """(pointer slots of arg, of res, iw entries, w entries): what a caller with its own work arrays needs."""
+        return self._sz_work
+
+    @property
+    def batch_entry(self):
+        """`armguard_batch` of the library, typed (see `batch`)."""
+        return self._batch
 
     @property
     def work(self) -> tuple[int, int, int, int]:
@@ -365,7 +392,7 @@ class CFunction:
                 return self.raw()
         else:
             adapter = ctypes.cast(self._lib.armguard_checked_slot, ctypes.c_void_p).value
-            call = slot_pool(self._lib).call(None, self._bind_fn, adapter, (self._chk_addr, None, None, None), self,
+            call = slot_pool(self._lib).call(None, adapter, (self._chk_addr, None, None, None), self,
                                              fallback=functools.partial(chk, self._chk_addr))
         self._chk_call = call
         return call

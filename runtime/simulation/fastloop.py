@@ -39,7 +39,7 @@ class FastLoop:
     def bind(cls, model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref):
         from armguard.sim.fastpath import loud_steps  # the simulator side (pybullet): imported when used
 
-        lib = model._lib
+        lib = model.lib
         fz = mon._fused
         sens = plant.sensors
         if (getattr(lib, "armguard_tick", None) is None or fz is None or (not fz.momentum and not pass_ref)
@@ -57,7 +57,7 @@ class FastLoop:
         return cls(model, plant, ctrl, mon, react, traj, held, rec, a_every, fz, loud)
 
     def __init__(self, model, plant, ctrl, mon, react, traj, held, rec, a_every, fz, loud):
-        fn = model._lib.armguard_tick
+        fn = model.lib.armguard_tick
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
         self.plant, self.ctrl, self.mon, self.react, self.rec, self.fz = plant, ctrl, mon, react, rec, fz

@@ -103,7 +103,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     record_momentum = record_momentum or (react.needs_momentum and det_kind != "momentum")
     mon = monitor_for(sc, model, ctrl, det_kind, calibration, record, record_momentum, momentum_gain)
     plant = build_plant(sc, spec, gui=gui)
-    plant.use_kernels(model._lib)       # the sensors' and the friction's per-step numerics in C (bit-identical)
+    plant.use_kernels(model.lib)       # the sensors' and the friction's per-step numerics in C (bit-identical)
     _add_faults(plant, sc)
     plant.reset(traj.q[0], traj.qd[0])
     opt = mon.opt

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 6b72d5be89be1004e3484f7bd2c284539f74259a562ebcd6e74526221e389cb0
+ * input hash (sha256 of spec + derivation source): dea0fdcb8991b943614f594ae2fe915ca582f635c125cd0536298d31d6c17f7b
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): 0df2a8add59160b6ba19725a578ce7cdfb48bdb7be8f2365801089f98f724fbc
+ * input hash (sha256 of spec + derivation source): 613e0a97de25b927eb746aa530688eeecde1dd2b64ccbf1fc83f115d30496a82
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): c45c4984cee25a111296cd96a1271510a014b2873a259c29a5e34374d3e6df87
+ * input hash (sha256 of spec + derivation source): f458bd2ebdfe4e9eef0cd6e4536352e21d62790f12c69ec917aff8c16d1fb113
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): f381b45685eb9ab0f8b4603450eee9da8fc78124e1e96b827278ae459cd71971
+ * input hash (sha256 of spec + derivation source): f4811ba6e16eb52bb527b74436d518935dda530c3e7b201a85c7340008bdc091
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 2302abc966dd453a5ca9aa1dfa28536e7f67a5d7b316472b9282c4b81c5bcecc
+ * input hash (sha256 of spec + derivation source): 704f04e79891d814d95ec439e2d72b829192aa97d9e1791f53e636dac451f31b
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

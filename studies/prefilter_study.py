@@ -21,13 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.fileio import write_json
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import jobs as J
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.residuals import logged_residual
-from armguard.runtime.bench.run import write_json
 from armguard.runtime.control.detectors import moving_average
 from armguard.runtime.scenarios.build import paper_k
 from armguard.runtime.simulation.loop import simulate

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.fileio import write_json
 from armguard.runtime.bench import jobs as J
-from armguard.runtime.bench.run import write_json
 from armguard.runtime.control.detectors import moving_average
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): 8dde2ef26a57bc167c5e388fcbd1e6c7faab11011a28c47a68b418840f21b758
+ * input hash (sha256 of spec + derivation source): 9a2733ff6c3deae13f651ab54d3634285e8d7e34007f4d91a7542c9e72bb05d4
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

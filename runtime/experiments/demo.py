@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from armguard.console import LOG, vector
-from armguard.runtime.bench.run import write_json
+from armguard.fileio import write_json
 
 DEFAULT_IDENTIFY_S = 20.0     # s of identification per plant (0.3-0.5 % parameter error, measured on 10 seeds)
 

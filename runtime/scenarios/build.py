@@ -22,13 +22,8 @@ from armguard.runtime.control.controllers import (
     trajectory_kd,
 )
 from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule
+from armguard.runtime.control.options import PAPER_K, paper_k  # noqa: F401  (re-exported)
 from armguard.runtime.scenarios.trajectory import exciting, waypoints
-
-PAPER_K = (4.0, 3.0)   # paper sec. IV-B: 4 sigma on joint 1, 3 sigma on the others
-
-
-def paper_k(n: int) -> np.ndarray:
-    return np.array([PAPER_K[0]] + [PAPER_K[1]] * (n - 1))
 
 
 def _vec(v, n, default):
@@ -223,9 +218,9 @@ LAST_CONTROLLERS: list = []
 
 def controller_setup(ctrl) -> dict:
     """What the method was given, as used: a0 (p_b,), kd, lam (n,), gamma_inv (p_b,) or (p_b, p_b)."""
-    b = ctrl._b
-    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b[8]
-    out = {"a0": ctrl.a0.tolist(), "kd": b[7].tolist(), "lam": b[6].tolist(), "gamma_inv": np.asarray(gi).tolist()}
+    b = ctrl.inputs
+    gi = ctrl.gamma_matrix if getattr(ctrl, "gamma_matrix", None) is not None else b.gamma_inv
+    out = {"a0": ctrl.a0.tolist(), "kd": b.kd.tolist(), "lam": b.lam.tolist(), "gamma_inv": np.asarray(gi).tolist()}
     if getattr(ctrl, "ls", None) is not None:
         out["composite"] = {"kind": "ls", "P0_diag": np.diag(ctrl.ls.P0).tolist(),
                             "sigma_e_Nm": ctrl.ls.sigma_e.tolist(), "forgetting_per_s": ctrl.ls.beta,

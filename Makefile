@@ -61,7 +61,7 @@ reactions: $(STAMP)  ## contact force per reaction (clamp, impact; arm3, panda) 
 	$(VPY) -m armguard.runtime.experiments.reactions --out bench/results
 
 lint: $(STAMP)  ## ruff, and the import layers (tests/importgraph.py: its counts, then import-linter's contracts)
-	$(VPY) -m ruff check armguard derive runtime sim tests
+	$(VPY) -m ruff check armguard derive runtime sim tests studies
 	$(VPY) tests/importgraph.py lint
 
 clean:  ## remove the venv and caches

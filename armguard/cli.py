@@ -50,7 +50,7 @@ def _cmd_urdf(args) -> int:
 
 
 def _cmd_import(args) -> int:
-    from armguard.urdf.to_spec import cmd_import
+    from armguard.derive.urdf.to_spec import cmd_import
 
     return cmd_import(args)
 

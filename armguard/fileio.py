@@ -248,3 +248,14 @@ class staged_dir:
             if self._own:
                 self.lock.release()
         return False
+
+
+def lock_out_dir(out: Path, what: str = "run"):
+    """The DirLock on an output folder, acquired (InputError on --out, exit 2, when another live writer holds it)."""
+    from armguard.errors import InputError
+
+    try:
+        return DirLock(out).acquire()
+    except Locked as e:
+        raise InputError(out, "--out", f"another {what} (pid {e.pid}) is writing this folder; wait for it "
+                                       f"or choose another --out (lock {e.path})") from None

@@ -160,8 +160,8 @@ def resolve(robot: str | Path) -> Path:
     p = Path(robot)
     if str(robot) == "":
         raise SpecError(p, "name", "empty robot name")
-    if p.suffix.lower() == ".urdf":        # imported once into the user cache (armguard/urdf/to_spec.py)
-        from armguard.urdf.to_spec import cached_spec
+    if p.suffix.lower() == ".urdf":        # imported once into the user cache (derive/urdf/to_spec.py)
+        from armguard.derive.urdf.to_spec import cached_spec
 
         return cached_spec(p)
     if p.suffix == ".toml" or p.exists():

@@ -122,13 +122,9 @@ def check_run_out(out) -> Path:
 
 def lock_run_out(out: Path):
     """The DirLock on --out, acquired (InputError, exit 2, when another live run holds it)."""
-    from armguard.fileio import DirLock, Locked
+    from armguard.fileio import lock_out_dir
 
-    try:
-        return DirLock(out).acquire()
-    except Locked as e:
-        raise InputError(out, "--out", f"another run (pid {e.pid}) is writing this folder; wait for it "
-                                       f"or choose another --out (lock {e.path})") from None
+    return lock_out_dir(out, "run")
 
 
 def write_run(res, model, out: Path, csv=False, calibration=None, plots=False, lock=True, t_stop=None):

@@ -20,7 +20,8 @@ def test_page_prints_the_files_rows_and_lists_what_is_missing(tmp_path):
         {"robot": "arm3", "function": "regressor_sl", "mode": "pinocchio", "median_us": 5.0}]})
     (tmp_path / "detection").mkdir()
     (tmp_path / "detection" / "report.md").write_text(
-        "# t\n\nsummary line 42 records\n\n## Headline: arm3\n\n| a | b |\n|---|---|\n| x | 7 |\n\n## Other\n\nnot copied\n")
+        "# t\n\nsummary line 42 records\n\n## Headline: arm3\n\n| a | b |\n|---|---|\n| x | 7 |\n\n"
+        "## Other\n\nnot copied\n")
     text = pages.build_page(tmp_path)
     assert "TestCPU 9000" in text and "0.125" in text
     assert "| arm3 | regressor_sl | 0.125 | – | 0.5 | 5 | 10 |" in text      # Pinocchio / checked = 10, computed

@@ -1,7 +1,8 @@
-"""URDF import (armguard/urdf/to_spec.py): kinematics and dynamics against Pinocchio on the same URDF, and the traps.
+"""URDF import (derive/urdf/to_spec.py): kinematics and dynamics against Pinocchio on the same URDF, and the traps.
 
 The arms are example-robot-data's URDFs (pip package `example-robot-data`, in the compare extra). Each arm is
-imported and derived once into the user cache (urdf_import.ensure_derived), so a second session reuses it.
+imported and derived once into the user cache (armguard.runtime.model.urdf_model.ensure_derived), so a second
+session reuses it.
 Pinocchio reads the same file (pin.buildModelFromUrdf); joints that the spec does not have (grippers below the
 tip) are locked at q = 0 with pin.buildReducedModel, which merges their bodies as the import does.
 """
@@ -14,9 +15,17 @@ import pytest
 
 from armguard.cli import main
 from armguard.derive.spec import SpecError, load_spec
-from armguard.urdf.check import ARMS, dynamics_errors, kinematics_errors, pin_model, robots_dir, world_frames
-from armguard.urdf.to_spec import ensure_derived, import_urdf
-from armguard.urdf.tree import URDFError
+from armguard.derive.urdf.to_spec import import_urdf
+from armguard.derive.urdf.tree import URDFError
+from armguard.runtime.bench.urdf_check import (
+    ARMS,
+    dynamics_errors,
+    kinematics_errors,
+    pin_model,
+    robots_dir,
+    world_frames,
+)
+from armguard.runtime.model.urdf_model import ensure_derived
 
 pin = pytest.importorskip("pinocchio")
 pytest.importorskip("urdf_parser_py")

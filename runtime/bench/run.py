@@ -89,7 +89,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
 
             rows = run(quick=quick)
         elif item == "ros2":
-            from armguard.runtime.ros2.bench import run
+            from armguard.runtime.bench.ros2 import run
 
             rows = run(quick=quick)
         elif item == "isolation":

@@ -51,7 +51,7 @@ def check_demo_out(out) -> Path:
 
 def demo(out: Path = Path("runs/demo"), identify_s: float = DEFAULT_IDENTIFY_S, n_seeds: int = 10,
          jobs: int | None = None) -> int:
-    from armguard.runtime.cli import lock_run_out
+    from armguard.fileio import lock_out_dir
     from armguard.runtime.experiments.cup_seeds import DEMO_SEEDS, seed_table, spread, sweep, trial_row
     from armguard.runtime.experiments.runs import cup_experiment
     from armguard.runtime.model import load_model
@@ -70,7 +70,7 @@ def demo(out: Path = Path("runs/demo"), identify_s: float = DEFAULT_IDENTIFY_S, 
                              if len(seeds) > 1 else "") + " ...")
     from armguard.fileio import staged_dir
 
-    lock = lock_run_out(out)
+    lock = lock_out_dir(out, "demo")
     try:
         with staged_dir(out, lock=lock) as tmp:
             def main_run():

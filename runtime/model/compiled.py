@@ -200,13 +200,13 @@ def model_files(spec: RobotSpec, generated_dir: Path | None = None) -> tuple[Pat
 def load_model(robot="arm3", generated_dir: Path | str | None = None) -> Model:
     """A shipped robot name, a spec TOML path or a URDF path -> its compiled Model (compiled on first use, cached).
 
-    A URDF is imported and derived into the user cache on first use (armguard/urdf/to_spec.py, needs the derive
+    A URDF is imported and derived into the user cache on first use (derive/urdf/to_spec.py, needs the derive
     and urdf extras).
 
     Raises SpecError for a bad spec and StaleModelError when generated code is missing or stale.
     """
     if generated_dir is None and str(robot).lower().endswith(".urdf"):
-        from armguard.urdf.to_spec import ensure_derived  # imported and derived into the user cache
+        from armguard.runtime.model.urdf_model import ensure_derived  # imported and derived into the user cache
 
         robot = ensure_derived(robot)
     spec = load_spec(robot)

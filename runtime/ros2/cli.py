@@ -16,7 +16,7 @@ def monitor_options(args, model):
     """The Monitor's options from the flags, with `armguard replay`'s defaults (its detector, k = 4, 3, 3...,
     5 ms persistence, K_O = 50 1/s, armed after 0.2 s); dt0 = 1 / --rate-hz."""
     from armguard.runtime.control.monitor import MonitorOptions
-    from armguard.runtime.scenarios.build import paper_k
+    from armguard.runtime.control.options import paper_k
 
     if not (np.isfinite(args.rate_hz) and args.rate_hz > 0):
         raise InputError("--rate-hz", str(args.rate_hz), "must be a positive number of Hz")

@@ -2,18 +2,18 @@
 
 `armguard import ROBOT.urdf --out ROBOT.toml [--base LINK] [--tip LINK] [--snap]`, and any robot argument ending
 in .urdf (`load_spec`, `load_model`, `--robot`, `armguard run arm.urdf`), which imports into the user cache
-(`cached_spec`) and, for `load_model`, derives there (`ensure_derived`).
+(`cached_spec`); `armguard.runtime.model.urdf_model.ensure_derived` derives its model there for `load_model`.
 
-The conversion. armguard.urdf.tree gives, in the base link's frame at q = 0, every joint's axis line (point p_i, unit
-direction z_i, sign kept) and the rigid body it moves. The modified-DH frame i has z_i on axis i and x_i on the
-common normal from axis i to axis i+1 (intersecting axes: x_i = +-z_i x z_{i+1}, the sign closer to x_{i-1};
-parallel axes: the perpendicular through the previous normal's foot, so d_i = 0); frame 0 has z_0 on the base
-z axis through the base origin, frame n takes x_n = x_{n-1} (theta_n = 0, d_n = 0). Then, row by row,
-alpha_{i-1} = atan2((z_{i-1} x z_i).x_{i-1}, z_{i-1}.z_i), a_{i-1} = (o_i - o_{i-1}).x_{i-1},
-theta_i = atan2((x_{i-1} x x_i).z_i, x_{i-1}.x_i), d_i = (o_i - o_{i-1}).z_i. The DH joint angle is the URDF
-joint angle (the offset is in theta_i). Any chain of lines has such rows, so the conversion is exact: the
-composed rows are checked against the frames (1e-12) before anything is written. Frame 0 relative to the base
-link is the spec's `base_pose`; gravity (-9.81 m/s^2 along the URDF root's z) is expressed in frame 0.
+The conversion. armguard.derive.urdf.tree gives, in the base link's frame at q = 0, every joint's axis line (point
+p_i, unit direction z_i, sign kept) and the rigid body it moves. The modified-DH frame i has z_i on axis i and x_i
+on the common normal from axis i to axis i+1 (intersecting axes: x_i = +-z_i x z_{i+1}, the sign closer to x_{i-1};
+parallel axes: the perpendicular through the previous normal's foot, so d_i = 0); frame 0 has z_0 on the base z axis
+through the base origin, frame n takes x_n = x_{n-1} (theta_n = 0, d_n = 0). Then, row by row, alpha_{i-1} =
+atan2((z_{i-1} x z_i).x_{i-1}, z_{i-1}.z_i), a_{i-1} = (o_i - o_{i-1}).x_{i-1}, theta_i = atan2((x_{i-1} x x_i).z_i,
+x_{i-1}.x_i), d_i = (o_i - o_{i-1}).z_i. The DH joint angle is the URDF joint angle (the offset is in theta_i). Any
+chain of lines has such rows, so the conversion is exact: the composed rows are checked against the frames (1e-12)
+before anything is written. Frame 0 relative to the base link is the spec's `base_pose`; gravity (-9.81 m/s^2 along
+the URDF root's z) is expressed in frame 0.
 
 Bodies: each joint's link plus every link fixed to it (and, below the tip, every link on a locked joint) merged
 (tree.Body.merge), then expressed in its DH frame: COM R_i^T (c - o_i), inertia R_i^T I R_i.
@@ -30,8 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.derive.urdf.tree import URDFError, matrix_rpy, read_urdf, serial_chain
 from armguard.errors import one_line
-from armguard.urdf.tree import URDFError, matrix_rpy, read_urdf, serial_chain
 
 GRAVITY = 9.81           # m/s^2, along -z of the URDF root link (URDF has no gravity; this is ROS's and Pinocchio's)
 CHECK_TOL = 1e-12        # m and rad: the DH rows must reproduce the frames to this
@@ -263,7 +263,7 @@ def cached_spec(path, base: str | None = None, tip: str | None = None, snap: boo
     no snapping), written once into `<cache>/urdf/<stem>-<hash>/<stem>.toml`; the hash covers the URDF's bytes,
     the options and the importer's source."""
     from armguard.fileio import atomic_write_text
-    from armguard.runtime.model.compile import cache_dir
+    from armguard.paths import cache_dir
 
     path = Path(path)
     try:
@@ -282,42 +282,6 @@ def cached_spec(path, base: str | None = None, tip: str | None = None, snap: boo
             LOG.warning(f"{path.name}: {w}")
         atomic_write_text(out, imp.text)
     return out
-
-
-def ensure_derived(path, base: str | None = None, tip: str | None = None, snap: bool = False) -> Path:
-    """cached_spec(path, ...), with its model derived beside it when missing or stale (one process at a time)."""
-    import fcntl
-
-    from armguard.derive.spec import generated_dir_for, load_spec
-
-    spec_path = cached_spec(path, base=base, tip=tip, snap=snap)
-    spec = load_spec(spec_path)
-    gen = generated_dir_for(spec)
-
-    def fresh() -> bool:
-        from armguard.validate import load_manifest
-
-        try:
-            m = load_manifest(gen / "manifest.json", spec)      # the format this runtime reads, of this spec
-            return (gen / "model.c").is_file() and m["hashes"]["spec_sha256"] == spec.sha256
-        except (OSError, ValueError, KeyError, TypeError):      # InputError is a ValueError
-            return False
-
-    if fresh():
-        return spec_path
-    try:
-        from armguard.derive.pipeline import derive_robot
-    except ImportError:
-        raise URDFError(path, "<file>", "deriving a URDF's model needs SymPy and CasADi: "
-                                        "pip install 'armguard[derive]'") from None
-    with open(spec_path.parent / ".derive.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not fresh():
-            from armguard.console import LOG
-
-            LOG.info(f"{Path(path).name}: deriving {spec.name} (n = {spec.n}) into {gen} ...")
-            derive_robot(spec_path)
-    return spec_path
 
 
 def cmd_import(args) -> int:

@@ -1,6 +1,6 @@
 """An imported URDF against Pinocchio on the same file: kinematics, bodies and dynamics (a check, not a runtime part).
 
-`python -m armguard.urdf.check [ARM ...]` imports example-robot-data's arms (table ARMS), derives and
+`python -m armguard.runtime.bench.urdf_check [ARM ...]` imports example-robot-data's arms (table ARMS), derives and
 compiles each in a fresh cache (timed), and prints the largest differences from Pinocchio over random states:
 H (crba), C qd (computeCoriolisMatrix), G (computeGeneralizedGravity), inverse dynamics (rnea), all N m or
 kg m^2; per joint the axis direction, a point of the axis and the COM position (m) and the mass (kg). Needs the
@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from armguard.derive.kinematics import fk_numeric
-from armguard.urdf.tree import transform
+from armguard.derive.urdf.tree import transform
 
 # name: (file under example-robot-data's robots/, --tip)
 ARMS = {
@@ -134,7 +134,7 @@ def main(argv=None) -> int:
     import tempfile
     import time
 
-    ap = argparse.ArgumentParser(prog="python -m armguard.urdf.check", description=main.__doc__)
+    ap = argparse.ArgumentParser(prog="python -m armguard.runtime.bench.urdf_check", description=main.__doc__)
     ap.add_argument("arms", nargs="*", metavar="ARM", help=f"of {', '.join(ARMS)} (default: all)")
     arms = ap.parse_args(argv).arms or list(ARMS)
     if set(arms) - set(ARMS):
@@ -147,8 +147,8 @@ def main(argv=None) -> int:
         os.environ["ARMGUARD_CACHE"] = tmp        # cold: nothing derived or compiled before
         from armguard.derive.pipeline import derive_robot
         from armguard.derive.spec import load_spec
+        from armguard.derive.urdf.to_spec import import_urdf
         from armguard.runtime import load_model
-        from armguard.urdf.to_spec import import_urdf
 
         print(f"{'arm':10s} {'n':>2s} {'import':>7s} {'derive':>7s} {'compile':>8s}   max |armguard - Pinocchio|")
         for arm in arms:

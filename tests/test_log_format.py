@@ -93,3 +93,19 @@ def test_extra_columns_kept_and_the_segment_rule():
     assert set(sub.extra) == {"collision"} and len(sub.extra["collision"]) == len(sub.t)
     d = derivative(t, np.column_stack([t, t]))
     np.testing.assert_allclose(d, 1.0, atol=1e-9)
+
+
+def test_a_simulated_runs_log_carries_its_contact_label():
+    """run_log: a 0/1 `contact` column from the contact force read back from PyBullet (a label, not an input)."""
+    from types import SimpleNamespace
+
+    from armguard.runtime.logs.io import run_log
+
+    N, n = 6, 2
+    L = {"t_meas": np.r_[np.arange(5) * 1e-3, np.nan], "q_meas": np.zeros((N, n)), "qd_meas": np.zeros((N, n)),
+         "tau_mon": np.zeros((N, n)), "q_des": np.zeros((N, n)), "qd_des": np.zeros((N, n)),
+         "qdd_des": np.zeros((N, n)), "tau_d": np.zeros((N, n)),
+         "contact_force": np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 3.0], [1.0, 0.0], [0.0, 0.0]])}
+    log = run_log(SimpleNamespace(log=L, t=np.arange(5) * 1e-3, scenario="s"))
+    assert log.extra["contact"].tolist() == [0.0, 0.0, 1.0, 1.0, 0.0]
+    assert "contact" in log.columns()

@@ -195,13 +195,22 @@ def write_log(path, log: RobotLog, compress: bool = True) -> Path:
 # ------------------------------------------------------------------ from a simulated run
 def run_log(res) -> RobotLog:
     """The monitor's inputs of a simulated run (RunResult recorded with record=True) as a RobotLog: the
-    measured q, qd, the torque the monitor saw, the desired trajectory, the controller's tau_d."""
+    measured q, qd, the torque the monitor saw, the desired trajectory, the controller's tau_d, and a 0/1
+    `contact` column (the arm touches anything, read back from PyBullet: a label to score with
+    `armguard replay --labels contact`, never an input of the monitor)."""
     L = res.log
     ok = np.isfinite(L["t_meas"])
     ok[len(res.t):] = False
+    extra = {}
+    force = L.get("contact_force")
+    if force is not None and len(force):
+        f = np.zeros(len(ok))
+        per_step = np.asarray(force, float).reshape(len(force), -1).max(axis=1)[:len(ok)]
+        f[:len(per_step)] = per_step
+        extra["contact"] = (f[ok] > 0.0).astype(float)
     return RobotLog(t=L["t_meas"][ok], q=L["q_meas"][ok], qd=L["qd_meas"][ok], tau=L["tau_mon"][ok],
                     q_des=L["q_des"][ok], qd_des=L["qd_des"][ok], qdd_des=L["qdd_des"][ok], tau_ref=L["tau_d"][ok],
-                    path=f"<run {res.scenario}>")
+                    path=f"<run {res.scenario}>", extra=extra)
 
 
 def degrade(log: RobotLog, seed: int = 0, gaps_per_s: float = 4.0, max_gap_s: float = 9e-3,

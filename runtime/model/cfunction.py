@@ -101,6 +101,10 @@ class Buffers(list):
     def __init__(self, arrays, names):
         super().__init__(arrays)
         self._index = {nm: i for i, nm in enumerate(names)}
+        for nm, a in zip(names, arrays):
+            if hasattr(list, nm):
+                raise ValueError(f"buffer name {nm!r} is also a list attribute")
+            self.__dict__[nm] = a            # a plain attribute: as cheap to read as a list index
 
     def __getattr__(self, name):
         try:

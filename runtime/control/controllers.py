@@ -139,6 +139,12 @@ class AdaptiveController:
         """The estimate (p_b,), live: this controller's buffer, updated in place by step()."""
         return self._b.a_hat
 
+    @property
+    def c_step(self) -> "_CtrlStep | None":
+        """The step between filtered samples in one C call (`_CtrlStep`: its `addr` is the kernel's state), or
+        None when this controller's set-up runs its step in Python."""
+        return self._cstep
+
     def step(self, q, qd, q_des, qd_des, qdd_des, adapt=True):
         adapt = adapt and self.adapt_enabled
         pr = self.prediction

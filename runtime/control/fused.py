@@ -59,8 +59,8 @@ class FusedResidual:
         self._buf = fc._fin_all
         self._st = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
                         held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
-        self._rule_on = mon.detect
-        self._fn, self._addr = fn, ctypes.addressof(self._st)
+        self.rule_on = mon.detect
+        self.kernel, self.state = fn, ctypes.addressof(self._st)
         self._keep = (mon._r, mon._q_prev_buf, cr._mask, cr._sc)
 
     momentum = False
@@ -81,7 +81,7 @@ class FusedResidual:
         cr = mon._crule
         dt = t - mon._t_prev
         np.concatenate(parts, out=self._buf)
-        if self._rule_on:
+        if self.rule_on:
             cr._mask[:] = held
             scale = mon._scale
             if scale is None:
@@ -90,7 +90,7 @@ class FusedResidual:
                 cr._st.has_scale = 1
                 cr._sc[:] = scale
         was = mon.rule.detected
-        return self.post(mon, t, self._fn(self._addr, t, dt), was)
+        return self.post(mon, t, self.kernel(self.state, t, dt), was)
 
     def post(self, mon, t, code, was):
         """The sample's bookkeeping after the kernel returned `code` (was: rule.detected before it); returns
@@ -106,7 +106,7 @@ class FusedResidual:
         if code < 0:
             mon._fault("residual", -code - 1, t)
             return st
-        if not self._rule_on:                     # detector "none": eps for the record, the rule off
+        if not self.rule_on:                     # detector "none": eps for the record, the rule off
             st.suspicious = rule.suspicious
             st.freeze = o.antimasking and (rule.detected or t <= mon._freeze_until + TOL)
             return st
@@ -133,7 +133,7 @@ def _observer_fields(obs, a_obs) -> tuple[dict, tuple]:
     outputs, gain and integral) and the arrays they point into (kept alive by the caller)."""
     f = obs.f
     blk = f.leading_inputs(3)
-    fields = dict(f=f.fn_address, arg=f._args[0], res=f._args[1], iw=f._args[2], w=f._args[3], f_in=_addr(blk),
+    fields = dict(f=f.fn_address, arg=f.work[0], res=f.work[1], iw=f.work[2], w=f.work[3], f_in=_addr(blk),
                   a_obs=_addr(a_obs), p=_addr(f.outputs[0]), beta=_addr(f.outputs[1]), K=_addr(obs.K),
                   integral=_addr(obs.integral))
     return fields, (blk, a_obs, f.outputs, obs.K, obs.integral, obs.r)
@@ -161,8 +161,8 @@ class FusedMomentum(FusedResidual):
         fields, keep = _observer_fields(obs, mon._a_obs)
         self._st = _MonM(fc=fc._c_st, br=cr._addr, p0=0, r=_addr(obs.r), q_prev=_addr(mon._q_prev_buf),
                          held=_addr(cr._mask), scale=_addr(cr._sc), pb=mon.model.p_b, **fields)
-        self._fn, self._addr = fn, ctypes.addressof(self._st)
-        self._rule_on = True
+        self.kernel, self.state = fn, ctypes.addressof(self._st)
+        self.rule_on = True
         self._obs, self._p0 = obs, None
         self._keep = keep + (mon._q_prev_buf, cr._mask, cr._sc)
 
@@ -228,8 +228,8 @@ class FusedResidualX(FusedResidual):
             st.r_mom = _addr(obs.r)
             keep += list(kept)
         self._st = st
-        self._rule_on = mon.detect
-        self._fn, self._addr = fn, ctypes.addressof(st)
+        self.rule_on = mon.detect
+        self.kernel, self.state = fn, ctypes.addressof(st)
         self._obs, self._p0 = obs, None
         self._keep = tuple(keep)
         # status.r_mom as Monitor.update sets it: the observer's residual, through its prefilter when there is one

@@ -43,7 +43,7 @@ class FastLoop:
         fz = mon._fused
         sens = plant.sensors
         if (getattr(lib, "armguard_tick", None) is None or fz is None or (not fz.momentum and not pass_ref)
-                or getattr(ctrl, "_cstep", None) is None or ctrl.f.leading_inputs(5) is None
+                or getattr(ctrl, "c_step", None) is None or ctrl.f.leading_inputs(5) is None
                 or plant._cf is None or sens._c is None or sens.faults or sens._hist is not None
                 or plant.obstacles or plant._penalty or plant.substeps != 1
                 or sens._buf.maxlen > MAXD or not mon.opt.check_faults
@@ -68,15 +68,15 @@ class FastLoop:
         self.meas = np.zeros(2 * n)          # the last calm step's measurement (for the reaction's copy)
         self.alog = np.zeros((rec.N // a_every + 1, model.p_b))
         st = TickStruct(n=n, pb=model.p_b, nd=sens._buf.maxlen, L=sens._c[7], dt=plant.control_dt,
-                        sens=sens._c[2], sens_q=_addr(sens._c[3]), ctrl=ctrl._cstep.addr,
-                        ctrl_head=_addr(ctrl.f.leading_inputs(5)), mon=ctypes.cast(fz._fn, ctypes.c_void_p).value,
-                        mon_st=fz._addr, br=cr._addr, fc_buf=_addr(mon.faults._fin_all), has_ref=int(not fz.momentum),
-                        rule_on=int(fz._rule_on), track_ng=int(mon._track_ng), gain_every=mon.opt.gain_every,
+                        sens=sens._c[2], sens_q=_addr(sens._c[3]), ctrl=ctrl.c_step.addr,
+                        ctrl_head=_addr(ctrl.f.leading_inputs(5)), mon=ctypes.cast(fz.kernel, ctypes.c_void_p).value,
+                        mon_st=fz.state, br=cr._addr, fc_buf=_addr(mon.faults._fin_all), has_ref=int(not fz.momentum),
+                        rule_on=int(fz.rule_on), track_ng=int(mon._track_ng), gain_every=mon.opt.gain_every,
                         antimasking=int(mon.opt.antimasking), q_prev=_addr(mon._q_prev_buf), mask=_addr(cr._mask),
                         held=0 if held is None else _addr(held), tq=_addr(traj.q), tqd=_addr(traj.qd),
                         tqdd=_addr(traj.qdd), tau_a=_addr(ctrl.tau_a), tau_d=_addr(ctrl.tau_d), eps=_addr(ctrl.eps),
                         tau_cmd=_addr(ctrl.tau_cmd), a_hat=_addr(ctrl.a_hat), r=_addr(mon.status.residual),
-                        thr=_addr(mon.rule._thr if fz._rule_on else mon.status.threshold), fr=cf[2],
+                        thr=_addr(mon.rule._thr if fz.rule_on else mon.status.threshold), fr=cf[2],
                         fr_in=_addr(cf[3]), x=_addr(self.x), alog=_addr(self.alog), a_every=a_every)
         self._zero = np.zeros(n)
         if rec.record:
@@ -120,7 +120,7 @@ class FastLoop:
         st.freeze_lim = mon._freeze_until + TOL
         st.adapt = int(ctrl.adapt_enabled)
         cr = mon._crule
-        if self.fz._rule_on:                     # as FusedResidual._run does every sample
+        if self.fz.rule_on:                     # as FusedResidual._run does every sample
             if mon._scale is None:
                 cr._st.has_scale = 0
             else:
@@ -163,7 +163,7 @@ class FastLoop:
         ms, rule = mon.status, mon.rule
         mon._t_prev, mon._samples = st.t_prev, st.samples
         ms.t, ms.detected_now, ms.noise_gain = t, False, mon._ng
-        if self.fz._rule_on:
+        if self.fz.rule_on:
             cr = mon._crule
             rule._hmax = cr._st.hmax
             rule._last_thr = rule._thr
@@ -247,7 +247,7 @@ class FastLoop:
         ng = mon._kd + mon._lam * np.diag(mon._H.fast(self.meas[:n], mon.a_hat))
         scale = mon._scale if mon._ng_cal is None else ng / mon._ng_cal
         cr = mon._crule
-        if self.fz._rule_on and scale is not None:
+        if self.fz.rule_on and scale is not None:
             cr._st.has_scale = 1
             cr._sc[:] = scale
         rc = self._fn(self._addr, k, 3)

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): 4368bf23e4b0994c8e6cf14f84ea94f32d697b02b6a677d62e8a157015926bd9
+ * input hash (sha256 of spec + derivation source): ba93cf7279f210e1fbfeab9b0209550d9468ab11faa3a3ebdd5b53da80ee55d7
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

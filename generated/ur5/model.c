@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 53b05435180bf1a5ea05e40bb75cbd189565c4ea94fbdc9842c0b8b9c295fa06
+ * input hash (sha256 of spec + derivation source): 6f6f4a9402331857c459d1abd627b8fedcbf0d59ca1a24a425c89199c78f3073
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

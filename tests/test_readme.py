@@ -57,7 +57,7 @@ def test_every_make_target_in_the_readme_exists():
 
 @pytest.mark.slow
 def test_the_quickstart_runs(tmp_path):
-    for c in sh_blocks(README, "Quickstart"):
+    for c in sh_blocks(README, "Quickstart") + sh_blocks(README, "Your own arm"):
         argv = shlex.split(c)
         assert argv[0] == "armguard", c
         p = subprocess.run([sys.executable, "-m", "armguard.cli", *argv[1:]], cwd=tmp_path,

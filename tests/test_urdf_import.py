@@ -244,3 +244,23 @@ def test_urdf_path_is_a_robot(tmp_path, monkeypatch, capsys):
     assert main(["summary", str(urdf)]) == 0
     cap = capsys.readouterr()
     assert "two: n = 2" in cap.out + cap.err
+
+
+def test_armguards_own_urdf_imports_back_to_its_spec(tmp_path):
+    """`armguard urdf` output (PyBullet capsules for geometry, limits and friction in the joints) imports: geometry
+    is not the importer's business, and masses, friction and limits come back as the spec states them."""
+    from armguard.derive.spec import load_spec
+    from armguard.sim.urdf import urdf_string
+
+    spec = load_spec("arm3")
+    text = urdf_string(spec, joint_limits=True, friction=True)
+    assert "capsule" in text
+    (tmp_path / "arm.urdf").write_text(text)
+    imp = import_urdf(tmp_path / "arm.urdf")
+    (tmp_path / "arm.toml").write_text(imp.text)
+    back = load_spec(tmp_path / "arm.toml")
+    assert back.n == spec.n
+    for a, b in zip(spec.links, back.links):
+        assert b.mass == pytest.approx(a.mass, rel=1e-12)
+        assert (b.Fv, b.Fc) == pytest.approx((a.Fv, a.Fc), rel=1e-12)
+        assert (b.qd_max, b.tau_max) == pytest.approx((a.qd_max, a.tau_max), rel=1e-12)

@@ -110,12 +110,23 @@ def _parse(path: Path, text: str):
     old = xr.on_error
     xr.on_error = notes.append            # unknown tags (gazebo, transmission extras) are not our business
     try:
-        robot = URDF.from_xml_string(text.encode("utf-8"))
+        robot = URDF.from_xml_string(_without_geometry(text))
     except Exception as e:                # lxml syntax errors, missing required attributes, bad numbers
         raise URDFError(path, "<file>", f"not a readable URDF: {type(e).__name__}: {e}") from None
     finally:
         xr.on_error = old
     return robot
+
+
+def _without_geometry(text: str) -> bytes:
+    """The URDF without its <visual> and <collision> elements: the dynamics need joints and inertials only, and
+    geometry tags the parser does not know (PyBullet's capsule, a vendor's mesh options) must not refuse an arm."""
+    from lxml import etree
+
+    root = etree.fromstring(text.encode("utf-8"))
+    for el in [e for e in root.iter("visual", "collision")]:
+        el.getparent().remove(el)
+    return etree.tostring(root)
 
 
 def _near_quarter(x: float) -> tuple[float, float]:

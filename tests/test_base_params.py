@@ -49,6 +49,7 @@ def test_shipped_manifests_counts():
             assert "mz2" not in names
 
 
+@pytest.mark.slow
 def test_eight_joint_chain(tmp_path):
     """A synthetic 8R chain (alternating twists, offsets, small links): count == numerical rank."""
     src = (ROBOTS_DIR / "panda.toml").read_text()

@@ -13,6 +13,9 @@ from armguard.runtime.bench.results import _clean
 pytest.importorskip("pybullet")
 
 
+pytestmark = pytest.mark.slow     # closed-loop runs of tens of seconds each
+
+
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("detection")

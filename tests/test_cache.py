@@ -53,7 +53,11 @@ def _check_in_subprocess(env_cache):
     return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
 
 
-@pytest.mark.parametrize("damage", ["truncated", "garbage", "empty", "no_sidecar", "bad_sidecar"])
+@pytest.mark.parametrize("damage", ["truncated",
+                                    pytest.param("garbage", marks=pytest.mark.slow),
+                                    pytest.param("empty", marks=pytest.mark.slow),
+                                    pytest.param("no_sidecar", marks=pytest.mark.slow),
+                                    pytest.param("bad_sidecar", marks=pytest.mark.slow)])
 def test_damaged_library_is_rebuilt(cache, damage):
     lib = compile_library(SRC, "planar2")
     good = lib.read_bytes()
@@ -76,6 +80,7 @@ def test_damaged_library_is_rebuilt(cache, damage):
     assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.slow
 def test_swapped_library_is_rebuilt(cache):
     """Another robot's library under this name: the sidecar names the other tag; with a forged sidecar too,
     the build key inside the library gives it away after dlopen."""
@@ -140,6 +145,7 @@ def test_orphaned_build_folders_are_removed(cache):
     assert live.exists()                   # a build of a running process is left alone
 
 
+@pytest.mark.slow
 def test_sigkill_during_compile_leaves_old_or_new(cache):
     """Kill a cold compile at several points: the cache holds either no verified library (the old state)
     or the complete new one; the next load works and leaves no build folder behind."""

@@ -49,6 +49,7 @@ def _oracle(robot):
     return Y, Ysl, H, C, G
 
 
+@pytest.mark.slow
 def test_compiled_equals_sympy(robot):
     m = load_model(robot)
     Y, Ysl, H, C, G = _oracle(robot)
@@ -155,6 +156,7 @@ def test_cache_is_reused(tmp_path, monkeypatch):
     assert lib.stat().st_mtime_ns == stat.st_mtime_ns
 
 
+@pytest.mark.slow
 def test_two_processes_cold_cache(tmp_path):
     env = dict(os.environ, ARMGUARD_CACHE=str(tmp_path / "cold"))
     code = textwrap.dedent("""

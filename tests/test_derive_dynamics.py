@@ -7,6 +7,7 @@ H_dot - 2C skew-symmetric with H_dot from central differences of H, C from Chris
 """
 
 import numpy as np
+import pytest
 
 from armguard.runtime import load_model
 from support import derivation, rel_close, states, sympy_functions
@@ -58,6 +59,7 @@ def test_christoffel_skew_symmetry(robot):
         rel_close(m.C(q, v) @ w, m.C(q, w) @ v, 1e-10)
 
 
+@pytest.mark.slow
 def test_base_regressor_reproduces_full(robot):
     m = load_model(robot)
     _, bp = derivation(robot)

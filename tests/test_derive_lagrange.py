@@ -43,6 +43,7 @@ Fc = 0.2
 
 
 @pytest.mark.parametrize("robot", ["planar2", "arm3", "mod3"])
+@pytest.mark.slow
 def test_newton_euler_equals_lagrange(robot, tmp_path):
     if robot == "mod3":
         path = tmp_path / "mod3.toml"

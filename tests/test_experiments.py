@@ -28,6 +28,7 @@ def identified(arm3):
     return identify("arm3", duration=60.0, model=arm3)
 
 
+@pytest.mark.slow
 def test_parameter_convergence_within_2_percent(identified, arm3):
     r = identified
     nominal = arm3.true_base_params                       # the spec's values: the nominal model
@@ -37,6 +38,7 @@ def test_parameter_convergence_within_2_percent(identified, arm3):
     assert err[-1] <= 0.02, f"||a_hat - a|| / ||a|| = {err[-1]:.3%} after 60 s"
 
 
+@pytest.mark.slow
 def test_tables_adaptive_unbiased_pdff_biased(identified, arm3):
     """Tables I-II: with 30 % more friction and a 1 kg payload than at identification time."""
     t = residual_table(load_scenario("cup"), arm3, identified.a_hat)
@@ -44,6 +46,7 @@ def test_tables_adaptive_unbiased_pdff_biased(identified, arm3):
     assert max(t["pdff"]["abs_mean_over_sigma"]) >= 0.5, t["pdff"]
 
 
+@pytest.mark.slow
 def test_paper_cup_crushed_without_detection_spared_with_it_with_margin(arm3):
     """The demo's plant (default seed) through the demo's pipeline (identification from the nominal model,
     calibration on the cup-free task): without detection the cup is crushed with >= 25 % over its crush force,
@@ -96,6 +99,7 @@ def test_paper_cup_outcome_holds_on_10_plant_seeds():
                    "realistic sensors): after a 1.5 kg payload the mean stays at 0.32 sigma (seed 8) or the rule "
                    "fires after re-convergence (seed 7); issue 9's 'robust to change after calibration' is open")
 @pytest.mark.parametrize("seed", [7, 8])
+@pytest.mark.slow
 def test_unknown_payload_reconverges_without_false_alarms(identified, arm3, seed):
     """An unknown 1.5 kg payload attached at 8 s: the estimate absorbs it (the residual's mean returns to
     ~0) and the rule stays silent after re-convergence (16 s later). This needs the noise-model scaling
@@ -110,6 +114,7 @@ def test_unknown_payload_reconverges_without_false_alarms(identified, arm3, seed
     assert off["alarm_episodes_after"] > 0      # the scaling is what makes the difference
 
 
+@pytest.mark.slow
 def test_antimasking_keeps_a_slow_push_in_the_residual(arm3):
     """Without anti-masking the update law absorbs a slow push into a_hat and eps fades; with adaptation
     frozen while the residual is suspicious, eps keeps carrying the contact torque."""

@@ -47,7 +47,7 @@ def test_fault_kinds_end_in_a_brake(arm3, kind, duration, magnitude, expect, wit
     assert len(r.t) == k + 500                                # braked for 0.5 s, then the run ends
 
 
-@pytest.mark.parametrize("velocity", ["fd", "true"])
+@pytest.mark.parametrize("velocity", ["fd", pytest.param("true", marks=pytest.mark.slow)])
 def test_small_faults_measured_outcomes(arm3, velocity):
     """A 20 ms extra delay on one joint is tolerated: no fault and no runaway (measured on the perturbed default
     plant: tracking error 0.042-0.046 rad against 0.022 rad without the extra delay); a 20 ms dropout

@@ -33,7 +33,7 @@ def _setup(robot, plant):
     return m, setup_of(sc, m)
 
 
-@pytest.mark.parametrize("robot", ["arm3", "panda"])
+@pytest.mark.parametrize("robot", ["arm3", pytest.param("panda", marks=pytest.mark.slow)])
 def test_setup_does_not_see_the_plant(robot):
     own = {"arm3": "arm3_as_built.toml", "panda": "panda_with_hand.toml"}[robot]
     m, ref = _setup(robot, {})
@@ -74,7 +74,8 @@ def test_plant_with_other_kinematics_is_refused(tmp_path, capsys):
 SHORT = {"planar2": 6.0, "arm3": 8.0, "puma560": 6.0, "ur5": 6.0, "panda": 6.0}
 
 
-@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("robot", [pytest.param(r, marks=pytest.mark.slow) if r in ("puma560", "ur5", "panda") else r
+                                   for r in ROBOTS])
 def test_identification_converges_short(robot):
     m = load_model(robot)
     sc = load_scenario("identify", robot_override=robot).replace(duration=SHORT[robot], seed=0)

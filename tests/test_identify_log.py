@@ -15,6 +15,9 @@ from armguard.runtime.simulation.loop import simulate
 TOOL = {"mass": 0.6, "com": [-0.04, 0.0, 0.02], "attach_time": 0.0}   # on the flange, not in the spec
 
 
+pytestmark = pytest.mark.slow     # closed-loop runs of tens of seconds each
+
+
 @pytest.fixture(scope="module")
 def arm3():
     return load_model("arm3")

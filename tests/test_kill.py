@@ -140,7 +140,10 @@ def _derive_state(d: Path) -> str | None:
     return m["hashes"]["input"]
 
 
-@pytest.mark.parametrize("point", ["write:1", "write:2", "before_swap:1", "after_swap:1"])
+@pytest.mark.parametrize("point", [pytest.param("write:1", marks=pytest.mark.slow),
+                                   "write:2",
+                                   pytest.param("before_swap:1", marks=pytest.mark.slow),
+                                   pytest.param("after_swap:1", marks=pytest.mark.slow)])
 def test_sigkill_during_derive(tmp_path, point):
     from armguard.derive.emit import input_hash
     from armguard.derive.spec import load_spec

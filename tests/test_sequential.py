@@ -67,6 +67,7 @@ def test_offline_cusum_equals_streaming_and_recursion():
         assert max(gp, gm) == pytest.approx(g[k, 1], abs=1e-9)
 
 
+@pytest.mark.slow
 def test_designed_detector_false_alarms_on_white_noise():
     """A 3-joint two-sided CUSUM designed for an ARL of 400 steps (the whole detector) on white noise:
     its restarted false alarms come every ~400 steps (6 one-sided statistics, first of them)."""
@@ -81,6 +82,7 @@ def test_designed_detector_false_alarms_on_white_noise():
     assert np.mean(np.diff(ev)) == pytest.approx(arl, rel=0.2)
 
 
+@pytest.mark.slow
 def test_glr_against_brute_force_and_conservative_design():
     rng = np.random.default_rng(5)
     z = rng.normal(size=(400, 1))
@@ -102,6 +104,7 @@ def test_glr_against_brute_force_and_conservative_design():
         assert stream.stat * 1e9 == pytest.approx(g[k], rel=1e-9)
 
 
+@pytest.mark.slow
 def test_mahalanobis_uses_the_calibrated_covariance():
     """Correlated noise: the fitted covariance whitens it (stat = brute force ||sum x||^2 / 2w), false alarms
     at no more than the designed rate, and a shift against the correlation is seen sooner than per joint."""

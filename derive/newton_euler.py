@@ -24,7 +24,7 @@ columns. Those axes depend on q
 only, so `joint_axes_in_links` computes them once per derivation and every pass (Y, Y_SL, G and the n
 columns each of H and C) reuses them: 6 products per regressor entry, where carrying each of Phi_i's 10
 columns down the chain cost a force transform (~45 products) per column and level. Measured on a 12-joint
-chain (session 7): the SymPy stage 18.0 -> 5.1 s at load 3.5; the whole derive 26.2 -> 7.4 s idle
+chain, against carrying the columns down: the SymPy stage 18.0 -> 5.1 s at load 3.5; the whole derive 26.2 -> 7.4 s idle
 (`armguard bench compile`, with sums as one sp.Add in derive/program.py).
 """
 

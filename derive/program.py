@@ -1,6 +1,6 @@
 """Straight-line SymPy programs: the factored form that keeps the derivation fast.
 
-A naive SymPy Lagrangian with `expand` explodes (DESIGN.md sec. 4: 3 DOF ~18 s, 4 DOF ~257 s). The
+A naive SymPy Lagrangian with `expand` explodes (measured on a 2-core machine: 3 DOF ~18 s, 4 DOF ~257 s). The
 recursive derivation instead names every non-trivial intermediate result with a fresh symbol, so no
 expression ever grows beyond a few terms. The result is a `Program`: an ordered list of assignments
 `x_k = f(inputs, x_0..x_{k-1})` and output expressions in those symbols. Exact zeros and ones (from

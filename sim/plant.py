@@ -1,6 +1,6 @@
 """The PyBullet plant: a torque-controlled arm built from a RobotSpec, one physics client per plant.
 
-Set-up (see DESIGN.md sec. 4 for why each matters):
+Set-up (each item says why it matters):
 
 - URDF from ``armguard.sim.urdf`` loaded with ``URDF_USE_INERTIA_FROM_FILE`` and a fixed base;
 - ``changeDynamics`` linearDamping = angularDamping = jointDamping = 0, sleeping disabled

@@ -1,4 +1,4 @@
-"""Robust to change after calibration (issue 9): identify and calibrate on the plant as it is, then evaluate on
+"""Robust to change after calibration: identify and calibrate on the plant as it is, then evaluate on
 a plant whose friction rose 30 % with a Stribeck effect (Fs = 1.5 Fc, vs = 0.05 rad/s) and which carries an
 unknown 1 kg payload from the start of the evaluation; force pulses (60 N, 60 ms, on a random link every
 PULSE_EVERY s) measure detection (masking) alongside the false alarms.
@@ -12,8 +12,7 @@ Variants (the remedies, each measured with the same identification, calibration 
   margin  + 0.3 Fc^ on every joint's threshold (friction drift after calibration)
   stick+warm
   all     stick + warm + margin (the monitor's defaults are stick and margin; warm is a per-task choice)
-  all8    all, armed 8 s after the start instead of 2 s (session 6: the Panda's one alarm in 1 h came at 5.4 s,
-          while the estimate was still absorbing the change; the first pulse comes at 10 s)
+  all8    all, armed 8 s after the start instead of 2 s (the first pulse comes at 10 s)
   settle  all, and armed only once the adaptive estimate has settled (detector.arm_settle_rate = 0.5 %/s over
           1 s, observable; at least 2 s, at most 15 s): on the unchanged plant the estimate moves <= 0.25 %/s
           from the start, on the changed one 10.8 %/s at 2 s, 0.95 %/s at 5 s, 0.1 %/s at 10 s (measured)

@@ -1,5 +1,5 @@
 """What the momentum observer's gain K_O, and the inverse-dynamics residual's filter bandwidth, do to delay,
-sensitivity and false alarms (issue #12, "use the physics of the delay"), measured on the detection
+sensitivity and false alarms , measured on the detection
 benchmark's own cases.
 
 The observer r = K_O (p - p0 - integral(tau - beta + r)) follows the external torque through a first-order lag

@@ -1,4 +1,4 @@
-"""Issue 10: every input surface refuses bad input with one line naming the file, the field and the reason.
+"""Every input surface refuses bad input with one line naming the file, the field and the reason.
 
 One parametrised test per row of CASES (category, id, what to break, expected field, a word of the message),
 so the count in the README table is the number of tests here. Loaders are called directly; CLI cases call

@@ -1,4 +1,4 @@
-"""The compiled Python API (issue 13 / 10): batch == single, out= paths, checked-argument errors.
+"""The compiled Python API: batch == single, out= paths, checked-argument errors.
 
 References: the checked single call (itself tested against SymPy in test_codegen) for the batch and fast
 paths; NumPy for the shapes.

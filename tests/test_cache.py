@@ -1,4 +1,4 @@
-"""The compile cache is verified (issue 10): corrupted, swapped or half-written libraries are rebuilt.
+"""The compile cache is verified: corrupted, swapped or half-written libraries are rebuilt.
 
 Every test uses its own cache folder and the smallest shipped robot (planar2) unless it needs two robots.
 Libraries that fail the check are never dlopened in this process (a truncated one would SIGBUS).

@@ -1,4 +1,4 @@
-"""Issue 3: the compiled C equals the SymPy expressions; generated/ is fresh; the loader's cache and errors.
+"""The compiled C equals the SymPy expressions; generated/ is fresh; the loader's cache and errors.
 
 The oracle is SymPy's own NumPy printer (lambdify) on the derivation program; the C comes from the
 independent CasADi conversion, CSE and code generator, compiled by the system compiler.
@@ -216,7 +216,7 @@ def test_error_stale_and_missing(tmp_path):
         load_model(changed, generated_dir=tmp_path / "nothing-here")
 
 
-# --- NaN safety of the fused steps (issue 10) ------------------------------------------------------
+# --- NaN safety of the fused steps ------------------------------------------------------
 
 def _adaptive_args(m, q):
     n, pb = m.n, m.p_b

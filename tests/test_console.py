@@ -1,4 +1,4 @@
-"""Console (issue 14): number rounding, aligned tables, --version, -q/-v through logging."""
+"""Console: number rounding, aligned tables, --version, -q/-v through logging."""
 
 from importlib.metadata import version
 

@@ -1,4 +1,4 @@
-"""Issue 13: the control loop's hand-written C kernels against the Python implementations they replace.
+"""The control loop's hand-written C kernels against the Python implementations they replace.
 
 The Python code stays the reference (use_c=False). Every comparison runs both on the same stream:
   - composite filter (armguard_cp_prepare/filter): every state array after every sample, to round-off

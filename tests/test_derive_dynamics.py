@@ -1,4 +1,4 @@
-"""Issue 2: the regressors satisfy the dynamics identities on every shipped robot (>= 20 states each).
+"""The regressors satisfy the dynamics identities on every shipped robot (>= 20 states each).
 
 The compiled model is checked against identities that do not assume it is right: H symmetric and
 positive definite, Y_SL(q, qd, qd, qdd) = Y, Y_SL linear in (v, w) with the same H, C, G as Y,

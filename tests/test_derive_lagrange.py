@@ -1,4 +1,4 @@
-"""Issue 2: the recursive derivation equals the Lagrangian one (H from K, G from P, C from Christoffel).
+"""The recursive derivation equals the Lagrangian one (H from K, G from P, C from Christoffel).
 
 Compared column by column (random parameter vectors, not just the robot's own), on both DH
 conventions: planar2 and arm3 (standard) and a 3-link modified-DH arm made here.

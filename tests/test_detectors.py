@@ -1,4 +1,4 @@
-"""Issue 5: calibration statistics, the persistence rule, the reversal band, the momentum observer."""
+"""Calibration statistics, the persistence rule, the reversal band, the momentum observer."""
 
 import json
 

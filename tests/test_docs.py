@@ -1,4 +1,4 @@
-"""Docs checked from the code (issue 14): the scenario field table against the schema, summary.json's fields in
+"""Docs checked from the code: the scenario field table against the schema, summary.json's fields in
 the README, no committed file that .gitignore ignores."""
 
 import re

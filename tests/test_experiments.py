@@ -1,4 +1,4 @@
-"""Issue 5: the paper's claims as assertions on simulated runs (arm3, fixed seeds, a few seconds each).
+"""The paper's claims as assertions on simulated runs (arm3, fixed seeds, a few seconds each).
 
 The full-length figures (make demo, make bench) are in the README; these are the same experiments.
 """
@@ -97,7 +97,7 @@ def test_paper_cup_outcome_holds_on_10_plant_seeds():
 
 @pytest.mark.xfail(strict=True, reason="known limit under the honest defaults (perturbed plant, nominal start, "
                    "realistic sensors): after a 1.5 kg payload the mean stays at 0.32 sigma (seed 8) or the rule "
-                   "fires after re-convergence (seed 7); issue 9's 'robust to change after calibration' is open")
+                   "fires after re-convergence (seed 7)")
 @pytest.mark.parametrize("seed", [7, 8])
 @pytest.mark.slow
 def test_unknown_payload_reconverges_without_false_alarms(identified, arm3, seed):

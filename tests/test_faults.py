@@ -1,4 +1,4 @@
-"""Issue 10 (in-loop part): sensor faults injected by a scenario end in a brake, never in a runaway; the
+"""In the loop: sensor faults injected by a scenario end in a brake, never in a runaway; the
 fault is reported (summary.json) and `armguard run` exits 4. Short arm3 runs (1.5 s, fault at 0.8 s)."""
 
 import json

@@ -1,4 +1,4 @@
-"""Figures (issue 14): the recorder keeps the threshold the monitor applied; thinning for drawing keeps peaks."""
+"""Figures: the recorder keeps the threshold the monitor applied; thinning for drawing keeps peaks."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Issue 10: property-based fuzzing of the spec, scenario and thresholds loaders (hypothesis, derandomized).
+"""Property-based fuzzing of the spec, scenario and thresholds loaders (hypothesis, derandomized).
 
 Every generated input must end as a valid object or as armguard's InputError, never as another exception.
 Inputs are valid files (planar2 spec, a short planar2 scenario, a planar2 thresholds file) with 1-4 entries

@@ -1,11 +1,11 @@
-"""Issue 9: the method is never told the answer; identification converges on every shipped arm.
+"""The method is never told the answer; identification converges on every shipped arm.
 
 - no-truth setup: changing the plant (perturbation seed, or a plant spec of its own) changes nothing the
   method computes: a0, K_D, Lambda, Gamma^-1, the composite gain and the trajectory;
 - the default plant is the nominal spec perturbed physically (valid inertias) and differs from it;
 - a plant spec with other kinematics is refused (exit 2);
 - convergence on every shipped robot: short runs (fixed seeds), the error against the PyBullet read-back
-  at least halves; loose bounds for the short time (60 s figures: scripts/measure_identification.py);
+  at least halves; loose bounds for the short time (60 s figures: studies/measure_identification.py);
 - not converged -> `armguard calibrate` exits 3 and writes no thresholds.
 """
 

@@ -1,4 +1,4 @@
-"""Issue 10: SIGKILL at several points of `derive` and `run` leaves the old complete or the new complete folder.
+"""SIGKILL at several points of `derive` and `run` leaves the old complete or the new complete folder.
 
 Each case runs the real command in a subprocess whose `armguard.fileio` (or pathlib write) is wrapped to
 SIGKILL the process at one point: after the k-th file written into the staging folder, just before the

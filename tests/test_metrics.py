@@ -26,7 +26,7 @@ def test_delayed_step_gives_the_persistence_delay():
 
 
 def test_first_order_response_gives_de_lucas_delay():
-    """r = A (1 - exp(-K t)) crosses thr at -ln(1 - thr/A) / K (DESIGN.md sec. 5); + (P - 1) steps."""
+    """r = A (1 - exp(-K t)) crosses thr at -ln(1 - thr/A) / K (De Luca's first-order observer); + (P - 1) steps."""
     K, A, thr, P = 50.0, 10.0, 4.0, 3
     t = np.arange(2000) * DT
     r = np.where(t >= 0.5, A * (1 - np.exp(-K * (t - 0.5 + DT))), 0.0)[:, None]

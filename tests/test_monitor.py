@@ -1,5 +1,5 @@
-"""Issue 11: the streaming Monitor on synthetic streams (exact model, no simulator): residuals against an
-independent reference, dt from the stamps, persistence in time, fault handling (issue 10)."""
+"""The streaming Monitor on synthetic streams (exact model, no simulator): residuals against an
+independent reference, dt from the stamps, persistence in time, fault handling."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Issue 12: the monitor's prefilter, a causal moving average of the residual before the rule
+"""The monitor's prefilter, a causal moving average of the residual before the rule
 (detectors.MovingAverage, MonitorOptions.prefilter_s), against known answers on synthetic signals."""
 
 import numpy as np

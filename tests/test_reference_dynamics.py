@@ -1,4 +1,4 @@
-"""Issue 2: reference tests against dynamics computed independently of armguard.
+"""Reference tests against dynamics computed independently of armguard.
 
 - planar2 against the closed-form two-link planar elbow arm of Spong, Hutchinson & Vidyasagar,
   "Robot Modeling and Control" (2006), sec. 7.4.1 (H, Christoffel C, G written out by hand here).

@@ -1,4 +1,4 @@
-"""Issue 2: bad specs are refused with the file, the field and the problem named, exit status 2."""
+"""Bad specs are refused with the file, the field and the problem named, exit status 2."""
 
 import subprocess
 import sys

@@ -1,4 +1,4 @@
-"""Issue 10: runs and derives write a staging folder swapped in whole; a folder has one writer at a time."""
+"""Runs and derives write a staging folder swapped in whole; a folder has one writer at a time."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): ba93cf7279f210e1fbfeab9b0209550d9468ab11faa3a3ebdd5b53da80ee55d7
+ * input hash (sha256 of spec + derivation source): 76dd76796a63fa18c1529505dddee0f240331753e21ca6f69a82f3d7ca39391e
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

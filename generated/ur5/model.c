@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): 6f6f4a9402331857c459d1abd627b8fedcbf0d59ca1a24a425c89199c78f3073
+ * input hash (sha256 of spec + derivation source): c91309b4d84f2644e95cc0f7f21cc61f545552334c21e8725a336448b89e30ea
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

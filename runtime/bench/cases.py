@@ -9,8 +9,7 @@ limit; the seed picks the coefficients, hence the start state and the velocity r
 Plant conditions (drawn per seed):
   nominal   model = plant (spec friction), perfect sensors
   noise     the package's default encoders (2^18 counts/rev), 0.5-1.0 quanta of Gaussian position noise,
-            velocity by backward finite difference, one-step measurement delay (until session 7: 2^20
-            counts with 0.5-1.5 quanta, a quarter of the default's quantum)
+            velocity by backward finite difference, one-step measurement delay
   friction  viscous and Coulomb friction 1.2-1.6 x the model's per joint, Stribeck Fs/Fc 1.3-2.0
   payload   unknown payload 0-3 kg on arm3, 0-1 kg on panda (COM within 3 cm of the flange), from the start
   full      noise + friction + payload (the headline condition)

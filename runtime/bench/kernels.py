@@ -291,7 +291,7 @@ def run(robots, quick=False, casadi=True) -> list[dict]:
 
 def ratios(rows) -> list[dict]:
     """Same-run ratios of measured rows, per robot and function (medians; each side a row of this run):
-    single_loop / batch (the batch's throughput gain; issue 13: >= 10), batch_large / batch_threads (the
+    single_loop / batch (the batch's throughput gain: target >= 10), batch_large / batch_threads (the
     threads' gain), python_fast / c and python_bound / c (the Python call's cost in units of the kernel's own),
     pinocchio / python_checked (the checked API against Pinocchio's construction; regressor_sl: >= 8)."""
     out = []

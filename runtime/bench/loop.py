@@ -15,7 +15,7 @@ Rows (medians of `repeats` runs, each figure measured in this run; none computed
                                             scenario as a fresh process, end to end (imports, model load, plant,
                                             trajectory, the loop, the run folder), median of `repeats`
 The ratios (closed_loop / bare_pybullet etc.) go to the JSON's "ratios" with the rows they divide.
-Targets (issue 13): closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda; the whole run >= 15x
+Targets: closed loop <= 3x the bare PyBullet step on arm3, <= 2.5x on panda; the whole run >= 15x
 real time.
 """
 

@@ -7,8 +7,7 @@ has held for `persistence` consecutive steps (k included) on any joint i.
 
 ISO/TS 15066:2016, Annex A, Table A.2 (maximum permissible quasi-static force per body region, N) and
 A.3.2 (transient contact: up to 2x the quasi-static value; not for skull/forehead or face). Values as
-given in the standard's Table A.2 (text: https://studylib.net/doc/27627297/iso-ts-15066-2016-en- ;
-the 2x rule and the hand/chest figures are also the ones in /work/shared/DESIGN.md sec. 5).
+given in the standard's Table A.2 (text: https://studylib.net/doc/27627297/iso-ts-15066-2016-en- ).
 Effective spring constants of the same regions are in `armguard.sim.world.ISO_TS_15066_K`.
 """
 

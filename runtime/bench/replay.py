@@ -11,7 +11,7 @@ with 0.02 rad/s noise, stamps 1 ms apart with 20 us jitter and a 2-9 ms gap ever
   (the fault checks' cost is read as the difference of two measured rows; no row is computed)
 The momentum rows take the C fast path (runtime.logs.fastreplay), bit-identical to the streaming Monitor.
   {"mode": "machine", "np_add_us"}                      a 7-vector np.add, to read the figures on a loaded host
-Target (issue 11): momentum replay of the 20 s log in <= 1 s of wall time (>= 20x real time).
+Target: momentum replay of the 20 s log in <= 1 s of wall time (>= 20x real time).
 """
 
 from __future__ import annotations

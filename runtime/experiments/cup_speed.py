@@ -1,4 +1,4 @@
-"""The paper cup against approach speed (issue 12), arm3: spared or crushed per reaction and detector, and why.
+"""The paper cup against approach speed, arm3: spared or crushed per reaction and detector, and why.
 
 Written by `python -m armguard.runtime.experiments.reactions --only cup` (and `--only why`) to bench/cup_speed.json.
 Same setup as runtime/experiments/reactions.py (nominal start, perturbed plant, default sensors, thresholds from

@@ -1,4 +1,4 @@
-"""Contact force after each reaction (issue 12): clamp and impact on arm3 and panda, and the cup against speed.
+"""Contact force after each reaction: clamp and impact on arm3 and panda, and the cup against speed.
 
 `python -m armguard.runtime.experiments.reactions [--quick]` (`make reactions`) writes bench/reactions.json,
 bench/cup_speed.json and bench/reactions.png.

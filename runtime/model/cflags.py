@@ -9,7 +9,7 @@ import os
 import subprocess
 
 # Per-function optimisation, chosen by measurement on the Panda's units (`armguard bench compile`, rows
-# "kernel_build"; session 5): the Slotine-Li step and the regressors at -O2, which they need (at -Og the
+# "kernel_build"): the Slotine-Li step and the regressors at -O2, which they need (at -Og the
 # regressor is 24 % and adaptive_step 11 % slower); everything else at -Og, which GCC compiles in about half
 # the -O1 time on this straight-line code (register allocation dominates) and which ran H, C and the momentum
 # terms as fast as -O1 or faster (H 1.75-1.82 against 1.90 us), and pdff_step as fast as -O2.
@@ -37,7 +37,7 @@ SHIM_OPT = ("-O2", "-fno-math-errno", "-ffp-contract=off")   # the hand-written 
 #                                                              repeat numpy's operations exactly (no FMA)
 # With -march=native (when taken, as for the hot units) the shim is built at -O3: its loops then run in the CPU's
 # widest vectors, each lane its own element, so every result is the same bit for bit (no FMA: -ffp-contract=off;
-# no reassociation and no vector libm without -ffast-math). Measured (session 9, Panda, same run): one composite
+# no reassociation and no vector libm without -ffast-math). Measured (Panda, same run): one composite
 # least-squares step 38.9 -> 22.1 us, outputs and P equal bit for bit; 13 logged scenarios bit-identical.
 SHIM_OPT_NATIVE = ("-O3", "-fno-math-errno", "-ffp-contract=off") + NATIVE
 

@@ -52,7 +52,7 @@ def _count_msg(name, names, got):
     return f"{name}() takes {len(names)} arguments ({', '.join(names)}), got {got}{tail}"
 
 
-# Threads are opt-in (`threads=` or $ARMGUARD_THREADS). Measured on the 2-core host of session 11: two threads
+# Threads are opt-in (`threads=` or $ARMGUARD_THREADS). Measured on a 2-core host: two threads
 # ran the Panda's momentum terms 1.4-1.6x faster from 3000 states on, and 0.6-0.8x as fast at 1000 states
 # (starting and joining a thread costs 56-72 us here); at 10,000 states (`bench kernels`, rows batch_large /
 # batch_threads, three runs) they gave 0.76-1.80x on the Panda, puma560 and ur5 and 0.42-1.59x on arm3 and

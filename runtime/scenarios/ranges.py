@@ -1,4 +1,4 @@
-"""Range checks of a parsed scenario (issue 10): what types alone let through.
+"""Range checks of a parsed scenario: what types alone let through.
 
 Called by `scenario.load_scenario` after the type checks; robot-dependent checks (per-joint lengths, limits,
 torque, memory for n joints) stay there. Raises InputError naming the field (re-raised as ScenarioError).

@@ -40,7 +40,26 @@ def run_summary(res, model, calibration=None) -> dict:
         out["residual_sigma_Nm"] = eps.std(axis=0, ddof=1).tolist()
     if res.log.get("contact_force") is not None and len(res.log["contact_force"]):
         out["peak_contact_force_N"] = float(np.asarray(res.log["contact_force"]).max())
+    if calibration is not None and res.detector != "none":
+        out["levels"] = levels_summary(res, calibration.for_detector(res.detector))
     return out
+
+
+def levels_summary(res, cal) -> dict:
+    """The two levels of a run: the collision level (latched; detected, t_detect) and the contact level's
+    episodes (recomputed from the logged residual and threshold: thresholds.contact_holds)."""
+    from armguard.runtime.control.thresholds import contact_holds, contact_summary
+
+    o = res.monitor_options
+    k = np.broadcast_to(np.asarray(o.k, float), (len(cal.mu),))
+    lv = {"collision": {"k": k.tolist(), "latched": True, "detected": res.detected, "t_s": res.t_detect}}
+    if o.k_contact is None or res.log.get("threshold") is None:
+        return lv
+    kc = np.broadcast_to(np.asarray(o.k_contact, float), k.shape)
+    thr = np.nan_to_num(np.asarray(res.log["threshold"], float), nan=np.inf)
+    holds = contact_holds(res.t, res.log["r"], thr, cal.mu, np.asarray(cal.sigma), k, kc, o.persistence_s)
+    lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
+    return lv
 
 
 def run_table(s: dict, out) -> str:
@@ -167,6 +186,8 @@ def _cmd_run(args) -> int:
     det = args.detector or sc.detector.get("kind", "residual")
     ctl = args.controller or sc.controller.get("kind", "adaptive")
     cal = load_calibration(args.thresholds, model, detector=det, controller=ctl) if args.thresholds else None
+    if cal is not None and cal.rule is not None and cal.a_hat is not None and det != "none":
+        _check_start(sc, model, cal, args.thresholds)
     if sc.controller.get("initial") == "calibrated" and (cal is None or cal.a_hat is None):
         raise InputError(args.thresholds or sc.path, "controller.initial" if cal is None else "a_hat",
                          "'calibrated' starts from a thresholds file's a_hat: pass --thresholds with one")
@@ -186,6 +207,21 @@ def _cmd_run(args) -> int:
         LOG.warning(f"fault: {res.fault['kind']} on joint {res.fault['joint']} at {res.fault['t_s']:.3f} s; braked")
         return 4
     return 0
+
+
+def _check_start(sc, model, cal, path) -> None:
+    """A calibrated rule describes the residual of the file's a_hat: the run must start from it."""
+    from armguard.runtime.control.calibration import same_params
+    from armguard.runtime.scenarios.build import initial_estimate
+
+    try:
+        a0 = initial_estimate(sc, model, cal)
+    except ValueError:
+        return
+    if not same_params(cal.a_hat, a0, 1e-3):
+        raise InputError(path, "a_hat", f"the run starts from other parameters (controller.initial = "
+                                        f"{sc.controller.get('initial', 'nominal')!r}) than the thresholds were "
+                                        "calibrated with: use initial = \"calibrated\"")
 
 
 LATER_CHANGES = ("payload", "friction_scale_v", "friction_scale_c", "stribeck")
@@ -215,13 +251,21 @@ def _cmd_calibrate(args) -> int:
     import dataclasses
 
     from armguard.runtime.experiments.identify import identification_scenario, identify_robot
-    from armguard.runtime.experiments.runs import calibrate_scenario
+    from armguard.runtime.experiments.runs import calibrate_rule
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario
     from armguard.validate import check_out_file
 
     out = check_out_file(args.out, "--out")
-    model = load_model(args.robot)
+    rate = _rate_arg(args)
+    robot = args.robot_opt or args.robot
+    if robot is None:
+        raise InputError("<command line>", "robot", "name the robot (positional or --robot)")
+    if args.log:
+        from armguard.runtime.logs.calibrate import cmd_calibrate_log
+
+        return cmd_calibrate_log(args, load_model(robot), out, rate)
+    model = load_model(robot)
     plant = _plant_arg(args, model)
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
     LOG.info(f"calibrate {model.name}: identification on {args.identify:g} s of exciting motion, then "
@@ -234,12 +278,29 @@ def _cmd_calibrate(args) -> int:
     if sc is None:
         sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant)
     sc = calibration_view(sc, plant)
-    cal = calibrate_scenario(sc, model, ident["a_hat"], detector=args.detector, repeats=args.repeats)
+    main, dets = _detectors_arg(args.detector)
+    cal = calibrate_rule(sc, model, ident["a_hat"], detector=main, detectors=dets, repeats=args.repeats,
+                         rate_per_h=rate, source=f"{args.repeats} collision-free runs of '{sc.name}' (simulated)",
+                         params_source=f"identified on {args.identify:g} s of the identify motion")
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
-                              controller="adaptive")     # calibrate_scenario's controller
+                              controller="adaptive")
     cal.save(out)
     LOG.info(calibrate_table(model, sc.name, args.identify, ident, cal, args.out))
     return 0
+
+
+def _rate_arg(args) -> float:
+    r = args.false_alarm_rate
+    if not (np.isfinite(r) and 0.0 < r <= 3600.0):
+        raise InputError("<command line>", "--false-alarm-rate", f"must be a rate per hour in (0, 3600], got {r}")
+    return float(r)
+
+
+def _detectors_arg(det: str):
+    """(the file's detector, the detectors it holds) for --detector D or all."""
+    if det == "all":
+        return "residual", ("residual", "momentum", "id")
+    return det, (det,)
 
 
 def calibrate_table(model, scenario, identify_s, ident, cal, out) -> str:
@@ -252,8 +313,27 @@ def calibrate_table(model, scenario, identify_s, ident, cal, out) -> str:
                                                                                "sees the plant)"),
         ("calibrated on", f"'{scenario}'", f"({cal.samples} samples)"),
         ("written to", str(out), "")], f"calibrated {model.name}")
-    rows = [[str(i + 1), num(m, 3), num(sg, 3)] for i, (m, sg) in enumerate(zip(cal.mu, cal.sigma))]
-    return head + "\n" + grid_table(["joint", "mu, N m", "sigma, N m"], rows)
+    return head + "\n" + levels_table(cal)
+
+
+def levels_table(cal) -> str:
+    """Per detector of a thresholds file: mu, sigma and the two levels per joint, and the expected rate."""
+    out = []
+    for det in cal.detectors:
+        c = cal.for_detector(det)
+        if c.rule is None:
+            rows = [[str(i + 1), num(m, 3), num(sg, 3)] for i, (m, sg) in enumerate(zip(c.mu, c.sigma))]
+            out.append(grid_table(["joint", "mu, N m", "sigma, N m"], rows))
+            continue
+        ru = c.rule
+        rows = [[str(i + 1), num(m, 3), num(sg, 3), num(kc, 3), num(k, 3), num(k * sg, 3)]
+                for i, (m, sg, kc, k) in enumerate(zip(c.mu, c.sigma, ru["k_contact"], ru["k"]))]
+        out.append(f"{det}: expected {num(ru['expected_false_alarms_per_h'], 3)} false alarms per hour "
+                   f"(aim {num(ru['false_alarm_rate_per_h'], 3)}), {ru['tail']['blocks']} blocks of "
+                   f"{ru['tail']['block_s']:g} s, {ru['tail']['model']} tail\n"
+                   + grid_table(["joint", "mu, N m", "sigma, N m", "k contact", "k collision",
+                                 "collision, N m + band"], rows))
+    return "\n".join(out)
 
 
 def _cmd_params(args) -> int:
@@ -283,8 +363,8 @@ def add_run_commands(sub) -> None:
     p.add_argument("robot", nargs="?", default=None, help="shipped robot or spec path (default: the scenario's)")
     p.add_argument("--scenario", required=True, help="shipped scenario name or TOML path")
     p.add_argument("--controller", choices=["adaptive", "pdff"])
-    p.add_argument("--detector", choices=["residual", "momentum", "none"])
-    p.add_argument("--thresholds", help="calibration JSON from `armguard calibrate`")
+    p.add_argument("--detector", choices=["residual", "momentum", "id", "none"])
+    p.add_argument("--thresholds", help="calibration JSON from `armguard calibrate` (its rule is used as it is)")
     p.add_argument("--out", help="output folder (default runs/<scenario>)")
     p.add_argument("--csv", action="store_true", help="also write log.csv")
     p.add_argument("--plots", action="store_true", help="also write the figures (eps_hist.png, tau_a_vs_tau_d.png, "
@@ -293,17 +373,23 @@ def add_run_commands(sub) -> None:
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot); default: the nominal spec "
                                    "perturbed (sim/perturb.py)")
     p.set_defaults(func=_cmd_run)
-    p = sub.add_parser("calibrate", help="identify, then calibrate mu/sigma on collision-free runs (exit 3 if "
-                                         "identification does not converge)")
-    p.add_argument("robot")
+    p = sub.add_parser("calibrate", help="identify, then calibrate the rule on collision-free runs or a free log "
+                                         "(exit 3 if identification does not converge)")
+    p.add_argument("robot", nargs="?", help="shipped robot or spec path")
+    p.add_argument("--robot", dest="robot_opt", help="the same, as an option (with --log)")
+    p.add_argument("--log", help="calibrate on this collision-free log of the arm (CSV/NPZ; no simulation)")
+    p.add_argument("--params", help="with --log: base parameters JSON (armguard identify; default: nominal spec)")
+    p.add_argument("--false-alarm-rate", type=float, default=0.1, metavar="PER_HOUR",
+                   help="false alarms per hour the thresholds aim at (default 0.1)")
     p.add_argument("--scenario", help="task to calibrate on (default: exciting motion of the robot)")
     p.add_argument("--plant", help="plant spec TOML (same kinematics as the robot)")
-    p.add_argument("--calibrate-s", type=float, default=10.0, help="length of each calibration run without "
-                                                                   "--scenario, s (default 10)")
+    p.add_argument("--calibrate-s", type=float, default=20.0, help="length of each calibration run without "
+                                                                   "--scenario, s (default 20)")
     p.add_argument("--out", required=True, help="thresholds JSON to write")
-    p.add_argument("--detector", choices=["residual", "momentum"], default="residual")
+    p.add_argument("--detector", choices=["residual", "momentum", "id", "all"], default="all",
+                   help="detector(s) to calibrate (default all: the file holds residual, momentum and id)")
     p.add_argument("--identify", type=float, default=60.0, help="identification time, s (default 60)")
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=6, help="calibration runs (default 6)")
     p.set_defaults(func=_cmd_calibrate)
     p = sub.add_parser("params", help="a_hat against the true base parameters of a run")
     p.add_argument("run_dir")

@@ -1,10 +1,19 @@
 """The streaming collision monitor: one object the simulator, a replayed log and a user's 1 kHz loop all call.
 
-    mon = Monitor(model, calibration, MonitorOptions(detector="momentum"))
+    mon = Monitor(model, load_calibration("thr.json", model))     # the file's detector and rule, as it is
     for each sample:  st = mon.update(t, q, qd, tau[, q_des, qd_des, qdd_des])
         st.alarm (latched collision), st.active (the rule's condition now), st.joints (which joints
-        triggered), st.residual (n,) N m, st.threshold (n,) N m about mu, st.fault (None or
-        {"kind", "joint", "t_s"}), st.freeze (tell an adaptive controller to stop adapting).
+        triggered), st.contact (the contact level holds now, not latched), st.contact_joints,
+        st.residual (n,) N m, st.threshold (n,) N m about mu, st.fault (None or {"kind", "joint", "t_s"}),
+        st.freeze (tell an adaptive controller to stop adapting).
+
+A calibration that carries a rule (format 2, `thresholds.choose_rule`) decides k, k_contact, persistence,
+prefilter, bands, arming, observer gain and id bandwidth (`thresholds.apply_rule` over `options`, which give the
+rest: fault checks, gains of the noise model, dt0). A calibration for another detector than options.detector,
+or for other parameters than `a_hat` (format 2), is refused (CalibrationError).
+
+Two levels: the collision level (k, latched: st.alarm, the reaction) and the contact level (k_contact <= k:
+|r_i - mu_i| > k_contact,i sigma_i s_i + b_i for the persistence time; st.contact while it holds, never latched).
 
 Residuals (options.detector):
   "residual"  the paper's eps = tau_a - tau_d (eq. 10-11), tau_d = H^(q_d) qdd_d + C^(q_d, qd_d) qd_d + G^(q_d)
@@ -67,7 +76,7 @@ class Status:
     """What one update returns (the same object every call; arrays are the monitor's buffers)."""
 
     __slots__ = ("t", "alarm", "active", "detected_now", "t_detect", "joints", "residual", "threshold",
-                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed")
+                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed", "contact", "contact_joints")
 
     def __init__(self, n):
         self.t = 0.0
@@ -84,9 +93,12 @@ class Status:
         self.r_mom = None                  # momentum residual alongside (also_momentum)
         self.noise_gain = None             # K_D + Lambda diag H^(q), N m s/rad (when tracked)
         self.armed = False
+        self.contact = False               # the contact level holds at this sample (not latched)
+        self.contact_joints = np.zeros(n, bool)
 
     def as_dict(self) -> dict:
         return {"t": self.t, "alarm": self.alarm, "active": self.active, "t_detect": self.t_detect,
+                "contact": self.contact, "contact_joints": (np.flatnonzero(self.contact_joints) + 1).tolist(),
                 "joints": (np.flatnonzero(self.joints) + 1).tolist(), "residual": self.residual.tolist(),
                 "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze}
 
@@ -104,16 +116,25 @@ class Monitor:
     def __init__(self, model, calibration=None, options: MonitorOptions | None = None, a_hat=None,
                  use_c: bool = True):
         self.model = model
-        self.opt = o = options or MonitorOptions()
-        n = self.n = model.n
+        o = options
+        if o is None:
+            o = MonitorOptions(detector=calibration.detector) if calibration is not None else MonitorOptions()
         if o.detector not in ("residual", "momentum", "id", "none"):
             raise ValueError(f"detector must be residual, momentum, id or none, got {o.detector!r}")
+        n = self.n = model.n
+        given = a_hat is not None
         if a_hat is None:
             a_hat = (np.array(calibration.a_hat, float) if calibration is not None and calibration.a_hat is not None
                      else model.nominal_base_params.copy())
         a_hat = np.asarray(a_hat, float)
         if a_hat.shape != (model.p_b,):
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
+        if calibration is not None:
+            o = _calibrated_options(model, calibration, o, a_hat if given else None)
+            if o.detector not in ("none", calibration.detector):
+                calibration = calibration.for_detector(o.detector)
+        self.opt = o
+        self.calibration = calibration
         self.a_hat = a_hat                              # live reference when the caller mutates it
         mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
         # time-based persistence: update() always passes dt, so the step count (1) is unused
@@ -141,6 +162,12 @@ class Monitor:
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
+        self._dk = None                                  # (k - k_contact) sigma, N m: the contact level's offset
+        if o.k_contact is not None:
+            kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
+            self._dk = np.maximum(self.rule.k - kc, 0.0) * self.rule.sigma
+            self._c_held = np.zeros(n)
+            self._c_thr = np.zeros(n)
         self._zeros = np.zeros(n)
         self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
         self.status = Status(n)
@@ -198,7 +225,11 @@ class Monitor:
         self._q_prev = None
         self.faults.reset()
         self._fast_until = np.full(n, -math.inf)
-        st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = False
+        st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = st.contact = False
+        st.contact_joints[:] = False
+        self._t_rule = None
+        if self._dk is not None:
+            self._c_held[:] = 0.0
         st.t_detect, st.fault = None, None
         st.joints[:] = False
         st.residual[:] = 0.0
@@ -311,6 +342,32 @@ class Monitor:
             st.joints[:] = rule.active_joints
         if o.antimasking and rule.suspicious:
             self._freeze_until = t + o.freeze_hold_s
+        if self._dk is not None:
+            self._contact(t)
+
+    def _contact(self, t) -> None:
+        """The contact level after the rule's step: |r - mu| > last threshold - (k - k_contact) sigma s for
+        persistence_s (the same band and scale as the collision level); st.contact while it holds."""
+        st, rule = self.status, self.rule
+        dt = self.opt.dt0 if self._t_rule is None else t - self._t_rule
+        self._t_rule = t
+        thr = self._c_thr
+        if self._scale is None:
+            np.subtract(rule.last_threshold, self._dk, out=thr)
+        else:
+            np.subtract(rule.last_threshold, self._dk * self._scale, out=thr)
+        over = rule._dev > thr
+        h = self._c_held
+        h += dt
+        h *= over
+        on = h >= self.opt.persistence_s * (1 - 1e-6)
+        st.contact_joints[:] = on
+        st.contact = bool(on.any())
+
+    def contact_threshold(self) -> np.ndarray:
+        """(n,) N m about mu: the contact level at the last update (None-safe copy; the collision level's
+        threshold when no contact level is set)."""
+        return self.status.threshold.copy() if self._dk is None else self._c_thr.copy()
 
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
@@ -372,3 +429,28 @@ class Monitor:
         st.freeze = True
         return st.fault
 
+
+
+def _calibrated_options(model, cal, o: MonitorOptions, a_hat) -> MonitorOptions:
+    """The options a calibration implies: its detector must be the options' (or 'none'), a format-2 file's
+    a_hat the one given; a rule in the file decides the rule's settings (thresholds.apply_rule)."""
+    from armguard.runtime.control.calibration import CalibrationError, same_params
+    from armguard.runtime.control.thresholds import apply_rule
+
+    if o.detector == "none":
+        return o
+    where = getattr(cal, "scenario", "") or "<calibration>"
+    if o.detector not in cal.detectors:
+        raise CalibrationError(where, "detector", f"the calibration is for the {', '.join(cal.detectors)} detector, "
+                                                  f"the monitor runs {o.detector}")
+    if o.detector != cal.detector:
+        cal = cal.for_detector(o.detector)
+    if cal.robot != model.name or len(cal.mu) != model.n:
+        raise CalibrationError(where, "robot", f"the calibration is for {cal.robot!r} (n={len(cal.mu)}), "
+                                               f"not {model.name!r} (n={model.n})")
+    if cal.rule is None:
+        return o
+    if a_hat is not None and cal.a_hat is not None and not same_params(cal.a_hat, a_hat, 1e-3):
+        raise CalibrationError(where, "a_hat", "the monitor's parameters are not those the thresholds were "
+                               "calibrated with (start from the file's a_hat, or calibrate on these)")
+    return apply_rule(o, cal.rule)

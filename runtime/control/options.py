@@ -11,7 +11,8 @@ class MonitorOptions:
     """Options of a Monitor; vectors are (n,) or scalars broadcast over the joints."""
 
     detector: str = "momentum"            # residual | momentum | id | none
-    k: object = 3.0                       # threshold multiples of sigma (paper: 4, 3, 3)
+    k: object = 3.0                       # threshold multiples of sigma (paper: 4, 3, 3): the collision level
+    k_contact: object = None              # the contact level (<= k; None: off), reported while it holds
     persistence_s: float = 5e-3           # s the condition must hold
     arm_after_s: float = 0.2              # s after the first sample before the rule is armed
     arm_settle_rate: float | None = None  # 1/s: also wait until the estimate has settled, i.e. the relative

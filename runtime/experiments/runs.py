@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from armguard.runtime.control.calibration import Calibration, calibrate
+from armguard.runtime.control.thresholds import choose_rule
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
@@ -45,6 +46,90 @@ def calibration_runs(sc, model, a_hat, detector="residual", controller="adaptive
             a = r.a_hat
     gain = np.vstack(gains).mean(axis=0) if gains else None
     return (np.vstack(chunks), a, gain) if return_gain else (np.vstack(chunks), a)
+
+
+def _band(run, model, qd_des, structure) -> np.ndarray:
+    """(N, n) N m the friction band of a run (detectors.reversal_band with the rule's structure), from its Fc^ log
+    (zero-order hold), the desired and the measured velocity; zeros when the structure has no band."""
+    from armguard.runtime.control.detectors import reversal_band
+    from armguard.runtime.control.thresholds import band_options
+
+    N = len(run.t)
+    if not structure["reversal_band"]:
+        return np.zeros((N, model.n))
+    fc_idx = [model.base_param_names.index(f"Fc{i + 1}") for i in range(model.n)]
+    step = max(int(round((run.a_log_t[1] - run.a_log_t[0]) / run.dt)), 1) if len(run.a_log_t) > 1 else 1
+    k = np.minimum(np.arange(N) // step, len(run.a_log) - 1)
+    qd_meas = run.log.get("qd_meas")
+    return reversal_band(run.a_log[k][:, fc_idx], np.asarray(qd_des)[:N],
+                         qd_meas=None if qd_meas is None else np.asarray(qd_meas)[:N], **band_options(structure))
+
+
+def calibration_segments(sc, model, a_hat, detectors=("residual", "momentum", "id"), repeats=3, skip=0.2,
+                         seed0=100, structure=None):
+    """Collision-free runs of `sc` (obstacles, events removed; adaptive from a_hat, which each run hands on) with
+    the rule's prefilter: {detector: [(r (N, n), band (N, n)), ...]} after `skip` s, the final a_hat, the mean
+    noise gain (n,) and the step (s). The residual and the observer's come from the loop (the monitor with its
+    rule off), `id`'s from the logged measurements on the run's starting estimate (bench.residuals)."""
+    from armguard.runtime.bench.residuals import logged_residual
+    from armguard.runtime.control.thresholds import STRUCTURE
+    from armguard.runtime.scenarios.build import trajectory_for
+
+    st = dict(STRUCTURE if structure is None else structure)
+    det = {"kind": "none", "prefilter_ms": (st["prefilter_s"] or 0.0) * 1e3, "observer_gain": st["observer_gain"]}
+    free = sc.replace(obstacles=(), events=(), detector=det)
+    segs = {d: [] for d in detectors}
+    gains, a = [], np.array(a_hat, float)
+    for k in range(repeats):
+        run_sc = free.replace(seed=seed0 + k)
+        r = simulate(run_sc, model=model, a0=a, detector="none", record_momentum=True,
+                     momentum_gain=st["observer_gain"], a_log_every=0.01)
+        keep = r.t > skip
+        band = _band(r, model, trajectory_for(run_sc, model.spec, model=model).qd, st)[keep]
+        if "noise_gain" in r.log:
+            gains.append(r.log["noise_gain"][keep])
+        for d in detectors:
+            if d == "id":
+                x = logged_residual(r, model, a, detector="id", id_bandwidth=st["id_bandwidth"],
+                                    prefilter_s=st["prefilter_s"])
+            else:
+                x = r.log["r_mom" if d == "momentum" else "r"]
+            segs[d].append((x[keep], band))
+        a = r.a_hat
+    gain = np.vstack(gains).mean(axis=0) if gains else None
+    return segs, a, gain, sc.control_dt
+
+
+def calibrate_rule(sc, model, a_hat, detector="residual", repeats=3, rate_per_h=None, detectors=None,
+                   **fields) -> Calibration:
+    """A format-2 Calibration of `detector` (with sections for `detectors`, default all three) from
+    calibration_segments: mu, sigma and the rule (thresholds.choose_rule) at rate_per_h false alarms per hour."""
+    from armguard.runtime.control.thresholds import DEFAULT_RATE_PER_H
+
+    rate = DEFAULT_RATE_PER_H if rate_per_h is None else rate_per_h
+    dets = tuple(dict.fromkeys((detector,) + tuple(detectors or ("residual", "momentum", "id"))))
+    segs, a_end, gain, dt = calibration_segments(sc, model, a_hat, dets, repeats)
+    return calibration_from_segments(segs, detector, model, a_end, dt, rate, gain, scenario=sc.name,
+                                     controller="adaptive", **fields)
+
+
+def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, **fields):
+    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]}."""
+    from armguard.runtime.control.calibration import Calibration
+
+    out = {d: choose_rule(s, dt, rate) for d, s in segs.items()}
+    main = out[detector]
+    secs = {d: {"mu": v["mu"].tolist(), "sigma": v["sigma"].tolist(), "rule": v["rule"]}
+            for d, v in out.items() if d != detector} or None
+    data = {"seconds": main["seconds"], "segments": len(segs[detector]), "source": fields.pop("source", ""),
+            "samples": main["samples"]}
+    return Calibration(robot=model.name, detector=detector, mu=tuple(main["mu"].tolist()),
+                       sigma=tuple(main["sigma"].tolist()), a_hat=tuple(np.asarray(a_hat, float).tolist()),
+                       base_param_names=tuple(model.base_param_names), samples=main["samples"],
+                       skip_s=main["rule"]["arm_after_s"], format=2, spec_sha256=getattr(model.spec, "sha256", ""),
+                       rule=main["rule"], data=data, sections=secs,
+                       noise_gain=None if noise_gain is None else tuple(np.asarray(noise_gain, float).tolist()),
+                       **fields)
 
 
 def calibrate_scenario(sc, model, a_hat, detector="residual", controller="adaptive", repeats=3) -> Calibration:

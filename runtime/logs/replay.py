@@ -93,9 +93,11 @@ def episodes(t, active):
 
 
 def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, calibrate_until=None,
-           injections=(), held=None) -> ReplayResult:
+           injections=(), held=None, calibrated_rule=True, rate_per_h=None) -> ReplayResult:
     """Run the monitor over `log`; see the module docstring. Either `calibration` or `calibrate_until` (s
-    from the log's start) gives the thresholds."""
+    from the log's start) gives the thresholds: with calibrated_rule, the window decides the rule as
+    `armguard calibrate --log` does (logs.calibrate: k and the contact level at rate_per_h, prefilter, bands);
+    without, mu and sigma only, and options.k applies."""
     from armguard.runtime.logs.inject import inject
 
     tau, tau_ext = (log.tau, None) if not injections else inject(log, model.spec, injections)
@@ -105,6 +107,13 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
             raise ValueError("replay needs a calibration or calibrate_until")
         t_cal_end = log.t[0] + calibrate_until
         cal_log = log.select(log.t < t_cal_end)
+        if calibrated_rule:
+            from armguard.runtime.logs.calibrate import calibrate_log
+
+            calibration = calibrate_log(cal_log, model, options.detector, (), a_hat, rate_per_h,
+                                        source=f"replay {log.path} t < {t_cal_end:.3f} s",
+                                        params_source="the replay's parameters")
+    if calibration is None:
         free = replace(options, detector=options.detector if options.detector != "none" else "residual")
         R0, _, _, mon0, _ = run_monitor(cal_log, model, replace(free, k=1.0), None, a_hat, held=held)
         keep = cal_log.t[:len(R0)] >= cal_log.t[0] + options.arm_after_s
@@ -117,7 +126,7 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
     t = log.t[:len(R)]
     res = ReplayResult(t=t, residual=R, threshold=T, active=A, mu=np.asarray(calibration.mu), fault=st.fault,
                        t_detect=st.t_detect, calibration=calibration, tau_ext=tau_ext, wall_s=wall)
-    res.summary = score(res, log, injections, t_cal_end, options)
+    res.summary = score(res, log, injections, t_cal_end, mon.opt)
     return res
 
 
@@ -151,7 +160,22 @@ def score(res, log, injections, t_cal_end, options) -> dict:
             "mu_Nm": res.mu.tolist(), "sigma_cal_Nm": list(res.calibration.sigma),
             "k": np.broadcast_to(np.asarray(options.k, float), (res.residual.shape[1],)).tolist(),
             "fault": res.fault, "qd_estimated": bool(log.qd_estimated), "wall_s": res.wall_s,
-            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6}
+            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6, "levels": _levels(res, options)}
+
+
+def _levels(res, o) -> dict:
+    """The collision level (latched, the rule's episodes above) and the contact level's episodes."""
+    from armguard.runtime.control.thresholds import contact_holds, contact_summary
+
+    n = res.residual.shape[1]
+    k = np.broadcast_to(np.asarray(o.k, float), (n,))
+    lv = {"collision": {"k": k.tolist(), "latched": True, "t_s": res.t_detect}}
+    if o.k_contact is not None and len(res.t):
+        kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
+        holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
+                              o.persistence_s)
+        lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
+    return lv
 
 
 def plot(res, injections, path, title=""):

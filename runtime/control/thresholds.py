@@ -1,0 +1,160 @@
+"""The rule calibration decides, from collision-free residuals: per joint k (collision level, latched) and
+k_contact (contact level, reported while it holds), at a stated false-alarm rate, with the persistence,
+prefilter, friction bands and arming the monitor then applies as they are (`apply_rule`).
+
+    z_i(t) = (|r_i(t) - mu_i| - b_i(t)) / sigma_i      b: the friction band (detectors.reversal_band), N m
+    y_i(t) = min of z_i over the persistence window     (the rule fires when y_i > k_i)
+    k_i    = the tail model's level a block maximum of y_i exceeds with probability rate_i * block_s / 3600,
+             rate_i = rate / n  (false alarms per hour, any joint; `tailfit.exceedance_level`)
+
+floored at FLOOR_K (a residual whose tail the fit under-reads still needs k sigma of margin). The contact
+level uses CONTACT_FACTOR x the rate (then clipped to [CONTACT_FLOOR_K, k]). The structural choices
+(persistence, prefilter, bands, arming) are the ones measured in the detection benchmark (runtime/bench/jobs.py,
+scripts/prefilter_study.py, scripts/changed_plant.py); the file records them with where they came from.
+Units: s, N m, 1/h.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from armguard.runtime.control import tailfit as TF
+
+DEFAULT_RATE_PER_H = 0.1       # false alarms per hour the default calibration aims at
+CONTACT_FACTOR = 100.0         # the contact level's rate: this many times the collision level's
+BLOCK_S = 1.0                  # s, block length of the block maxima
+TAIL_MODEL = "gumbel"          # tailfit model of the default calibration (studies/tail_models.py)
+BOOT, BOOT_LEVEL = 200, 0.9    # bootstrap resamples and the upper quantile kept (the fit's uncertainty)
+FLOOR_K = 3.0                  # k never below this (sigma)
+CONTACT_FLOOR_K = 2.0
+
+# the structural part of the rule: the benchmark's settings (persistence 5 ms, 8 ms prefilter, friction bands)
+STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, "reversal_velocity": 0.05,
+             "stick_band": 2.0, "stick_velocity": 0.5, "stick_width": 0.3, "friction_margin": 0.3,
+             "arm_after_s": 0.2, "arm_settle_rate": None, "observer_gain": 50.0, "id_bandwidth": 120.0,
+             "inertia_scaling": False}
+OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
+RULE_KEYS = OPTION_KEYS + ("false_alarm_rate_per_h", "expected_false_alarms_per_h", "contact_rate_per_h",
+                           "tail", "origin")
+
+
+def band_options(structure: dict) -> dict:
+    """The keyword arguments of detectors.reversal_band for a rule's structure (v_w, stick, ...)."""
+    s = structure
+    return dict(v_w=s["reversal_velocity"], stick=s["stick_band"], v_stick=s["stick_velocity"],
+                w_stick=s["stick_width"], margin=s["friction_margin"])
+
+
+def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, structure: dict | None = None,
+                model: str = TAIL_MODEL, boot: int = BOOT, floor_k=FLOOR_K, origin: str = "") -> dict:
+    """mu, sigma (n,) and the rule from collision-free segments [(r (N, n), b (N, n) or None), ...] sampled
+    every dt s (r: the detector's residual as the rule sees it, prefilter included). Returns
+    {"mu", "sigma", "rule", "samples", "seconds"}."""
+    st = dict(STRUCTURE if structure is None else structure)
+    rs = [np.asarray(r, float) for r, _ in segments]
+    allr = np.vstack(rs)
+    n = allr.shape[1]
+    mu, sigma = allr.mean(axis=0), np.maximum(allr.std(axis=0, ddof=1), 1e-9)
+    P = max(int(round(st["persistence_s"] / dt)), 1)
+    block = max(int(round(BLOCK_S / dt)), 1)
+    maxima, ymax = [], np.full(n, -np.inf)
+    for r, b in segments:
+        z = (np.abs(np.asarray(r, float) - mu) - (0.0 if b is None else np.asarray(b, float))) / sigma
+        y = TF.persistent_excursion(z, P)
+        if len(y):
+            ymax = np.maximum(ymax, y.max(axis=0))
+        maxima.append(TF.block_maxima(y, block))
+    M = np.vstack(maxima)
+    if len(M) < 4:
+        raise ValueError(f"{len(M)} blocks of {BLOCK_S:g} s of collision-free data: calibration needs at least 4")
+    floor = np.broadcast_to(np.asarray(floor_k, float), (n,))
+    p = rate_per_h / n * BLOCK_S / 3600.0
+    pc = min(CONTACT_FACTOR * rate_per_h / n * BLOCK_S / 3600.0, 0.5)
+    k, kc, tail, expect = np.zeros(n), np.zeros(n), [], 0.0
+    for i in range(n):
+        k[i] = max(floor[i], TF.exceedance_level(M[:, i], p, model, boot, BOOT_LEVEL, seed=i))
+        kc[i] = min(k[i], max(CONTACT_FLOOR_K, TF.exceedance_level(M[:, i], pc, model, boot, BOOT_LEVEL, seed=i)))
+        fit = TF.gev_fit(M[:, i]) if model == "gev" else TF.gumbel_fit(M[:, i]) + (0.0,)
+        expect += TF.exceedance_rate(M[:, i], k[i], BLOCK_S, model)
+        tail.append({"loc": fit[0], "scale": fit[1], "shape": fit[2], "largest_excursion": float(ymax[i])})
+    rule = {**st, "k": k.tolist(), "k_contact": kc.tolist(), "false_alarm_rate_per_h": float(rate_per_h),
+            "expected_false_alarms_per_h": float(expect), "contact_rate_per_h": float(CONTACT_FACTOR * rate_per_h),
+            "tail": {"model": model, "block_s": BLOCK_S, "blocks": int(len(M)), "bootstrap": int(boot),
+                     "bootstrap_level": BOOT_LEVEL, "floor_k": floor.tolist(), "per_joint": tail},
+            "origin": origin or "k, k_contact: tail fit of the persistent excursion's block maxima "
+                                "(runtime/control/thresholds.py); structure: the detection benchmark's settings"}
+    return {"mu": mu, "sigma": sigma, "rule": rule, "samples": int(len(allr)), "seconds": float(len(allr) * dt)}
+
+
+def apply_rule(options, rule: dict):
+    """A copy of MonitorOptions `options` with the rule's settings (k, k_contact, persistence, prefilter,
+    bands, arming, observer gain, id bandwidth, inertia scaling)."""
+    from dataclasses import replace
+
+    kw = {k: rule[k] for k in OPTION_KEYS if k in rule}
+    kw["k"] = list(rule["k"])
+    kw["k_contact"] = list(rule["k_contact"])
+    return replace(options, **kw)
+
+
+def check_rule(path, where: str, rule, n: int) -> None:
+    """A rule object from a thresholds file (CalibrationError naming `where`.field)."""
+    from armguard import validate as V
+    from armguard.errors import InputError
+    from armguard.runtime.control.calibration import CalibrationError
+
+    if not isinstance(rule, dict):
+        raise CalibrationError(path, where, "must be an object")
+    for key in rule:
+        if key not in RULE_KEYS:
+            raise CalibrationError(path, f"{where}.{key}", "unknown field")
+    for key in OPTION_KEYS:
+        if key not in rule:
+            raise CalibrationError(path, f"{where}.{key}", "missing")
+    try:
+        for key in ("k", "k_contact"):
+            v = rule[key]
+            if not isinstance(v, list) or len(v) != n:
+                raise CalibrationError(path, f"{where}.{key}", f"must be a list of {n} numbers (one per joint)")
+            for x in v:
+                V.number(path, f"{where}.{key}", x, 0.0, lo_open=True)
+        if any(c > k * (1 + 1e-12) for c, k in zip(rule["k_contact"], rule["k"])):
+            raise CalibrationError(path, f"{where}.k_contact", "must not exceed k (the collision level)")
+        V.number(path, f"{where}.persistence_s", rule["persistence_s"], 0.0, lo_open=True, unit="s")
+        for key in ("prefilter_s", "arm_settle_rate"):
+            if rule[key] is not None:
+                V.number(path, f"{where}.{key}", rule[key], 0.0, unit="s" if key == "prefilter_s" else "1/s")
+        for key in ("reversal_velocity", "stick_velocity", "stick_width", "observer_gain", "id_bandwidth"):
+            V.number(path, f"{where}.{key}", rule[key], 0.0, lo_open=True)
+        for key in ("stick_band", "friction_margin", "arm_after_s"):
+            V.number(path, f"{where}.{key}", rule[key], 0.0)
+        for key in ("reversal_band", "inertia_scaling"):
+            if not isinstance(rule[key], bool):
+                raise CalibrationError(path, f"{where}.{key}", "must be true or false")
+    except CalibrationError:
+        raise
+    except InputError as e:
+        raise CalibrationError(e.path, e.field, e.problem) from None
+
+
+def contact_holds(t, r, threshold, mu, sigma, k, k_contact, persistence_s) -> np.ndarray:
+    """(N, n) bool: the contact level holds, from a record of the residual r (N, n), the collision threshold the
+    monitor applied (N, n, N m about mu) and the stamps t (N,): |r - mu| > threshold - (k - k_contact) sigma
+    for persistence_s (the monitor's own comparison, `Monitor._contact`, without the noise scale)."""
+    r, thr = np.asarray(r, float), np.asarray(threshold, float)
+    over = np.abs(r - np.asarray(mu, float)) > thr - (np.asarray(k, float) - np.asarray(k_contact, float)) * sigma
+    dts = np.diff(np.asarray(t, float), prepend=np.nan)
+    held = np.zeros(over.shape[1])
+    out = np.zeros(over.shape, bool)
+    for i in range(len(over)):
+        held = (held + (dts[i] if np.isfinite(dts[i]) else 0.0)) * over[i]
+        out[i] = held >= persistence_s * (1 - 1e-6) - 1e-12
+    return out
+
+
+def contact_summary(t, holds) -> dict:
+    """Episodes (rising edges of any joint holding), their start stamps and the joints (1-based)."""
+    any_ = np.asarray(holds, bool).any(axis=1)
+    rise = np.flatnonzero(any_ & ~np.r_[False, any_[:-1]])
+    return {"latched": False, "episodes": int(len(rise)), "t_s": [round(float(t[i]), 4) for i in rise[:50]],
+            "joints": (np.flatnonzero(np.asarray(holds, bool).any(axis=0)) + 1).tolist()}

@@ -57,7 +57,9 @@ def levels_summary(res, cal) -> dict:
         return lv
     kc = np.broadcast_to(np.asarray(o.k_contact, float), k.shape)
     thr = np.nan_to_num(np.asarray(res.log["threshold"], float), nan=np.inf)
-    holds = contact_holds(res.t, res.log["r"], thr, cal.mu, np.asarray(cal.sigma), k, kc, o.persistence_s)
+    armed = (res.armed or {}).get("t_s")
+    holds = contact_holds(res.t, res.log["r"], thr, cal.mu, np.asarray(cal.sigma), k, kc, o.persistence_s,
+                          armed_from=np.inf if armed is None else armed + res.dt)
     lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
     return lv
 

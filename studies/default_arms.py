@@ -1,7 +1,7 @@
 """The defaults on the five shipped arms, as a user meets them: `armguard calibrate ROBOT --out thr.json` (no
 other option), then `armguard run ROBOT --scenario S --thresholds thr.json` of the `identify` motion
 (initial = "calibrated", [detector] kind only, default reaction) with one pulse (60 N, 60 ms at 5 s) on the
-middle link (ceil(n/2)) or the distal link (n), in world x or z; one run per pulse (the stop reaction ends a
+middle link (ceil(n/2)) or the distal link (n), in world x or y; one run per pulse (the stop reaction ends a
 run's judgement at its first detection). Prints one table per arm: false alarm (a detection before the
 contact), detected, delay, the contact level's episodes before the pulse, the peak external joint torque
 (ground truth, read back for the table only).
@@ -54,7 +54,7 @@ direction = {direction}
 start = {start}
 duration = {pulse_s}
 """
-DIRS = {"x": [1.0, 0.0, 0.0], "z": [0.0, 0.0, 1.0]}
+DIRS = {"x": [1.0, 0.0, 0.0], "y": [0.0, 1.0, 0.0]}
 
 
 def armguard(*args):

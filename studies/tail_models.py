@@ -29,7 +29,9 @@ from armguard.runtime.model import load_model
 ROBOTS = ("planar2", "arm3", "puma560", "ur5", "panda")
 RUN_S, CAL_RUNS, HELD_RUNS = 20.0, 3, 15
 RATES = (3600.0, 360.0, 60.0, 10.0, 0.1)
-MODELS = {"gumbel": ("gumbel", 0), "gev": ("gev", 0), "gumbel+boot": ("gumbel", 200), "gev+boot": ("gev", 200)}
+MODELS = {"gumbel": ("gumbel", 0), "gev": ("gev", 0), "upper": ("upper", 0), "gumbel+boot": ("gumbel", 200),
+          "gev+boot": ("gev", 200), "upper+boot": ("upper", 200)}
+CACHE = Path("/tmp/armguard_tail_models")
 
 
 def maxima(segs, mu, sigma, dt):
@@ -43,12 +45,26 @@ def maxima(segs, mu, sigma, dt):
     return np.vstack(out), ymax
 
 
-def study(robot, detectors=("residual", "momentum", "id")):
+def segments(robot, detectors):
+    """(calibration, held-out) segments and dt, cached in CACHE (the runs are the costly part)."""
+    import pickle
+
+    f = CACHE / f"{robot}.pkl"
+    if f.exists():
+        return pickle.loads(f.read_bytes())
     m = load_model(robot)
     _, ident, _ = identify_robot(m, duration=60.0)
     sc = identification_scenario(m.name, duration=RUN_S, seed=100)
     cal, a, _, dt = calibration_segments(sc, m, ident["a_hat"], detectors, repeats=CAL_RUNS, seed0=100)
     held, _, _, _ = calibration_segments(sc, m, a, detectors, repeats=HELD_RUNS, seed0=5000)
+    CACHE.mkdir(parents=True, exist_ok=True)
+    f.write_bytes(pickle.dumps((cal, held, dt)))
+    return cal, held, dt
+
+
+def study(robot, detectors=("residual", "momentum", "id")):
+    m = load_model(robot)
+    cal, held, dt = segments(robot, detectors)
     res = {"robot": robot, "calibration_s": CAL_RUNS * (RUN_S - 0.2), "heldout_s": HELD_RUNS * (RUN_S - 0.2),
            "detectors": {}}
     for d in detectors:

@@ -122,6 +122,12 @@ class Monitor:
         if o.detector not in ("residual", "momentum", "id", "none"):
             raise ValueError(f"detector must be residual, momentum, id or none, got {o.detector!r}")
         n = self.n = model.n
+        if calibration is not None and (calibration.robot != model.name or len(calibration.mu) != n):
+            from armguard.runtime.control.calibration import CalibrationError
+
+            raise CalibrationError(calibration.scenario or "<calibration>", "robot",
+                                   f"the calibration is for {calibration.robot!r} (n={len(calibration.mu)}), "
+                                   f"not {model.name!r} (n={n})")
         given = a_hat is not None
         if a_hat is None:
             a_hat = (np.array(calibration.a_hat, float) if calibration is not None and calibration.a_hat is not None

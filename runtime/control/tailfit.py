@@ -12,6 +12,10 @@ Fits (numpy only; L-moments, Hosking 1990, robust on tens of blocks):
   gumbel   F(x) = exp(-exp(-(x - m) / s)), s = l2 / ln 2, m = l1 - 0.5772 s;  x_p = m - s ln(-ln(1 - p))
   gev      F(x) = exp(-(1 - c (x - m) / s)^(1/c)), Hosking's approximation c = 7.8590 g + 2.9554 g^2,
            g = 2 / (3 + t3) - ln 2 / ln 3;  x_p = m + s / c (1 - (-ln(1 - p))^c)  (c < 0: heavy tail)
+  upper    exponential upper tail above the (1 - q) quantile u of the block maxima (the Gumbel's own upper
+           tail, fitted to the top q = UPPER_Q of the blocks only, so that the many blocks in which the band
+           keeps y far below 0 do not widen it):
+           P(M > x) = q exp(-(x - u) / beta), beta = mean(M - u | M > u);  x_p = u + beta ln(q / p)
   margin   k = 1.4 x the largest y seen (the detection benchmark's former rule; no stated rate)
 and `bootstrap`: the upper `level` quantile of the fitted x_p over resampled block maxima (the fit's own
 uncertainty on a short calibration). Which of them holds on held-out data is measured by
@@ -25,6 +29,7 @@ import math
 import numpy as np
 
 EULER = 0.5772156649015329
+UPPER_Q = 0.25
 
 
 def persistent_excursion(z: np.ndarray, p: int) -> np.ndarray:
@@ -95,10 +100,23 @@ def gev_quantile(m, s, c, p) -> float:
     return float(m + s / c * (1 - y ** c))
 
 
+def upper_fit(x, q: float = UPPER_Q) -> tuple[float, float]:
+    """(u, beta) of the exponential upper tail of block maxima x (1-D) above their (1 - q) quantile u."""
+    x = np.asarray(x, float)
+    u = float(np.quantile(x, 1 - q))
+    up = x[x > u]
+    return u, (max(float(np.mean(up - u)), 1e-12) if len(up) else 1e-12)
+
+
+def upper_quantile(u, beta, p, q: float = UPPER_Q) -> float:
+    """x with P(M > x) = p under the upper-tail law (p < q)."""
+    return float(u + beta * math.log(q / min(p, q)))
+
+
 def exceedance_level(maxima, p: float, model: str = "gumbel", boot: int = 0, level: float = 0.9,
                      seed: int = 0) -> float:
     """The level a block maximum exceeds with probability p, from the block maxima (1-D) of one joint.
-    model: gumbel | gev. boot > 0: the `level` upper quantile of that estimate over `boot` resamples."""
+    model: gumbel | gev | upper. boot > 0: the `level` upper quantile of that estimate over `boot` resamples."""
     x = np.asarray(maxima, float)
     if len(x) < 4:
         raise ValueError(f"an extreme-value fit needs at least 4 blocks, got {len(x)}")
@@ -106,6 +124,8 @@ def exceedance_level(maxima, p: float, model: str = "gumbel", boot: int = 0, lev
     def one(v):
         if model == "gev":
             return gev_quantile(*gev_fit(v), p)
+        if model == "upper":
+            return upper_quantile(*upper_fit(v), p)
         return gumbel_quantile(*gumbel_fit(v), p)
 
     est = one(x)
@@ -119,6 +139,10 @@ def exceedance_level(maxima, p: float, model: str = "gumbel", boot: int = 0, lev
 def exceedance_rate(maxima, k: float, block_s: float, model: str = "gumbel") -> float:
     """Expected exceedances per hour of level k by the fitted law (per joint): P(M > k) * 3600 / block_s."""
     x = np.asarray(maxima, float)
+    if model == "upper":
+        u, beta = upper_fit(x)
+        pe = 1.0 if k <= u else UPPER_Q * math.exp(-(k - u) / beta)
+        return float(pe * 3600.0 / block_s)
     if model == "gev":
         m, s, c = gev_fit(x)
         if abs(c) < 1e-6:

@@ -23,7 +23,7 @@ from armguard.runtime.control import tailfit as TF
 DEFAULT_RATE_PER_H = 0.1       # false alarms per hour the default calibration aims at
 CONTACT_FACTOR = 100.0         # the contact level's rate: this many times the collision level's
 BLOCK_S = 1.0                  # s, block length of the block maxima
-TAIL_MODEL = "gumbel"          # tailfit model of the default calibration (studies/tail_models.py)
+TAIL_MODEL = "upper"           # tailfit model of the default calibration (studies/tail_models.py)
 BOOT, BOOT_LEVEL = 200, 0.9    # bootstrap resamples and the upper quantile kept (the fit's uncertainty)
 FLOOR_K = 3.0                  # k never below this (sigma)
 CONTACT_FLOOR_K = 2.0
@@ -45,12 +45,37 @@ def band_options(structure: dict) -> dict:
                 w_stick=s["stick_width"], margin=s["friction_margin"])
 
 
+NO_BAND = {"reversal_band": False}
+
+
 def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, structure: dict | None = None,
-                model: str = TAIL_MODEL, boot: int = BOOT, floor_k=FLOOR_K, origin: str = "") -> dict:
+                model: str = TAIL_MODEL, boot: int = BOOT, floor_k=FLOOR_K, origin: str = "",
+                try_without_band: bool = True) -> dict:
     """mu, sigma (n,) and the rule from collision-free segments [(r (N, n), b (N, n) or None), ...] sampled
-    every dt s (r: the detector's residual as the rule sees it, prefilter included). Returns
-    {"mu", "sigma", "rule", "samples", "seconds"}."""
+    every dt s (r: the detector's residual as the rule sees it, prefilter included; b: the friction band of
+    `structure`). With the band in the structure and try_without_band, the rule without it is fitted too and
+    the one with the lower mean threshold sum_i mean_t (k_i sigma_i + b_i(t)) / sigma_i is kept (the band buys
+    a lower k at reversals, but on a slow motion it is open most of the time). Returns {"mu", "sigma", "rule",
+    "samples", "seconds"}."""
     st = dict(STRUCTURE if structure is None else structure)
+    out = _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin)
+    if not (st["reversal_band"] and try_without_band):
+        return out
+    alt = _fit_rule([(r, None) for r, _ in segments], dt, rate_per_h, {**st, **NO_BAND}, model, boot, floor_k,
+                    origin)
+    sig = out["sigma"]
+    band = np.mean(np.vstack([np.zeros_like(np.asarray(r)) if b is None else np.asarray(b) for r, b in segments]),
+                   axis=0) / sig
+    cost_on = float(np.sum(np.asarray(out["rule"]["k"]) + band))
+    cost_off = float(np.sum(alt["rule"]["k"]))
+    best = alt if cost_off < cost_on else out
+    best["rule"]["origin"] += (f"; friction bands {'off' if best is alt else 'on'}: mean threshold "
+                               f"{min(cost_on, cost_off):.3g} against {max(cost_on, cost_off):.3g} sigma summed "
+                               f"over joints {'with' if best is alt else 'without'} them")
+    return best
+
+
+def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dict:
     rs = [np.asarray(r, float) for r, _ in segments]
     allr = np.vstack(rs)
     n = allr.shape[1]
@@ -74,7 +99,8 @@ def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, str
     for i in range(n):
         k[i] = max(floor[i], TF.exceedance_level(M[:, i], p, model, boot, BOOT_LEVEL, seed=i))
         kc[i] = min(k[i], max(CONTACT_FLOOR_K, TF.exceedance_level(M[:, i], pc, model, boot, BOOT_LEVEL, seed=i)))
-        fit = TF.gev_fit(M[:, i]) if model == "gev" else TF.gumbel_fit(M[:, i]) + (0.0,)
+        fit = (TF.gev_fit(M[:, i]) if model == "gev" else TF.upper_fit(M[:, i]) + (TF.UPPER_Q,) if model == "upper"
+               else TF.gumbel_fit(M[:, i]) + (0.0,))
         expect += TF.exceedance_rate(M[:, i], k[i], BLOCK_S, model)
         tail.append({"loc": fit[0], "scale": fit[1], "shape": fit[2], "largest_excursion": float(ymax[i])})
     rule = {**st, "k": k.tolist(), "k_contact": kc.tolist(), "false_alarm_rate_per_h": float(rate_per_h),
@@ -137,12 +163,14 @@ def check_rule(path, where: str, rule, n: int) -> None:
         raise CalibrationError(e.path, e.field, e.problem) from None
 
 
-def contact_holds(t, r, threshold, mu, sigma, k, k_contact, persistence_s) -> np.ndarray:
+def contact_holds(t, r, threshold, mu, sigma, k, k_contact, persistence_s, armed_from=None) -> np.ndarray:
     """(N, n) bool: the contact level holds, from a record of the residual r (N, n), the collision threshold the
     monitor applied (N, n, N m about mu) and the stamps t (N,): |r - mu| > threshold - (k - k_contact) sigma
     for persistence_s (the monitor's own comparison, `Monitor._contact`, without the noise scale)."""
     r, thr = np.asarray(r, float), np.asarray(threshold, float)
     over = np.abs(r - np.asarray(mu, float)) > thr - (np.asarray(k, float) - np.asarray(k_contact, float)) * sigma
+    if armed_from is not None:
+        over &= (np.asarray(t, float) >= armed_from - 1e-9)[:, None]
     dts = np.diff(np.asarray(t, float), prepend=np.nan)
     held = np.zeros(over.shape[1])
     out = np.zeros(over.shape, bool)

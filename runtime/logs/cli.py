@@ -83,8 +83,11 @@ def _cmd_replay(args) -> int:
         raise InputError(out, "--out", "exists and is not a folder")
     log = read_log(args.log, n=model.n)
     injections = [parse_injection(s, model.n) for s in (args.inject or [])]
-    cal = load_calibration(args.thresholds, model) if args.thresholds else None
-    a_hat = load_params(args.params, model) if args.params else (
+    params = load_params(args.params, model) if args.params else None
+    if args.detector is None:       # the thresholds file's own detector, else the measured default
+        args.detector = (load_calibration(args.thresholds, model).detector if args.thresholds else DEFAULT_DETECTOR)
+    cal = load_calibration(args.thresholds, model, detector=args.detector, params=params) if args.thresholds else None
+    a_hat = params if params is not None else (
         np.array(cal.a_hat) if cal is not None and cal.a_hat is not None else None)
     until = args.calibrate_until
     if cal is None and until is None:
@@ -94,7 +97,7 @@ def _cmd_replay(args) -> int:
     opts = _options(args, model, log)
     try:
         res = replay(log, model, opts, a_hat=a_hat, calibration=cal, calibrate_until=None if cal else until,
-                     injections=injections)
+                     injections=injections, calibrated_rule=args.k is None)
     except ValueError as e:
         raise InputError(args.log, "--calibrate-until", str(e)) from None
     s = {"log": str(args.log), "robot": model.name, "params": args.params, **res.summary}
@@ -131,10 +134,12 @@ def add_log_commands(sub) -> None:
     p.add_argument("--robot", required=True, help="shipped robot or spec path")
     p.add_argument("--out", required=True, help="output folder (summary.json, residuals.png)")
     p.add_argument("--params", help="base parameters JSON from `armguard identify` (default: nominal spec)")
-    p.add_argument("--detector", choices=["momentum", "residual", "id"], default=DEFAULT_DETECTOR,
-                   help=f"residual to monitor (default {DEFAULT_DETECTOR}, the best on logs by measurement)")
-    p.add_argument("--calibrate-until", type=float, help="thresholds from the log's first S seconds "
-                   "(default: the first 20 %% unless --thresholds)")
+    p.add_argument("--detector", choices=["momentum", "residual", "id"], default=None,
+                   help=f"residual to monitor (default: the thresholds file's, else {DEFAULT_DETECTOR}, the best on "
+                        "logs by measurement)")
+    p.add_argument("--calibrate-until", type=float, help="thresholds from the log's first S seconds, the rule "
+                   "chosen as `armguard calibrate --log` does unless --k (default: the first 20 %% unless "
+                   "--thresholds)")
     p.add_argument("--thresholds", help="thresholds JSON (armguard calibrate)")
     p.add_argument("--inject", action="append", metavar="link=L,force=N,start=S,duration=D,direction=x|y|z",
                    help="add the joint torques of a contact force at link L's frame origin (repeatable)")

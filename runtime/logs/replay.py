@@ -102,6 +102,7 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
 
     tau, tau_ext = (log.tau, None) if not injections else inject(log, model.spec, injections)
     t_cal_end = log.t[0]
+    fallback = None
     if calibration is None:
         if calibrate_until is None:
             raise ValueError("replay needs a calibration or calibrate_until")
@@ -110,9 +111,12 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
         if calibrated_rule:
             from armguard.runtime.logs.calibrate import calibrate_log
 
-            calibration = calibrate_log(cal_log, model, options.detector, (), a_hat, rate_per_h,
-                                        source=f"replay {log.path} t < {t_cal_end:.3f} s",
-                                        params_source="the replay's parameters")
+            try:
+                calibration = calibrate_log(cal_log, model, options.detector, (), a_hat, rate_per_h,
+                                            source=f"replay {log.path} t < {t_cal_end:.3f} s",
+                                            params_source="the replay's parameters")
+            except ValueError as e:     # too short for a tail fit: mu and sigma only, options.k applies
+                fallback = str(e)
     if calibration is None:
         free = replace(options, detector=options.detector if options.detector != "none" else "residual")
         R0, _, _, mon0, _ = run_monitor(cal_log, model, replace(free, k=1.0), None, a_hat, held=held)
@@ -127,6 +131,8 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
     res = ReplayResult(t=t, residual=R, threshold=T, active=A, mu=np.asarray(calibration.mu), fault=st.fault,
                        t_detect=st.t_detect, calibration=calibration, tau_ext=tau_ext, wall_s=wall)
     res.summary = score(res, log, injections, t_cal_end, mon.opt)
+    res.summary["rule"] = ("calibrated" if calibration.rule is not None else
+                           f"mu, sigma only, k given ({fallback})" if fallback else "mu, sigma only, k given")
     return res
 
 
@@ -173,7 +179,7 @@ def _levels(res, o) -> dict:
     if o.k_contact is not None and len(res.t):
         kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
         holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
-                              o.persistence_s)
+                              o.persistence_s, armed_from=res.t[0] + o.arm_after_s)
         lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
     return lv
 

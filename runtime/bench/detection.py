@@ -5,8 +5,9 @@ dask.distributed cluster with `dask=ADDRESS` / $ARMGUARD_DASK; every job is a pu
 case and seed, so the records do not depend on the executor):
   1. identification per robot (experiments.identify, 60 s; a_hat shared by every run of the robot)
   2. calibration per (robot, condition) on collision-free runs with their own seeds: mu, sigma of each
-     detector's residual and k_i = max(paper k_i, MARGIN x the largest deviation that persisted 5 ms
-     beyond the reversal band) (stage 2: adaptive+ on the same runs, suspicion band on adaptive's sigma)
+     detector's residual and k_i = max(paper k_i, the tail fit of the 5 ms persistent excursion beyond the
+     reversal band at 0.1 false alarms per hour: calibstats.pool_stats, the fit `armguard calibrate` makes,
+     runtime/control/thresholds.py) (stage 2: adaptive+ on the same runs, suspicion band on adaptive's sigma)
   3. evaluation cases (runtime.bench_cases): per case a warm-up on the same task (adaptation only), then
        A  = adaptive controller, eps recorded with De Luca's observer alongside (-> adaptive, momentum)
        A+ = adaptive with anti-masking (-> adaptive+)        P = PD+FF with a_bar = a_id (-> pdff)
@@ -139,7 +140,8 @@ def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
     from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
-    out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n), MARGIN) for det in parts[0] if det != "_raw"}
+    # k: the runtime calibration's tail fit (calibstats.pool_stats, the same as `armguard calibrate`)
+    out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n)) for det in parts[0] if det != "_raw"}
     if "_raw" in parts[0]:
         for det, (res, test) in SQ.SEQ.items():
             out[det] = SQ.design([np.asarray(p["_raw"][res], float) for p in parts], test, dt, MARGIN)

@@ -68,7 +68,8 @@ def _cal(robot, det, entry):
     """A runtime Calibration (mu, sigma) from a calibration entry of pool_stats."""
     from armguard.runtime.control.calibration import Calibration
 
-    return Calibration(robot=robot, detector=det, mu=tuple(entry["mu"]), sigma=tuple(entry["sigma"]), a_hat=None,
+    kind = det if det in ("momentum", "id") else "residual"      # adaptive, adaptive+, pdff: the paper's residual
+    return Calibration(robot=robot, detector=kind, mu=tuple(entry["mu"]), sigma=tuple(entry["sigma"]), a_hat=None,
                        base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S)
 
 

@@ -388,7 +388,7 @@ CAL_CASES = [
     ("samples 0", S(("samples",), 0), "samples", ">= 2"),
     ("samples float", S(("samples",), 10.5), "samples", "integer"),
     ("skip_s negative", S(("skip_s",), -1.0), "skip_s", ">= 0"),
-    ("format 2", S(("format",), 2), "format", "unsupported"),
+    ("format 3", S(("format",), 3), "format", "unsupported"),
     ("scenario not a string", S(("scenario",), 5), "scenario", "string"),
 ]
 CAL_FILE_CASES = [

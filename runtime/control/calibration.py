@@ -248,4 +248,6 @@ def load_calibration(path, model=None, detector: str | None = None, controller: 
                                                    f"not {controller}")
     vals = {k: (tuple(v) if isinstance(v, list) else v) for k, v in data.items()}
     cal = Calibration(**vals)
-    return cal if detector in (None, "none") else cal.for_detector(detector)
+    cal = cal if detector in (None, "none") else cal.for_detector(detector)
+    object.__setattr__(cal, "_path", str(path))     # a file's: the Monitor checks its detector (any format)
+    return cal

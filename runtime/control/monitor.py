@@ -9,8 +9,8 @@
 
 A calibration that carries a rule (format 2, `thresholds.choose_rule`) decides k, k_contact, persistence,
 prefilter, bands, arming, observer gain and id bandwidth (`thresholds.apply_rule` over `options`, which give the
-rest: fault checks, gains of the noise model, dt0). A calibration for another detector than options.detector,
-or for other parameters than `a_hat` (format 2), is refused (CalibrationError).
+rest: fault checks, gains of the noise model, dt0). A calibration for another detector than options.detector
+(a file's, or any format-2 one), or for other parameters than `a_hat` (format 2), is refused (CalibrationError).
 
 Two levels: the collision level (k, latched: st.alarm, the reaction) and the contact level (k_contact <= k:
 |r_i - mu_i| > k_contact,i sigma_i s_i + b_i for the persistence time; st.contact while it holds, never latched).
@@ -137,7 +137,7 @@ class Monitor:
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
         if calibration is not None:
             o = _calibrated_options(model, calibration, o, a_hat if given else None)
-            if o.detector not in ("none", calibration.detector):
+            if o.detector in (calibration.sections or {}) and o.detector != calibration.detector:
                 calibration = calibration.for_detector(o.detector)
         self.opt = o
         self.calibration = calibration
@@ -445,7 +445,9 @@ def _calibrated_options(model, cal, o: MonitorOptions, a_hat) -> MonitorOptions:
 
     if o.detector == "none":
         return o
-    where = getattr(cal, "scenario", "") or "<calibration>"
+    where = getattr(cal, "_path", None) or getattr(cal, "scenario", "") or "<calibration>"
+    if cal.rule is None and getattr(cal, "_path", None) is None:
+        return o            # an in-memory mu/sigma calibration (format 1, e.g. a test's or the benchmark's)
     if o.detector not in cal.detectors:
         raise CalibrationError(where, "detector", f"the calibration is for the {', '.join(cal.detectors)} detector, "
                                                   f"the monitor runs {o.detector}")

@@ -78,9 +78,11 @@ def arm(robot, seconds, work: Path):
               for p, d in zip(ps, det) if d]
     inside = lambda e: any(p["start"] <= e < p["start"] + p["duration"] + GRACE_S for p in ps)   # noqa: E731
     return {"robot": robot, "seconds": seconds, "false_alarms": int(len(ep)),
-            "false_alarms_before_payload": int((ep < half).sum()), "false_alarms_after_payload": int((ep >= half).sum()),
+            "false_alarms_before_payload": int((ep < half).sum()),
+            "false_alarms_after_payload": int((ep >= half).sum()),
             "false_alarm_times_s": ep[:30].round(3).tolist(), "fault": free.fault, "fault_pulses": hit.fault,
-            "pulses": len(ps), "detected": int(sum(det)), "median_delay_ms": float(np.median(delays)) if delays else None,
+            "pulses": len(ps), "detected": int(sum(det)),
+            "median_delay_ms": float(np.median(delays)) if delays else None,
             "false_alarms_in_pulse_run": int(sum(not inside(e) for e in eh)),
             "wall_s": time.time() - t0}
 
@@ -99,8 +101,9 @@ def main(argv=None):
     for robot in a.robots.split(","):
         r = arm(robot, a.seconds, Path(a.work))
         rows.append(r)
-        print(f"| {robot} | {r['false_alarms']} ({r['false_alarms_before_payload']} / {r['false_alarms_after_payload']})"
-              f" | {r['detected']}/{r['pulses']} | {r['median_delay_ms'] or float('nan'):.0f} | "
+        print(f"| {robot} | {r['false_alarms']} ({r['false_alarms_before_payload']} / "
+              f"{r['false_alarms_after_payload']}) | {r['detected']}/{r['pulses']} | "
+              f"{r['median_delay_ms'] or float('nan'):.0f} | "
               f"{r['false_alarms_in_pulse_run']} | {r['fault'] or r['fault_pulses'] or '-'} |")
         sys.stdout.flush()
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)

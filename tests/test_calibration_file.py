@@ -138,7 +138,8 @@ def test_calibrate_log_then_replay_and_refusals(arm3, tmp_path, capsys):
     other = _free_log(arm3, tmp_path, seconds=6.0, seed=8)
     out = tmp_path / "rep"
     assert main(["replay", str(other), "--robot", "arm3", "--thresholds", str(thr), "--params", str(par),
-                 "--out", str(out), "--no-plots", "--inject", "link=3,force=100,start=3.0,duration=0.2,direction=x"]) == 0
+                 "--out", str(out), "--no-plots",
+                 "--inject", "link=3,force=100,start=3.0,duration=0.2,direction=x"]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["detector"] == "momentum" and s["rule"] == "calibrated" and s["k"] == pytest.approx(cal.rule["k"])
     assert s["injections"][0]["detected"] and "contact" in s["levels"]

@@ -37,7 +37,8 @@ def _feed(mon, model, bumps, T=1.5, dt=1e-3):
         for t0, t1, a in bumps:
             if t0 <= t < t1:
                 tau[1] = a
-        st = mon.update(t, q, np.zeros(model.n), tau, q, np.zeros(model.n), np.zeros(model.n), tau_ref=np.zeros(model.n))
+        z = np.zeros(model.n)
+        st = mon.update(t, q, z, tau, q, z, z, tau_ref=z)
         out.append((t, st.contact, st.alarm, st.contact_joints.copy(), st.active))
     return out
 

@@ -8,7 +8,7 @@ middle and the distal link in turn, world x and y in turn) gives the detection r
 detected when an episode starts within [start, start + 60 ms + 200 ms].
 
     nice -n 5 .venv/bin/python studies/changed_plant_long.py [--robots arm3] [--seconds 600]
-        [--work /tmp/armguard_default_arms] [--out studies/out/changed_plant_long.json]
+        [--work /tmp/armguard_default_arms] [--out studies/out/changed_plant_long.json] [--rule JSON]
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def episodes(t, active):
     return t[np.flatnonzero(a & ~np.r_[False, a[:-1]])]
 
 
-def arm(robot, seconds, work: Path):
+def arm(robot, seconds, work: Path, rule=None):
     from armguard.runtime.control.calibration import load_calibration
     from armguard.runtime.model import load_model
     from armguard.runtime.simulation.loop import simulate
@@ -66,6 +66,10 @@ def arm(robot, seconds, work: Path):
         thr.parent.mkdir(parents=True, exist_ok=True)
         armguard("calibrate", robot, "--out", str(thr))
     cal = load_calibration(thr, m, detector="residual")
+    if rule:                                  # a remedy: rule fields edited (e.g. {"friction_margin": 1.0})
+        import dataclasses
+
+        cal = dataclasses.replace(cal, rule={**cal.rule, **rule})
     t0 = time.time()
     free = simulate(scenario(robot, seconds, ()), model=m, calibration=cal, record=True)
     ep = episodes(free.t, free.log["alarm"])
@@ -93,13 +97,15 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=600.0)
     ap.add_argument("--work", default="/tmp/armguard_default_arms")
     ap.add_argument("--out", default="studies/out/changed_plant_long.json")
+    ap.add_argument("--rule", default="", help='JSON of rule fields to change, e.g. \'{"friction_margin": 1.0}\'')
     a = ap.parse_args(argv)
+    rule = json.loads(a.rule) if a.rule else None
     rows = []
     print("| arm | false alarms (free, before / after the payload) | pulses detected | median delay, ms | "
           "false alarms in the pulse run | fault |")
     print("|---|---|---|---|---|---|")
     for robot in a.robots.split(","):
-        r = arm(robot, a.seconds, Path(a.work))
+        r = arm(robot, a.seconds, Path(a.work), rule)
         rows.append(r)
         print(f"| {robot} | {r['false_alarms']} ({r['false_alarms_before_payload']} / "
               f"{r['false_alarms_after_payload']}) | {r['detected']}/{r['pulses']} | "

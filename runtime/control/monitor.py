@@ -68,6 +68,7 @@ from armguard.runtime.control.detectors import (
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
 from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
+from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
@@ -136,7 +137,7 @@ class Monitor:
         if a_hat.shape != (model.p_b,):
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
         if calibration is not None:
-            o = _calibrated_options(model, calibration, o, a_hat if given else None)
+            o = calibrated_options(model, calibration, o, a_hat if given else None)
             if o.detector in (calibration.sections or {}) and o.detector != calibration.detector:
                 calibration = calibration.for_detector(o.detector)
         self.opt = o
@@ -168,12 +169,7 @@ class Monitor:
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
-        self._dk = None                                  # (k - k_contact) sigma, N m: the contact level's offset
-        if o.k_contact is not None:
-            kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
-            self._dk = np.maximum(self.rule.k - kc, 0.0) * self.rule.sigma
-            self._c_held = np.zeros(n)
-            self._c_thr = np.zeros(n)
+        self._contact = None if o.k_contact is None else ContactLevel(self.rule, o.k_contact, o.persistence_s, o.dt0)
         self._zeros = np.zeros(n)
         self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
         self.status = Status(n)
@@ -233,9 +229,8 @@ class Monitor:
         self._fast_until = np.full(n, -math.inf)
         st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = st.contact = False
         st.contact_joints[:] = False
-        self._t_rule = None
-        if self._dk is not None:
-            self._c_held[:] = 0.0
+        if self._contact is not None:
+            self._contact.reset()
         st.t_detect, st.fault = None, None
         st.joints[:] = False
         st.residual[:] = 0.0
@@ -348,32 +343,13 @@ class Monitor:
             st.joints[:] = rule.active_joints
         if o.antimasking and rule.suspicious:
             self._freeze_until = t + o.freeze_hold_s
-        if self._dk is not None:
-            self._contact(t)
-
-    def _contact(self, t) -> None:
-        """The contact level after the rule's step: |r - mu| > last threshold - (k - k_contact) sigma s for
-        persistence_s (the same band and scale as the collision level); st.contact while it holds."""
-        st, rule = self.status, self.rule
-        dt = self.opt.dt0 if self._t_rule is None else t - self._t_rule
-        self._t_rule = t
-        thr = self._c_thr
-        if self._scale is None:
-            np.subtract(rule.last_threshold, self._dk, out=thr)
-        else:
-            np.subtract(rule.last_threshold, self._dk * self._scale, out=thr)
-        over = rule._dev > thr
-        h = self._c_held
-        h += dt
-        h *= over
-        on = h >= self.opt.persistence_s * (1 - 1e-6)
-        st.contact_joints[:] = on
-        st.contact = bool(on.any())
+        if self._contact is not None:
+            st.contact = self._contact.update(t, self._scale, st.contact_joints)
 
     def contact_threshold(self) -> np.ndarray:
-        """(n,) N m about mu: the contact level at the last update (None-safe copy; the collision level's
-        threshold when no contact level is set)."""
-        return self.status.threshold.copy() if self._dk is None else self._c_thr.copy()
+        """(n,) N m about mu: the contact level at the last update (a copy; the collision level's threshold
+        when no contact level is set)."""
+        return self.status.threshold.copy() if self._contact is None else self._contact.thr.copy()
 
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
@@ -436,29 +412,3 @@ class Monitor:
         return st.fault
 
 
-
-def _calibrated_options(model, cal, o: MonitorOptions, a_hat) -> MonitorOptions:
-    """The options a calibration implies: its detector must be the options' (or 'none'), a format-2 file's
-    a_hat the one given; a rule in the file decides the rule's settings (thresholds.apply_rule)."""
-    from armguard.runtime.control.calibration import CalibrationError, same_params
-    from armguard.runtime.control.thresholds import apply_rule
-
-    if o.detector == "none":
-        return o
-    where = getattr(cal, "_path", None) or getattr(cal, "scenario", "") or "<calibration>"
-    if cal.rule is None and getattr(cal, "_path", None) is None:
-        return o            # an in-memory mu/sigma calibration (format 1, e.g. a test's or the benchmark's)
-    if o.detector not in cal.detectors:
-        raise CalibrationError(where, "detector", f"the calibration is for the {', '.join(cal.detectors)} detector, "
-                                                  f"the monitor runs {o.detector}")
-    if o.detector != cal.detector:
-        cal = cal.for_detector(o.detector)
-    if cal.robot != model.name or len(cal.mu) != model.n:
-        raise CalibrationError(where, "robot", f"the calibration is for {cal.robot!r} (n={len(cal.mu)}), "
-                                               f"not {model.name!r} (n={model.n})")
-    if cal.rule is None:
-        return o
-    if a_hat is not None and cal.a_hat is not None and not same_params(cal.a_hat, a_hat, 1e-3):
-        raise CalibrationError(where, "a_hat", "the monitor's parameters are not those the thresholds were "
-                               "calibrated with (start from the file's a_hat, or calibrate on these)")
-    return apply_rule(o, cal.rule)

@@ -186,3 +186,58 @@ def contact_summary(t, holds) -> dict:
     rise = np.flatnonzero(any_ & ~np.r_[False, any_[:-1]])
     return {"latched": False, "episodes": int(len(rise)), "t_s": [round(float(t[i]), 4) for i in rise[:50]],
             "joints": (np.flatnonzero(np.asarray(holds, bool).any(axis=0)) + 1).tolist()}
+
+
+def calibrated_options(model, cal, o, a_hat):
+    """The options a calibration implies: its detector must be the options' (or 'none'), a format-2 file's
+    a_hat the one given; a rule in the file decides the rule's settings (thresholds.apply_rule)."""
+    from armguard.runtime.control.calibration import CalibrationError, same_params
+
+    if o.detector == "none":
+        return o
+    where = getattr(cal, "_path", None) or getattr(cal, "scenario", "") or "<calibration>"
+    if cal.rule is None and getattr(cal, "_path", None) is None:
+        return o            # an in-memory mu/sigma calibration (format 1, e.g. a test's or the benchmark's)
+    if o.detector not in cal.detectors:
+        raise CalibrationError(where, "detector", f"the calibration is for the {', '.join(cal.detectors)} detector, "
+                                                  f"the monitor runs {o.detector}")
+    if o.detector != cal.detector:
+        cal = cal.for_detector(o.detector)
+    if cal.robot != model.name or len(cal.mu) != model.n:
+        raise CalibrationError(where, "robot", f"the calibration is for {cal.robot!r} (n={len(cal.mu)}), "
+                                               f"not {model.name!r} (n={model.n})")
+    if cal.rule is None:
+        return o
+    if a_hat is not None and cal.a_hat is not None and not same_params(cal.a_hat, a_hat, 1e-3):
+        raise CalibrationError(where, "a_hat", "the monitor's parameters are not those the thresholds were "
+                               "calibrated with (start from the file's a_hat, or calibrate on these)")
+    return apply_rule(o, cal.rule)
+
+
+class ContactLevel:
+    """The monitor's contact level after each step of its ThresholdRule `rule`: |r - mu| > the rule's last
+    threshold - (k - k_contact) sigma s (the same band and scale s as the collision level) for persistence_s;
+    `update` returns whether it holds now (never latched) and writes the joints that hold into `joints`."""
+
+    def __init__(self, rule, k_contact, persistence_s: float, dt0: float):
+        n = len(rule.mu)
+        kc = np.broadcast_to(np.asarray(k_contact, float), (n,))
+        self.rule, self.persistence_s, self.dt0 = rule, persistence_s, dt0
+        self.dk = np.maximum(rule.k - kc, 0.0) * rule.sigma        # N m
+        self.held, self.thr = np.zeros(n), np.zeros(n)
+        self.reset()
+
+    def reset(self) -> None:
+        self.held[:] = 0.0
+        self._t = None
+
+    def update(self, t, scale, joints) -> bool:
+        dt = self.dt0 if self._t is None else t - self._t
+        self._t = t
+        np.subtract(self.rule.last_threshold, self.dk if scale is None else self.dk * scale, out=self.thr)
+        h = self.held
+        h += dt
+        h *= self.rule._dev > self.thr
+        on = h >= self.persistence_s * (1 - 1e-6)
+        joints[:] = on
+        return bool(on.any())

@@ -137,13 +137,13 @@ class Runner:
 def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
     """Per detector: mu, sigma, calibrated k (calibstats.pool_stats; floor: the paper's k); with raw residual
     streams (stage 1), the sequential detectors' designs (seqdet.design)."""
+    import os
+
     from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
     # k: the runtime calibration's tail fit (calibstats.pool_stats, the same as `armguard calibrate`);
     # ARMGUARD_BENCH_K_RULE=margin: the former rule, MARGIN x the largest persistent deviation (for comparison)
-    import os
-
     margin = MARGIN if os.environ.get("ARMGUARD_BENCH_K_RULE") == "margin" else None
     out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n), margin) for det in parts[0] if det != "_raw"}
     if "_raw" in parts[0]:

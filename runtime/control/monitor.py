@@ -1,10 +1,19 @@
 """The streaming collision monitor: one object the simulator, a replayed log and a user's 1 kHz loop all call.
 
-    mon = Monitor(model, calibration, MonitorOptions(detector="momentum"))
+    mon = Monitor(model, load_calibration("thr.json", model))     # the file's detector and rule, as it is
     for each sample:  st = mon.update(t, q, qd, tau[, q_des, qd_des, qdd_des])
         st.alarm (latched collision), st.active (the rule's condition now), st.joints (which joints
-        triggered), st.residual (n,) N m, st.threshold (n,) N m about mu, st.fault (None or
-        {"kind", "joint", "t_s"}), st.freeze (tell an adaptive controller to stop adapting).
+        triggered), st.contact (the contact level holds now, not latched), st.contact_joints,
+        st.residual (n,) N m, st.threshold (n,) N m about mu, st.fault (None or {"kind", "joint", "t_s"}),
+        st.freeze (tell an adaptive controller to stop adapting).
+
+A calibration that carries a rule (format 2, `thresholds.choose_rule`) decides k, k_contact, persistence,
+prefilter, bands, arming, observer gain and id bandwidth (`thresholds.apply_rule` over `options`, which give the
+rest: fault checks, gains of the noise model, dt0). A calibration for another detector than options.detector
+(a file's, or any format-2 one), or for other parameters than `a_hat` (format 2), is refused (CalibrationError).
+
+Two levels: the collision level (k, latched: st.alarm, the reaction) and the contact level (k_contact <= k:
+|r_i - mu_i| > k_contact,i sigma_i s_i + b_i for the persistence time; st.contact while it holds, never latched).
 
 Residuals (options.detector):
   "residual"  the paper's eps = tau_a - tau_d (eq. 10-11), tau_d = H^(q_d) qdd_d + C^(q_d, qd_d) qd_d + G^(q_d)
@@ -59,6 +68,7 @@ from armguard.runtime.control.detectors import (
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
 from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
+from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
@@ -67,7 +77,7 @@ class Status:
     """What one update returns (the same object every call; arrays are the monitor's buffers)."""
 
     __slots__ = ("t", "alarm", "active", "detected_now", "t_detect", "joints", "residual", "threshold",
-                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed")
+                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed", "contact", "contact_joints")
 
     def __init__(self, n):
         self.t = 0.0
@@ -84,9 +94,12 @@ class Status:
         self.r_mom = None                  # momentum residual alongside (also_momentum)
         self.noise_gain = None             # K_D + Lambda diag H^(q), N m s/rad (when tracked)
         self.armed = False
+        self.contact = False               # the contact level holds at this sample (not latched)
+        self.contact_joints = np.zeros(n, bool)
 
     def as_dict(self) -> dict:
         return {"t": self.t, "alarm": self.alarm, "active": self.active, "t_detect": self.t_detect,
+                "contact": self.contact, "contact_joints": (np.flatnonzero(self.contact_joints) + 1).tolist(),
                 "joints": (np.flatnonzero(self.joints) + 1).tolist(), "residual": self.residual.tolist(),
                 "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze}
 
@@ -104,16 +117,31 @@ class Monitor:
     def __init__(self, model, calibration=None, options: MonitorOptions | None = None, a_hat=None,
                  use_c: bool = True):
         self.model = model
-        self.opt = o = options or MonitorOptions()
-        n = self.n = model.n
+        o = options
+        if o is None:
+            o = MonitorOptions(detector=calibration.detector) if calibration is not None else MonitorOptions()
         if o.detector not in ("residual", "momentum", "id", "none"):
             raise ValueError(f"detector must be residual, momentum, id or none, got {o.detector!r}")
+        n = self.n = model.n
+        if calibration is not None and (calibration.robot != model.name or len(calibration.mu) != n):
+            from armguard.runtime.control.calibration import CalibrationError
+
+            raise CalibrationError(calibration.scenario or "<calibration>", "robot",
+                                   f"the calibration is for {calibration.robot!r} (n={len(calibration.mu)}), "
+                                   f"not {model.name!r} (n={n})")
+        given = a_hat is not None
         if a_hat is None:
             a_hat = (np.array(calibration.a_hat, float) if calibration is not None and calibration.a_hat is not None
                      else model.nominal_base_params.copy())
         a_hat = np.asarray(a_hat, float)
         if a_hat.shape != (model.p_b,):
             raise ValueError(f"a_hat needs shape ({model.p_b},), got {a_hat.shape}")
+        if calibration is not None:
+            o = calibrated_options(model, calibration, o, a_hat if given else None)
+            if o.detector in (calibration.sections or {}) and o.detector != calibration.detector:
+                calibration = calibration.for_detector(o.detector)
+        self.opt = o
+        self.calibration = calibration
         self.a_hat = a_hat                              # live reference when the caller mutates it
         mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
         # time-based persistence: update() always passes dt, so the step count (1) is unused
@@ -141,6 +169,7 @@ class Monitor:
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
+        self._contact = None if o.k_contact is None else ContactLevel(self.rule, o.k_contact, o.persistence_s, o.dt0)
         self._zeros = np.zeros(n)
         self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
         self.status = Status(n)
@@ -198,7 +227,10 @@ class Monitor:
         self._q_prev = None
         self.faults.reset()
         self._fast_until = np.full(n, -math.inf)
-        st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = False
+        st.alarm = st.active = st.detected_now = st.freeze = st.suspicious = st.armed = st.contact = False
+        st.contact_joints[:] = False
+        if self._contact is not None:
+            self._contact.reset()
         st.t_detect, st.fault = None, None
         st.joints[:] = False
         st.residual[:] = 0.0
@@ -322,6 +354,13 @@ class Monitor:
             st.joints[:] = rule.active_joints
         if o.antimasking and rule.suspicious:
             self._freeze_until = t + o.freeze_hold_s
+        if self._contact is not None:
+            st.contact = self._contact.update(t, self._scale, st.contact_joints)
+
+    def contact_threshold(self) -> np.ndarray:
+        """(n,) N m about mu: the contact level at the last update (a copy; the collision level's threshold
+        when no contact level is set)."""
+        return self.status.threshold.copy() if self._contact is None else self._contact.thr.copy()
 
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
@@ -382,4 +421,5 @@ class Monitor:
         st.fault = {"kind": kind, "joint": None if joint is None else joint + 1, "t_s": float(t)}
         st.freeze = True
         return st.fault
+
 

@@ -155,22 +155,38 @@ def covered_s(t, mask, segment_factor=GAP_FACTOR) -> float:
 
 
 def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, calibrate_until=None,
-           injections=(), held=None, labels=None) -> ReplayResult:
+           injections=(), held=None, labels=None, calibrated_rule=True, rate_per_h=None) -> ReplayResult:
     """Run the monitor over `log`; see the module docstring. Either `calibration` or `calibrate_until` (s
-    from the log's start) gives the thresholds. labels: a 0/1 column name of log.extra (or an (N,) array):
-    summary["labelled"] scores the alarms against it (`scoring`)."""
+    from the log's start) gives the thresholds: with calibrated_rule, the window decides the rule as
+    `armguard calibrate --log` does (logs.calibrate: k and the contact level at rate_per_h, prefilter, bands);
+    without, mu and sigma only, and options.k applies. labels: a 0/1 column name of log.extra (or an (N,)
+    array): summary["labelled"] scores the alarms against it (`scoring`); labelled samples are left out of the
+    calibration window."""
     from armguard.runtime.logs.inject import inject
 
     label = _label(log, labels)
     tau, tau_ext = (log.tau, None) if not injections else inject(log, model.spec, injections)
     t_cal_end = log.t[0]
     cal_used = None
+    fallback = None
     if calibration is None:
         if calibrate_until is None:
             raise ValueError("replay needs a calibration or calibrate_until")
         t_cal_end = log.t[0] + calibrate_until
         in_cal = log.t < t_cal_end
         cal_log = log.select(in_cal)
+        if calibrated_rule:
+            from armguard.runtime.logs.calibrate import calibrate_log
+
+            quiet_log = cal_log if label is None else log.select(in_cal & (np.asarray(label[:len(log.t)]) < 0.5))
+            try:
+                calibration = calibrate_log(quiet_log, model, options.detector, (), a_hat, rate_per_h,
+                                            source=f"replay {log.path} t < {t_cal_end:.3f} s",
+                                            params_source="the replay's parameters")
+                cal_used = float((calibration.data or {}).get("seconds", np.nan))
+            except ValueError as e:     # too short for a tail fit: mu and sigma only, options.k applies
+                fallback = str(e)
+    if calibration is None:
         free = replace(options, detector=options.detector if options.detector != "none" else "residual")
         R0, _, _, mon0, _ = run_monitor(cal_log, model, replace(free, k=1.0), None, a_hat, held=held)
         keep = calibration_samples(log, options, t_cal_end, label)[in_cal][:len(R0)]
@@ -187,9 +203,11 @@ def replay(log, model, options: MonitorOptions, a_hat=None, calibration=None, ca
     res = ReplayResult(t=t, residual=R, threshold=T, active=A, mu=np.asarray(calibration.mu), fault=st.fault,
                        t_detect=st.t_detect, calibration=calibration, tau_ext=tau_ext, wall_s=wall)
     windows = [] if label is None else label_intervals(t, label[:len(t)])
-    res.summary = score(res, log, injections, t_cal_end, options, windows)
+    res.summary = score(res, log, injections, t_cal_end, mon.opt, windows)
     res.summary["calibration_used_s"] = cal_used
     res.summary["calibration_samples"] = int(calibration.samples)
+    res.summary["rule"] = ("calibrated" if calibration.rule is not None else
+                           f"mu, sigma only, k given ({fallback})" if fallback else "mu, sigma only, k given")
     if label is not None:
         res.summary["labelled"] = {"column": labels if isinstance(labels, str) else None,
                                    **score_labels(t, A, label[:len(t)], t_cal_end)}
@@ -238,7 +256,22 @@ def score(res, log, injections, t_cal_end, options, windows=()) -> dict:
             "k": np.broadcast_to(np.asarray(options.k, float), (res.residual.shape[1],)).tolist(),
             "fault": res.fault, "qd_estimated": bool(log.qd_estimated),
             "derived_desired": list(log.derived), "wall_s": res.wall_s,
-            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6}
+            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6, "levels": _levels(res, options)}
+
+
+def _levels(res, o) -> dict:
+    """The collision level (latched, the rule's episodes above) and the contact level's episodes."""
+    from armguard.runtime.control.thresholds import contact_holds, contact_summary
+
+    n = res.residual.shape[1]
+    k = np.broadcast_to(np.asarray(o.k, float), (n,))
+    lv = {"collision": {"k": k.tolist(), "latched": True, "t_s": res.t_detect}}
+    if o.k_contact is not None and len(res.t):
+        kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
+        holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
+                              o.persistence_s, armed_from=res.t[0] + o.arm_after_s)
+        lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
+    return lv
 
 
 def write_samples(res, path):

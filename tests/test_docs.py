@@ -105,7 +105,8 @@ def test_readme_documents_every_summary_field():
     s = run_summary(_fake_run(), SimpleNamespace(base_param_names=["a", "b", "c"]))
     documented = _summary_table(ROOT / "docs" / "run.md")
     assert set(s) <= documented, f"docs/run.md's summary.json table lacks {sorted(set(s) - documented)}"
-    assert documented <= set(s), f"docs/run.md's summary.json table names fields run_summary lacks: " \
+    optional = {"levels"}                       # written only with a thresholds file (the two levels)
+    assert documented - optional <= set(s), f"docs/run.md's summary.json table names fields run_summary lacks: " \
                                  f"{sorted(documented - set(s))}"
 
 

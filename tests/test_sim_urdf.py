@@ -119,6 +119,10 @@ def test_panda_frames_match_stock_urdf():
 def test_cli_writes_file_and_stdout(tmp_path, capsys):
     out = tmp_path / "arm3.urdf"
     assert cli("arm3", str(out)) == 0
-    assert out.read_text() == urdf_string(load_spec("arm3"))
+    text = out.read_text()
+    assert text == urdf_string(load_spec("arm3"), joint_limits=True, friction=True)
+    joint1 = text.split('<joint name="joint1"')[1].split("</joint>")[0]
+    assert 'type="revolute"' in joint1 and "velocity=" in joint1 and "effort=" in joint1   # the spec's limits
+    assert 'damping="0"' not in joint1                                                   # and its friction
     assert main(["planar2"]) == 0
     assert "<robot name=\"planar2\">" in capsys.readouterr().out

@@ -356,27 +356,9 @@ def calibrate_table(model, scenario, identify_s, ident, cal, out) -> str:
                                                                                "sees the plant)"),
         ("calibrated on", f"'{scenario}'", f"({cal.samples} samples)"),
         ("written to", str(out), "")], f"calibrated {model.name}")
+    from armguard.runtime.control.thresholds import levels_table
+
     return head + "\n" + levels_table(cal)
-
-
-def levels_table(cal) -> str:
-    """Per detector of a thresholds file: mu, sigma and the two levels per joint, and the expected rate."""
-    out = []
-    for det in cal.detectors:
-        c = cal.for_detector(det)
-        if c.rule is None:
-            rows = [[str(i + 1), num(m, 3), num(sg, 3)] for i, (m, sg) in enumerate(zip(c.mu, c.sigma))]
-            out.append(grid_table(["joint", "mu, N m", "sigma, N m"], rows))
-            continue
-        ru = c.rule
-        rows = [[str(i + 1), num(m, 3), num(sg, 3), num(kc, 3), num(k, 3), num(k * sg, 3)]
-                for i, (m, sg, kc, k) in enumerate(zip(c.mu, c.sigma, ru["k_contact"], ru["k"]))]
-        out.append(f"{det}: expected {num(ru['expected_false_alarms_per_h'], 3)} false alarms per hour "
-                   f"(aim {num(ru['false_alarm_rate_per_h'], 3)}), {ru['tail']['blocks']} blocks of "
-                   f"{ru['tail']['block_s']:g} s, {ru['tail']['model']} tail\n"
-                   + grid_table(["joint", "mu, N m", "sigma, N m", "k contact", "k collision",
-                                 "collision, N m + band"], rows))
-    return "\n".join(out)
 
 
 def _cmd_params(args) -> int:

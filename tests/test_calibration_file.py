@@ -10,8 +10,7 @@ import pytest
 from armguard.cli import main
 from armguard.runtime.control.calibration import Calibration, CalibrationError, load_calibration
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.control.thresholds import RULE_KEYS
-from armguard.runtime.experiments.runs import calibration_from_segments
+from armguard.runtime.control.thresholds import RULE_KEYS, calibration_from_segments
 from armguard.runtime.model import load_model
 
 

@@ -94,7 +94,7 @@ class Status:
         self.r_mom = None                  # momentum residual alongside (also_momentum)
         self.noise_gain = None             # K_D + Lambda diag H^(q), N m s/rad (when tracked)
         self.armed = False
-        self.contact = False               # the contact level holds at this sample (not latched)
+        self.contact = False               # the contact level holds at this sample (not latched; None: no level)
         self.contact_joints = np.zeros(n, bool)
 
     def as_dict(self) -> dict:
@@ -173,6 +173,8 @@ class Monitor:
         self._zeros = np.zeros(n)
         self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
         self.status = Status(n)
+        if self._contact is None:
+            self.status.contact = None     # the rule has no contact level (a file without one, or k only)
         if self.observer is not None:
             self.status.residual = self.observer.r                 # the observer updates it in place
         self._r = self.status.residual
@@ -231,6 +233,8 @@ class Monitor:
         st.contact_joints[:] = False
         if self._contact is not None:
             self._contact.reset()
+        else:
+            st.contact = None
         st.t_detect, st.fault = None, None
         st.joints[:] = False
         st.residual[:] = 0.0

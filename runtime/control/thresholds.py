@@ -241,3 +241,44 @@ class ContactLevel:
         on = h >= self.persistence_s * (1 - 1e-6)
         joints[:] = on
         return bool(on.any())
+
+
+def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, **fields):
+    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]}."""
+    from armguard.runtime.control.calibration import Calibration
+
+    out = {d: choose_rule(s, dt, rate) for d, s in segs.items()}
+    main = out[detector]
+    secs = {d: {"mu": v["mu"].tolist(), "sigma": v["sigma"].tolist(), "rule": v["rule"]}
+            for d, v in out.items() if d != detector} or None
+    data = {"seconds": main["seconds"], "segments": len(segs[detector]), "source": fields.pop("source", ""),
+            "samples": main["samples"]}
+    return Calibration(robot=model.name, detector=detector, mu=tuple(main["mu"].tolist()),
+                       sigma=tuple(main["sigma"].tolist()), a_hat=tuple(np.asarray(a_hat, float).tolist()),
+                       base_param_names=tuple(model.base_param_names), samples=main["samples"],
+                       skip_s=main["rule"]["arm_after_s"], format=2, spec_sha256=getattr(model.spec, "sha256", ""),
+                       rule=main["rule"], data=data, sections=secs,
+                       noise_gain=None if noise_gain is None else tuple(np.asarray(noise_gain, float).tolist()),
+                       **fields)
+
+
+def levels_table(cal) -> str:
+    """Per detector of a thresholds file: mu, sigma and the two levels per joint, and the expected rate."""
+    from armguard.console import grid_table, num
+
+    out = []
+    for det in cal.detectors:
+        c = cal.for_detector(det)
+        if c.rule is None:
+            rows = [[str(i + 1), num(m, 3), num(sg, 3)] for i, (m, sg) in enumerate(zip(c.mu, c.sigma))]
+            out.append(grid_table(["joint", "mu, N m", "sigma, N m"], rows))
+            continue
+        ru = c.rule
+        rows = [[str(i + 1), num(m, 3), num(sg, 3), num(kc, 3), num(k, 3), num(k * sg, 3)]
+                for i, (m, sg, kc, k) in enumerate(zip(c.mu, c.sigma, ru["k_contact"], ru["k"]))]
+        out.append(f"{det}: expected {num(ru['expected_false_alarms_per_h'], 3)} false alarms per hour "
+                   f"(aim {num(ru['false_alarm_rate_per_h'], 3)}), {ru['tail']['blocks']} blocks of "
+                   f"{ru['tail']['block_s']:g} s, {ru['tail']['model']} tail\n"
+                   + grid_table(["joint", "mu, N m", "sigma, N m", "k contact", "k collision",
+                                 "collision, N m + band"], rows))
+    return "\n".join(out)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from armguard.runtime.control.calibration import Calibration, calibrate
-from armguard.runtime.control.thresholds import choose_rule
+from armguard.runtime.control.thresholds import calibration_from_segments
 from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
@@ -114,25 +114,6 @@ def calibrate_rule(sc, model, a_hat, detector="residual", repeats=3, rate_per_h=
     segs, a_end, gain, dt = calibration_segments(sc, model, a_hat, dets, repeats)
     return calibration_from_segments(segs, detector, model, a_end, dt, rate, gain, scenario=sc.name,
                                      controller="adaptive", **fields)
-
-
-def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, **fields):
-    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]}."""
-    from armguard.runtime.control.calibration import Calibration
-
-    out = {d: choose_rule(s, dt, rate) for d, s in segs.items()}
-    main = out[detector]
-    secs = {d: {"mu": v["mu"].tolist(), "sigma": v["sigma"].tolist(), "rule": v["rule"]}
-            for d, v in out.items() if d != detector} or None
-    data = {"seconds": main["seconds"], "segments": len(segs[detector]), "source": fields.pop("source", ""),
-            "samples": main["samples"]}
-    return Calibration(robot=model.name, detector=detector, mu=tuple(main["mu"].tolist()),
-                       sigma=tuple(main["sigma"].tolist()), a_hat=tuple(np.asarray(a_hat, float).tolist()),
-                       base_param_names=tuple(model.base_param_names), samples=main["samples"],
-                       skip_s=main["rule"]["arm_after_s"], format=2, spec_sha256=getattr(model.spec, "sha256", ""),
-                       rule=main["rule"], data=data, sections=secs,
-                       noise_gain=None if noise_gain is None else tuple(np.asarray(noise_gain, float).tolist()),
-                       **fields)
 
 
 def calibrate_scenario(sc, model, a_hat, detector="residual", controller="adaptive", repeats=3) -> Calibration:

@@ -43,8 +43,7 @@ def calibrate_log(log, model, detector="momentum", detectors=None, a_hat=None, r
                   params_source=""):
     """A format-2 Calibration from a collision-free log (sections for `detectors`; `residual` needs the
     log's desired trajectory and is skipped without it)."""
-    from armguard.runtime.control.thresholds import DEFAULT_RATE_PER_H
-    from armguard.runtime.experiments.runs import calibration_from_segments
+    from armguard.runtime.control.thresholds import DEFAULT_RATE_PER_H, calibration_from_segments
 
     dets = [d for d in dict.fromkeys((detector,) + tuple(detectors or ())) if d != "residual" or log.has_desired]
     if detector not in dets:
@@ -65,7 +64,7 @@ def cmd_calibrate_log(args, model, out, rate) -> int:
     """`armguard calibrate --log FREE --robot R [--params P] [--detector D] --out thr.json`."""
     from armguard.console import LOG
     from armguard.errors import InputError
-    from armguard.runtime.cli import levels_table
+    from armguard.runtime.control.thresholds import levels_table
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.io import read_log
 

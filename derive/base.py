@@ -36,7 +36,7 @@ SEED = 20260101               # fixed, so `make derive` is reproducible
 QDD_MAX = 5.0                 # rad/s^2, accelerations drawn uniform in +-QDD_MAX (uniform: IEEE ops only)
 KEEP_MIN = 1e-9               # |R_kk| / s at or above: independent column (round-off in R_kk: ~1e-16)
 DROP_MAX = 1e-12              # |R_kk| / s at or below: dependent column; between the two: refused
-K_DECIMALS = 10               # K_d is rounded to 10 decimal places (a 1e-10 grid)
+K_DECIMALS = 11               # K_d is rounded to 11 decimal places (a 1e-11 grid)
 HALFWAY_GUARD = 1e-12         # an entry this close to a grid half-way point (or 100 times K_d's estimated
                               # round-off, when larger) may round either way on another host: warned
 FIT_BOUND = 1e-8              # checked: max |W_1 K_d - W_2| <= FIT_BOUND max |W| for the rounded K_d
@@ -49,11 +49,11 @@ REGROUPED = ("YY", "mz", "m")
 
 @dataclass(frozen=True)
 class BaseParams:
-    """base_idx (p_b,) indices into the full vector; dep_idx (p - p_b,); K_d (p_b, p - p_b) on the 1e-10 grid.
+    """base_idx (p_b,) indices into the full vector; dep_idx (p - p_b,); K_d (p_b, p - p_b) on the 1e-11 grid.
 
     Diagnostics (not written to the manifest, they carry round-off): fit_error = max |W_1 K_d - W_2| / max |W|
     (<= FIT_BOUND, checked); rank_gap = (smallest kept, largest dropped) |R_kk| / s; grid_offset = max
-    |K_d(least squares) - K_d| (~1e-14 when every true entry is a 10-decimal number)."""
+    |K_d(least squares) - K_d| (~1e-14 when every true entry is a number of at most 11 decimals)."""
 
     base_idx: tuple[int, ...]
     dep_idx: tuple[int, ...]

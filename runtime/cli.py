@@ -286,6 +286,9 @@ def _plant_arg(args, model):
     return args.plant
 
 
+MIN_CALIBRATION_S = 5.0     # s of calibration data asked for up front (the tail fit needs >= 4 blocks of 1 s)
+
+
 def _cmd_calibrate(args) -> int:
     import dataclasses
 
@@ -308,6 +311,10 @@ def _cmd_calibrate(args) -> int:
     model = load_model(robot)
     plant = _plant_arg(args, model)
     sc = load_scenario(args.scenario, robot_override=model.name) if args.scenario else None
+    if sc is None and args.repeats * (args.calibrate_s - 1.0) < MIN_CALIBRATION_S:
+        raise InputError("<command line>", "--calibrate-s", f"{args.repeats} run(s) of {args.calibrate_s:g} s give "
+                         f"less than {MIN_CALIBRATION_S:g} s of collision-free data after the arming transients; "
+                         "the tail fit needs at least 4 blocks of 1 s (raise --calibrate-s or --repeats)")
     LOG.info(f"calibrate {model.name}: identification on {args.identify:g} s of exciting motion, then "
              f"{args.repeats} collision-free calibration runs ...")
     named = plant_of(sc) if sc is not None else {}            # the plant the scenario names (spec, seed)
@@ -321,9 +328,13 @@ def _cmd_calibrate(args) -> int:
         sc = identification_scenario(model.name, duration=args.calibrate_s, seed=100, plant_spec=plant, plant=named)
     sc = calibration_view(sc, plant)
     main, dets = _detectors_arg(args.detector)
-    cal = calibrate_rule(sc, model, ident["a_hat"], detector=main, detectors=dets, repeats=args.repeats,
-                         rate_per_h=rate, source=f"{args.repeats} collision-free runs of '{sc.name}' (simulated)",
-                         params_source=f"identified on {args.identify:g} s of the identify motion")
+    try:
+        cal = calibrate_rule(sc, model, ident["a_hat"], detector=main, detectors=dets, repeats=args.repeats,
+                             rate_per_h=rate, source=f"{args.repeats} collision-free runs of '{sc.name}' (simulated)",
+                             params_source=f"identified on {args.identify:g} s of the identify motion")
+    except ValueError as e:                    # too little collision-free data for the tail fit
+        raise InputError(args.scenario or "<command line>", "--scenario" if args.scenario else "--calibrate-s",
+                         f"{e} (make the calibration runs longer)") from None
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
                               controller="adaptive")
     cal.save(out)

@@ -134,10 +134,10 @@ def test_calibrate_replaces_a_previous_thresholds_file(tmp_path):
 @pytest.mark.slow   # 20 s identification of planar2 + calibration
 def test_calibrate_cli_writes_over_its_own_file(tmp_path):
     out = tmp_path / "thr.json"
-    assert main(["calibrate", "planar2", "--identify", "20", "--calibrate-s", "2", "--repeats", "1",
+    assert main(["calibrate", "planar2", "--identify", "20", "--calibrate-s", "4", "--repeats", "2",
                  "--out", str(out)]) == 0
     first = out.read_text()
-    assert main(["calibrate", "planar2", "--identify", "20", "--calibrate-s", "2", "--repeats", "1",
+    assert main(["calibrate", "planar2", "--identify", "20", "--calibrate-s", "4", "--repeats", "2",
                  "--out", str(out)]) == 0
     assert json.loads(out.read_text())["robot"] == "planar2" and first
     assert {p.name for p in tmp_path.iterdir()} == {"thr.json"}                        # no temp file left
@@ -158,3 +158,14 @@ def test_bad_numbers_on_the_command_line(tmp_path, monkeypatch, capsys, argv, fl
     assert e.value.code == 2
     assert f"argument {flag}:" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_calibration_too_short_for_the_tail_fit_is_refused_up_front(tmp_path, monkeypatch, capsys):
+    """One 2 s run cannot give the 4 blocks of 1 s the tail fit needs: exit 2 naming --calibrate-s, before the
+    identification runs (it used to be an internal error after it)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["calibrate", "planar2", "--out", "x.json", "--calibrate-s", "2", "--repeats", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "'--calibrate-s'" in err and "4 blocks" in err
+    assert list(tmp_path.iterdir()) == []
+

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): c91309b4d84f2644e95cc0f7f21cc61f545552334c21e8725a336448b89e30ea
+ * input hash (sha256 of spec + derivation source): d4971f0f8e1e87791674f948e3cb4e7cfb3cdb3fd1435b6d196ed5146bdded6a
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

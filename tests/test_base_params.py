@@ -105,7 +105,8 @@ def test_shipped_K_d_is_on_its_grid_and_no_residual_is_written():
 
 
 def test_round_to_grid():
-    K = np.array([[0.9999999999999998, -1.0000000000000013, 0.10666224999999928], [-1e-15, 2.5e-11, 0.0]])
+    quarter_step = 0.25 * 10.0 ** -B.K_DECIMALS                    # rounds to 0 on the grid
+    K = np.array([[0.9999999999999998, -1.0000000000000013, 0.10666224999999928], [-1e-15, quarter_step, 0.0]])
     got = B.round_to_grid(K)
     assert got.tolist() == [[1.0, -1.0, 0.10666225], [0.0, 0.0, 0.0]]
     assert all(str(x) != "-0.0" for x in got.ravel())

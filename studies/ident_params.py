@@ -19,4 +19,4 @@ print(robot, ctrl, plant, "rel err %.4f" % err)
 d = r.a_hat - r.a_true
 for k in np.argsort(-np.abs(d))[:8]:
     print(f"  {m.base_param_names[k]:>6s} hat {r.a_hat[k]:+.4f} true {r.a_true[k]:+.4f} "
-          f"nominal {m.true_base_params[k]:+.4f}")
+          f"nominal {m.nominal_base_params[k]:+.4f}")

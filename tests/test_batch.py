@@ -24,7 +24,7 @@ def _batch_states(m, k=12, seed=3):
 def test_batch_equals_single(model):
     m = model
     q, qd, qdd, v, w = _batch_states(m)
-    a = m.true_base_params * np.linspace(0.5, 1.5, m.p_b)
+    a = m.nominal_base_params * np.linspace(0.5, 1.5, m.p_b)
     Yb = m.regressor(q, qd, qdd)
     Ysb = m.regressor_sl(q, qd, v, w)
     Hb, Cb, Gb = m.H(q, a), m.C(q, qd, a), m.G(q, a)
@@ -82,12 +82,12 @@ def test_fast_path_matches_checked(model):
         np.testing.assert_array_equal(f.fast(list(q), qd, v, w), ref)   # lists through the fallback copy
         g = m.functions["G"]
         tau = np.empty(m.n)
-        g.fast(q, m.true_base_params, out=tau)
+        g.fast(q, m.nominal_base_params, out=tau)
         np.testing.assert_array_equal(tau, m.G(q))
         # the out= slot does not disturb the function's own buffers (what the controllers read)
-        g(q, 2 * m.true_base_params)
-        g.fast(q, m.true_base_params, out=tau)
-        np.testing.assert_array_equal(g.outputs[0], m.G(q, 2 * m.true_base_params))
+        g(q, 2 * m.nominal_base_params)
+        g.fast(q, m.nominal_base_params, out=tau)
+        np.testing.assert_array_equal(g.outputs[0], m.G(q, 2 * m.nominal_base_params))
 
 
 def test_checked_errors_name_the_argument(model):
@@ -123,7 +123,7 @@ def test_bounds_may_be_infinite_but_not_nan(model):
     f = m.functions["adaptive_step"]
     n, pb = m.n, m.p_b
     z = np.zeros(n)
-    args = [z, z, z, z, z, m.true_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
+    args = [z, z, z, z, z, m.nominal_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
             np.full(pb, -np.inf), np.full(n, np.inf)]
     out = f(*args)
     assert all(np.isfinite(o).all() for o in out)
@@ -150,7 +150,7 @@ def test_pinocchio_three_call_slotine_li_matches(model):
     out = np.zeros((m.n, 12 * m.n))
     for q, qd, _, v, w in states(m.spec, k=5, seed=9):
         ref = _pinocchio_sl(pin, pm, data, q, qd, v, w, out) @ pi
-        np.testing.assert_allclose(m.regressor_sl(q, qd, v, w) @ m.true_base_params, ref, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(m.regressor_sl(q, qd, v, w) @ m.nominal_base_params, ref, rtol=1e-9, atol=1e-9)
 
 
 def test_batch_plan_equals_single_calls(model):
@@ -203,7 +203,7 @@ def test_threaded_batch_equals_single_thread(model, threads):
     length (12 states over 7 threads), more threads than states, and a broadcast argument."""
     m = model
     q, qd, qdd, v, w = _batch_states(m)
-    a = m.true_base_params * np.linspace(0.5, 1.5, m.p_b)
+    a = m.nominal_base_params * np.linspace(0.5, 1.5, m.p_b)
     for name, xs in (("regressor_sl", (q, qd, v, w)), ("momentum", (q, qd, a)), ("H", (q, a)),
                      ("inverse_dynamics", (q, qd, qdd, a))):
         f = m.functions[name]
@@ -228,8 +228,8 @@ def test_batch_thread_count(monkeypatch, model):
     monkeypatch.setenv("ARMGUARD_THREADS", "3")
     assert batch_threads() == 3
     q, *_ = _batch_states(model, k=5)
-    np.testing.assert_array_equal(model.H(q, model.true_base_params), model.functions["H"].batch(
-        q, model.true_base_params, threads=1))
+    np.testing.assert_array_equal(model.H(q, model.nominal_base_params), model.functions["H"].batch(
+        q, model.nominal_base_params, threads=1))
     for bad in ("0", "-1", "two", "1.5"):
         monkeypatch.setenv("ARMGUARD_THREADS", bad)
         with pytest.raises(ValueError, match="ARMGUARD_THREADS"):
@@ -241,7 +241,7 @@ def test_threads_argument_refused(model):
     q, *_ = _batch_states(model, k=3)
     for bad in (0, -2, 1.5, True, "2"):
         with pytest.raises(ValueError, match="threads must be a positive integer"):
-            f.batch(q, model.true_base_params, threads=bad)
+            f.batch(q, model.nominal_base_params, threads=bad)
 
 
 @pytest.mark.parametrize("robot", ["arm3", "puma560", "ur5", "panda"])
@@ -261,7 +261,7 @@ def test_pinocchio_references_every_arm(robot):
                          for i, lk in enumerate(m.spec.links)])
     Fv = np.array([lk.Fv for lk in m.spec.links])
     Fc = np.array([lk.Fc for lk in m.spec.links])
-    a = m.true_base_params
+    a = m.nominal_base_params
     out = np.zeros((m.n, 12 * m.n))
     for q, qd, qdd, v, w in states(m.spec, k=6, seed=11):
         fric = Fv * qd + Fc * np.tanh(qd / COULOMB_VELOCITY)

@@ -56,7 +56,7 @@ def test_compiled_equals_sympy(robot):
     rng = np.random.default_rng(11)
     fn = m.functions
     for q, qd, qdd, v, w in states(m.spec, seed=11):
-        a = m.true_base_params * rng.uniform(0.5, 1.5, m.p_b)
+        a = m.nominal_base_params * rng.uniform(0.5, 1.5, m.p_b)
         rel_close(fn["regressor"](q, qd, qdd), Y(q, qd, qdd), RTOL)
         rel_close(fn["regressor_sl"](q, qd, v, w), Ysl(q, qd, v, w), RTOL)
         rel_close(fn["H"](q, a), H(q, a), RTOL)
@@ -222,7 +222,7 @@ def _adaptive_args(m, q):
     n, pb = m.n, m.p_b
     z = np.zeros(n)
     tau_max = np.full(n, 1e-3)                      # tiny limits: a finite torque is always clipped
-    return [q, z, z, z, z, m.true_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
+    return [q, z, z, z, z, m.nominal_base_params, np.ones(n), np.ones(n), np.ones(pb), 1e-3, 1.0,
             np.where(m.friction_mask, 0.0, -np.inf), tau_max]
 
 
@@ -253,5 +253,5 @@ def test_nan_input_gives_nan_torque_not_the_bound(robot_name):
     q = np.full(m.n, 0.3)
     q[-1] = np.nan
     z = np.zeros(m.n)
-    assert all(np.isnan(o).all() for o in pd.fast(q, z, z, z, z, m.true_base_params, z + 1, z + 1))
+    assert all(np.isnan(o).all() for o in pd.fast(q, z, z, z, z, m.nominal_base_params, z + 1, z + 1))
     assert "fmax(" not in (ROOT / "generated" / robot_name / "model.c").read_text()

@@ -24,7 +24,7 @@ def _friction(m, a_b, vel, coulomb_vel=None):
 
 def test_regressor_equals_dynamics(robot):
     m = load_model(robot)
-    a = m.true_base_params
+    a = m.nominal_base_params
     for q, qd, qdd, v, w in states(m.spec):
         H, C, G = m.H(q), m.C(q, qd), m.G(q)
         rel_close(m.regressor(q, qd, qdd) @ a, H @ qdd + C @ qd + G + _friction(m, a, qd))
@@ -36,7 +36,7 @@ def test_regressor_equals_dynamics(robot):
 
 def test_slotine_li_regressor(robot):
     m = load_model(robot)
-    a = m.true_base_params
+    a = m.nominal_base_params
     for q, qd, qdd, v, w in states(m.spec, seed=1):
         rel_close(m.regressor_sl(q, qd, qd, qdd), m.regressor(q, qd, qdd))
         rel_close(m.regressor_sl(q, qd, v, w) @ a,

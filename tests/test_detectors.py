@@ -116,8 +116,8 @@ def test_momentum_calibration_is_of_the_observer_residual_on_a_free_run():
 
     m = load_model("arm3")
     sc = load_scenario("cup").replace(duration=1.5, obstacles=())
-    cal = calibrate_scenario(sc, m, m.true_base_params, detector="momentum", repeats=1)
-    ref = simulate(sc.replace(seed=100), model=m, a0=m.true_base_params, detector="none", record_momentum=True)
+    cal = calibrate_scenario(sc, m, m.nominal_base_params, detector="momentum", repeats=1)
+    ref = simulate(sc.replace(seed=100), model=m, a0=m.nominal_base_params, detector="none", record_momentum=True)
     r = ref.log["r_mom"][ref.t > 0.2]
     np.testing.assert_allclose(cal.mu, r.mean(axis=0), rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(cal.sigma, r.std(axis=0, ddof=1), rtol=1e-9)

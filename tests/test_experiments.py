@@ -31,7 +31,7 @@ def identified(arm3):
 @pytest.mark.slow
 def test_parameter_convergence_within_2_percent(identified, arm3):
     r = identified
-    nominal = arm3.true_base_params                       # the spec's values: the nominal model
+    nominal = arm3.nominal_base_params                       # the spec's values: the nominal model
     err = np.linalg.norm(r.a_log - r.a_true, axis=1) / np.linalg.norm(r.a_true)
     assert err[0] == pytest.approx(np.linalg.norm(nominal - r.a_true) / np.linalg.norm(r.a_true))
     assert err[0] > 0.05                                   # the plant is not the nominal model

@@ -42,7 +42,7 @@ def test_noise_free_log_recovers_the_plants_base_parameters(arm3):
     out = identify_log(run_log(r), arm3)
     a = np.array(out["base_params"])
     assert _err(a, r.a_true) <= 0.02, _err(a, r.a_true)
-    assert _err(arm3.true_base_params, r.a_true) > 0.05           # the nominal spec is visibly off
+    assert _err(arm3.nominal_base_params, r.a_true) > 0.05           # the nominal spec is visibly off
     assert np.all(np.array(out["validation_rms_Nm"]) < 0.2 * np.array(out["nominal_rms_Nm"]))
 
 
@@ -58,7 +58,7 @@ def test_noisy_irregular_log_beats_the_nominal_spec(arm3, tmp_path):
     assert np.all(v < nom), (v, nom)
     assert d["excitation"]["unexcited_joints"] == [] and d["samples_validation"] > 100 and d["verdict"] == "ok"
     a = load_params(tmp_path / "p.json", arm3)
-    assert _err(a, r.a_true) < _err(arm3.true_base_params, r.a_true)
+    assert _err(a, r.a_true) < _err(arm3.nominal_base_params, r.a_true)
     sc = load_scenario("converge").replace(duration=0.3)
     res = simulate(sc, model=arm3, a0=a, detector="none", record=False)
     assert res.fault is None and np.allclose(res.a_log[0], a)

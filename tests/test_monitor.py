@@ -82,7 +82,7 @@ def test_persistence_is_time_not_samples(arm3):
 def test_faults_latch_and_nan_never_passes(arm3, what, kind):
     t = np.arange(0, 0.5, 1e-3)
     q, qd, qdd, tau = _stream(arm3, t)
-    a = arm3.true_base_params.copy()
+    a = arm3.nominal_base_params.copy()
     mon = Monitor(arm3, None, MonitorOptions(detector="momentum"), a_hat=a)
     for k in range(len(t)):
         qq, vv, tt, stamp = q[k].copy(), qd[k].copy(), tau[k].copy(), t[k]

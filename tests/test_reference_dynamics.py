@@ -42,7 +42,7 @@ def test_planar2_closed_form():
 
 def _corke_base_params(m):
     """Our spec's full parameters with link 3's inertia put back to Corke's (see the reference file)."""
-    full = m.true_params.copy()
+    full = m.nominal_params.copy()
     names = m.param_names
     spec_i3 = m.spec.links[2].inertia
     for k, key in ((0, "XX3"), (1, "YY3"), (2, "ZZ3")):

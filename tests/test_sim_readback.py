@@ -70,7 +70,7 @@ def test_readback_payload_attached_mid_run_and_friction_scaling():
 def test_base_params_via_runtime(robot):
     model = _runtime_model(robot)
     with Plant(robot) as plant:
-        np.testing.assert_allclose(true_base_params(plant, model), model.true_base_params, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(true_base_params(plant, model), model.nominal_base_params, rtol=1e-9, atol=1e-9)
     with Plant(robot, payload=PAYLOAD) as plant:
         spec = plant.spec
         np.testing.assert_allclose(true_base_params(plant, model), model.base_params(_with_payload(spec, PAYLOAD)),

@@ -198,4 +198,4 @@ def test_user_spec_named_like_shipped_never_touches_generated(tmp_path):
     assert {p.name for p in (tmp_path / "planar2.generated").iterdir()} == {"model.c", "manifest.json"}
     assert {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in shipped.iterdir()} == before
     m = load_model(spec_path)
-    assert m.true_params[0] == pytest.approx(2.5) and load_model("planar2").true_params[0] == pytest.approx(2.0)
+    assert m.nominal_params[0] == pytest.approx(2.5) and load_model("planar2").nominal_params[0] == pytest.approx(2.0)

@@ -67,7 +67,7 @@ def _inputs(m, f, rng):
     for nm, s in zip(f.in_names, f.in_shapes):
         x = rng.uniform(-1.0, 1.0, size=int(np.prod(s)))
         if nm in ("a_hat", "a_b", "a_bar"):
-            x = m.true_base_params.copy()
+            x = m.nominal_base_params.copy()
         elif nm == "a_min":
             x = np.full(x.size, -np.inf)
         elif nm == "tau_max":
@@ -90,7 +90,7 @@ def bench_robot(robot: str, quick: bool = False, batch_n: int = 1000, casadi: bo
     rows = []
     number = 2000 if quick else 20000
     x = {"q": rng.normal(size=m.n), "qd": rng.normal(size=m.n), "qdd": rng.normal(size=m.n),
-         "a": m.true_base_params}
+         "a": m.nominal_base_params}
     for name, f in m.functions.items():
         ins = _inputs(m, f, rng)
         f(*ins)
@@ -272,7 +272,7 @@ def _pinocchio_rows(m, robot, rng, number):
     # check the construction: Pinocchio's parameters (its joint frames) + friction give our torque
     pi = np.concatenate([np.r_[np.asarray(model.inertias[i + 1].toDynamicParameters()), lk.Fv, lk.Fc]
                          for i, lk in enumerate(m.spec.links)])
-    err = float(np.abs(out @ pi - m.regressor_sl(q, v, vr, wr) @ m.true_base_params).max())
+    err = float(np.abs(out @ pi - m.regressor_sl(q, v, vr, wr) @ m.nominal_base_params).max())
     rows.append({"robot": robot, "function": "regressor_sl", "mode": "pinocchio",
                  **_time_us(lambda: _pinocchio_sl(pin, model, data, q, v, vr, wr, out), number // 2),
                  "how": "3 x computeJointTorqueRegressor + 2 adds + friction columns (n, 12 n), measured; "

@@ -75,9 +75,8 @@ class Model:
     (`functions[name].workspace()`).
 
     Attributes: n, name, spec, manifest, param_names (p,), base_param_names (p_b,), nominal_params (p,) and
-    nominal_base_params (p_b,) (the spec's values: the nominal model, never the simulated plant's; the old
-    names true_params / true_base_params are aliases kept for compatibility), friction_mask (p_b,) bool (True
-    on Fv/Fc entries), functions (dict).
+    nominal_base_params (p_b,) (the spec's values: the nominal model, never the simulated plant's),
+    friction_mask (p_b,) bool (True on Fv/Fc entries), functions (dict).
     """
 
     def __init__(self, spec: RobotSpec, manifest: dict, lib_path: Path, lib=None, load_lazy=None):
@@ -92,7 +91,6 @@ class Model:
         self.functions = Functions(self._lib, manifest["functions"], load_lazy or self._no_lazy)
         self.nominal_params = spec.true_params()
         self.nominal_base_params = self.base_params(self.nominal_params)
-        self.true_params, self.true_base_params = self.nominal_params, self.nominal_base_params   # old names
         self.friction_mask = np.array([nm[:2] in ("Fv", "Fc") for nm in self.base_param_names])
         f = self.functions
         self._Y, self._Ysl, self._id = f["regressor"], f["regressor_sl"], f["inverse_dynamics"]

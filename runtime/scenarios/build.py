@@ -164,8 +164,7 @@ def initial_estimate(sc, model, calibration=None) -> np.ndarray:
     controller.initial: 'nominal' (default) = the nominal spec's base parameters; 'calibrated' = the
     converged estimate of the calibration file; a path to a calibration JSON (its a_hat) or to a JSON list
     of p_b numbers. 'nominal_offset' multiplies the nominal values by 1 +- initial_error (random signs,
-    seeded): a worse start, still without the truth. The truth-derived start exists only as
-    `truth_initial_estimate` for ablations, never from a scenario.
+    seeded): a worse start, still without the truth. No scenario can start from the plant's parameters.
     """
     kind = {"true": "nominal", "offset": "nominal_offset"}.get(sc.controller.get("initial", "nominal"),
                                                               sc.controller.get("initial", "nominal"))
@@ -203,13 +202,6 @@ def initial_from_file(path, model, where="controller.initial") -> np.ndarray:
             isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in data):
         raise InputError(p, where, f"needs a_hat: a list of {model.p_b} finite base parameters of {model.name}")
     return np.array(data, float)
-
-
-def truth_initial_estimate(plant_obj, model) -> np.ndarray:
-    """ABLATION ONLY: a_hat(0) = the plant's base parameters read back from PyBullet (the answer)."""
-    from armguard.sim.readback import true_base_params
-
-    return true_base_params(plant_obj, model)
 
 
 # diagnostics hook: the controllers built most recently (the held-out check reads their prediction stats)

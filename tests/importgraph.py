@@ -52,6 +52,7 @@ PREFIX = {
     "armguard.runtime.bench": "evaluation", "armguard.runtime.logs": "evaluation",
     "armguard.runtime.experiments": "experiments",
     "armguard.cli": "cli", "armguard.__main__": "cli", "armguard.runtime.cli": "cli",
+    "armguard.runtime.calibrate_command": "cli",
     "armguard.runtime.logs.cli": "cli", "armguard.runtime.logs.study": "cli",
     "armguard.derive.urdf": "spec",
     "armguard.runtime.ros2": "evaluation", "armguard.runtime.ros2.cli": "cli",

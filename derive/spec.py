@@ -144,8 +144,9 @@ class RobotSpec:
         """Full parameter names, per joint i (1-based) the block m{i} mx{i} ... ZZ{i} Fv{i} Fc{i}."""
         return [f"{p}{i}" for i in range(1, self.n + 1) for p in PARAMS_PER_LINK]
 
-    def true_params(self) -> np.ndarray:
-        """(12 n,) full true parameter vector ordered as param_names()."""
+    def params(self) -> np.ndarray:
+        """(12 n,) the spec's parameter vector ordered as param_names(): the nominal model for a robot spec, the
+        plant's own values for a plant spec (sim/perturb.py)."""
         return np.concatenate([lk.params() for lk in self.links])
 
     def limits(self) -> dict[str, np.ndarray]:

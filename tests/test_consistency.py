@@ -43,7 +43,7 @@ def test_projection_restores_the_floor_and_never_moves_away_from_a_consistent_pl
         a = _indefinite(model, q, rng)
         P = _spd(rng, model.p_b)
         # perturbed plants (masses, moments +-25 %): each satisfies the floor, so it lies in the half-space
-        plants = [model.base_params(perturbed_spec(model.spec, seed=100 * trial + s).true_params()) for s in range(4)]
+        plants = [model.base_params(perturbed_spec(model.spec, seed=100 * trial + s).params()) for s in range(4)]
         assert all(_gen_min(model, q, t) >= 0.5 for t in plants)
         Pi = np.linalg.inv(P)
         before = [(a - t) @ Pi @ (a - t) for t in plants]

@@ -108,7 +108,7 @@ def test_fuzz_spec_loader(changes, extra):
     out = _must_be_input_error_or_valid(load_spec, _file(text, ".toml"))
     if out is not None:
         assert isinstance(out, RobotSpec) and 1 <= out.n <= 20
-        assert all(math.isfinite(x) for x in out.true_params())
+        assert all(math.isfinite(x) for x in out.params())
         assert all(lk.mass > 0 and abs(lk.alpha) <= 2 * math.pi + 1e-9 for lk in out.links)
 
 

@@ -43,7 +43,7 @@ def test_setup_does_not_see_the_plant(robot):
         for key in ref:
             assert np.array_equal(np.asarray(other[key]), np.asarray(ref[key])), (plant, key)
     assert np.allclose(ref["a0"], nominal_base_params(m))
-    truth = m.base_params(perturbed_spec(m.spec).true_params())
+    truth = m.base_params(perturbed_spec(m.spec).params())
     assert np.linalg.norm(truth - ref["a0"]) / np.linalg.norm(truth) > 0.05   # the start is not the answer
 
 

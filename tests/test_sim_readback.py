@@ -23,7 +23,7 @@ def _runtime_model(robot):
 
 
 def _with_payload(spec, payload):
-    a = spec.true_params().copy()
+    a = spec.params().copy()
     last = 12 * (spec.n - 1)
     a[last:last + 10] += payload.params()
     return a
@@ -35,7 +35,7 @@ def test_readback_equals_spec(robot):
     with Plant(spec) as plant:
         got = true_params(plant)
     assert got.shape == (len(spec.param_names()),)
-    np.testing.assert_allclose(got, spec.true_params(), rtol=0, atol=TOL)
+    np.testing.assert_allclose(got, spec.params(), rtol=0, atol=TOL)
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -50,7 +50,7 @@ def test_readback_payload_attached_mid_run_and_friction_scaling():
     pl = Payload(PAYLOAD.mass, PAYLOAD.com, PAYLOAD.inertia, attach_time=0.005)
     fr = Friction.from_spec(spec, scale_v=1.2, scale_c=0.8)
     with Plant(spec, payload=pl, friction=fr) as plant:
-        expect = spec.true_params().reshape(spec.n, 12)
+        expect = spec.params().reshape(spec.n, 12)
         expect[:, 10] *= 1.2
         expect[:, 11] *= 0.8
         np.testing.assert_allclose(true_params(plant), expect.reshape(-1), atol=TOL)

@@ -69,7 +69,7 @@ def test_shipped_specs_load_and_cite_sources(robot):
     spec = load_spec(robot)
     assert spec.n == len(spec.links) >= 2
     assert all(spec.sources[k].strip() for k in ("dh", "inertial", "friction", "limits"))
-    assert spec.true_params().shape == (12 * spec.n,)
+    assert spec.params().shape == (12 * spec.n,)
 
 
 # --- physical checks, joint-limit hint --------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'arm3' (n = 3) -- DO NOT EDIT.
  * Made by `armguard derive arm3` (make derive) from arm3.toml.
- * input hash (sha256 of spec + derivation source): 19115b3d11dfd1fd3e4e9d47a4f1c2e46ded1132c82533e2dc44368f71ebf93e
+ * input hash (sha256 of spec + derivation source): 761c77df911cfcf1a7dee1eb8c75b9f6aaf38629859c35e6d20c12d4ff47a6a8
  * spec sha256: 1f8935139a047dda82fd9497dfea1dcf87a31ef999bd8e8ec22f31f8f7e4f849
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'panda' (n = 7) -- DO NOT EDIT.
  * Made by `armguard derive panda` (make derive) from panda.toml.
- * input hash (sha256 of spec + derivation source): 050819fd4c54470da370ab7f6ce5dce9d15413f8a9ac698fb7698defb43470d9
+ * input hash (sha256 of spec + derivation source): 3e470f5ce535ec53afac2cfec4c0c8630faf389fbac0d9b10edc091c34cf634b
  * spec sha256: 8c924bc2ffbdb26924ba5a28da0a6cc153368fed362344fddbeda16e100a3355
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

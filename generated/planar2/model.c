@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'planar2' (n = 2) -- DO NOT EDIT.
  * Made by `armguard derive planar2` (make derive) from planar2.toml.
- * input hash (sha256 of spec + derivation source): fbaa5d6bfb0a3dce17af3f1d5acf99248c32183900377f6b7db542f632349e10
+ * input hash (sha256 of spec + derivation source): 8225429d2c817df8988b146c838ab05609e45929f2c571210a14ea038c096f02
  * spec sha256: 7b9694fa46c94faf2f0fe111ca1f29cfcc282a15b853f2a911570f08ece95fab
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

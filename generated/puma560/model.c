@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'puma560' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive puma560` (make derive) from puma560.toml.
- * input hash (sha256 of spec + derivation source): 2edf7ed4b76471c8ef09d693c176416fbee3dcec7e31ed0464cdc27600475fe5
+ * input hash (sha256 of spec + derivation source): a7cb5144fb21b6d75860bf14dbbba0024f1b6cec34e5480ec8eb0efaebaf01ca
  * spec sha256: c8a6207240434c404c1b8e29d926d5c5e7c724b120994646a936b14b9686700d
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

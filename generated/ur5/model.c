@@ -1,6 +1,6 @@
 /* armguard generated model for robot 'ur5' (n = 6) -- DO NOT EDIT.
  * Made by `armguard derive ur5` (make derive) from ur5.toml.
- * input hash (sha256 of spec + derivation source): d4971f0f8e1e87791674f948e3cb4e7cfb3cdb3fd1435b6d196ed5146bdded6a
+ * input hash (sha256 of spec + derivation source): c3e7811493d13272154ea81a33e16a98db71da5fb94d53306f9f3f5cb6d7f0b6
  * spec sha256: a68323594a48ebe62dd6c165717785cf76b476f0c9a71afe25cf849ff46cd398
  * Convention: CasADi calling convention, f(const double** arg, double** res, long long* iw,
  * double* w, int mem); matrices dense column-major; units SI (rad, rad/s, N m).

@@ -89,7 +89,7 @@ class Model:
         self.K_d = np.array(manifest["K_d"], float).reshape(len(self._base_idx), len(self._dep_idx))
         self._lib = lib if lib is not None else ctypes.CDLL(str(lib_path))
         self.functions = Functions(self._lib, manifest["functions"], load_lazy or self._no_lazy)
-        self.nominal_params = spec.true_params()
+        self.nominal_params = spec.params()
         self.nominal_base_params = self.base_params(self.nominal_params)
         self.friction_mask = np.array([nm[:2] in ("Fv", "Fc") for nm in self.base_param_names])
         f = self.functions

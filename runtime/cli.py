@@ -202,9 +202,9 @@ def _write_run_files(res, model, out: Path, csv=False, calibration=None, plots=F
 
 def stop_time(sc, res):
     """When the stop reaction began (s): detection plus the scenario's reaction delay; None without a stop."""
-    if res.t_detect is None or res.detector == "none" or sc.reaction.get("kind", "stop") != "stop":
+    if res.t_detect is None or res.detector == "none" or sc.reaction.kind != "stop":
         return None
-    return res.t_detect + float(sc.reaction.get("delay_ms", 0.0)) * 1e-3
+    return res.t_detect + float(sc.reaction.delay_ms) * 1e-3
 
 
 def _cmd_run(args) -> int:
@@ -219,12 +219,12 @@ def _cmd_run(args) -> int:
     plant = plant_arg(args, model)
     if plant:
         sc = sc.replace(plant={"spec": str(plant)})
-    det = args.detector or sc.detector.get("kind", "residual")
-    ctl = args.controller or sc.controller.get("kind", "adaptive")
+    det = args.detector or sc.detector.kind
+    ctl = args.controller or sc.controller.kind
     cal = load_calibration(args.thresholds, model, detector=det, controller=ctl) if args.thresholds else None
     if cal is not None and cal.rule is not None and cal.a_hat is not None and det != "none":
         _check_start(sc, model, cal, args.thresholds)
-    if sc.controller.get("initial") == "calibrated" and (cal is None or cal.a_hat is None):
+    if sc.controller.initial == "calibrated" and (cal is None or cal.a_hat is None):
         raise InputError(args.thresholds or sc.path, "controller.initial" if cal is None else "a_hat",
                          "'calibrated' starts from a thresholds file's a_hat: pass --thresholds with one")
     lock = lock_run_out(out)
@@ -255,12 +255,12 @@ def _check_start(sc, model, cal, path) -> None:
     from armguard.runtime.scenarios.build import initial_estimate
 
     try:
-        a0 = initial_estimate(sc, model, cal)
+        a0 = initial_estimate(sc.controller, model, sc.seed, cal)
     except ValueError:
         return
     if not same_params(cal.a_hat, a0, 1e-3):
         raise InputError(path, "a_hat", f"the run starts from other parameters (controller.initial = "
-                                        f"{sc.controller.get('initial', 'nominal')!r}) than the thresholds were "
+                                        f"{sc.controller.initial!r}) than the thresholds were "
                                         "calibrated with: use initial = \"calibrated\"")
 
 

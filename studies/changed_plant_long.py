@@ -32,7 +32,7 @@ def scenario(robot, seconds, pulses):
     sc = load_scenario("identify", robot_override=robot)
     plant = {"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
              "payload": {"mass": 1.0, "com": [0.0, 0.0, 0.05], "attach_time": seconds / 2}}
-    return sc.replace(duration=seconds, seed=7, plant=plant, controller={**sc.controller, "initial": "calibrated"},
+    return sc.replace(duration=seconds, seed=7, plant=plant, controller={"initial": "calibrated"},
                       detector={"kind": "residual"}, reaction={"kind": "none"}, events=tuple(pulses))
 
 

@@ -110,7 +110,7 @@ def test_the_controller_projects_an_indefinite_start_in_a_run():
     assert min(_gen_min(model, q, a0) for q in tr.q[::100]) < 0.0
     ends = {}
     for floor in (0.5, 0.0):
-        run = simulate(sc.replace(controller={**sc.controller, "inertia_floor": floor}), model=model, a0=a0,
+        run = simulate(sc.replace(controller={"inertia_floor": floor}), model=model, a0=a0,
                        detector="none")
         ends[floor] = _gen_min(model, run.log["q"][-1], run.a_hat)
     assert ends[0.5] >= 0.5 - 1e-6

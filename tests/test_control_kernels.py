@@ -251,7 +251,7 @@ def test_controller_c_step_equals_the_python_step(robot, law, monkeypatch):
     filter), with adaptation frozen for 0.2 s."""
     from armguard.runtime.bench import loop as BL
     from armguard.runtime.control import controllers as C
-    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+    from armguard.runtime.scenarios.build import controller_for, trajectory_for
 
     m = load_model(robot)
     sc = BL._scenario(robot, 1.2)
@@ -265,7 +265,7 @@ def test_controller_c_step_equals_the_python_step(robot, law, monkeypatch):
     for refuse in (False, True):
         if refuse:
             monkeypatch.setattr(C._CtrlStep, "bind", classmethod(lambda cls, ctrl: None))
-        ctrl = build_controller(sc, m, traj)
+        ctrl = controller_for(sc, m, traj)
         assert (ctrl._cstep is None) == refuse
         rows = []
         for k in range(len(traj.q)):

@@ -17,7 +17,6 @@ import armguard.runtime.control.composite as composite
 from armguard.runtime import load_model
 from armguard.runtime.control.controllers import project_lower
 from armguard.runtime.experiments.identify import identification_scenario
-from armguard.runtime.scenarios import build
 from armguard.runtime.simulation.loop import simulate
 
 
@@ -36,7 +35,7 @@ def test_true_parameters_explain_the_filtered_samples(robot, monkeypatch):
     m = load_model(robot)
     sc = identification_scenario(robot, duration=20.0)
     r = simulate(sc, model=m, record=False)
-    w = build.LAST_CONTROLLERS[0].ls._w          # the RLS's own whitening (1 / sigma_e per joint)
+    w = 1.0 / np.array(r.setup["composite"]["sigma_e_Nm"])   # the RLS's own whitening (1 / sigma_e per joint)
     W = np.concatenate([Wk[v] * w[v, None] for Wk, _, v in rec])
     T = np.concatenate([tk[v] * w[v] for _, tk, v in rec])
     fit = np.linalg.lstsq(W, T, rcond=None)[0]

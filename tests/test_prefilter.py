@@ -6,6 +6,7 @@ import pytest
 
 from armguard.runtime.control.detectors import MovingAverage, moving_average
 from armguard.runtime.control.monitor import Monitor, MonitorOptions, prefilter_samples
+from armguard.runtime.control.options import DetectorOptions
 from armguard.runtime.model import load_model
 from support import smooth_stream
 
@@ -91,9 +92,9 @@ def test_detection_of_a_step_waits_half_the_window(arm3):
 
 
 def test_prefilter_from_the_detector_table():
-    o = MonitorOptions.from_detector_table({"prefilter_ms": 8.0}, 1e-3, "residual", 3)
+    o = DetectorOptions(prefilter_ms=8.0).monitor_options(1e-3, 3)
     assert o.prefilter_s == pytest.approx(8e-3) and prefilter_samples(o) == 8
-    o = MonitorOptions.from_detector_table({}, 1e-3, "residual", 3)
+    o = DetectorOptions().monitor_options(1e-3, 3)
     assert o.prefilter_s is None and prefilter_samples(o) == 1
     with pytest.raises(ValueError):
         MovingAverage(3, 0)

@@ -14,7 +14,7 @@ import pytest
 from armguard.runtime.control.controllers import AdaptiveController, PDFFController, friction_bounds
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.model import load_model
-from armguard.runtime.scenarios.build import build_controller, trajectory_for
+from armguard.runtime.scenarios.build import controller_for, trajectory_for
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import monitor_for
 
@@ -35,9 +35,9 @@ def _controller(i, sc, model, traj):
     initial estimates, a plain gradient law with a Gamma matrix and other gains, a PD + feed-forward."""
     a, n = model.nominal_base_params, model.n
     if i == 0:
-        return build_controller(sc, model, traj)
+        return controller_for(sc, model, traj)
     if i == 1:
-        return build_controller(sc, model, traj, a0=1.3 * a)
+        return controller_for(sc, model, traj, a0=1.3 * a)
     if i == 2:
         return AdaptiveController(model, 0.8 * a, np.full(n, 7.0), np.full(n, 3.0), 0.02 * np.eye(model.p_b), DT,
                                   bounds=friction_bounds(model), tau_max=model.spec.limits()["tau_max"])

@@ -352,7 +352,7 @@ def _closed(case, run, force, baseline, model) -> dict:
 
 def timing_job(robot: str, ctx) -> dict:
     """Controller + detector compute time per control step (µs), replaying 3000 logged steps."""
-    from armguard.runtime.scenarios.build import build_controller, build_detector, trajectory_for
+    from armguard.runtime.scenarios.build import build_detector, controller_for, trajectory_for
     from armguard.runtime.simulation.loop import simulate
 
     model = _model(robot)
@@ -371,9 +371,9 @@ def timing_job(robot: str, ctx) -> dict:
     fc_idx = np.array([model.base_param_names.index(f"Fc{i + 1}") for i in range(model.n)])
     out = {}
     for det in DETECTORS:
-        ctrl = build_controller(sc, model, tr, kind="pdff" if det == "pdff" else "adaptive",
-                                a0=np.array(ctx["a_id"][robot]))
-        rule, obs = build_detector(sc.replace(detector=_det_table(det == "adaptive+")), model,
+        ctrl = controller_for(sc, model, tr, kind="pdff" if det == "pdff" else "adaptive",
+                              a0=np.array(ctx["a_id"][robot]))
+        rule, obs = build_detector(sc.replace(detector=_det_table(det == "adaptive+")).detector, model, sc.control_dt,
                                    kind="momentum" if det == "momentum" else "residual", calibration=cal)
         best = math.inf
         for _ in range(3):

@@ -50,12 +50,12 @@ def _fake_calibration(model):
 
 def python_overhead_us(model, steps=20000) -> float:
     """Controller step + residual + threshold rule per control step, no plant (us, median of 5)."""
-    from armguard.runtime.scenarios.build import build_controller, build_detector, trajectory_for
+    from armguard.runtime.scenarios.build import build_detector, controller_for, trajectory_for
 
     sc = _scenario(model.name, steps * 1e-3)
     traj = trajectory_for(sc, model.spec, model=model)
-    ctrl = build_controller(sc, model, traj)
-    rule, _ = build_detector(sc, model, calibration=_fake_calibration(model))
+    ctrl = controller_for(sc, model, traj)
+    rule, _ = build_detector(sc.detector, model, sc.control_dt, calibration=_fake_calibration(model))
     q, qd = traj.q + 1e-3, traj.qd
     out = []
     for _ in range(5):
@@ -72,12 +72,12 @@ def monitor_step_us(model, steps=20000, repeats=5) -> dict:
     the controller's tau_d as reference, desired trajectory given), with and without the fault checks,
     alternated in one run: {True: us, False: us}, medians of `repeats`. The inputs are the controller's
     outputs along the trajectory, computed beforehand."""
-    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+    from armguard.runtime.scenarios.build import controller_for, trajectory_for
     from armguard.runtime.simulation.loop import held_mask, monitor_for
 
     sc = _scenario(model.name, steps * 1e-3)
     traj = trajectory_for(sc, model.spec, model=model)
-    ctrl = build_controller(sc, model, traj)
+    ctrl = controller_for(sc, model, traj)
     q, qd = traj.q + 1e-3, traj.qd
     tau_a, tau_d = np.zeros((steps, model.n)), np.zeros((steps, model.n))
     held = held_mask(traj.t, traj.qd, 1e-3, 0.25)          # the joints held still, as simulate() passes them

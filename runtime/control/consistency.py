@@ -31,7 +31,9 @@ from __future__ import annotations
 
 import numpy as np
 
-DEFAULT_FLOOR = 0.5          # rho: H^(q) >= rho H_nom(q)
+from armguard.runtime.control.options import ControllerOptions
+
+DEFAULT_FLOOR = ControllerOptions().inertia_floor    # rho: H^(q) >= rho H_nom(q)
 
 
 class InertiaFloor:

@@ -131,7 +131,7 @@ def _figures(out: Path, summary, runs, cal, model, identify_s) -> None:
     thr = np.array(cal.sigma) * np.array([4.0, 3.0, 3.0])
     P.fig_histograms(wi.log["eps"][wi.t < (wi.t_contact or wi.t[-1])], out / "fig4_eps_hist_adaptive.png",
                      "eps before contact, adaptive (paper Fig. 4)")
-    delay = float(load_scenario("cup").reaction.get("delay_ms", 0.0)) * 1e-3
+    delay = float(load_scenario("cup").reaction.delay_ms) * 1e-3
     t_stop = None if wi.t_detect is None else wi.t_detect + delay
     P.fig_torques(wi.t, wi.log["tau_a"], wi.log["tau_d"], out / "fig5_tau_a_vs_tau_d.png", wi.t_contact,
                   wi.t_detect, t_stop, title="cup, with detection: tau_a against tau_d (paper Fig. 5)")

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.scenarios import build
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 
@@ -75,8 +74,7 @@ def heldout_residual(model, sc, a_hat, seed=1000, duration=HELDOUT_S) -> float:
     """RMS prediction residual / RMS filtered torque on a held-out exciting trajectory, a_hat frozen."""
     ho = sc.replace(duration=duration, seed=seed, controller={"adapt": False, "initial": "nominal"})
     r = simulate(ho, model=model, a0=np.array(a_hat, float), record=False)
-    ctrl = build.LAST_CONTROLLERS[0]
-    e2, t2, k = ctrl.pred_stats
+    e2, t2, k = r.pred_stats
     if k == 0 or not np.isfinite(e2) or t2 <= 0 or not np.all(np.isfinite(r.a_hat)):
         return float("inf")
     return float(np.sqrt(e2 / t2))
@@ -97,8 +95,7 @@ def identify_robot(model, duration=60.0, seed=0, plant_spec=None, overrides=None
     [plant] entries naming the plant to identify on (plant_of(scenario)); plant_spec overrides its spec."""
     sc = identification_scenario(model.name, duration, seed, plant_spec, overrides, plant)
     res = simulate(sc, model=model, record=True, progress=progress)
-    ctrl = build.LAST_CONTROLLERS[0]
-    setup = build.controller_setup(ctrl)
+    setup = res.setup
     tau_max = model.spec.limits()["tau_max"]
     sat = _saturation(res.log, tau_max)
     a = res.a_log

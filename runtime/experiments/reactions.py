@@ -133,7 +133,7 @@ def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual", prefilter_ms=N
     from armguard.runtime.simulation.loop import simulate
 
     pre = PREFILTER_MS if prefilter_ms is None else prefilter_ms
-    free = sc.replace(obstacles=(), events=(), detector={**sc.detector, "prefilter_ms": pre})
+    free = sc.replace(obstacles=(), events=(), detector={"prefilter_ms": pre})
     a = nominal_base_params(model)
     parts = []
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
@@ -150,10 +150,10 @@ def calibrate_move(sc, model, runs=RUNS_CAL, detector="residual", prefilter_ms=N
 
 
 def controller_kd(sc, model) -> list:
-    """The controller's K_D (n,) N m s/rad for scenario sc (from the nominal model: build_controller)."""
-    from armguard.runtime.scenarios.build import build_controller, trajectory_for
+    """The controller's K_D (n,) N m s/rad for scenario sc (from the nominal model: controller_for)."""
+    from armguard.runtime.scenarios.build import controller_for, trajectory_for
 
-    ctrl = build_controller(sc, model, trajectory_for(sc, model.spec, model=model))
+    ctrl = controller_for(sc, model, trajectory_for(sc, model.spec, model=model))
     return [round(float(x), 4) for x in np.broadcast_to(ctrl.kd, (model.n,))]
 
 

@@ -185,7 +185,7 @@ def cup_experiment(robot="arm3", identify_s=60.0, progress=False, model=None, se
                            "cup_displacement_m": wi.get("displacement"),
                            "t_contact_s": runs["with"].t_contact, "t_detect_s": runs["with"].t_detect},
         "crush_force_N": wo.get("crush_force"),
-        "thresholds_Nm": (np.array(cal.sigma) * np.array(sc.detector.get("k"))).tolist(),
+        "thresholds_Nm": (np.array(cal.sigma) * np.array(sc.detector.k)).tolist(),
         "calibration": {"mu_Nm": list(cal.mu), "sigma_Nm": list(cal.sigma), "samples": cal.samples},
         "identification": {"duration_s": identify_s, "relative_error_final": float(err)},
     }

@@ -9,10 +9,13 @@ import numpy as np
 
 from armguard.console import LOG, fixed, grid_table, kv_table, num
 from armguard.errors import InputError
+from armguard.runtime.control.options import DetectorOptions, MonitorOptions
 from armguard.runtime.logs.bags import add_bag_arguments, bag_options
 
 MIN_PERSIST_STEPS = 1.5        # median steps: two consecutive samples (the rule adds each sample's dt)
-DEFAULT_DETECTOR = "momentum"   # chosen by measurement on a realistic Panda log (README "Logs"): see there
+# the Monitor's own default, chosen by measurement on a realistic Panda log (README "Logs"): see there
+DEFAULT_DETECTOR = MonitorOptions().detector
+DEFAULTS = DetectorOptions()   # the rule's defaults (persistence, K_O, arming), as a scenario's [detector] has them
 
 
 def persistence_s(requested_s: float, dt: float) -> float:
@@ -33,8 +36,7 @@ def reversal_band(choice: str, log) -> bool:
 
 
 def _options(args, model, log):
-    from armguard.runtime.control.monitor import MonitorOptions
-    from armguard.runtime.scenarios.build import paper_k
+    from armguard.runtime.control.options import paper_k
 
     det = args.detector
     if det == "residual" and not log.has_desired:
@@ -194,16 +196,16 @@ def add_log_commands(sub) -> None:
     p.add_argument("--inject", action="append", metavar="link=L,force=N,start=S,duration=D,direction=x|y|z",
                    help="add the joint torques of a contact force at link L's frame origin (repeatable)")
     p.add_argument("--k", type=float, help="threshold in sigmas, all joints (default 4, 3, 3, ...)")
-    p.add_argument("--persistence-ms", type=float, default=5.0,
+    p.add_argument("--persistence-ms", type=float, default=DEFAULTS.persistence_ms,
                    help="ms the condition must hold (at least 1.5 median steps: two consecutive samples)")
-    p.add_argument("--prefilter-ms", type=float, default=0.0,
+    p.add_argument("--prefilter-ms", type=float, default=DEFAULTS.prefilter_ms,
                    help="causal moving average of the residual before the rule, ms (0: off). With finite-"
                         "difference velocities 8 ms lowers sigma several-fold; the slow model error then weighs "
                         "more against the fixed k (use a k calibrated on quiet data)")
-    p.add_argument("--observer-gain", type=float, default=50.0, help="momentum observer K_O, 1/s")
+    p.add_argument("--observer-gain", type=float, default=DEFAULTS.observer_gain, help="momentum observer K_O, 1/s")
     p.add_argument("--reversal-band", choices=["auto", "on", "off"], default="auto",
                    help="friction band at velocity reversals (auto: on when the log has a desired trajectory)")
-    p.add_argument("--arm-after", type=float, default=0.2, help="s before the rule is armed")
+    p.add_argument("--arm-after", type=float, default=DEFAULTS.arm_after_s, help="s before the rule is armed")
     p.add_argument("--labels", metavar="COLUMN", help="score against the log's 0/1 collision column "
                    "(summary.json 'labelled'; rule in docs/logs.md)")
     p.add_argument("--no-plots", action="store_true")

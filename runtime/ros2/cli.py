@@ -143,7 +143,7 @@ def _cmd_ros2(args) -> int:
 
 def add_ros2_commands(sub) -> None:
     from armguard.runtime.logs.bags import DEFAULT_TOPIC, add_bag_arguments
-    from armguard.runtime.logs.cli import DEFAULT_DETECTOR
+    from armguard.runtime.logs.cli import DEFAULT_DETECTOR, DEFAULTS
 
     top = sub.add_parser("ros2", help="the monitor as a ROS 2 node, and logs played as JointState (the ros2 extra)")
     top.set_defaults(func=_cmd_ros2, parser=top)
@@ -164,10 +164,11 @@ def add_ros2_commands(sub) -> None:
     p.add_argument("--detector", choices=["momentum", "residual", "id"], default=DEFAULT_DETECTOR,
                    help=f"residual to monitor (default {DEFAULT_DETECTOR}, as armguard replay)")
     p.add_argument("--k", type=float, help="threshold in sigmas, all joints (default 4, 3, 3, ...)")
-    p.add_argument("--persistence-ms", type=float, default=5.0)
-    p.add_argument("--prefilter-ms", type=float, default=0.0, help="causal moving average of the residual, ms")
-    p.add_argument("--observer-gain", type=float, default=50.0, help="momentum observer K_O, 1/s")
-    p.add_argument("--arm-after", type=float, default=0.2, help="s before the rule is armed")
+    p.add_argument("--persistence-ms", type=float, default=DEFAULTS.persistence_ms)
+    p.add_argument("--prefilter-ms", type=float, default=DEFAULTS.prefilter_ms,
+                   help="causal moving average of the residual, ms (default off)")
+    p.add_argument("--observer-gain", type=float, default=DEFAULTS.observer_gain, help="momentum observer K_O, 1/s")
+    p.add_argument("--arm-after", type=float, default=DEFAULTS.arm_after_s, help="s before the rule is armed")
     p.add_argument("--rate-hz", type=float, default=1000.0, help="nominal joint-state rate (the first step)")
     p.add_argument("--gap-ms", type=float, help="a step longer than this restarts the monitor (default "
                    "max(3 steps, 10 ms))")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.control.consistency import DEFAULT_FLOOR, InertiaFloor
+from armguard.runtime.control.consistency import InertiaFloor
 from armguard.runtime.control.controllers import (
     AdaptiveController,
     PDFFController,
@@ -22,14 +22,13 @@ from armguard.runtime.control.controllers import (
     trajectory_kd,
 )
 from armguard.runtime.control.detectors import MomentumObserver, ThresholdRule
-from armguard.runtime.control.options import PAPER_K, paper_k  # noqa: F401  (re-exported)
+from armguard.runtime.control.options import PAPER_K, ControllerOptions, DetectorOptions, paper_k  # noqa: F401
 from armguard.runtime.scenarios.trajectory import exciting, waypoints
 
 
 def _vec(v, n, default):
-    if v is None:
-        return np.broadcast_to(np.asarray(default, float), (n,)).copy()
-    return np.broadcast_to(np.asarray(v, float), (n,)).copy()
+    """(n,) float: v (scalar or (n,)), or `default` when v is None."""
+    return np.broadcast_to(np.asarray(default if v is None else v, float), (n,)).copy()
 
 
 def trajectory_for(sc, spec, model=None, t=None, quick_check=False):
@@ -158,16 +157,15 @@ def build_plant(sc, spec, gui=False):
     return plant
 
 
-def initial_estimate(sc, model, calibration=None) -> np.ndarray:
+def initial_estimate(opts: ControllerOptions, model, seed: int = 0, calibration=None) -> np.ndarray:
     """a_hat(0) (p_b,) from the nominal model or a file, never from the plant.
 
-    controller.initial: 'nominal' (default) = the nominal spec's base parameters; 'calibrated' = the
-    converged estimate of the calibration file; a path to a calibration JSON (its a_hat) or to a JSON list
-    of p_b numbers. 'nominal_offset' multiplies the nominal values by 1 +- initial_error (random signs,
-    seeded): a worse start, still without the truth. No scenario can start from the plant's parameters.
+    opts.initial: 'nominal' (default) = the nominal spec's base parameters; 'calibrated' = the converged
+    estimate of the calibration file; a path to a calibration JSON (its a_hat) or to a JSON list of p_b
+    numbers. 'nominal_offset' multiplies the nominal values by 1 +- initial_error (random signs, seeded by
+    `seed`): a worse start, still without the truth. No scenario can start from the plant's parameters.
     """
-    kind = {"true": "nominal", "offset": "nominal_offset"}.get(sc.controller.get("initial", "nominal"),
-                                                              sc.controller.get("initial", "nominal"))
+    kind = opts.initial_kind
     if kind == "calibrated":
         if calibration is None or calibration.a_hat is None:
             raise ValueError("controller.initial = 'calibrated' needs a calibration file with a_hat")
@@ -176,9 +174,8 @@ def initial_estimate(sc, model, calibration=None) -> np.ndarray:
     if kind == "nominal":
         return a
     if kind == "nominal_offset":
-        e = sc.controller.get("initial_error", 0.5)
-        signs = np.random.default_rng([sc.seed, 7]).choice([-1.0, 1.0], size=a.shape)
-        return a * (1.0 + e * signs)
+        signs = np.random.default_rng([seed, 7]).choice([-1.0, 1.0], size=a.shape)
+        return a * (1.0 + opts.initial_error * signs)
     return initial_from_file(kind, model, where="controller.initial")
 
 
@@ -204,10 +201,6 @@ def initial_from_file(path, model, where="controller.initial") -> np.ndarray:
     return np.array(data, float)
 
 
-# diagnostics hook: the controllers built most recently (the held-out check reads their prediction stats)
-LAST_CONTROLLERS: list = []
-
-
 def controller_setup(ctrl) -> dict:
     """What the method was given, as used: a0 (p_b,), kd, lam (n,), gamma_inv (p_b,) or (p_b, p_b)."""
     b = ctrl.inputs
@@ -223,66 +216,73 @@ def controller_setup(ctrl) -> dict:
 def setup_of(sc, model) -> dict:
     """The setup of scenario `sc` (trajectory, gains, Gamma, a0) without building the plant."""
     traj = trajectory_for(sc, model.spec, model=model)
-    ctrl = build_controller(sc, model, traj)
-    LAST_CONTROLLERS.clear()
-    return {**controller_setup(ctrl), "trajectory_q": traj.q[::500].tolist()}
+    return {**controller_setup(controller_for(sc, model, traj)), "trajectory_q": traj.q[::500].tolist()}
 
 
-def build_controller(sc, model, traj, kind=None, calibration=None, a0=None):
-    kind = kind or sc.controller.get("kind", "adaptive")
+def sensor_delay(sc) -> int:
+    """The scenario's sensor delay in control steps ([plant.sensors] delay_steps)."""
+    return sc.plant.get("sensors", {}).get("delay_steps", DEFAULT_SENSORS["delay_steps"])
+
+
+def controller_for(sc, model, traj, kind=None, calibration=None, a0=None):
+    """The controller of scenario `sc`: `build_controller` on its [controller] options, period, seed and
+    sensor delay."""
+    return build_controller(sc.controller, model, traj, sc.control_dt, seed=sc.seed, delay_steps=sensor_delay(sc),
+                            kind=kind, calibration=calibration, a0=a0)
+
+
+def build_controller(c: ControllerOptions, model, traj, dt: float, seed: int = 0,
+                     delay_steps: int = DEFAULT_SENSORS["delay_steps"], kind=None,
+                     calibration=None, a0=None):
+    """The controller of options `c` on the nominal model and desired trajectory `traj` at period dt (s).
+
+    seed: the nominal_offset signs; delay_steps: the sensor delay (the prediction's default); kind overrides
+    c.kind; a0 (p_b,) overrides the initial estimate (then the composite law starts as from a known estimate)."""
+    kind = kind or c.kind
     g = default_gains(model)
-    c = sc.controller
     n = model.n
-    lam, kp = _vec(c.get("lam"), n, g["lam"]), _vec(c.get("kp"), n, g["kp"])
-    kd = _vec(c.get("kd"), n, trajectory_kd(model, traj, c.get("kd_scale", 10.0), dt=sc.control_dt))
-    a0_given = a0 is not None
+    lam, kp = _vec(c.lam, n, g["lam"]), _vec(c.kp, n, g["kp"])
+    kd = _vec(c.kd, n, trajectory_kd(model, traj, c.kd_scale, dt=dt) if c.kd is None else None)
+    known = c.start_known or a0 is not None
     if a0 is None:
-        a0 = initial_estimate(sc, model, calibration)
+        a0 = initial_estimate(c, model, seed, calibration)
     if kind == "pdff":
-        return PDFFController(model, a0, kp, 2.0 * np.sqrt(kp), sc.control_dt)
-    gi = normalized_gamma_inv(model, traj, c.get("gamma", g["gamma"]), mode=c.get("gamma_mode", "uniform"), kd=kd,
-                              reg=c.get("gamma_reg", 3e-3))
-    bounds = friction_bounds(model) if c.get("bounds", True) else None
+        return PDFFController(model, a0, kp, 2.0 * np.sqrt(kp), dt)
+    gi = normalized_gamma_inv(model, traj, g["gamma"] if c.gamma is None else c.gamma, mode=c.gamma_mode, kd=kd,
+                              reg=c.gamma_reg)
+    bounds = friction_bounds(model) if c.bounds else None
     pred, gp, ls = None, None, None
-    mode = c.get("composite", "ls")
-    if mode not in (False, "none"):
+    if c.composite not in (False, "none"):
         from armguard.runtime.control.composite import CompositeLS, FilteredPrediction, prediction_gain
 
-        delay = sc.plant.get("sensors", {}).get("delay_steps", DEFAULT_SENSORS["delay_steps"])
-        pred = FilteredPrediction(model, sc.control_dt, bandwidth=c.get("prediction_bandwidth", 10.0),
-                                  delay_steps=c.get("prediction_delay", delay))
-        if mode == "gradient":
-            gp = prediction_gain(model, traj, c.get("prediction_gamma", 0.3), reg=c.get("prediction_reg", 1e-3))
+        pred = FilteredPrediction(model, dt, bandwidth=c.prediction_bandwidth,
+                                  delay_steps=delay_steps if c.prediction_delay is None else c.prediction_delay)
+        if c.composite == "gradient":
+            gp = prediction_gain(model, traj, c.prediction_gamma, reg=c.prediction_reg)
         else:
-            start_known = c.get("initial", "nominal") not in ("nominal", "nominal_offset", "true", "offset")
+            # identification settles (no forgetting); a task run from an identified estimate keeps tracking a
+            # plant that changes (payload, friction): ~10 s memory
             ls = CompositeLS(model, traj, a0, pred.dt, kd=kd,
-                             prior_frac=c.get("prior_frac", 0.02 if start_known or a0_given else 0.5),
-                             noise_frac=c.get("noise_frac", 0.02), track_weight=c.get("track_weight", 0.0),
-                             viscous_prior=c.get("viscous_prior", not (start_known or a0_given)),
-                             # identification settles (no forgetting); a task run from an identified estimate
-                             # keeps tracking a plant that changes (payload, friction): ~10 s memory
-                             forgetting=c.get("forgetting", 0.1 if start_known or a0_given else 0.0))
+                             prior_frac=(0.02 if known else 0.5) if c.prior_frac is None else c.prior_frac,
+                             noise_frac=c.noise_frac, track_weight=c.track_weight,
+                             viscous_prior=(not known) if c.viscous_prior is None else c.viscous_prior,
+                             forgetting=(0.1 if known else 0.0) if c.forgetting is None else c.forgetting)
             gi = np.ones(model.p_b)
-    floor = c.get("inertia_floor", DEFAULT_FLOOR)          # 0 or false: off (consistency.InertiaFloor)
-    floor = InertiaFloor(model, float(floor)) if floor and pred is not None else None
-    ctrl = AdaptiveController(model, a0, lam, kd, gi, sc.control_dt, bounds=bounds,
-                              tau_max=model.spec.limits()["tau_max"], prediction=pred, gamma_p=gp, ls=ls,
-                              adapt_enabled=c.get("adapt", True), inertia_floor=floor)
+    floor = InertiaFloor(model, float(c.inertia_floor)) if c.inertia_floor and pred is not None else None
+    ctrl = AdaptiveController(model, a0, lam, kd, gi, dt, bounds=bounds, tau_max=model.spec.limits()["tau_max"],
+                              prediction=pred, gamma_p=gp, ls=ls, adapt_enabled=c.adapt, inertia_floor=floor)
     ctrl.a0 = np.array(a0, float)
-    LAST_CONTROLLERS[:] = [ctrl]
     return ctrl
 
 
-def build_detector(sc, model, kind=None, calibration=None):
-    """(rule, observer or None). Without calibration, sigma = 1 and mu = 0 (thresholds in N m)."""
-    kind = kind or sc.detector.get("kind", "residual")
-    d = sc.detector
+def build_detector(d: DetectorOptions, model, dt: float, kind=None, calibration=None):
+    """(rule, observer or None) of options `d` at period dt (s). Without calibration, sigma = 1 and mu = 0
+    (thresholds in N m)."""
+    kind = kind or d.kind
     n = model.n
     mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
-    k = _vec(d.get("k"), n, paper_k(n))
-    pers = max(1, int(round(d.get("persistence_ms", 5.0) * 1e-3 / sc.control_dt)))
-    suspect = d.get("k_suspect", 2.0) if (d.get("antimasking") or d.get("reference_lag_s")) else None
-    sp = int(round(d.get("suspect_ms", d.get("persistence_ms", 5.0)) * 1e-3 / sc.control_dt))
-    rule = ThresholdRule(mu, sigma, k, pers, k_suspect=suspect, suspect_persistence=sp)
-    obs = MomentumObserver(model, _vec(d.get("observer_gain"), n, 50.0), sc.control_dt) if kind == "momentum" else None
+    o = d.monitor_options(dt, n, kind)
+    rule = ThresholdRule(mu, sigma, _vec(o.k, n, None), int(round(o.persistence_s / dt)), k_suspect=o.k_suspect,
+                         suspect_persistence=int(round(o.suspect_s / dt)))
+    obs = MomentumObserver(model, d.observer_gain_vector(n), dt) if kind == "momentum" else None
     return rule, obs

@@ -13,6 +13,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from armguard.errors import InputError
+from armguard.runtime.control.options import TABLES, ControllerOptions, DetectorOptions, ReactionOptions
+from armguard.runtime.control.tables import build as build_options
+from armguard.runtime.control.tables import choices as table_choices
+from armguard.runtime.control.tables import frozen_value
+from armguard.runtime.control.tables import schema as table_schema
 
 SCENARIO_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -30,21 +35,6 @@ SCHEMA = {
     "trajectory": {"kind": str, "period": NUM, "harmonics": int, "amplitude": NUM, "center": list,
                    "points": list, "segment_time": NUM, "dwell": NUM, "start_delay": NUM, "candidates": int,
                    "torque_margin": NUM},
-    "controller": {"kind": str, "lam": (list, *NUM), "kd": (list, *NUM), "kp": (list, *NUM), "gamma": NUM,
-                   "initial_error": NUM, "initial": str, "gamma_mode": str,
-                   "kd_scale": NUM, "gamma_reg": NUM, "bounds": bool, "torque_limit": bool, "composite": (str, bool),
-                   "prior_frac": NUM, "viscous_prior": bool, "noise_frac": NUM, "track_weight": NUM, "forgetting": NUM,
-                   "prediction_bandwidth": NUM, "prediction_delay": int, "prediction_gamma": NUM,
-                   "prediction_reg": NUM, "adapt": bool, "inertia_floor": NUM},
-    "detector": {"kind": str, "k": (list, *NUM), "persistence_ms": NUM, "antimasking": bool,
-                 "k_suspect": NUM, "freeze_hold_ms": NUM, "observer_gain": (list, *NUM),
-                 "momentum_model": str, "arm_after_s": NUM, "arm_settle_rate": NUM, "arm_settle_max_s": NUM,
-                 "reversal_band": bool, "reversal_velocity": NUM,
-                 "stick_band": NUM, "stick_velocity": NUM, "stick_width": NUM,
-                 "friction_margin": NUM,
-                 "reference_lag_s": NUM, "suspect_ms": NUM, "inertia_scaling": bool, "noise_adapt_s": NUM,
-                 "noise_max_scale": NUM, "prefilter_ms": NUM},
-    "reaction": {"kind": str, "delay_ms": NUM, "gain": (list, *NUM), "damping": (list, *NUM)},
     "plant": {"friction_scale_v": (list, *NUM), "friction_scale_c": (list, *NUM), "stribeck": NUM,
               "substeps": int, "sensors": dict, "payload": dict, "friction": bool, "spec": str, "perturb": bool,
               "seed": int},
@@ -57,21 +47,18 @@ SCHEMA = {
                  "center": list, "half_extents": list, "region": str, "placement": str, "mass": NUM,
                  "collapse": bool},
     "calibration": {"skip": NUM},
+    **{name: table_schema(cls) for name, cls in TABLES.items()},     # [controller], [detector], [reaction]
     "fault": {"kind": str, "joint": int, "start": NUM, "duration": NUM, "magnitude": NUM},
 }
 CHOICES = {
     "trajectory.kind": ("fourier", "waypoints", "repeat", "cup_path"),
-    "controller.kind": ("adaptive", "pdff"),
-    "controller.gamma_mode": ("matrix", "uniform", "column"),
-    "detector.kind": ("residual", "momentum", "none"),
-    "reaction.kind": ("stop", "brake", "float", "reflex", "none"),   # runtime.simulation.reaction.KINDS
-    "detector.momentum_model": ("identified", "live"),
     "plant.sensors.velocity": ("true", "fd"),
     "event.shape": ("pulse", "step", "ramp"),
     "obstacle.kind": ("cup", "wall", "soft", "free"),
     "fault.kind": ("nan", "stuck", "dropout", "spike", "delay"),
     "obstacle.region": ("skull", "face", "neck", "back", "chest", "belly", "pelvis", "upper_arm", "lower_arm",
                         "hand", "thigh", "lower_leg"),   # sim.world.ISO_TS_15066_K (importing it pulls in PyBullet)
+    **{k: v for name, cls in TABLES.items() for k, v in table_choices(cls, name).items()},
 }
 
 
@@ -92,7 +79,9 @@ def _relative_to(scenario_path: Path, file: str) -> Path:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A validated scenario; tables are kept as plain dicts (read-only by convention) with defaults."""
+    """A validated scenario. [controller], [detector] and [reaction] are typed options (runtime.control.options;
+    a dict given here is checked and converted, missing fields take the dataclass defaults); the other tables
+    are plain dicts (read-only by convention)."""
 
     name: str
     robot: str
@@ -100,9 +89,9 @@ class Scenario:
     control_dt: float
     seed: int
     trajectory: dict
-    controller: dict
-    detector: dict
-    reaction: dict
+    controller: ControllerOptions
+    detector: DetectorOptions
+    reaction: ReactionOptions
     plant: dict
     events: tuple = ()
     obstacles: tuple = ()
@@ -111,19 +100,40 @@ class Scenario:
     path: str = ""
     faults: tuple = ()                 # [[fault]] sensor faults (sim.sensors.SensorFault fields)
 
+    def __post_init__(self):
+        for name, cls in TABLES.items():
+            val = getattr(self, name)
+            if isinstance(val, dict):
+                object.__setattr__(self, name, parse_table(self.path or self.name, name, val))
+            elif not isinstance(val, cls):
+                raise TypeError(f"Scenario.{name} must be a {cls.__name__} or a dict, got {type(val).__name__}")
+
     @property
     def steps(self) -> int:
         return int(round(self.duration / self.control_dt))
 
     def replace(self, **changes) -> "Scenario":
-        """A copy with top-level fields or table entries changed, e.g. replace(detector={'k': 4.0})."""
+        """A copy with top-level fields or table entries changed, e.g. replace(detector={'k': 4.0}): a dict
+        updates a table's entries (checked as a scenario file's), options or any other value replace the field."""
         import dataclasses
 
         out = {}
         for key, val in changes.items():
             cur = getattr(self, key)
-            out[key] = {**cur, **val} if isinstance(cur, dict) and isinstance(val, dict) else val
+            if key in TABLES and isinstance(val, dict):
+                _check(self.path or self.name, f"{key}.", val, key)
+                val = dataclasses.replace(cur, **{k: frozen_value(v) for k, v in val.items()})
+            elif isinstance(cur, dict) and isinstance(val, dict):
+                val = {**cur, **val}
+            out[key] = val
         return dataclasses.replace(self, **out)
+
+
+def parse_table(path, name: str, table: dict):
+    """The [name] table (controller, detector, reaction) as its options dataclass; unknown fields, wrong types
+    and choices refused (ScenarioError naming the file and the field)."""
+    _check(path, f"{name}.", table, name)
+    return build_options(TABLES[name], table)
 
 
 def resolve(name) -> Path:
@@ -217,10 +227,10 @@ def load_scenario(name, robot_override: str | None = None) -> Scenario:
         raise
     except InputError as e:
         raise ScenarioError(e.path, e.field, e.problem) from None
+    tables = {name: build_options(cls, data.get(name, {})) for name, cls in TABLES.items()}   # checked above
     sc = Scenario(name=data["name"], robot=robot_override or data["robot"], duration=float(data["duration"]),
                   control_dt=float(dt), seed=int(data.get("seed", 0)), trajectory=data["trajectory"],
-                  controller=data.get("controller", {}), detector=data.get("detector", {}),
-                  reaction=data.get("reaction", {}), plant=plant, events=tuple(data.get("event", [])),
+                  **tables, plant=plant, events=tuple(data.get("event", [])),
                   obstacles=tuple(data.get("obstacle", [])), calibration=data.get("calibration", {}),
                   description=data.get("description", ""), path=str(path),
                   faults=_faults(path, data.get("fault", []), float(data["duration"])))
@@ -280,8 +290,9 @@ def _check_against_robot(sc: Scenario, robot_from_file: bool = True):
                                                                    ("reaction", "gain"), ("reaction", "damping")]
     per_joint += [("plant", "friction_scale_v"), ("plant", "friction_scale_c"), ("trajectory", "center")]
     for table, key in per_joint:
-        v = getattr(sc, table).get(key)
-        if isinstance(v, list) and len(v) != n:
+        t = getattr(sc, table)
+        v = t.get(key) if isinstance(t, dict) else getattr(t, key)
+        if isinstance(v, (list, tuple)) and len(v) != n:
             raise ScenarioError(sc.path, f"{table}.{key}", f"needs {n} entries for {spec.name}, got {len(v)}")
     for i, f in enumerate(sc.faults, 1):
         if f["joint"] > n:

@@ -19,12 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.scenarios.build import build_controller, build_plant, trajectory_for
+from armguard.runtime.scenarios.build import build_plant, controller_for, controller_setup, trajectory_for
 from armguard.runtime.simulation.fastloop import FastLoop
 from armguard.runtime.simulation.reaction import BRAKE_S, Reaction
 from armguard.runtime.simulation.recorder import Recorder
-
-ARM_AFTER_S = 0.2   # s
 
 
 @dataclass
@@ -54,6 +52,8 @@ class RunResult:
     alarm_joints: list | None = None   # joints (1-based) over their threshold when the rule fired
     reaction: dict | None = None   # {kind, delay_ms, t_s}: the reaction to the alarm (t_s: when it engaged;
                                    # None: not engaged, e.g. a fault braked the arm first)
+    setup: dict | None = None      # what the adaptive controller was given (scenarios.build.controller_setup)
+    pred_stats: tuple | None = None   # the controller's (sum |e|^2, sum |tau_f|^2, samples) of its prediction
 
     @property
     def false_alarm(self) -> bool:
@@ -72,22 +72,20 @@ class RunResult:
 
 def monitor_for(sc, model, ctrl, det_kind, calibration=None, record=True, record_momentum=False,
                 momentum_gain=None) -> Monitor:
-    """The Monitor of a simulated run: options from the scenario's [detector] table, the controller's live
+    """The Monitor of a simulated run: options from the scenario's [detector] options, the controller's live
     estimate, its gains for the noise model."""
-    d = sc.detector
     adaptive = ctrl.kind == "adaptive"
-    gain = d.get("observer_gain", 50.0)
+    over = {"also_momentum": record_momentum, "kd": ctrl.kd if adaptive else None,
+            "lam": ctrl.lam if adaptive else None, "track_noise_gain": record}
     if det_kind != "momentum" and momentum_gain is not None:
-        gain = momentum_gain
-    opts = MonitorOptions.from_detector_table(
-        d, sc.control_dt, det_kind, model.n, observer_gain=gain, also_momentum=record_momentum,
-        kd=ctrl.kd if adaptive else None, lam=ctrl.lam if adaptive else None, track_noise_gain=record)
+        over["observer_gain"] = momentum_gain
     if not adaptive:
         # PD+FF with constant parameters under an unmodelled payload sticks at reversals while the desired
         # position moves on (measured: 1.4 rad tracking error in 40 s; frozen readings tripped the stuck check
         # at 30 ms / 0.02 rad, and even at 0.1 s / 0.25 rad in the Table II run after a 60 s identification):
         # the stuck-encoder check is off there (NaN, limits and the q-vs-qd consistency check stay on)
-        opts.stuck_travel = math.inf
+        over["stuck_travel"] = math.inf
+    opts = sc.detector.monitor_options(sc.control_dt, model.n, det_kind, **over)
     return Monitor(model, calibration, opts, a_hat=ctrl.a_hat)
 
 
@@ -101,116 +99,161 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     brakes for BRAKE_S and the run ends there (res.fault). fast_loop: run the calm steps in one C call each
     (simulation.fastloop; the same run bit for bit); False: every step through the general sequence.
     """
-    from armguard.runtime.model import load_model
-    from armguard.sim.readback import true_base_params
+    run = ClosedLoop(sc, model, calibration, controller, detector, a0, gui, record, record_momentum, momentum_gain,
+                     a_log_every, snapshots, stop_on_detect, fast_loop)
+    try:
+        run.run(progress)
+        return run.result()
+    finally:
+        run.plant.close()
 
-    model = model or load_model(sc.robot)
-    spec = model.spec
-    n, dt, N = model.n, sc.control_dt, sc.steps
-    traj = trajectory_for(sc, spec, model=model)
-    ctrl = build_controller(sc, model, traj, kind=controller, calibration=calibration, a0=a0)
-    det_kind = detector or sc.detector.get("kind", "residual")
-    react = Reaction.from_scenario(sc, n, spec.limits()["tau_max"], det_kind)
-    record_momentum = record_momentum or (react.needs_momentum and det_kind != "momentum")
-    mon = monitor_for(sc, model, ctrl, det_kind, calibration, record, record_momentum, momentum_gain)
-    plant = build_plant(sc, spec, gui=gui)
-    plant.use_kernels(model.lib)       # the sensors' and the friction's per-step numerics in C (bit-identical)
-    _add_faults(plant, sc)
-    plant.reset(traj.q[0], traj.qd[0])
-    opt = mon.opt
-    held = held_mask(traj.t, traj.qd, 1e-3, 0.25) if opt.reversal_band else None
-    # the controller's own tau_d is the residual's reference (bit-identical eps); the lagged one is the monitor's
-    pass_ref = mon.a_ref is None
-    tau_max = spec.limits()["tau_max"]
-    rec = Recorder(N, n, record, momentum=det_kind == "momentum" or record_momentum, noise_gain=True)
-    adaptive = ctrl.kind == "adaptive"
-    has_cmd = hasattr(ctrl, "tau_cmd")
-    a_every = max(1, int(round(a_log_every / dt)))
-    snaps = {min(max(int(round(ts / dt)) - 1, 0), N - 1): path for ts, path in snapshots}
-    bar = _progress(N, progress)
-    t_detect, fault, adapt, k_end, alarm_joints = None, None, True, None, None
-    zeros = np.zeros(n)
-    fast = FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref) if fast_loop else None
-    snap_ks = sorted(snaps)
-    k = 0
-    t0 = time.perf_counter()
-    while k < N:
-        st = None
-        if fast is not None and adapt:          # calm steps in one C call each (simulation.fastloop)
-            k0 = k
-            k, st = fast.run(k, min([N] + [j for j in snap_ks if j >= k]))
-            if bar is not None and k > k0:      # the 500-step ticks of the steps it took
-                bar.update(500 * ((k - 1) // 500 - (k0 - 1) // 500))
-            if k >= N:
+
+class ClosedLoop:
+    """The objects of one simulated run and its step: sense -> control -> monitor -> react (and step the plant)
+    -> record. `run` repeats it (the calm steps through `simulation.fastloop`), `result` collects the run."""
+
+    def __init__(self, sc, model, calibration, controller, detector, a0, gui, record, record_momentum,
+                 momentum_gain, a_log_every, snapshots, stop_on_detect, fast_loop):
+        from armguard.runtime.model import load_model
+
+        self.sc, self.model = sc, model or load_model(sc.robot)
+        model, spec = self.model, self.model.spec
+        n, self.dt, self.N = model.n, sc.control_dt, sc.steps
+        self.traj = traj = trajectory_for(sc, spec, model=model)
+        self.ctrl = ctrl = controller_for(sc, model, traj, kind=controller, calibration=calibration, a0=a0)
+        self.det_kind = detector or sc.detector.kind
+        self.react = react = Reaction.from_options(sc.reaction, self.dt, n, spec.limits()["tau_max"], self.det_kind,
+                                                   where=sc.path or sc.name)
+        record_momentum = record_momentum or (react.needs_momentum and self.det_kind != "momentum")
+        self.mon = mon = monitor_for(sc, model, ctrl, self.det_kind, calibration, record, record_momentum,
+                                     momentum_gain)
+        self.plant = plant = build_plant(sc, spec, gui=gui)
+        plant.use_kernels(model.lib)   # the sensors' and the friction's per-step numerics in C (bit-identical)
+        _add_faults(plant, sc)
+        plant.reset(traj.q[0], traj.qd[0])
+        self.held = held_mask(traj.t, traj.qd, 1e-3, 0.25) if mon.opt.reversal_band else None
+        # the controller's own tau_d is the residual's reference (bit-identical eps); the lagged one is the monitor's
+        self.pass_ref = mon.a_ref is None
+        self.tau_max = spec.limits()["tau_max"]
+        self.rec = Recorder(self.N, n, record, momentum=self.det_kind == "momentum" or record_momentum,
+                            noise_gain=True)
+        self.zeros = np.zeros(n)
+        self.a_every = max(1, int(round(a_log_every / self.dt)))
+        self.snaps = {min(max(int(round(ts / self.dt)) - 1, 0), self.N - 1): path for ts, path in snapshots}
+        self.stop_on_detect = stop_on_detect
+        self.fast = (FastLoop.bind(model, plant, ctrl, mon, react, traj, self.held, self.rec, self.a_every,
+                                   self.pass_ref) if fast_loop else None)
+        self.t_detect = self.fault = self.k_end = self.alarm_joints = None
+        self.adapt, self.bar, self.wall, self.steps_done = True, None, 0.0, 0
+
+    def run(self, progress=False) -> None:
+        """Steps 0..N-1 (fewer on a fault or with stop_on_detect), then the braking after a fault."""
+        self.bar = _progress(self.N, progress)
+        snap_ks = sorted(self.snaps)
+        k, t0 = 0, time.perf_counter()
+        while k < self.N:
+            st = None
+            if self.fast is not None and self.adapt:      # calm steps in one C call each (simulation.fastloop)
+                k, st = self._fast(k, min([self.N] + [j for j in snap_ks if j >= k]))
+                if k >= self.N:
+                    break
+            qm, qdm = self.plant.measure()                                      # sense
+            des = self.react.desired(k, self.traj.q, self.traj.qd, self.traj.qdd)
+            if st is None:
+                tau_a, tau_d = self.control(k, qm, qdm, des)
+                tau_m, st = self.monitor(k, qm, qdm, des, tau_a, tau_d)
+            else:                                   # the fast loop ran step k's controller and monitor
+                tau_a, tau_d, tau_m = self.ctrl.tau_a, self.ctrl.tau_d, self.ctrl.tau_a
+            cmd = self.respond(k, st, qm, qdm, tau_a)                          # react, step the plant
+            if cmd is None:                                                    # a fault: brake
                 break
-        t = k * dt
-        qm, qdm = plant.measure()
-        qdes, qddes, qdddes = react.desired(k, traj.q, traj.qd, traj.qdd)
-        if st is None:
-            tau_a, tau_d, _ = ctrl.step(qm, qdm, qdes, qddes, qdddes, adapt)
-            hk = None if held is None else (held[k] if react.hold is None else True)
-            tau_m = react.monitor_torque(tau_a)     # tau_a, or the torque float/reflex applied (reaction.py)
-            st = mon.update(t, qm, qdm, tau_m, qdes, qddes, qdddes, tau_ref=tau_d if pass_ref else None, held=hk)
-        else:                                   # the fast loop ran step k's controller and monitor
-            tau_a, tau_d, tau_m = ctrl.tau_a, ctrl.tau_d, ctrl.tau_a
-        if st.fault is not None:
-            fault = st.fault
-            react.fault(k)
-            k_end = min(sc.steps, k + int(round(BRAKE_S / dt)))
-            break
-        rec.alarm[k] = st.active
-        if st.detected_now:
-            t_detect = (k + 1) * dt
-            alarm_joints = (np.flatnonzero(st.joints) + 1).tolist()
-            react.detected(k)
-            if stop_on_detect:
-                N = k + 1
-        adapt = not (st.freeze or (st.alarm and react.kind != "none"))
-        react.after_monitor(k, qm, st, qdm)
-        cmd = react.command(k, qm, model, ctrl.a_hat)
-        reacted = cmd is not None
+            self.record(k, qm, qdm, tau_m, des, cmd, tau_d, st)
+            if self.stop_on_detect and self.t_detect is not None and k + 1 >= self.N:
+                break
+            k += 1
+        self.steps_done = min(self.N, self.sc.steps)
+        if self.fault is not None:
+            for kb in range(k, self.k_end):
+                self.plant.brake()
+                self.rec.braking(kb, self.plant)
+            self.steps_done = self.k_end
+        self.wall = time.perf_counter() - t0
+        if self.bar is not None:
+            self.bar.close()
+
+    def _fast(self, k, ke):
+        k0 = k
+        k, st = self.fast.run(k, ke)
+        if self.bar is not None and k > k0:      # the 500-step ticks of the steps it took
+            self.bar.update(500 * ((k - 1) // 500 - (k0 - 1) // 500))
+        return k, st
+
+    def control(self, k, qm, qdm, des):
+        """The controller's step: (tau_a, tau_d) (n,) N m; adaptation as the last status allowed."""
+        tau_a, tau_d, _ = self.ctrl.step(qm, qdm, *des, self.adapt)
+        return tau_a, tau_d
+
+    def monitor(self, k, qm, qdm, des, tau_a, tau_d):
+        """(tau_m, status): the torque the monitor saw (tau_a, or what float/reflex applied) and its status."""
+        held = self.held
+        hk = None if held is None else (held[k] if self.react.hold is None else True)
+        tau_m = tau_a if self.react.applied is None else self.react.applied
+        st = self.mon.update(k * self.dt, qm, qdm, tau_m, *des, tau_ref=tau_d if self.pass_ref else None, held=hk)
+        return tau_m, st
+
+    def respond(self, k, st, qm, qdm, tau_a):
+        """The loop's bookkeeping of the status (alarm, detection stamp, adaptation, a fault's braking time) and
+        the reaction's one call (`Reaction.respond`: it steps the plant). Returns the command, None on a fault."""
+        ctrl = self.ctrl
+        fallback = ctrl.tau_cmd if hasattr(ctrl, "tau_cmd") else np.clip(tau_a, -self.tau_max, self.tau_max)
+        cmd = self.react.respond(k, st, qm, qdm, self.model, ctrl.a_hat, self.plant, fallback)
         if cmd is None:
-            cmd = ctrl.tau_cmd if has_cmd else np.clip(tau_a, -tau_max, tau_max)  # tau_cmd: clipped in C
-        react.apply(k, plant, cmd, reacted)     # plant.step(cmd), or plant.brake() once 'brake' reacts
-        ng = st.noise_gain if adaptive else zeros
-        rec.step(k, t, qm, qdm, tau_m, qdes, qddes, qdddes, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom, ng,
-                 thr=st.threshold)
-        rec.adapt[k] = adapt
-        if k in snaps:
-            plant.render(snaps[k])
-        if k % a_every == 0:
-            rec.estimate(k * dt, ctrl.a_hat)
-        if bar is not None and k % 500 == 0:
-            bar.update(500)
-        if stop_on_detect and t_detect is not None and k + 1 >= N:
-            break
-        k += 1
-    steps_done = min(N, sc.steps)
-    if fault is not None:
-        for kb in range(k, k_end):
-            plant.brake()
-            rec.braking(kb, plant)
-        steps_done = k_end
-    wall = time.perf_counter() - t0
-    if bar is not None:
-        bar.close()
-    log = rec.arrays(steps_done)
-    truth = plant.log
-    log["contact_force"] = np.asarray(truth.link_force)[:steps_done] if record else None
-    log["tau_ext"] = np.asarray(truth.tau_ext)[:steps_done] if record else None
-    obstacles = {ob.name: ob.outcome() for ob in plant.obstacles if hasattr(ob, "outcome")}
-    a_true = true_base_params(plant, model)
-    res = RunResult(scenario=sc.name, robot=model.name, controller=ctrl.kind, detector=det_kind, dt=dt,
-                    t=(np.arange(steps_done) + 1) * dt, log=log, detected=t_detect is not None,
-                    t_detect=t_detect, t_contact=truth.first_contact_time(), a_hat=ctrl.a_hat.copy(),
-                    a_true=a_true, a_log_t=np.array(rec.a_t), a_log=np.array(rec.a_log), obstacles=obstacles,
-                    wall_s=wall, step_us={"total": wall / max(steps_done, 1) * 1e6}, fault=fault,
-                    a_monitor=mon.observer_estimate, monitor_options=opt,
-                    armed={"t_s": mon.t_armed, "by": mon.armed_by},
-                    fast_steps=0 if fast is None else fast.calm_steps, alarm_joints=alarm_joints,
-                    reaction=_reaction_record(react, dt, steps_done))
-    plant.close()
-    return res
+            self.fault = st.fault
+            self.k_end = min(self.sc.steps, k + int(round(BRAKE_S / self.dt)))
+            return None
+        self.rec.alarm[k] = st.active
+        if st.detected_now:
+            self.t_detect = (k + 1) * self.dt
+            self.alarm_joints = (np.flatnonzero(st.joints) + 1).tolist()
+            if self.stop_on_detect:
+                self.N = k + 1
+        self.adapt = not (st.freeze or (st.alarm and self.react.kind != "none"))
+        return cmd
+
+    def record(self, k, qm, qdm, tau_m, des, cmd, tau_d, st) -> None:
+        """Step k into the recorder (and a snapshot, the estimate's sample, the progress bar)."""
+        ng = st.noise_gain if self.ctrl.kind == "adaptive" else self.zeros
+        self.rec.step(k, k * self.dt, qm, qdm, tau_m, *des, self.plant, cmd, tau_d, st.residual, self.ctrl.eps,
+                      st.r_mom, ng, thr=st.threshold)
+        self.rec.adapt[k] = self.adapt
+        if k in self.snaps:
+            self.plant.render(self.snaps[k])
+        if k % self.a_every == 0:
+            self.rec.estimate(k * self.dt, self.ctrl.a_hat)
+        if self.bar is not None and k % 500 == 0:
+            self.bar.update(500)
+
+    def result(self) -> RunResult:
+        from armguard.sim.readback import true_base_params
+
+        steps, dt, ctrl, mon, record = self.steps_done, self.dt, self.ctrl, self.mon, self.rec.record
+        log = self.rec.arrays(steps)
+        truth = self.plant.log
+        log["contact_force"] = np.asarray(truth.link_force)[:steps] if record else None
+        log["tau_ext"] = np.asarray(truth.tau_ext)[:steps] if record else None
+        obstacles = {ob.name: ob.outcome() for ob in self.plant.obstacles if hasattr(ob, "outcome")}
+        return RunResult(
+            scenario=self.sc.name, robot=self.model.name, controller=ctrl.kind, detector=self.det_kind, dt=dt,
+            t=(np.arange(steps) + 1) * dt, log=log, detected=self.t_detect is not None, t_detect=self.t_detect,
+            t_contact=truth.first_contact_time(), a_hat=ctrl.a_hat.copy(),
+            a_true=true_base_params(self.plant, self.model), a_log_t=np.array(self.rec.a_t),
+            a_log=np.array(self.rec.a_log), obstacles=obstacles, wall_s=self.wall,
+            step_us={"total": self.wall / max(steps, 1) * 1e6}, fault=self.fault, a_monitor=mon.observer_estimate,
+            monitor_options=mon.opt, armed={"t_s": mon.t_armed, "by": mon.armed_by},
+            fast_steps=0 if self.fast is None else self.fast.calm_steps, alarm_joints=self.alarm_joints,
+            reaction=_reaction_record(self.react, dt, steps),
+            setup=controller_setup(ctrl) if ctrl.kind == "adaptive" else None,
+            pred_stats=tuple(float(x) for x in ctrl.pred_stats) if hasattr(ctrl, "pred_stats") else None)
 
 
 def _reaction_record(react, dt, steps_done) -> dict:

@@ -32,17 +32,19 @@ import math
 import numpy as np
 
 from armguard.errors import InputError
+from armguard.runtime.control.options import REACTION_KINDS, ReactionOptions
 from armguard.runtime.control.reactions import float_torque, reflex_torque
 
-BRAKE_S = 0.5          # s of braking simulated after a fault
-KINDS = ("stop", "brake", "float", "reflex", "none")
-REFLEX_GAIN = 1.0      # K_R, dimensionless: commanded torque K_R r on top of gravity compensation
+BRAKE_S = 0.5                       # s of braking simulated after a fault
+KINDS = REACTION_KINDS
+REFLEX_GAIN = ReactionOptions().gain     # K_R, dimensionless: commanded torque K_R r on top of gravity compensation
+DAMPING = ReactionOptions().damping      # D, N m s/rad: none (the pure laws)
 
 
-def reaction_gain(table: dict, n: int, where="<scenario>", key="gain", default=REFLEX_GAIN) -> np.ndarray:
+def reaction_gain(table: dict, n: int, where="<scenario>", key="gain") -> np.ndarray:
     """(n,) K_R (key 'gain') or D (key 'damping') of a [reaction] table: scalar or n numbers, finite and >= 0,
-    else InputError (path, field)."""
-    g = table.get(key, default)
+    else InputError (path, field); missing: the ReactionOptions default."""
+    g = table.get(key, getattr(ReactionOptions(), key))
     vals = g if isinstance(g, (list, tuple)) else [g]
     for i, x in enumerate(vals):
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
@@ -57,8 +59,8 @@ class Reaction:
     """State machine of the reaction. desired(k, traj) -> (q_d, qd_d, qdd_d); command(...) -> tau or None;
     apply(plant, cmd) steps the plant (or brakes it)."""
 
-    def __init__(self, kind: str, delay_s: float, dt: float, n: int, tau_max, gain=REFLEX_GAIN, damping=0.0,
-                 where="<scenario>"):
+    def __init__(self, kind: str, delay_s: float, dt: float, n: int, tau_max, gain=REFLEX_GAIN,
+                 damping=DAMPING, where="<scenario>"):
         if kind not in KINDS:
             raise InputError(where, "reaction.kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
         if not (isinstance(delay_s, (int, float)) and math.isfinite(delay_s) and delay_s >= 0):
@@ -68,7 +70,7 @@ class Reaction:
         self.tau_max = np.asarray(tau_max, float)
         self.gain = reaction_gain({"gain": gain if np.ndim(gain) == 0 else list(gain)}, n, where)
         self.damping = reaction_gain({"damping": damping if np.ndim(damping) == 0 else list(damping)}, n, where,
-                                     "damping", 0.0)
+                                     "damping")
         self._damped = bool(np.any(self.damping > 0))
         self.qd = np.zeros(n)         # the latest measured velocity, rad/s (damping)
         self.k_detect = None          # step of the detection
@@ -79,14 +81,13 @@ class Reaction:
         self._zero = np.zeros(n)
 
     @classmethod
-    def from_scenario(cls, sc, n: int, tau_max, detector: str) -> "Reaction":
-        """The reaction of scenario `sc` ('none' when the detector is 'none'); InputError on a bad table."""
-        t, where = sc.reaction, sc.path or sc.name
-        kind = t.get("kind", "stop") if detector != "none" else "none"
-        d = t.get("delay_ms", 0.0)
+    def from_options(cls, o: ReactionOptions, dt: float, n: int, tau_max, detector: str,
+                     where="<scenario>") -> "Reaction":
+        """The reaction of options `o` at period dt (s) ('none' when the detector is 'none'); InputError on a
+        bad value."""
+        d = o.delay_ms
         delay_s = d * 1e-3 if isinstance(d, (int, float)) and not isinstance(d, bool) else d
-        return cls(kind, delay_s, sc.control_dt, n, tau_max, reaction_gain(t, n, where),
-                   reaction_gain(t, n, where, "damping", 0.0), where=where)
+        return cls(o.kind if detector != "none" else "none", delay_s, dt, n, tau_max, o.gain, o.damping, where=where)
 
     @property
     def needs_momentum(self) -> bool:
@@ -144,6 +145,23 @@ class Reaction:
                 return float_torque(g, self.tau_max)
             return reflex_torque(self.r, g, self.gain, self.tau_max)
         return None
+
+    def respond(self, k, status, qm, qdm, model, a_hat, plant, tau_ctrl):
+        """Step k's whole reaction to the monitor's status, in order: a fault (returns None: the plant is not
+        stepped, the loop brakes), a detection, the hold and the reflex's residual (`after_monitor`), the torque
+        (`command`, else the controller's tau_ctrl), the plant step (`apply`). Returns the command applied."""
+        if status.fault is not None:
+            self.fault(k)
+            return None
+        if status.detected_now:
+            self.detected(k)
+        self.after_monitor(k, qm, status, qdm)
+        cmd = self.command(k, qm, model, a_hat)
+        reacted = cmd is not None
+        if not reacted:
+            cmd = tau_ctrl
+        self.apply(k, plant, cmd, reacted)
+        return cmd
 
     def apply(self, k, plant, cmd, reacted: bool) -> None:
         """Step the plant with cmd (reacted: cmd came from `command`), or brake it once 'brake' is due."""

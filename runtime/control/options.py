@@ -235,3 +235,14 @@ class ReactionOptions:
 
 
 TABLES = {"controller": ControllerOptions, "detector": DetectorOptions, "reaction": ReactionOptions}
+
+
+def docs_tables() -> str:
+    """The markdown tables of docs/scenarios.md: every field of each option table, its default, unit, meaning."""
+    from armguard.runtime.control.tables import markdown
+
+    return "\n\n".join(f"### [{name}]\n\n{markdown(cls, name)}" for name, cls in TABLES.items())
+
+
+if __name__ == "__main__":
+    print(docs_tables())

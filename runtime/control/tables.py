@@ -6,7 +6,6 @@ here. Standard library only (safe at runtime import)."""
 from __future__ import annotations
 
 import dataclasses
-import math
 
 NUM = (int, float)
 LIST_NUM = (list, int, float)     # a number, or one per joint
@@ -14,7 +13,7 @@ LIST_NUM = (list, int, float)     # a number, or one per joint
 
 def option(default, types, unit: str = "", doc: str = "", choices: tuple | None = None):
     """A dataclass field with its schema: `types` the TOML value types accepted (a type or a tuple), `unit` as
-    printed in the docs, `choices` the allowed strings (None: any). default None means "derived" (doc says how)."""
+    printed in the docs, `choices` the allowed strings (None: any). default None means unset: derived or off (doc says which)."""
     types = types if isinstance(types, tuple) else (types,)
     return dataclasses.field(default=default, metadata={"types": types, "unit": unit, "doc": doc,
                                                         "choices": choices})
@@ -51,13 +50,12 @@ def as_table(opts) -> dict:
 
 
 def _fmt(v) -> str:
+    """A default as the docs print it: unset (None: derived or off, the meaning says which), true/false, text."""
     if v is None:
-        return "derived"
+        return "unset"
     if isinstance(v, bool):
         return "true" if v else "false"
-    if isinstance(v, float) and (v == 0 or 1e-3 <= abs(v) < 1e5) and math.isfinite(v):
-        return f"{v:g}"
-    return repr(v) if isinstance(v, str) else f"{v:g}" if isinstance(v, float) else str(v)
+    return f"{v:g}" if isinstance(v, float) else str(v)
 
 
 def markdown(cls, table: str) -> str:
@@ -66,5 +64,6 @@ def markdown(cls, table: str) -> str:
     for f in dataclasses.fields(cls):
         m = f.metadata
         ch = f" ({', '.join(m['choices'])})" if m["choices"] else ""
-        rows.append(f"| `{f.name}` | `{_fmt(f.default)}` | {m['unit'] or '-'} | {m['doc']}{ch} |")
+        doc = f"{m['doc']}{ch}".replace("|", "\\|")
+        rows.append(f"| `{f.name}` | `{_fmt(f.default)}` | {m['unit'] or '-'} | {doc} |")
     return "\n".join(rows)

@@ -2,7 +2,8 @@
 
 Loaded into frozen dataclasses and validated; errors name the file and the field (exit status 2).
 A scenario whose trajectory leaves the robot's position or velocity limits is refused.
-Every table and field, with units, is documented in scenarios/README.md.
+Every table and field, with units, is documented in scenarios/README.md; the [controller], [detector] and
+[reaction] tables with every default in docs/scenarios.md (made from runtime.control.options).
 """
 
 from __future__ import annotations

@@ -13,7 +13,8 @@ LIST_NUM = (list, int, float)     # a number, or one per joint
 
 def option(default, types, unit: str = "", doc: str = "", choices: tuple | None = None):
     """A dataclass field with its schema: `types` the TOML value types accepted (a type or a tuple), `unit` as
-    printed in the docs, `choices` the allowed strings (None: any). default None means unset: derived or off (doc says which)."""
+    printed in the docs, `choices` the allowed strings (None: any). A default None means unset: derived or off
+    (the doc says which)."""
     types = types if isinstance(types, tuple) else (types,)
     return dataclasses.field(default=default, metadata={"types": types, "unit": unit, "doc": doc,
                                                         "choices": choices})

@@ -85,15 +85,16 @@ def ablations(path, model, params, until) -> dict:
     from dataclasses import replace
     from types import SimpleNamespace
 
-    from armguard.runtime.logs.cli import _options
+    from armguard.runtime.logs.cli import DEFAULT_DETECTOR, DEFAULTS, _options
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.io import read_log
     from armguard.runtime.logs.replay import replay
 
     log = read_log(path, n=model.n)
     a_hat = None if params is None else load_params(params, model)
-    base = dict(detector="momentum", k=None, persistence_ms=5.0, observer_gain=50.0, arm_after=0.2,
-                prefilter_ms=0.0)
+    base = dict(detector=DEFAULT_DETECTOR, k=None, persistence_ms=DEFAULTS.persistence_ms,   # `armguard replay`'s
+                observer_gain=DEFAULTS.observer_gain, arm_after=DEFAULTS.arm_after_s,
+                prefilter_ms=DEFAULTS.prefilter_ms)
     out = {}
     for name, band, pers in (("default", "auto", None), ("band off", "off", None), ("5 ms persistence", "auto", 5e-3)):
         o = _options(SimpleNamespace(**base, reversal_band=band), model, log)

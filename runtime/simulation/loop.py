@@ -1,11 +1,13 @@
 """The closed loop: PyBullet plant <-> controller -> monitor -> reaction -> plant, and a recorder.
 
-Per step k (period dt, stamp t_k = k dt): measure (q, qd) -> controller (tau_a, tau_d; eq. 3/16, 15) ->
-`Monitor.update` (the same streaming object a real arm or a replayed log uses: residual, threshold rule,
-reversal band, noise-model scaling, anti-masking, lagged reference, fault checks) -> reaction (stop: hold at
-the measured position; brake: velocity motors to zero; float: gravity compensation; reflex: gravity + K_R r
-with the momentum residual; on a fault: brake; simulation/reaction.py) -> plant.step(tau). The monitor's
-status.freeze (anti-masking) and a detection with a reaction freeze adaptation from the next step.
+`simulate` builds a `ClosedLoop` from the scenario's options and runs its step k (period dt, stamp t_k = k dt):
+sense (q, qd; the desired state, or the reaction's hold) -> control (tau_a, tau_d; eq. 3/16, 15) -> monitor
+(`Monitor.update`, the same streaming object a real arm or a replayed log uses: residual, threshold rule,
+reversal band, noise-model scaling, anti-masking, lagged reference, fault checks) -> respond (one call,
+`Reaction.respond`: stop holds the measured position; brake drives the velocity motors to zero; float:
+gravity compensation; reflex: gravity + K_R r with the momentum residual; on a fault: brake; then the plant
+step) -> record. The monitor's status.freeze (anti-masking) and a detection with a reaction freeze adaptation
+from the next step.
 The calm steps (quiet plant, controller between filtered samples, monitor armed and quiet, no reaction) run in
 `simulation.fastloop`, one C call each around the PyBullet calls; the run is the same bit for bit.
 """
@@ -197,7 +199,7 @@ class ClosedLoop:
         """(tau_m, status): the torque the monitor saw (tau_a, or what float/reflex applied) and its status."""
         held = self.held
         hk = None if held is None else (held[k] if self.react.hold is None else True)
-        tau_m = tau_a if self.react.applied is None else self.react.applied
+        tau_m = self.react.monitor_torque(tau_a)
         st = self.mon.update(k * self.dt, qm, qdm, tau_m, *des, tau_ref=tau_d if self.pass_ref else None, held=hk)
         return tau_m, st
 

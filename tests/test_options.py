@@ -147,6 +147,8 @@ def test_replace_and_construction_take_dicts(tmp_path):
     assert s2.reaction.kind == "none" and sc.detector.persistence_ms == D.persistence_ms
     with pytest.raises(ScenarioError, match="unknown field"):
         sc.replace(controller={"gain": 1.0})
+    with pytest.raises(ScenarioError, match="must be >= 0"):
+        sc.replace(detector={"persistence_ms": -1.0})
     fresh = dataclasses.replace(sc, controller={"kind": "pdff"})       # a whole table: the others default
     assert fresh.controller == ControllerOptions(kind="pdff")
     direct = Scenario(name="d", robot="arm3", duration=1.0, control_dt=1e-3, seed=0, trajectory={"kind": "fourier"},

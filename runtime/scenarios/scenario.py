@@ -122,7 +122,7 @@ class Scenario:
         for key, val in changes.items():
             cur = getattr(self, key)
             if key in TABLES and isinstance(val, dict):
-                _check(self.path or self.name, f"{key}.", val, key)
+                _check_table(self.path or self.name, key, val)
                 val = dataclasses.replace(cur, **{k: frozen_value(v) for k, v in val.items()})
             elif isinstance(cur, dict) and isinstance(val, dict):
                 val = {**cur, **val}
@@ -131,10 +131,23 @@ class Scenario:
 
 
 def parse_table(path, name: str, table: dict):
-    """The [name] table (controller, detector, reaction) as its options dataclass; unknown fields, wrong types
-    and choices refused (ScenarioError naming the file and the field)."""
-    _check(path, f"{name}.", table, name)
+    """The [name] table (controller, detector, reaction) as its options dataclass; unknown fields, wrong types,
+    choices and ranges refused (ScenarioError naming the file and the field)."""
+    _check_table(path, name, table)
     return build_options(TABLES[name], table)
+
+
+def _check_table(path, name: str, table: dict) -> None:
+    """Fields, types, choices (the schema) and the value ranges (ranges.RANGES) of one option table."""
+    from armguard.runtime.scenarios.ranges import _table_ranges
+
+    _check(path, f"{name}.", table, name)
+    try:
+        _table_ranges(path, f"{name}.", table, name)
+    except ScenarioError:
+        raise
+    except InputError as e:
+        raise ScenarioError(e.path, e.field, e.problem) from None
 
 
 def resolve(name) -> Path:

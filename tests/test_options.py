@@ -20,6 +20,7 @@ from armguard.runtime.control.options import (
     ReactionOptions,
     paper_k,
 )
+from armguard.runtime.control.tables import as_table
 from armguard.runtime.scenarios.scenario import SCHEMA, Scenario, ScenarioError, load_scenario
 from support import ROOT
 
@@ -145,6 +146,7 @@ def test_replace_and_construction_take_dicts(tmp_path):
     s2 = sc.replace(detector={"persistence_ms": 8.0, "observer_gain": [40.0, 40.0, 30.0]}, reaction={"kind": "none"})
     assert s2.detector == dataclasses.replace(sc.detector, persistence_ms=8.0, observer_gain=(40.0, 40.0, 30.0))
     assert s2.reaction.kind == "none" and sc.detector.persistence_ms == D.persistence_ms
+    assert as_table(s2.detector) == {"k": 12.0, "persistence_ms": 8.0, "observer_gain": [40.0, 40.0, 30.0]}
     with pytest.raises(ScenarioError, match="unknown field"):
         sc.replace(controller={"gain": 1.0})
     with pytest.raises(ScenarioError, match="must be >= 0"):

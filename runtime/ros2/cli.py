@@ -54,6 +54,7 @@ def _cmd_monitor(args) -> int:
     from armguard.runtime.model import load_model
     from armguard.runtime.ros2.core import MonitorCore
     from armguard.runtime.ros2.node import MonitorNode
+    from armguard.runtime.ros2.spin import spin
 
     model = load_model(args.robot)
     opts = monitor_options(args, model)
@@ -79,11 +80,7 @@ def _cmd_monitor(args) -> int:
                  f"{args.thresholds})")
         t_end = None if args.max_seconds is None else time.monotonic() + args.max_seconds
         try:
-            if t_end is None:
-                ex.spin()
-            else:
-                while rclpy.ok() and time.monotonic() < t_end:
-                    ex.spin_once(timeout_sec=0.1)
+            spin(node, ex, until=t_end)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
     finally:

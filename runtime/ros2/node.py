@@ -16,14 +16,17 @@ diagnostics out, with standard message types only (docs/ros2.md has the table).
                                                         joints, effort = their residual - mu
               ~/collision_joints    sensor_msgs/JointState  at a detection (and empty at a reset); transient
                                                         local: a late subscriber gets the last one
-              /diagnostics          diagnostic_msgs/DiagnosticArray  on every change and once a second:
-                                                        OK / WARN contact / ERROR collision or fault / STALE
+              /diagnostics          diagnostic_msgs/DiagnosticArray  at once on a change of level, other
+                                                        changes at most every DIAG_MIN_S (0.1 s), and once a
+                                                        second: OK / WARN contact / ERROR collision or fault / STALE
   services    ~/reset               std_srvs/Trigger    clear a latched collision or fault, forget history
               ~/reload_thresholds   std_srvs/Trigger    re-read the file of parameter `thresholds` (idle only)
 
-Header stamps of the outputs are the joint state's (the sample they describe). The timing of every callback
-(entry -> after the last publish, and the middleware's receive stamp -> after the last publish) is kept for
-`stats()` (the benchmark's figures).
+Header stamps of the outputs are the joint state's (the sample they describe). The residual and the threshold go
+out serialized by `cdr.EffortWriter` (`Publisher.publish(bytes)`). The node runs in any rclpy executor
+(`_on_joint_state`); `spin.spin` is the cheaper loop the CLI runs. The timing of every sample is kept for `stats()`
+(the benchmark's figures): from the middleware's receive stamp and from the handler's entry (the message taken),
+each to after the last publish.
 """
 
 from __future__ import annotations
@@ -32,7 +35,6 @@ import time
 from array import array
 
 import numpy as np
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -42,11 +44,12 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
-from armguard.runtime.ros2.cdr import decode_joint_state
+from armguard.runtime.ros2.cdr import EffortWriter, decode_joint_state
 from armguard.runtime.ros2.core import STALE
 
 STATS_CAP = 1 << 21     # samples of timing kept (35 min at 1 kHz)
 DRAIN = 100             # queued messages taken per executor wake-up
+DIAG_MIN_S = 0.1        # s: diagnostics of one level at most this often (a level change goes out at once)
 
 
 def sensor_qos(depth: int) -> QoSProfile:
@@ -82,17 +85,17 @@ class MonitorNode(Node):
         self.create_service(Trigger, "~/reload_thresholds", self._on_reload)
         self._sub = self.create_subscription(JointState, joint_states, self._on_joint_state, sensor_qos(queue),
                                              raw=True)
-        self._stamp = Time()
+        self._stamp = (0, 0)
         self._desired = None
-        if desired:
-            self.create_subscription(JointTrajectoryPoint, desired, self._on_desired, QoSProfile(depth=10))
+        self._sub_desired = None if not desired else self.create_subscription(
+            JointTrajectoryPoint, desired, self._on_desired, QoSProfile(depth=10))
         self.create_timer(1.0, self._heartbeat)
         self._b_contact, self._b_collision = Bool(), Bool()
-        self._m_res, self._m_thr = JointState(), JointState()
-        self._named = False
-        self._thr_sent = np.full(core.n, np.nan)
+        self._writer = None                          # EffortWriter of the joint names, once known
+        self._thr_sent = b""
         self._was_collision = False
         self._last_wall = None
+        self._diag_pending, self._diag_level, self._diag_wall = False, None, -1.0
         self.diag_name = f"armguard: {self.get_fully_qualified_name()}"
         self.hardware_id = hardware_id
         self._cb = np.zeros(STATS_CAP, np.int64)        # ns, callback entry -> after the last publish
@@ -122,7 +125,9 @@ class MonitorNode(Node):
             pass
 
     def _handle(self, raw, info) -> None:
-        """One serialized JointState (`cdr.decode_joint_state`; rclpy's deserializer for anything else)."""
+        """One serialized JointState (`cdr.decode_joint_state`; rclpy's deserializer for anything else);
+        info: the middleware's message info (its `received_timestamp`: ns of the system clock when the middleware's
+        receive thread in this process got the message)."""
         t_in = time.perf_counter_ns()
         if self._cpu0 is None:
             self._cpu0, self._wall0 = time.process_time(), time.perf_counter()
@@ -134,35 +139,36 @@ class MonitorNode(Node):
         sec, nsec, names, pos, vel, eff = d
         if not self.core.feed(sec + nsec * 1e-9, names, pos, vel, eff, self._desired):
             return
-        stamp = self._stamp
-        stamp.sec, stamp.nanosec = sec, nsec
-        self._publish(stamp)
+        self._stamp = (sec, nsec)
+        self._publish(sec, nsec)
         k = self._k
         if k < STATS_CAP:
+            t_out = time.time_ns()
             self._cb[k] = time.perf_counter_ns() - t_in
-            self._rx[k] = time.time_ns() - info["received_timestamp"]
+            self._rx[k] = t_out - info["received_timestamp"]
             self._k = k + 1
         self._last_wall = time.perf_counter()
 
     # ------------------------------------------------------------------ outputs
-    def _publish(self, stamp) -> None:
+    def _publish(self, sec, nsec) -> None:
         core = self.core
-        if not self._named and core.names is not None:
-            self._m_res.name = self._m_thr.name = list(core.names)
-            self._named = True
+        if self._writer is None:
+            if core.names is None:
+                return
+            self._writer = EffortWriter(core.names)
         if core.contact != self._b_contact.data or core.collision != self._b_collision.data:
             self._publish_flags()
-        r = self._m_res
-        r.header.stamp = stamp
-        r.effort = _darray(core.dev)
-        self.p_residual.publish(r)
-        if not np.array_equal(core.thr, self._thr_sent):     # constant unless the threshold scales or bands
-            self._publish_threshold(stamp)
+        self.p_residual.publish(self._writer.write(sec, nsec, core.dev))
+        if core.thr.tobytes() != self._thr_sent:     # constant unless the threshold scales or bands
+            self._publish_threshold(sec, nsec)
         if core.changed:
-            self.p_contact_joints.publish(self._joints_msg(stamp, core.over))
+            self.p_contact_joints.publish(self._joints_msg(sec, nsec, core.over))
             if core.collision and not self._was_collision:
-                self.p_collision_joints.publish(self._joints_msg(stamp, core.collision_joints))
+                self.p_collision_joints.publish(self._joints_msg(sec, nsec, core.collision_joints))
             self._was_collision = core.collision
+            self._diag_pending = True
+        if self._diag_pending and (core.level != self._diag_level
+                                   or time.perf_counter() - self._diag_wall >= DIAG_MIN_S):
             self.publish_diagnostics()
 
     def _publish_flags(self) -> None:
@@ -171,16 +177,13 @@ class MonitorNode(Node):
         self._b_collision.data = self.core.collision
         self.p_collision.publish(self._b_collision)
 
-    def _publish_threshold(self, stamp) -> None:
-        h = self._m_thr
-        h.header.stamp = stamp
-        h.effort = _darray(self.core.thr)
-        self.p_threshold.publish(h)
-        self._thr_sent[:] = self.core.thr
+    def _publish_threshold(self, sec, nsec) -> None:
+        self._thr_sent = self.core.thr.tobytes()
+        self.p_threshold.publish(self._writer.write(sec, nsec, self.core.thr))
 
-    def _joints_msg(self, stamp, mask) -> JointState:
+    def _joints_msg(self, sec, nsec, mask) -> JointState:
         m = JointState()
-        m.header.stamp = Time(sec=stamp.sec, nanosec=stamp.nanosec)
+        m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
         idx = np.flatnonzero(mask)
         m.name = [self.core.names[i] for i in idx]
         m.effort = _darray(self.core.dev[idx])
@@ -188,13 +191,14 @@ class MonitorNode(Node):
 
     def publish_diagnostics(self, level=None, message=None) -> None:
         core = self.core
-        s = DiagnosticStatus(name=self.diag_name, hardware_id=self.hardware_id,
-                             level=bytes([core.level if level is None else level]),
+        level = core.level if level is None else level
+        s = DiagnosticStatus(name=self.diag_name, hardware_id=self.hardware_id, level=bytes([level]),
                              message=core.message if message is None else message,
                              values=[KeyValue(key=k, value=v) for k, v in core.values().items()])
         a = DiagnosticArray(status=[s])
         a.header.stamp = self.get_clock().now().to_msg()
         self.p_diag.publish(a)
+        self._diag_pending, self._diag_level, self._diag_wall = False, level, time.perf_counter()
 
     def _heartbeat(self) -> None:
         if self._last_wall is not None and self._last_wall > self._wall1:
@@ -209,8 +213,8 @@ class MonitorNode(Node):
             self.publish_diagnostics(STALE, f"no joint states on {self.joint_states} yet")
         else:
             self.publish_diagnostics()
-            if self._named:
-                self._publish_threshold(self._m_res.header.stamp)
+            if self._writer is not None:
+                self._publish_threshold(*self._stamp)
         self._publish_flags()
 
     # ------------------------------------------------------------------ services
@@ -251,15 +255,20 @@ class MonitorNode(Node):
 
     # ------------------------------------------------------------------ figures
     def stats(self) -> dict:
-        """Timing of the callbacks that published (ns -> ms): median, p99, max; CPU share of the process
-        (all its threads, DDS included) from the first joint state to the heartbeat after the last (at most
-        1 s later) or to this call, in cores."""
+        """Counts, and the timing of the samples that published, ms (median, p99, max):
+          receipt_to_publish_ms  the middleware's receive stamp (its receive thread in this process has the
+                                 message) -> after the sample's last publish call returned
+          callback_ms            handler entry (the message taken, still serialized) -> the same end: the node's work
+          receipt_to_handler_ms  the difference: queued, the wait's wake-up and the take
+        cpu_share: the process's CPU time (all its threads, DDS included) over the wall time from the first joint
+        state to the heartbeat after the last (at most 1 s later) or to this call, in cores."""
         k = self._k
         out = {"messages": int(k), **{key: int(v) for key, v in self.core.counts.items()},
                "t_collision": self.core.t_collision,
                "collision_joints": self.core.joint_names(self.core.collision_joints) if self.core.names else [],
                "fault": self.core.fault}
-        for key, a in (("callback_ms", self._cb[:k]), ("receipt_to_publish_ms", self._rx[:k])):
+        for key, a in (("callback_ms", self._cb[:k]), ("receipt_to_publish_ms", self._rx[:k]),
+                       ("receipt_to_handler_ms", self._rx[:k] - self._cb[:k])):
             if k:
                 out[key] = {"median": float(np.median(a)) * 1e-6, "p99": float(np.percentile(a, 99)) * 1e-6,
                             "max": float(a.max()) * 1e-6}

@@ -1,21 +1,28 @@
-"""`armguard bench ros2` (bench/ros2.json): the monitor node's own cost per JointState at 1 kHz over localhost DDS.
+"""`armguard bench ros2` (bench/results/ros2.json): the monitor node's cost per JointState at 1 kHz over localhost DDS.
 
 A deterministic 7-joint Panda log (`bench.replay.synthetic_log`: 1 kHz stamps with jitter and 2-9 ms gaps; 20 s,
-quick 3 s) is calibrated on its first quarter; `armguard ros2 monitor` runs in a process of its own with its
-defaults (queue 100) and this process plays the log at real time (`play.play`) in a ROS domain of its own,
-localhost only. The node records per message (`node.MonitorNode.stats`):
-  callback_ms            callback entry -> after the last publish (monitor update + 4 publishes): its own work
-  receipt_to_publish_ms  the middleware's receive stamp -> after the last publish: + queueing and executor
-                         wake-up, what a consumer of the flags sees added by the node
+quick 3 s) is calibrated on its first quarter. Each trial starts `armguard ros2 monitor` in a process of its own
+with its defaults (queue 100, its own wait-set loop) and plays the log at real time from this process
+(`play.play`) in a ROS domain of its own, localhost only. The node records per message (`node.MonitorNode.stats`):
+  receipt_to_publish_ms  the middleware's receive stamp (Fast DDS stamps a sample when its receive thread in the
+                         node's process gets it) -> after the sample's last publish call returned: queueing,
+                         wake-up, take and the node's work; what a consumer of the outputs sees the node add
+  callback_ms            handler entry (the message taken, serialized) -> the same end: the node's own work
+  receipt_to_handler_ms  the difference: queued, the wait's wake-up, the take
   cpu_share              the node process's CPU time (all threads, DDS included) / wall time while messages
                          flowed, in cores (1.0 = one core busy)
-and in this process, without DDS, `MonitorCore.feed` per sample (the monitor's share). Rows also carry the
-host's load average before and after: the figures are from a shared 2-core host, read them with it.
-Targets: callback and receipt-to-publish median <= 0.2 ms, p99 <= 1 ms.
+and in this process, without DDS, `MonitorCore.feed` per sample (the monitor's share). Each trial carries the
+host's 1-minute load average before and after it: the figures come from a shared 2-core host, read them with it.
+`rows` holds one row, the median over the trials of each figure (median of the trials' medians, of their p99s,
+of their CPU shares); `trials` the trials' own rows. Targets: median <= 0.2 ms, p99 <= 1 ms.
+
+    armguard bench ros2 [--quick]                                  3 trials of 20 s (quick: 1 of 3 s)
+    python -m armguard.runtime.bench.ros2 --trials 5 [--seconds 20] [--out bench/results/ros2.json]
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import signal
@@ -28,6 +35,8 @@ from pathlib import Path
 import numpy as np
 
 TARGETS = {"median_ms": 0.2, "p99_ms": 1.0}
+TRIALS = 3
+TIMINGS = ("receipt_to_publish_ms", "callback_ms", "receipt_to_handler_ms")
 
 
 def _core_feed_us(model, cal, opts, log, names) -> dict:
@@ -42,21 +51,87 @@ def _core_feed_us(model, cal, opts, log, names) -> dict:
     return {"median": float(np.median(dt)) * 1e-3, "p99": float(np.percentile(dt, 99)) * 1e-3}
 
 
-def run(quick: bool = False) -> list[dict]:
-    from armguard.runtime.ros2.extra import require
-
-    require()
+def _trial(log, names, thr, tmp, k) -> dict:
+    """One node process, one play of the log: the node's statistics and the player's."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
+    from armguard.runtime.ros2.play import play
+
+    stats = tmp / f"stats{k}.json"
+    env = dict(os.environ, ROS_DOMAIN_ID=str(20 + (os.getpid() + k) % 80), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+               ROS_LOCALHOST_ONLY="1", ROS_LOG_DIR=str(tmp / "roslog"), RMW_IMPLEMENTATION="rmw_fastrtps_cpp")
+    for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOCALHOST_ONLY", "ROS_LOG_DIR",
+                "RMW_IMPLEMENTATION"):
+        os.environ[key] = env[key]
+    load0 = os.getloadavg()[0]
+    node = subprocess.Popen([sys.executable, "-m", "armguard.cli", "-q", "ros2", "monitor", "--robot", "panda",
+                             "--thresholds", str(thr), "--joints", ",".join(names), "--stats-out", str(stats)],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        pl = play(log, names, rate=1.0, wait_s=60.0, context=ctx, linger_s=1.0)
+    finally:
+        rclpy.try_shutdown(context=ctx)
+        node.send_signal(signal.SIGINT)
+        try:
+            _, err = node.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            node.kill()
+            _, err = node.communicate()
+    load1 = os.getloadavg()[0]
+    if not stats.exists():
+        raise RuntimeError(f"the monitor node wrote no statistics: {err[-1000:]}")
+    st = json.loads(stats.read_text())
+    row = {"published": pl["published"], "taken": st["samples"], "lost": pl["published"] - st["samples"],
+           **{key: st.get(key) for key in TIMINGS}, "cpu_share": st.get("cpu_share"),
+           "cpu_ms_per_message": st["cpu_share"] * st["wall_s"] / max(st["samples"], 1) * 1e3
+           if st.get("cpu_share") is not None else None,
+           "player_late_ms_p99": pl["late_ms_p99"], "load_avg_1min": [load0, load1]}
+    row["meets"] = _meets(row)
+    return row
+
+
+def _meets(row) -> dict:
+    return {key.removesuffix("_ms"): row[key]["median"] <= TARGETS["median_ms"] and row[key]["p99"] <= TARGETS["p99_ms"]
+            for key in ("receipt_to_publish_ms", "callback_ms")}
+
+
+def _median_row(trials) -> dict:
+    """The median over the trials of every figure."""
+    med = lambda xs: float(np.median([x for x in xs if x is not None])) if any(x is not None for x in xs) else None  # noqa: E731
+    out = {key: {q: med([(t[key] or {}).get(q) for t in trials]) for q in ("median", "p99", "max")} for key in TIMINGS}
+    for key in ("cpu_share", "cpu_ms_per_message", "player_late_ms_p99"):
+        out[key] = med([t[key] for t in trials])
+    out["published"] = sum(t["published"] for t in trials)
+    out["taken"] = sum(t["taken"] for t in trials)
+    out["lost"] = out["published"] - out["taken"]
+    loads = [x for t in trials for x in t["load_avg_1min"]]
+    out["load_avg_1min"] = [min(loads), max(loads)]
+    out["meets"] = _meets(out)
+    return out
+
+
+def run(quick: bool = False, trials: int | None = None, seconds: float | None = None) -> list[dict]:
+    """[the median row] (its `trials`: the trials' rows); see the module docstring."""
+    return [measure(quick, trials, seconds)]
+
+
+def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None) -> dict:
+    from armguard.runtime.ros2.extra import require
+
+    require()
     from armguard.runtime.bench.replay import synthetic_log
     from armguard.runtime.control.monitor import MonitorOptions
     from armguard.runtime.logs.replay import replay
     from armguard.runtime.model import load_model
-    from armguard.runtime.ros2.play import play
     from armguard.runtime.scenarios.build import paper_k
 
-    seconds = 3.0 if quick else 20.0
+    seconds = float(seconds or (3.0 if quick else 20.0))
+    trials = int(trials or (1 if quick else TRIALS))
+    if not (seconds > 0 and trials > 0):
+        raise ValueError(f"seconds {seconds} and trials {trials} must be positive")
     model = load_model("panda")
     log = synthetic_log(model, seconds=seconds)
     names = [f"panda_joint{i + 1}" for i in range(model.n)]
@@ -66,40 +141,37 @@ def run(quick: bool = False) -> list[dict]:
     with tempfile.TemporaryDirectory(prefix="armguard-bench-ros2-") as tmp:
         tmp = Path(tmp)
         cal.save(tmp / "thr.json")
-        env = dict(os.environ, ROS_DOMAIN_ID=str(20 + os.getpid() % 80), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-                   ROS_LOCALHOST_ONLY="1", ROS_LOG_DIR=str(tmp / "roslog"), RMW_IMPLEMENTATION="rmw_fastrtps_cpp")
-        for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOCALHOST_ONLY", "ROS_LOG_DIR",
-                  "RMW_IMPLEMENTATION"):
-            os.environ[k] = env[k]
-        load0 = os.getloadavg()
-        node = subprocess.Popen([sys.executable, "-m", "armguard.cli", "-q", "ros2", "monitor", "--robot", "panda",
-                                 "--thresholds", str(tmp / "thr.json"), "--joints", ",".join(names),
-                                 "--stats-out", str(tmp / "stats.json")], env=env,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        ctx = rclpy.Context()
-        rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
-        try:
-            pl = play(log, names, rate=1.0, wait_s=60.0, context=ctx, linger_s=1.0)
-        finally:
-            rclpy.try_shutdown(context=ctx)
-            node.send_signal(signal.SIGINT)
-            try:
-                _, err = node.communicate(timeout=30)
-            except subprocess.TimeoutExpired:
-                node.kill()
-                _, err = node.communicate()
-        load1 = os.getloadavg()
-        if not (tmp / "stats.json").exists():
-            raise RuntimeError(f"the monitor node wrote no statistics: {err[-1000:]}")
-        st = json.loads((tmp / "stats.json").read_text())
-    cb, rx = st["callback_ms"], st["receipt_to_publish_ms"]
-    row = {"robot": "panda", "mode": "ros2_monitor_1kHz", "log_s": seconds, "published": pl["published"],
-           "taken": st["samples"], "lost": pl["published"] - st["samples"], "callback_ms": cb,
-           "receipt_to_publish_ms": rx, "cpu_share": st.get("cpu_share"),
-           "cpu_ms_per_message": st["cpu_share"] * st["wall_s"] / max(st["samples"], 1) * 1e3
-           if st.get("cpu_share") is not None else None,
-           "core_feed_us": feed, "player_late_ms_p99": pl["late_ms_p99"], "targets": TARGETS,
-           "meets": {"callback": cb["median"] <= TARGETS["median_ms"] and cb["p99"] <= TARGETS["p99_ms"],
-                     "receipt_to_publish": rx["median"] <= TARGETS["median_ms"] and rx["p99"] <= TARGETS["p99_ms"]},
-           "load_avg_1min": [load0[0], load1[0]], "cores": os.cpu_count()}
-    return [row]
+        rows = [_trial(log, names, tmp / "thr.json", tmp, k) for k in range(trials)]
+    row = {"robot": "panda", "mode": "ros2_monitor_1kHz", "log_s": seconds, "trials_run": trials,
+           **_median_row(rows), "core_feed_us": feed, "targets": TARGETS, "cores": os.cpu_count(), "trials": rows}
+    from armguard.console import LOG
+
+    LOG.info(f"bench ros2: {summary(row)}")
+    return row
+
+
+def summary(row) -> str:
+    """One line: the median over trials of the headline figures, and the load they were measured at."""
+    r, c = row["receipt_to_publish_ms"], row["callback_ms"]
+    return (f"{row['trials_run']} trials of {row['log_s']:g} s, median over trials: receipt to publish median "
+            f"{r['median']:.3f} ms, p99 {r['p99']:.3f} ms; callback median {c['median']:.3f} ms, p99 {c['p99']:.3f} "
+            f"ms; CPU share {row['cpu_share']:.3f} cores; lost {row['lost']}/{row['published']}; load average "
+            f"(1 min) {row['load_avg_1min'][0]:.2f}-{row['load_avg_1min'][1]:.2f} on {row['cores']} cores")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m armguard.runtime.bench.ros2", description=__doc__.split("\n")[0])
+    ap.add_argument("--trials", type=int, default=TRIALS, help=f"node runs (default {TRIALS})")
+    ap.add_argument("--seconds", type=float, default=20.0, help="log length per trial, s (default 20)")
+    ap.add_argument("--out", default="bench/results/ros2.json", help="JSON to write (default bench/results/ros2.json)")
+    a = ap.parse_args(argv)
+    from armguard.runtime.bench.run import _machine, write_json
+
+    row = measure(trials=a.trials, seconds=a.seconds)
+    write_json(Path(a.out), {"machine": _machine(), "rows": [row]})
+    print(f"{a.out}: {summary(row)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

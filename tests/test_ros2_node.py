@@ -60,3 +60,47 @@ def test_joint_state_and_desired_through_the_node_handlers(monkeypatch, tmp_path
     for t in ("residual", "threshold", "contact_joints", "collision_joints"):
         assert topics[ns + t] == ["sensor_msgs/msg/JointState"], t
     assert topics["/diagnostics"] == ["diagnostic_msgs/msg/DiagnosticArray"]
+
+
+def test_diagnostics_at_once_on_a_level_change_else_at_most_every_diag_min_s(monkeypatch, tmp_path):
+    """The publish rule of /diagnostics (node._publish): a change of level goes out with its sample; changes
+    within one level wait until DIAG_MIN_S after the last status, then the pending one goes out. The residual
+    goes out at every sample. A scripted core (changed, level per sample) and a scripted wall clock."""
+    import types
+
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from armguard.runtime.ros2 import node as node_mod
+    from armguard.runtime.ros2.node import DIAG_MIN_S, MonitorNode
+
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(60 + __import__("os").getpid() % 50))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    monkeypatch.setenv("ROS_LOG_DIR", str(tmp_path))
+    n = 3
+    core = types.SimpleNamespace(n=n, names=("a", "b", "c"), contact=False, collision=False, dev=np.zeros(n),
+                                 thr=np.ones(n), over=np.zeros(n, bool), collision_joints=np.zeros(n, bool),
+                                 changed=False, level=0, message="OK", values=lambda: {"k": "v"})
+    # (wall s, changed, level): a WARN at 0.010 (level change), joint-set changes at 0.020, 0.030, 0.050, none
+    # after; back to OK at 0.200 (level change); a change at 0.250 waits for 0.300
+    script = [(0.000, True, 0), (0.010, True, 1), (0.020, True, 1), (0.030, True, 1), (0.050, True, 1),
+              (0.090, False, 1), (0.111, False, 1), (0.150, False, 1), (0.200, True, 0), (0.250, True, 0),
+              (0.260, False, 0), (0.301, False, 0)]
+    expect = [0.000, 0.010, 0.111, 0.200, 0.301]
+    assert DIAG_MIN_S == 0.1
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = MonitorNode(core, lambda p: None, context=ctx)
+        sent, residuals = [], []
+        wall = [0.0]
+        monkeypatch.setattr(node_mod.time, "perf_counter", lambda: wall[0])
+        node.publish_diagnostics = (lambda f: lambda *a: (sent.append(wall[0]), f(*a)))(node.publish_diagnostics)
+        node.p_residual.publish = lambda raw: residuals.append(raw)
+        for t, changed, level in script:
+            wall[0], core.changed, core.level = t, changed, level
+            node._publish(1, 0)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+    assert sent == expect and len(residuals) == len(script)

@@ -17,7 +17,7 @@ host's 1-minute load average before and after it: the figures come from a shared
 of their CPU shares); `trials` the trials' own rows. Targets: median <= 0.2 ms, p99 <= 1 ms.
 
     armguard bench ros2 [--quick]                                  3 trials of 20 s (quick: 1 of 3 s)
-    python -m armguard.runtime.bench.ros2 --trials 5 [--seconds 20] [--out bench/results/ros2.json]
+    python -m armguard.runtime.bench.ros2 --trials 5 [--seconds 20] [--rt-priority N] [--out bench/results/ros2.json]
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def _core_feed_us(model, cal, opts, log, names) -> dict:
     return {"median": float(np.median(dt)) * 1e-3, "p99": float(np.percentile(dt, 99)) * 1e-3}
 
 
-def _trial(log, names, thr, tmp, k) -> dict:
+def _trial(log, names, thr, tmp, k, rt_priority=0) -> dict:
     """One node process, one play of the log: the node's statistics and the player's."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
@@ -66,7 +66,8 @@ def _trial(log, names, thr, tmp, k) -> dict:
         os.environ[key] = env[key]
     load0 = os.getloadavg()[0]
     node = subprocess.Popen([sys.executable, "-m", "armguard.cli", "-q", "ros2", "monitor", "--robot", "panda",
-                             "--thresholds", str(thr), "--joints", ",".join(names), "--stats-out", str(stats)],
+                             "--thresholds", str(thr), "--joints", ",".join(names), "--stats-out", str(stats),
+                             "--rt-priority", str(rt_priority)],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     ctx = rclpy.Context()
     rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
@@ -88,7 +89,7 @@ def _trial(log, names, thr, tmp, k) -> dict:
            **{key: st.get(key) for key in TIMINGS}, "cpu_share": st.get("cpu_share"),
            "cpu_ms_per_message": st["cpu_share"] * st["wall_s"] / max(st["samples"], 1) * 1e3
            if st.get("cpu_share") is not None else None,
-           "player_late_ms_p99": pl["late_ms_p99"], "load_avg_1min": [load0, load1]}
+           "player_late_ms_p99": pl["late_ms_p99"], "load_avg_1min": [load0, load1], "scheduling": st.get("scheduling")}
     row["meets"] = _meets(row)
     return row
 
@@ -118,7 +119,7 @@ def run(quick: bool = False, trials: int | None = None, seconds: float | None = 
     return [measure(quick, trials, seconds)]
 
 
-def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None) -> dict:
+def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None, rt_priority: int = 0) -> dict:
     from armguard.runtime.ros2.extra import require
 
     require()
@@ -141,8 +142,9 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
     with tempfile.TemporaryDirectory(prefix="armguard-bench-ros2-") as tmp:
         tmp = Path(tmp)
         cal.save(tmp / "thr.json")
-        rows = [_trial(log, names, tmp / "thr.json", tmp, k) for k in range(trials)]
+        rows = [_trial(log, names, tmp / "thr.json", tmp, k, rt_priority) for k in range(trials)]
     row = {"robot": "panda", "mode": "ros2_monitor_1kHz", "log_s": seconds, "trials_run": trials,
+           "scheduling": sorted({str(t["scheduling"]) for t in rows}),
            **_median_row(rows), "core_feed_us": feed, "targets": TARGETS, "cores": os.cpu_count(), "trials": rows}
     from armguard.console import LOG
 
@@ -156,7 +158,8 @@ def summary(row) -> str:
     return (f"{row['trials_run']} trials of {row['log_s']:g} s, median over trials: receipt to publish median "
             f"{r['median']:.3f} ms, p99 {r['p99']:.3f} ms; callback median {c['median']:.3f} ms, p99 {c['p99']:.3f} "
             f"ms; CPU share {row['cpu_share']:.3f} cores; lost {row['lost']}/{row['published']}; load average "
-            f"(1 min) {row['load_avg_1min'][0]:.2f}-{row['load_avg_1min'][1]:.2f} on {row['cores']} cores")
+            f"(1 min) {row['load_avg_1min'][0]:.2f}-{row['load_avg_1min'][1]:.2f} on {row['cores']} cores; node at "
+            f"{', '.join(row['scheduling'])}")
 
 
 def main(argv=None) -> int:
@@ -164,10 +167,11 @@ def main(argv=None) -> int:
     ap.add_argument("--trials", type=int, default=TRIALS, help=f"node runs (default {TRIALS})")
     ap.add_argument("--seconds", type=float, default=20.0, help="log length per trial, s (default 20)")
     ap.add_argument("--out", default="bench/results/ros2.json", help="JSON to write (default bench/results/ros2.json)")
+    ap.add_argument("--rt-priority", type=int, default=0, help="the node's --rt-priority (default 0: normal)")
     a = ap.parse_args(argv)
     from armguard.runtime.bench.run import _machine, write_json
 
-    row = measure(trials=a.trials, seconds=a.seconds)
+    row = measure(trials=a.trials, seconds=a.seconds, rt_priority=a.rt_priority)
     write_json(Path(a.out), {"machine": _machine(), "rows": [row]})
     print(f"{a.out}: {summary(row)}")
     return 0

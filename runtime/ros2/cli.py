@@ -41,6 +41,23 @@ def _thresholds_loader(model, detector):
     return load
 
 
+def realtime(priority: int) -> str:
+    """SCHED_FIFO at `priority` (1..99) for the calling thread, before rclpy starts its middleware threads (they
+    inherit it); returns what the process runs at. Without the privilege (CAP_SYS_NICE, rtprio limit) it stays at
+    normal priority and says why."""
+    import os
+
+    if not priority:
+        return "SCHED_OTHER"
+    if not 1 <= priority <= 99:
+        raise InputError("--rt-priority", str(priority), "must be a SCHED_FIFO priority in 1..99 (0: off)")
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except OSError as e:
+        return f"SCHED_OTHER (SCHED_FIFO {priority} refused: {e.strerror})"
+    return f"SCHED_FIFO {priority}"
+
+
 def _cmd_monitor(args) -> int:
     from armguard.runtime.ros2.extra import require
 
@@ -67,6 +84,9 @@ def _cmd_monitor(args) -> int:
                        gap_s=None if args.gap_ms is None else args.gap_ms * 1e-3)
     if args.stats_out:
         Path(args.stats_out).parent.mkdir(parents=True, exist_ok=True)
+    sched = realtime(args.rt_priority)
+    if args.rt_priority and not sched.startswith("SCHED_FIFO"):
+        LOG.warning(f"armguard ros2 monitor: --rt-priority {args.rt_priority}: running at {sched}")
     rclpy.init()
     node = None
     try:
@@ -77,7 +97,7 @@ def _cmd_monitor(args) -> int:
         ex.add_node(node)
         LOG.info(f"armguard ros2 monitor: {node.get_fully_qualified_name()} on "
                  f"{node.resolve_topic_name(args.joint_states)} ({model.name}, {opts.detector}, thresholds "
-                 f"{args.thresholds})")
+                 f"{args.thresholds}, {sched})")
         t_end = None if args.max_seconds is None else time.monotonic() + args.max_seconds
         try:
             spin(node, ex, until=t_end)
@@ -85,7 +105,7 @@ def _cmd_monitor(args) -> int:
             pass
     finally:
         if node is not None:
-            s = node.stats()
+            s = {**node.stats(), "scheduling": sched}
             if args.stats_out:
                 from armguard.fileio import atomic_write_text
 
@@ -171,6 +191,8 @@ def add_ros2_commands(sub) -> None:
     p.add_argument("--queue", type=int, default=100, help="subscription depth (sensor-data QoS), messages")
     p.add_argument("--stats-out", help="write the callback timing and counts as JSON when the node stops")
     p.add_argument("--max-seconds", type=float, help="stop after this many seconds (default: until Ctrl-C)")
+    p.add_argument("--rt-priority", type=int, default=0, metavar="N", help="run at SCHED_FIFO priority N (1..99; "
+                   "needs CAP_SYS_NICE or an rtprio limit), as a controller's real-time thread (default 0: normal)")
     p.set_defaults(func=_cmd_monitor)
     p = s.add_parser("play", help="publish a log (CSV/NPZ/bag) as JointState, paced by its stamps")
     p.add_argument("log")

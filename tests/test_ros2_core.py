@@ -130,3 +130,33 @@ def test_without_the_extra_ros2_says_what_to_install(monkeypatch, capsys):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert "pip install 'armguard[ros2]'" in err and "ros-rclpy" in err
+
+
+def test_realtime_priority_is_set_refused_with_a_reason_or_rejected(monkeypatch):
+    """`--rt-priority`: 0 is normal priority; outside 1..99 an InputError; refused by the OS, normal priority
+    and the reason; granted (in a child process, where root or an rtprio limit allow it), SCHED_FIFO for real."""
+    import os
+    import subprocess
+    import sys
+
+    from armguard.errors import InputError
+    from armguard.runtime.ros2 import spin
+
+    assert spin.realtime(0) == "SCHED_OTHER"
+    with pytest.raises(InputError, match="1..99"):
+        spin.realtime(100)
+
+    def refuse(*a):
+        raise PermissionError(1, "Operation not permitted")
+    monkeypatch.setattr(spin.os, "sched_setscheduler", refuse)
+    assert spin.realtime(50) == "SCHED_OTHER (SCHED_FIFO 50 refused: Operation not permitted)"
+    monkeypatch.undo()
+    r = subprocess.run([sys.executable, "-c", "import os; from armguard.runtime.ros2.spin import realtime; "
+                        "s = realtime(7); print(s, os.sched_getscheduler(0) == os.SCHED_FIFO, "
+                        "os.sched_getparam(0).sched_priority)"], capture_output=True, text=True, timeout=60)
+    out = r.stdout.split()
+    assert r.returncode == 0, r.stderr
+    if out[0] == "SCHED_FIFO":
+        assert out[1:] == ["7", "True", "7"]
+    else:
+        assert out[1] == "(SCHED_FIFO" and os.geteuid() != 0

@@ -51,7 +51,7 @@ def _core_feed_us(model, cal, opts, log, names) -> dict:
     return {"median": float(np.median(dt)) * 1e-3, "p99": float(np.percentile(dt, 99)) * 1e-3}
 
 
-def _trial(log, names, thr, tmp, k, rt_priority=0) -> dict:
+def _trial(log, names, thr, tmp, k, rt_priority) -> dict:
     """One node process, one play of the log: the node's statistics and the player's."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
@@ -119,7 +119,8 @@ def run(quick: bool = False, trials: int | None = None, seconds: float | None = 
     return [measure(quick, trials, seconds)]
 
 
-def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None, rt_priority: int = 0) -> dict:
+def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None,
+            rt_priority: int | None = None) -> dict:
     from armguard.runtime.ros2.extra import require
 
     require()
@@ -127,10 +128,12 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
     from armguard.runtime.control.monitor import MonitorOptions
     from armguard.runtime.logs.replay import replay
     from armguard.runtime.model import load_model
+    from armguard.runtime.ros2.spin import RT_PRIORITY
     from armguard.runtime.scenarios.build import paper_k
 
     seconds = float(seconds or (3.0 if quick else 20.0))
     trials = int(trials or (1 if quick else TRIALS))
+    rt_priority = RT_PRIORITY if rt_priority is None else int(rt_priority)
     if not (seconds > 0 and trials > 0):
         raise ValueError(f"seconds {seconds} and trials {trials} must be positive")
     model = load_model("panda")
@@ -167,7 +170,7 @@ def main(argv=None) -> int:
     ap.add_argument("--trials", type=int, default=TRIALS, help=f"node runs (default {TRIALS})")
     ap.add_argument("--seconds", type=float, default=20.0, help="log length per trial, s (default 20)")
     ap.add_argument("--out", default="bench/results/ros2.json", help="JSON to write (default bench/results/ros2.json)")
-    ap.add_argument("--rt-priority", type=int, default=0, help="the node's --rt-priority (default 0: normal)")
+    ap.add_argument("--rt-priority", type=int, help="the node's --rt-priority (default: the node's default; 0: normal)")
     a = ap.parse_args(argv)
     from armguard.runtime.bench.run import _machine, write_json
 

@@ -41,23 +41,6 @@ def _thresholds_loader(model, detector):
     return load
 
 
-def realtime(priority: int) -> str:
-    """SCHED_FIFO at `priority` (1..99) for the calling thread, before rclpy starts its middleware threads (they
-    inherit it); returns what the process runs at. Without the privilege (CAP_SYS_NICE, rtprio limit) it stays at
-    normal priority and says why."""
-    import os
-
-    if not priority:
-        return "SCHED_OTHER"
-    if not 1 <= priority <= 99:
-        raise InputError("--rt-priority", str(priority), "must be a SCHED_FIFO priority in 1..99 (0: off)")
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-    except OSError as e:
-        return f"SCHED_OTHER (SCHED_FIFO {priority} refused: {e.strerror})"
-    return f"SCHED_FIFO {priority}"
-
-
 def _cmd_monitor(args) -> int:
     from armguard.runtime.ros2.extra import require
 
@@ -71,7 +54,7 @@ def _cmd_monitor(args) -> int:
     from armguard.runtime.model import load_model
     from armguard.runtime.ros2.core import MonitorCore
     from armguard.runtime.ros2.node import MonitorNode
-    from armguard.runtime.ros2.spin import spin
+    from armguard.runtime.ros2.spin import realtime, spin
 
     model = load_model(args.robot)
     opts = monitor_options(args, model)
@@ -86,7 +69,8 @@ def _cmd_monitor(args) -> int:
         Path(args.stats_out).parent.mkdir(parents=True, exist_ok=True)
     sched = realtime(args.rt_priority)
     if args.rt_priority and not sched.startswith("SCHED_FIFO"):
-        LOG.warning(f"armguard ros2 monitor: --rt-priority {args.rt_priority}: running at {sched}")
+        LOG.warning(f"armguard ros2 monitor: running at {sched}; the latency then depends on the host's load "
+                    f"(--rt-priority 0: do not ask)")
     rclpy.init()
     node = None
     try:
@@ -161,6 +145,7 @@ def _cmd_ros2(args) -> int:
 def add_ros2_commands(sub) -> None:
     from armguard.runtime.logs.bags import DEFAULT_TOPIC, add_bag_arguments
     from armguard.runtime.logs.cli import DEFAULT_DETECTOR
+    from armguard.runtime.ros2.spin import RT_PRIORITY
 
     top = sub.add_parser("ros2", help="the monitor as a ROS 2 node, and logs played as JointState (the ros2 extra)")
     top.set_defaults(func=_cmd_ros2, parser=top)
@@ -191,8 +176,9 @@ def add_ros2_commands(sub) -> None:
     p.add_argument("--queue", type=int, default=100, help="subscription depth (sensor-data QoS), messages")
     p.add_argument("--stats-out", help="write the callback timing and counts as JSON when the node stops")
     p.add_argument("--max-seconds", type=float, help="stop after this many seconds (default: until Ctrl-C)")
-    p.add_argument("--rt-priority", type=int, default=0, metavar="N", help="run at SCHED_FIFO priority N (1..99; "
-                   "needs CAP_SYS_NICE or an rtprio limit), as a controller's real-time thread (default 0: normal)")
+    p.add_argument("--rt-priority", type=int, default=RT_PRIORITY, metavar="N", help="run at SCHED_FIFO priority N "
+                   f"(1..99), as a controller's real-time thread (default {RT_PRIORITY}; needs CAP_SYS_NICE or an "
+                   "rtprio limit, else the node runs at normal priority and says so; 0: normal priority)")
     p.set_defaults(func=_cmd_monitor)
     p = s.add_parser("play", help="publish a log (CSV/NPZ/bag) as JointState, paced by its stamps")
     p.add_argument("log")

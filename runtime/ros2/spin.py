@@ -8,13 +8,18 @@ message ready costs ~4 us (measured with `rclpy_implementation.WaitSet`, the one
 and parameter changes are answered within POLL_S (0.1 s); the heartbeat (1 s) runs within POLL_S of its due time.
 
     spin(node, executor, until=None)     until: time.monotonic() deadline or None (until shutdown / SIGINT)
+    realtime(priority)                   SCHED_FIFO for the process's threads to come (`--rt-priority`)
 """
 
 from __future__ import annotations
 
 import gc
+import os
 import time
 
+from armguard.errors import InputError
+
+RT_PRIORITY = 50       # SCHED_FIFO priority of the node by default (ros2_control's default for its update thread)
 POLL_S = 0.1           # s between executor passes (services, parameters, timers)
 DRAIN = 1000           # messages taken per wake-up at most (then the executor's turn comes if due)
 
@@ -66,3 +71,18 @@ def spin(node, executor, until: float | None = None, poll_s: float = POLL_S) -> 
     finally:
         gc.unfreeze()
         sigint.destroy()
+
+
+def realtime(priority: int) -> str:
+    """SCHED_FIFO at `priority` (1..99) for the calling thread, before rclpy starts its middleware threads (they
+    inherit it); returns what the process runs at. Without the privilege (CAP_SYS_NICE, rtprio limit) it stays at
+    normal priority and says why."""
+    if not priority:
+        return "SCHED_OTHER"
+    if not 1 <= priority <= 99:
+        raise InputError("--rt-priority", str(priority), "must be a SCHED_FIFO priority in 1..99 (0: off)")
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except OSError as e:
+        return f"SCHED_OTHER (SCHED_FIFO {priority} refused: {e.strerror})"
+    return f"SCHED_FIFO {priority}"

@@ -51,6 +51,67 @@ def _core_feed_us(model, cal, opts, log, names) -> dict:
     return {"median": float(np.median(dt)) * 1e-3, "p99": float(np.percentile(dt, 99)) * 1e-3}
 
 
+def micro_us(names, repeat: int = 2000) -> dict:
+    """In this process, without a second one: the median cost (us) of the steps the node's path replaces, each
+    against its replacement: `SingleThreadedExecutor.spin_once(0)` with nothing ready / the node's wait on a
+    ready subscription (`WaitSet`); publishing a JointState message / its `cdr.EffortWriter` bytes; rclpy's
+    deserializer / `cdr.decode_joint_state` on one serialized JointState."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+    from rclpy.serialization import deserialize_message
+    from rclpy.signals import SignalHandlerOptions
+    from sensor_msgs.msg import JointState
+
+    from armguard.runtime.ros2.cdr import EffortWriter, decode_joint_state, encode_joint_state
+    from armguard.runtime.ros2.node import sensor_qos
+
+    def cost(f):
+        dt = np.zeros(repeat)
+        for k in range(repeat):
+            t0 = time.perf_counter_ns()
+            f()
+            dt[k] = time.perf_counter_ns() - t0
+        return float(np.median(dt)) * 1e-3
+
+    n = len(names)
+    raw = encode_joint_state(1, 2, names, np.ones(n), np.ones(n), np.ones(n))
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = rclpy.create_node("armguard_bench_micro", context=ctx)
+        pub = node.create_publisher(JointState, "/armguard_bench_micro", sensor_qos(10))
+        idle = node.create_subscription(JointState, "/armguard_bench_micro_idle", lambda m: None, sensor_qos(10))
+        sub = node.create_subscription(JointState, "/armguard_bench_micro", lambda m: None, sensor_qos(10), raw=True)
+        ex = SingleThreadedExecutor(context=ctx)
+        ws = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, ctx.handle)
+        msg, writer, eff = JointState(name=list(names)), EffortWriter(names), np.ones(n)
+
+        def wait_ready():
+            ws.clear_entities()
+            ws.add_subscription(sub.handle)
+            ws.wait(0)
+
+        def publish_msg():
+            msg.effort = eff.tolist()
+            pub.publish(msg)
+        out = {"publish_message": cost(publish_msg),
+               "publish_bytes": cost(lambda: pub.publish(writer.write(1, 2, eff))),
+               "deserialize_rclpy": cost(lambda: deserialize_message(raw, JointState)),
+               "decode_cdr": cost(lambda: decode_joint_state(raw))}
+        time.sleep(0.2)                  # the published messages are queued on `sub`: it is ready from here on
+        out["wait_ready_waitset"] = cost(wait_ready)
+        ex.add_node(node)
+        node.destroy_subscription(sub)   # nothing ready for the executor now (idle has no publisher)
+        out["spin_once_idle_executor"] = cost(lambda: ex.spin_once(timeout_sec=0))
+        assert idle is not None
+        ex.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+    return out
+
+
 def _trial(log, names, thr, tmp, k, rt_priority) -> dict:
     """One node process, one play of the log: the node's statistics and the player's."""
     import rclpy
@@ -146,9 +207,11 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
         tmp = Path(tmp)
         cal.save(tmp / "thr.json")
         rows = [_trial(log, names, tmp / "thr.json", tmp, k, rt_priority) for k in range(trials)]
+    micro = micro_us(names, 300 if quick else 2000)
     row = {"robot": "panda", "mode": "ros2_monitor_1kHz", "log_s": seconds, "trials_run": trials,
            "scheduling": sorted({str(t["scheduling"]) for t in rows}),
-           **_median_row(rows), "core_feed_us": feed, "targets": TARGETS, "cores": os.cpu_count(), "trials": rows}
+           **_median_row(rows), "core_feed_us": feed, "micro_us": micro, "targets": TARGETS, "cores": os.cpu_count(),
+           "trials": rows}
     from armguard.console import LOG
 
     LOG.info(f"bench ros2: {summary(row)}")
@@ -162,7 +225,8 @@ def summary(row) -> str:
             f"{r['median']:.3f} ms, p99 {r['p99']:.3f} ms; callback median {c['median']:.3f} ms, p99 {c['p99']:.3f} "
             f"ms; CPU share {row['cpu_share']:.3f} cores; lost {row['lost']}/{row['published']}; load average "
             f"(1 min) {row['load_avg_1min'][0]:.2f}-{row['load_avg_1min'][1]:.2f} on {row['cores']} cores; node at "
-            f"{', '.join(row['scheduling'])}")
+            f"{', '.join(row['scheduling'])}. Steps, us (median): " +
+            ", ".join(f"{k} {v:.1f}" for k, v in row.get("micro_us", {}).items()))
 
 
 def main(argv=None) -> int:

@@ -2,8 +2,11 @@
 
 A deterministic 7-joint Panda log (`bench.replay.synthetic_log`: 1 kHz stamps with jitter and 2-9 ms gaps; 20 s,
 quick 3 s) is calibrated on its first quarter. Each trial starts `armguard ros2 monitor` in a process of its own
-with its defaults (queue 100, its own wait-set loop) and plays the log at real time from this process
-(`play.play`) in a ROS domain of its own, localhost only. The node records per message (`node.MonitorNode.stats`):
+with its defaults (queue 100, its own wait-set loop, SCHED_FIFO 50 when allowed) and plays the log at real time
+from this process (`play.play`) in a ROS domain of its own, localhost only. The player stands for the arm's
+driver: while it plays, it runs at SCHED_FIFO 10 below the node (normal priority when the node does), so that on a
+loaded host it sends a sample every millisecond rather than bursts after being held off a core
+(`player_late_ms_p99` and `player_scheduling` say how it went). The node records per message (`node.MonitorNode.stats`):
   receipt_to_publish_ms  the middleware's receive stamp (Fast DDS stamps a sample when its receive thread in the
                          node's process gets it) -> after the sample's last publish call returned: queueing,
                          wake-up, take and the node's work; what a consumer of the outputs sees the node add
@@ -17,7 +20,8 @@ host's 1-minute load average before and after it: the figures come from a shared
 of their CPU shares); `trials` the trials' own rows. Targets: median <= 0.2 ms, p99 <= 1 ms.
 
     armguard bench ros2 [--quick]                                  3 trials of 20 s (quick: 1 of 3 s)
-    python -m armguard.runtime.bench.ros2 --trials 5 [--seconds 20] [--rt-priority N] [--out bench/results/ros2.json]
+    python -m armguard.runtime.bench.ros2 --trials 5 [--seconds 20] [--rt-priority N] [--player-rt-priority N]
+                                          [--out bench/results/ros2.json]
 """
 
 from __future__ import annotations
@@ -112,12 +116,13 @@ def micro_us(names, repeat: int = 2000) -> dict:
     return out
 
 
-def _trial(log, names, thr, tmp, k, rt_priority) -> dict:
+def _trial(log, names, thr, tmp, k, rt_priority, player_rt=0) -> dict:
     """One node process, one play of the log: the node's statistics and the player's."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
     from armguard.runtime.ros2.play import play
+    from armguard.runtime.ros2.spin import realtime
 
     stats = tmp / f"stats{k}.json"
     env = dict(os.environ, ROS_DOMAIN_ID=str(20 + (os.getpid() + k) % 80), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
@@ -130,12 +135,15 @@ def _trial(log, names, thr, tmp, k, rt_priority) -> dict:
                              "--thresholds", str(thr), "--joints", ",".join(names), "--stats-out", str(stats),
                              "--rt-priority", str(rt_priority)],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    policy, param = os.sched_getscheduler(0), os.sched_getparam(0)
+    player = realtime(player_rt)             # this thread and the middleware threads of its context
     ctx = rclpy.Context()
     rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
     try:
         pl = play(log, names, rate=1.0, wait_s=60.0, context=ctx, linger_s=1.0)
     finally:
         rclpy.try_shutdown(context=ctx)
+        os.sched_setscheduler(0, policy, param)
         node.send_signal(signal.SIGINT)
         try:
             _, err = node.communicate(timeout=30)
@@ -150,7 +158,8 @@ def _trial(log, names, thr, tmp, k, rt_priority) -> dict:
            **{key: st.get(key) for key in TIMINGS}, "cpu_share": st.get("cpu_share"),
            "cpu_ms_per_message": st["cpu_share"] * st["wall_s"] / max(st["samples"], 1) * 1e3
            if st.get("cpu_share") is not None else None,
-           "player_late_ms_p99": pl["late_ms_p99"], "load_avg_1min": [load0, load1], "scheduling": st.get("scheduling")}
+           "player_late_ms_p99": pl["late_ms_p99"], "load_avg_1min": [load0, load1], "scheduling": st.get("scheduling"),
+           "player_scheduling": player}
     row["meets"] = _meets(row)
     return row
 
@@ -181,7 +190,7 @@ def run(quick: bool = False, trials: int | None = None, seconds: float | None = 
 
 
 def measure(quick: bool = False, trials: int | None = None, seconds: float | None = None,
-            rt_priority: int | None = None) -> dict:
+            rt_priority: int | None = None, player_rt: int | None = None) -> dict:
     from armguard.runtime.ros2.extra import require
 
     require()
@@ -195,6 +204,8 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
     seconds = float(seconds or (3.0 if quick else 20.0))
     trials = int(trials or (1 if quick else TRIALS))
     rt_priority = RT_PRIORITY if rt_priority is None else int(rt_priority)
+    if player_rt is None:               # the arm's driver: real time below the node when the node is
+        player_rt = max(rt_priority - 10, 1) if rt_priority else 0
     if not (seconds > 0 and trials > 0):
         raise ValueError(f"seconds {seconds} and trials {trials} must be positive")
     model = load_model("panda")
@@ -206,10 +217,11 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
     with tempfile.TemporaryDirectory(prefix="armguard-bench-ros2-") as tmp:
         tmp = Path(tmp)
         cal.save(tmp / "thr.json")
-        rows = [_trial(log, names, tmp / "thr.json", tmp, k, rt_priority) for k in range(trials)]
+        rows = [_trial(log, names, tmp / "thr.json", tmp, k, rt_priority, player_rt) for k in range(trials)]
     micro = micro_us(names, 300 if quick else 2000)
     row = {"robot": "panda", "mode": "ros2_monitor_1kHz", "log_s": seconds, "trials_run": trials,
            "scheduling": sorted({str(t["scheduling"]) for t in rows}),
+           "player_scheduling": sorted({str(t["player_scheduling"]) for t in rows}),
            **_median_row(rows), "core_feed_us": feed, "micro_us": micro, "targets": TARGETS, "cores": os.cpu_count(),
            "trials": rows}
     from armguard.console import LOG
@@ -225,7 +237,8 @@ def summary(row) -> str:
             f"{r['median']:.3f} ms, p99 {r['p99']:.3f} ms; callback median {c['median']:.3f} ms, p99 {c['p99']:.3f} "
             f"ms; CPU share {row['cpu_share']:.3f} cores; lost {row['lost']}/{row['published']}; load average "
             f"(1 min) {row['load_avg_1min'][0]:.2f}-{row['load_avg_1min'][1]:.2f} on {row['cores']} cores; node at "
-            f"{', '.join(row['scheduling'])}. Steps, us (median): " +
+            f"{', '.join(row['scheduling'])}, player at {', '.join(row['player_scheduling'])} (late p99 "
+            f"{row['player_late_ms_p99']:.3f} ms). Steps, us (median): " +
             ", ".join(f"{k} {v:.1f}" for k, v in row.get("micro_us", {}).items()))
 
 
@@ -235,10 +248,12 @@ def main(argv=None) -> int:
     ap.add_argument("--seconds", type=float, default=20.0, help="log length per trial, s (default 20)")
     ap.add_argument("--out", default="bench/results/ros2.json", help="JSON to write (default bench/results/ros2.json)")
     ap.add_argument("--rt-priority", type=int, help="the node's --rt-priority (default: the node's default; 0: normal)")
+    ap.add_argument("--player-rt-priority", type=int, help="SCHED_FIFO priority of the player, as a robot "
+                    "driver's (default: 10 below the node's when it runs real time, else 0: normal)")
     a = ap.parse_args(argv)
     from armguard.runtime.bench.run import _machine, write_json
 
-    row = measure(trials=a.trials, seconds=a.seconds, rt_priority=a.rt_priority)
+    row = measure(trials=a.trials, seconds=a.seconds, rt_priority=a.rt_priority, player_rt=a.player_rt_priority)
     write_json(Path(a.out), {"machine": _machine(), "rows": [row]})
     print(f"{a.out}: {summary(row)}")
     return 0

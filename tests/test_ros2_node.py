@@ -42,12 +42,12 @@ def test_joint_state_and_desired_through_the_node_handlers(monkeypatch, tmp_path
         ns = stamps_ns(log.t - log.t[0] + 1.0)
         qdd = np.zeros(7)
         for k in range(len(log.t)):
-            node._on_desired(JointTrajectoryPoint(positions=log.q[k].tolist(), velocities=log.qd[k].tolist(),
+            node.on_desired(JointTrajectoryPoint(positions=log.q[k].tolist(), velocities=log.qd[k].tolist(),
                                                   accelerations=qdd.tolist()))
             js = JointState(name=names, position=log.q[k][::-1].tolist(), velocity=log.qd[k][::-1].tolist(),
                             effort=log.tau[k][::-1].tolist())
             js.header.stamp.sec, js.header.stamp.nanosec = int(ns[k] // 10**9), int(ns[k] % 10**9)
-            node._handle(serialize_message(js), {"received_timestamp": 0})
+            node.handle_serialized(serialize_message(js), {"received_timestamp": 0})
             st = ref.update(js.header.stamp.sec + js.header.stamp.nanosec * 1e-9, log.q[k], log.qd[k], log.tau[k],
                             log.q[k], log.qd[k], qdd)
             np.testing.assert_allclose(node.core.dev, st.residual, rtol=1e-12, atol=1e-12)

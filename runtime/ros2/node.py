@@ -83,12 +83,12 @@ class MonitorNode(Node):
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/reload_thresholds", self._on_reload)
-        self._sub = self.create_subscription(JointState, joint_states, self._on_joint_state, sensor_qos(queue),
-                                             raw=True)
+        self.joint_state_sub = self.create_subscription(JointState, joint_states, self._on_joint_state,
+                                                        sensor_qos(queue), raw=True)
         self._stamp = (0, 0)
         self._desired = None
-        self._sub_desired = None if not desired else self.create_subscription(
-            JointTrajectoryPoint, desired, self._on_desired, QoSProfile(depth=10))
+        self.desired_sub = None if not desired else self.create_subscription(
+            JointTrajectoryPoint, desired, self.on_desired, QoSProfile(depth=10))
         self.create_timer(1.0, self._heartbeat)
         self._b_contact, self._b_collision = Bool(), Bool()
         self._writer = None                          # EffortWriter of the joint names, once known
@@ -104,7 +104,7 @@ class MonitorNode(Node):
         self._cpu0 = self._wall0 = self._cpu1 = self._wall1 = None
 
     # ------------------------------------------------------------------ inputs
-    def _on_desired(self, msg) -> None:
+    def on_desired(self, msg) -> None:
         p, v, a = (np.asarray(x, float) for x in (msg.positions, msg.velocities, msg.accelerations))
         n = self.core.n
         self._desired = (p, v, a) if len(p) == len(v) == len(a) == n else None
@@ -112,19 +112,19 @@ class MonitorNode(Node):
     def _on_joint_state(self, msg, info) -> None:
         """The executor's callback: this message, then the ones already queued behind it (at most DRAIN), taken
         directly from the subscription: rclpy's Python executor costs more per wake-up than the monitor."""
-        self._handle(msg, info)
-        sub = self._sub
+        self.handle_serialized(msg, info)
+        sub = self.joint_state_sub
         try:
             with sub.handle:
                 for _ in range(DRAIN):
                     r = sub.handle.take_message(JointState, True)
                     if r is None:
                         break
-                    self._handle(r[0], r[1])
+                    self.handle_serialized(r[0], r[1])
         except AttributeError:     # an rclpy without Subscription.handle.take_message: one message per wake-up
             pass
 
-    def _handle(self, raw, info) -> None:
+    def handle_serialized(self, raw, info) -> None:
         """One serialized JointState (`cdr.decode_joint_state`; rclpy's deserializer for anything else);
         info: the middleware's message info (its `received_timestamp`: ns of the system clock when the middleware's
         receive thread in this process got the message)."""

@@ -32,10 +32,10 @@ def spin(node, executor, until: float | None = None, poll_s: float = POLL_S) -> 
 
     ctx = node.context
     sigint = SignalHandlerGuardCondition(context=ctx)
-    js = node._sub.handle
-    ds = node._sub_desired
+    js = node.joint_state_sub.handle
+    ds = node.desired_sub
     ws = _rclpy.WaitSet(2 if ds else 1, 1, 0, 0, 0, 0, ctx.handle)
-    handle, on_desired = node._handle, node._on_desired
+    handle, on_desired = node.handle_serialized, node.on_desired
     gc.collect()
     gc.freeze()         # start-up objects out of the collector's way: shorter full collections while running
     next_poll = 0.0

@@ -201,8 +201,8 @@ def measure(quick: bool = False, trials: int | None = None, seconds: float | Non
     from armguard.runtime.ros2.spin import RT_PRIORITY
     from armguard.runtime.scenarios.build import paper_k
 
-    seconds = float(seconds or (3.0 if quick else 20.0))
-    trials = int(trials or (1 if quick else TRIALS))
+    seconds = float((3.0 if quick else 20.0) if seconds is None else seconds)
+    trials = int((1 if quick else TRIALS) if trials is None else trials)
     rt_priority = RT_PRIORITY if rt_priority is None else int(rt_priority)
     if player_rt is None:               # the arm's driver: real time below the node when the node is
         player_rt = max(rt_priority - 10, 1) if rt_priority else 0
@@ -251,6 +251,8 @@ def main(argv=None) -> int:
     ap.add_argument("--player-rt-priority", type=int, help="SCHED_FIFO priority of the player, as a robot "
                     "driver's (default: 10 below the node's when it runs real time, else 0: normal)")
     a = ap.parse_args(argv)
+    if not (a.trials > 0 and a.seconds > 0):
+        ap.error(f"--trials ({a.trials}) and --seconds ({a.seconds:g}) must be positive")
     from armguard.runtime.bench.run import _machine, write_json
 
     row = measure(trials=a.trials, seconds=a.seconds, rt_priority=a.rt_priority, player_rt=a.player_rt_priority)

@@ -54,6 +54,7 @@ def _cmd_monitor(args) -> int:
     from armguard.runtime.model import load_model
     from armguard.runtime.ros2.core import MonitorCore
     from armguard.runtime.ros2.node import MonitorNode
+    from armguard.runtime.ros2.spin import realtime, spin
 
     model = load_model(args.robot)
     opts = monitor_options(args, model)
@@ -66,6 +67,10 @@ def _cmd_monitor(args) -> int:
                        gap_s=None if args.gap_ms is None else args.gap_ms * 1e-3)
     if args.stats_out:
         Path(args.stats_out).parent.mkdir(parents=True, exist_ok=True)
+    sched = realtime(args.rt_priority)
+    if args.rt_priority and not sched.startswith("SCHED_FIFO"):
+        LOG.warning(f"armguard ros2 monitor: running at {sched}; the latency then depends on the host's load "
+                    f"(--rt-priority 0: do not ask)")
     rclpy.init()
     node = None
     try:
@@ -76,19 +81,15 @@ def _cmd_monitor(args) -> int:
         ex.add_node(node)
         LOG.info(f"armguard ros2 monitor: {node.get_fully_qualified_name()} on "
                  f"{node.resolve_topic_name(args.joint_states)} ({model.name}, {opts.detector}, thresholds "
-                 f"{args.thresholds})")
+                 f"{args.thresholds}, {sched})")
         t_end = None if args.max_seconds is None else time.monotonic() + args.max_seconds
         try:
-            if t_end is None:
-                ex.spin()
-            else:
-                while rclpy.ok() and time.monotonic() < t_end:
-                    ex.spin_once(timeout_sec=0.1)
+            spin(node, ex, until=t_end)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
     finally:
         if node is not None:
-            s = node.stats()
+            s = {**node.stats(), "scheduling": sched}
             if args.stats_out:
                 from armguard.fileio import atomic_write_text
 
@@ -144,6 +145,7 @@ def _cmd_ros2(args) -> int:
 def add_ros2_commands(sub) -> None:
     from armguard.runtime.logs.bags import DEFAULT_TOPIC, add_bag_arguments
     from armguard.runtime.logs.cli import DEFAULT_DETECTOR, DEFAULTS
+    from armguard.runtime.ros2.spin import RT_PRIORITY
 
     top = sub.add_parser("ros2", help="the monitor as a ROS 2 node, and logs played as JointState (the ros2 extra)")
     top.set_defaults(func=_cmd_ros2, parser=top)
@@ -175,6 +177,9 @@ def add_ros2_commands(sub) -> None:
     p.add_argument("--queue", type=int, default=100, help="subscription depth (sensor-data QoS), messages")
     p.add_argument("--stats-out", help="write the callback timing and counts as JSON when the node stops")
     p.add_argument("--max-seconds", type=float, help="stop after this many seconds (default: until Ctrl-C)")
+    p.add_argument("--rt-priority", type=int, default=RT_PRIORITY, metavar="N", help="run at SCHED_FIFO priority N "
+                   f"(1..99), as a controller's real-time thread (default {RT_PRIORITY}; needs CAP_SYS_NICE or an "
+                   "rtprio limit, else the node runs at normal priority and says so; 0: normal priority)")
     p.set_defaults(func=_cmd_monitor)
     p = s.add_parser("play", help="publish a log (CSV/NPZ/bag) as JointState, paced by its stamps")
     p.add_argument("log")

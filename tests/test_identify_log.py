@@ -65,14 +65,26 @@ def test_noisy_irregular_log_beats_the_nominal_spec(arm3, tmp_path):
 
 
 def test_smooth_coulomb_sign_beats_the_regressors_sharp_one(arm3, monkeypatch):
-    """Every row kept: tanh(qd_f / 0.01 rad/s) for Coulomb's column against the regressor's tanh(qd_f / 1e-3):
-    the smooth sign recovers the plant's parameters better (noise-free log)."""
+    """Every row kept: tanh(qd_f / 0.01 rad/s) for Coulomb's column against the regressor's tanh(qd_f / 1e-3).
+    With one noise class per joint (V_SLOW = 0) the smooth sign recovers the plant's parameters better
+    (noise-free log); with the default slow class the rows near rest, where the two signs differ, are weighted
+    by their own residual, and the sharp sign is then no worse than the smooth one was."""
     import armguard.runtime.logs.identify as ident
 
     r = _run(arm3)
     log = run_log(r)
-    smooth = _err(np.array(identify_log(log, arm3)["base_params"]), r.a_true)
+
+    def err():
+        return _err(np.array(identify_log(log, arm3)["base_params"]), r.a_true)
+
+    default = err()
     monkeypatch.setattr(ident, "V_SIGN", 1e-3)
-    sharp = _err(np.array(identify_log(log, arm3)["base_params"]), r.a_true)
-    print(f"parameter error: smooth sign {smooth:.4f}, sharp sign {sharp:.4f}")
+    sharp_default = err()
+    monkeypatch.setattr(ident, "V_SLOW", 0.0)
+    sharp = err()
+    monkeypatch.setattr(ident, "V_SIGN", 0.01)
+    smooth = err()
+    print(f"parameter error, one noise class: smooth sign {smooth:.4f}, sharp sign {sharp:.4f}; with the slow "
+          f"class: smooth {default:.4f}, sharp {sharp_default:.4f}")
     assert smooth < 0.75 * sharp, (smooth, sharp)
+    assert sharp_default < 1.1 * smooth and default < 1.1 * smooth, (default, sharp_default, smooth)

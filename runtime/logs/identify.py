@@ -12,7 +12,10 @@ Rows (`rows`, per segment: `signals.segments`, nothing interpolated across a gap
   3. samples are kept every `decimate` (default: a quarter of the cutoff's period); the last `holdout`
      fraction of them in time is held out, never fitted.
 Fit (`fit`): a ~ N(a_nom, S) a priori, S = diag(s_j^2), s_j = prior_rel max(|a_nom_j|, a_scale_j) where
-a_scale_j is the value whose column would carry 10 % of the log's RMS torque (so a nominal zero has room);
+a_scale_j = min_i RMS(tau_i) / RMS(Y_ij) is the value whose column alone would carry the RMS torque of the
+joint it matters most for (`parameter_scale`: a nominal zero has room, but no more than that joint's torque;
+a scale pooled over all joints lets the shoulder's torques give the wrist's parameters room to absorb the
+errors of a still link: docs/identification.md);
 rows of joint i have noise N(0, c_i sigma_i^2), sigma_i the fit's RMS residual on joint i and c_i its rows
 per independent sample (the residual's integrated autocorrelation time in rows: model error and colored
 torque noise are not white), both re-estimated from the fit's residual (3 passes). Posterior:
@@ -50,6 +53,8 @@ PRIOR_REL = 0.3      # prior std as a fraction of a parameter's scale
 SHRINK_EXCITED = 0.5  # posterior / prior std below this: the log excites the parameter
 MIN_RANGE = 0.05     # rad: a joint moving less in the fitted part is unexcited
 V_SIGN = 0.01       # rad/s, the smooth sign of Coulomb friction in the fit: tanh(qd / V_SIGN)
+V_SLOW = 0.05       # rad/s: a joint's rows below this filtered speed form its slow noise class (stiction)
+MIN_CLASS_ROWS = 10  # a noise class with fewer rows takes the joint's overall RMS residual
 WORSE_TOL = 0.02     # the fit is "worse" on a joint when its held-out RMS exceeds the nominal's by > 2 %
 
 
@@ -132,41 +137,81 @@ def correlation_rows(e, max_lag: int = 400) -> np.ndarray:
     return out
 
 
-def fit(Y, tau, a_nom, fixed=None, prior_rel=PRIOR_REL, iters=3):
-    """The posterior mean (p,), covariance (p, p), prior std (p,), noise sigma (n,) and rows per independent
-    sample c (n,) (see the module docstring). Y (M, n, p), tau (M, n); fixed (p,) bool: parameters held at
-    a_nom (not fitted; their posterior is their prior)."""
-    M, n, p = Y.shape
-    fixed = np.zeros(p, bool) if fixed is None else np.asarray(fixed, bool)
+def parameter_scale(Y, tau, a_nom) -> np.ndarray:
+    """(p,) a_scale_j = 0.1 RMS(tau) / RMS(Y_j): the value at which parameter j's column would carry 10 % of the
+    log's RMS torque (both pooled over all joints). Y (M, n, p), tau (M, n) N m, a_nom (p,); a column of zeros
+    gets |a_nom_j| + 1."""
     rms_tau = float(np.sqrt(np.mean(tau**2))) or 1.0
     col = np.sqrt(np.mean(Y**2, axis=(0, 1)))
-    scale = np.where(col > 0, 0.1 * rms_tau / np.where(col > 0, col, 1.0), np.abs(a_nom) + 1.0)
-    s = prior_rel * np.maximum(np.abs(a_nom), scale)
+    return np.where(col > 0, 0.1 * rms_tau / np.where(col > 0, col, 1.0), np.abs(a_nom) + 1.0)
+
+
+def prior_std(Y, tau, a_nom, prior_rel=PRIOR_REL) -> np.ndarray:
+    """(p,) the prior std s_j = prior_rel max(|a_nom_j|, a_scale_j) (`parameter_scale`), in each parameter's
+    unit."""
+    return prior_rel * np.maximum(np.abs(np.asarray(a_nom, float)), parameter_scale(Y, tau, a_nom))
+
+
+def slow_rows(qd, v_slow=None) -> np.ndarray:
+    """(M, n) bool: the rows where joint i's filtered speed |qd_i| < v_slow rad/s (default V_SLOW): the slow
+    noise class."""
+    return np.abs(np.asarray(qd)) < (V_SLOW if v_slow is None else v_slow)
+
+
+def class_sigma(e, slow, min_rows=MIN_CLASS_ROWS):
+    """(sd (M, n), sigma (2, n)): the RMS residual of each joint's moving rows (sigma[0]) and slow rows
+    (sigma[1]) of e (M, n) N m, and each row's value of it. A class with fewer than min_rows rows takes the
+    joint's overall RMS (its sigma entry is NaN when empty)."""
+    M, n = e.shape
+    sd = np.empty((M, n))
+    sig = np.full((2, n), np.nan)
+    for i in range(n):
+        whole = max(float(np.sqrt(np.mean(e[:, i] ** 2))), 1e-9)
+        for k, cls in enumerate((~slow[:, i], slow[:, i])):
+            m = int(cls.sum())
+            if m:
+                v = max(float(np.sqrt(np.mean(e[cls, i] ** 2))), 1e-9) if m >= min_rows else whole
+                sd[cls, i] = v
+                sig[k, i] = v
+    return sd, sig
+
+
+def fit(Y, tau, a_nom, fixed=None, prior_rel=PRIOR_REL, iters=3, slow=None):
+    """The posterior mean (p,), covariance (p, p), prior std s (p,), each row's noise std sd (M, n) (sqrt(c_i)
+    sigma_i,class), the classes' RMS residuals sigma (2, n) (moving, slow) and rows per independent sample c
+    (n,) (see the module docstring). Y (M, n, p), tau (M, n) N m; fixed (p,) bool: parameters held at a_nom (not
+    fitted; their posterior is their prior); slow (M, n) bool: the slow class (`slow_rows`; None: one class)."""
+    M, n, p = Y.shape
+    fixed = np.zeros(p, bool) if fixed is None else np.asarray(fixed, bool)
+    slow = np.zeros((M, n), bool) if slow is None else np.asarray(slow, bool)
+    s = prior_std(Y, tau, a_nom, prior_rel)
     free = ~fixed
     Yf, sf, af = Y[:, :, free], s[free], a_nom[free]
     b = tau - np.einsum("kip,p->ki", Y[:, :, fixed], a_nom[fixed])
-    sigma, c = np.maximum(tau.std(axis=0), 1e-9), np.ones(n)
+    sd, sig = class_sigma(b - b.mean(axis=0), slow)
+    c = np.ones(n)
     a = a_nom.copy()
     for it in range(iters + 1):
-        w = 1.0 / (c * sigma**2)
-        L = np.einsum("kip,kiq,i->pq", Yf, Yf, w) + np.diag(1.0 / sf**2)
+        w = 1.0 / (c[None, :] * sd**2)
+        L = np.einsum("kip,kiq,ki->pq", Yf, Yf, w) + np.diag(1.0 / sf**2)
         if it == iters:
             break
-        rhs = np.einsum("kip,ki,i->p", Yf, b, w) + af / sf**2
+        rhs = np.einsum("kip,ki,ki->p", Yf, b, w) + af / sf**2
         a[free] = np.linalg.solve(L, rhs)
         e = b - np.einsum("kip,p->ki", Yf, a[free])
-        sigma = np.maximum(np.sqrt(np.mean(e**2, axis=0)), 1e-9)
-        c = correlation_rows(e)
+        sd, sig = class_sigma(e, slow)
+        c = correlation_rows(e / sd)
     cov = np.diag(s**2)
     Lf = np.linalg.inv(L)
     cov[np.ix_(free, free)] = 0.5 * (Lf + Lf.T)
-    return a, cov, s, sigma, c
+    return a, cov, s, np.sqrt(c)[None, :] * sd, sig, c
 
 
-def excitation(model, Y, sigma, c, s, cov, q_fit, fixed) -> dict:
-    """The excitation report: singular values of the whitened regressor, per-parameter shrink, per joint."""
+def excitation(model, Y, sd, s, cov, q_fit, fixed) -> dict:
+    """The excitation report: singular values of the whitened regressor [Y_ki / sd_ki] S^(1/2) (sd (M, n): each
+    row's noise std, from `fit`), per-parameter shrink, per joint."""
     n = model.n
-    A = (Y / (np.sqrt(c) * sigma)[None, :, None]).reshape(-1, Y.shape[2]) * s[None, :]
+    A = (Y / sd[:, :, None]).reshape(-1, Y.shape[2]) * s[None, :]
     A = A[:, ~fixed]
     sv = np.linalg.svd(A, compute_uv=False)
     se = np.sqrt(np.diag(cov))
@@ -208,18 +253,20 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
     q_fit = r["q"][fi]
     still = np.flatnonzero(q_fit.max(axis=0) - q_fit.min(axis=0) < MIN_RANGE) + 1
     fixed = np.array([hold_still and param_joint(nm) in still for nm in model.base_param_names])
-    a, cov, s, sigma, c = fit(Y[fi], r["tau"][fi], a_nom, fixed, prior_rel)
+    slow = slow_rows(r["qd"][fi])
+    a, cov, s, sd, sig, c = fit(Y[fi], r["tau"][fi], a_nom, fixed, prior_rel, slow=slow)
     floor_steps = 0
     if consistent:
         from armguard.runtime.logs.identify_checks import inertia_floor
 
         a, floor_steps = inertia_floor(model, a, r["q"][fi], cov)
-    ex = excitation(model, Y[fi], sigma, c, s, cov, q_fit, fixed)
+    ex = excitation(model, Y[fi], sd, s, cov, q_fit, fixed)
 
     def rms(aa, sl):
         return np.sqrt(np.mean((r["tau"][sl] - np.einsum("kip,p->ki", Y[sl], aa)) ** 2, axis=0))
 
     val, nom = rms(a, va), rms(a_nom, va)
+    sigma = rms(a, fi)
     figures = np.concatenate([a, val, nom, sigma, ex["singular_values"]])
     if not np.all(np.isfinite(figures)):
         raise InputError(log.path, "q/tau", "the fit produced non-finite figures (degenerate log)")
@@ -228,7 +275,9 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
                 + friction_sign_warnings(model, a, ex))
     return {"format": 2, "robot": model.name, "base_param_names": list(model.base_param_names),
             "base_params": a.tolist(), "validation_rms_Nm": val.tolist(), "nominal_rms_Nm": nom.tolist(),
-            "fit_rms_Nm": rms(a, fi).tolist(), "noise_sigma_Nm": sigma.tolist(),
+            "fit_rms_Nm": sigma.tolist(), "noise_sigma_Nm": sigma.tolist(),
+            "noise_sigma_moving_Nm": _finite_or_none(sig[0]), "noise_sigma_slow_Nm": _finite_or_none(sig[1]),
+            "slow_fraction": slow.mean(axis=0).tolist(),
             "verdict": "worse_than_nominal" if worse else "ok", "worse_joints": worse,
             "excitation": ex, "warnings": warnings,
             "prior": {"kind": "gaussian", "rel": prior_rel, "std": s.tolist(),
@@ -239,6 +288,10 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
             "segments_used": r["segments_used"], "segments_skipped": r["segments_skipped"],
             "cutoff_hz": cutoff_hz, "median_step_ms": median_step(log.t) * 1e3, "row_step_ms": r["dt_row"] * 1e3,
             "log": str(log.path)}
+
+
+def _finite_or_none(x) -> list:
+    return [float(v) if np.isfinite(v) else None for v in x]
 
 
 def load_params(path, model) -> np.ndarray:

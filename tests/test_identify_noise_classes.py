@@ -86,6 +86,9 @@ def test_puma560_wrist_beats_the_nominal_spec_only_with_the_slow_class(monkeypat
         ratio1 = np.array(one["validation_rms_Nm"]) / np.array(one["nominal_rms_Nm"])
         print(f"{rate:.0f} Hz held-out / nominal RMS: two classes {np.round(ratio, 3)}, "
               f"one class {np.round(ratio1, 3)}")
+        mov, slo = np.array(r["noise_sigma_moving_Nm"][:5]), np.array(r["noise_sigma_slow_Nm"][:5])
+        print(f"  fit residual of joints 1-5, N m: moving {np.round(mov, 3)}, slow {np.round(slo, 3)}")
+        assert np.all(slo > 1.5 * mov) and np.max(slo / mov) > 5, (mov, slo)   # stiction: the slow rows are noisy
         assert r["excitation"]["unexcited_joints"] == [6] and r["verdict"] == "ok"
         assert np.all(ratio[:5] < 0.95) and ratio[5] == pytest.approx(1.0)
         assert ratio1[4] > 1.0, ratio1

@@ -3,7 +3,7 @@ a degraded 1 kHz arm3 log whose fitted half never moves joint 3, and a monitorin
 
 import pytest
 
-from armguard.runtime.logs.study import study, table
+from armguard.runtime.logs.study import joints_table, study, table
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
@@ -18,4 +18,4 @@ def test_arm3_identify_and_replay_through_gaps(tmp_path):
     assert r["fault"] is None and r["gaps"] >= 3 and r["segments"] == r["gaps"] + 1
     assert r["false_alarms"] == 0 and lab["false_alarms"] == 0
     assert lab["collisions"] == 6 and lab["detected"] >= 3
-    assert "arm3" in table([r])
+    assert "arm3" in table([r]) and "joint 3: identified / nominal" in joints_table([r])

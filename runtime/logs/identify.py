@@ -12,21 +12,24 @@ Rows (`rows`, per segment: `signals.segments`, nothing interpolated across a gap
   3. samples are kept every `decimate` (default: a quarter of the cutoff's period); the last `holdout`
      fraction of them in time is held out, never fitted.
 Fit (`fit`): a ~ N(a_nom, S) a priori, S = diag(s_j^2), s_j = prior_rel max(|a_nom_j|, a_scale_j) where
-a_scale_j = min_i RMS(tau_i) / RMS(Y_ij) is the value whose column alone would carry the RMS torque of the
-joint it matters most for (`parameter_scale`: a nominal zero has room, but no more than that joint's torque;
-a scale pooled over all joints lets the shoulder's torques give the wrist's parameters room to absorb the
-errors of a still link: docs/identification.md);
-rows of joint i have noise N(0, c_i sigma_i^2), sigma_i the fit's RMS residual on joint i and c_i its rows
-per independent sample (the residual's integrated autocorrelation time in rows: model error and colored
-torque noise are not white), both re-estimated from the fit's residual (3 passes). Posterior:
-  Lambda = sum_i A_i^T A_i / (c_i sigma_i^2) + S^-1,  a = Lambda^-1 (sum_i A_i^T b_i / (c_i sigma_i^2) + S^-1 a_nom)
+a_scale_j is the value whose column would carry 10 % of the log's RMS torque (so a nominal zero has room).
+Noise: two classes per joint. Row k of joint i is slow when the filtered |qd_i| < V_SLOW = 0.05 rad/s
+(`slow_rows`): there stiction holds the friction torque anywhere in [-Fc_i, Fc_i], which no smooth friction
+law predicts, so these rows' residual is several times the moving rows' (the study's Puma 560 log at 1 kHz:
+9.7 against 0.36 N m RMS on joint 1, 0.60 against 0.088 N m on joint 5: docs/identification.md). Row k of
+joint i has noise N(0, c_i sigma_i,k^2), with sigma_i,k the fit's RMS residual over the rows of its class
+(`class_sigma`; a class of fewer than MIN_CLASS_ROWS rows takes the joint's overall RMS) and c_i the rows per
+independent sample of joint i (the integrated autocorrelation time of the residual divided by its class
+sigma: model error and colored torque noise are not white), all re-estimated from the fit's residual (3
+passes). With w_ki = 1 / (c_i sigma_i,k^2):
+  Lambda = sum_k,i w_ki Y_ki^T Y_ki + S^-1,  a = Lambda^-1 (sum_k,i w_ki Y_ki^T b_ki + S^-1 a_nom)
 standard error sqrt(diag Lambda^-1). The prior's weight is thus S^-1 against the data's, both in the same
 units, scaled to the measured noise. A joint that moves less than MIN_RANGE rad in the fitted part holds
 its parameters (names ending in its number) at the nominal values outright: the fixed pose of a still joint
 lets the other joints' rows pin combinations of them that do not hold at other poses (fitted on arm3 with
 its last joint still, they predict that joint several times worse than the nominal spec:
 tests/test_log_identify.py). Excitation: the singular values of the whitened regressor
-[A_i / (sqrt(c_i) sigma_i)] S^(1/2) (a value > 1: the data outweigh the prior along that direction) and,
+[Y_ki sqrt(w_ki)] S^(1/2) (a value > 1: the data outweigh the prior along that direction) and,
 per parameter, shrink_j = posterior std / prior std; a parameter is excited when shrink_j < 0.5 (the data
 at least tripled its precision). A joint is unexcited when it moved less than MIN_RANGE rad in the fitted
 part or none of its own parameters (names ending in its number) is excited.

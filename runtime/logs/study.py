@@ -15,7 +15,8 @@ Printed: identify's held-out RMS against the nominal spec's (excited joints: the
 the others: the largest ratio), its exit status and unexcited joints; replay's segments, faults, false alarms
 (rising edges outside labels, and scored by the label rule), contacts detected and the median delay.
 Then the replay's defaults against two variants on the same monitoring log (`ablations`): the friction band
-off, and a 5 ms persistence without the two-sample minimum.
+off, and a 5 ms persistence without the two-sample minimum; then identify's held-out RMS per joint
+(`joints_table`).
 Runtime: about 1-2 min per arm and rate on one core (the UR5's simulation is the slowest).
 """
 
@@ -115,6 +116,20 @@ def variants_table(rows) -> str:
     return grid_table(head, body)
 
 
+def joints_table(rows) -> str:
+    """Held-out RMS per joint of `identify --holdout 0.5`: the fit's / the nominal spec's (N m), and their ratio
+    (* marks an unexcited joint, held at the nominal spec)."""
+    from armguard.console import grid_table, num
+
+    n = max(len(r["val_rms"]) for r in rows)
+    head = ["arm", "Hz"] + [f"joint {i + 1}: identified / nominal, N m (ratio)" for i in range(n)]
+    body = [[r["robot"], str(int(r["rate_hz"]))]
+            + [f"{num(v, 3)} / {num(m, 3)} ({v / m:.3f}){'*' if i + 1 in r['unexcited'] else ''}"
+               for i, (v, m) in enumerate(zip(r["val_rms"], r["nom_rms"]))] + [""] * (n - len(r["val_rms"]))
+            for r in rows]
+    return grid_table(head, body)
+
+
 def table(rows) -> str:
     """The study's table: one row per arm and rate, then the totals of the monitoring logs."""
     from armguard.console import grid_table, num
@@ -167,14 +182,14 @@ def main(argv=None) -> int:
                                           if r["identify_full_exit"] == 0 else None,
                                           0.4 * r.get("seconds", round(r["minutes"] * 60.0)))
             Path(a.from_json).write_text(json.dumps(rows, indent=1) + "\n")
-        print(table(rows) + "\n\n" + variants_table(rows))
+        print(table(rows) + "\n\n" + variants_table(rows) + "\n\n" + joints_table(rows))
         return 0
     rows = []
     for robot in a.robots.split(","):
         for rate in a.rates.split(","):
             rows.append(study(robot, float(rate), a.seconds, a.seed))
             print(table(rows[-1:]), file=sys.stderr, flush=True)
-    print(table(rows) + "\n\n" + variants_table(rows))
+    print(table(rows) + "\n\n" + variants_table(rows) + "\n\n" + joints_table(rows))
     if a.json:
         Path(a.json).write_text(json.dumps(rows, indent=1) + "\n")
     return 0

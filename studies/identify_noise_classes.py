@@ -3,6 +3,7 @@ identification logs (runtime/logs/study.py: 40 s, last joint still for the first
 1 kHz), for several seeds and held-out fractions.
 
     python studies/identify_noise_classes.py [--robots puma560,...] [--seeds 0,7] [--holdouts 0.5,0.25]
+                                             [--v-slow 0.05]
 
 Prints per arm, seed, rate and held-out fraction: the largest held-out RMS ratio fit / nominal spec over the
 excited joints, with the default classes and with one class, the joints over 1, and the fit's RMS residual of
@@ -42,7 +43,9 @@ def main(argv=None) -> int:
     p.add_argument("--robots", default=",".join(ROBOTS))
     p.add_argument("--seeds", default="0,7")
     p.add_argument("--holdouts", default="0.5,0.25")
+    p.add_argument("--v-slow", type=float, default=ident.V_SLOW, help="the slow class's speed, rad/s")
     a = p.parse_args(argv)
+    ident.V_SLOW = a.v_slow
     warnings.filterwarnings("ignore", category=RuntimeWarning)
     body = []
     for robot in a.robots.split(","):

@@ -294,6 +294,7 @@ def identify_log(log, model, cutoff_hz: float = 20.0, decimate: int | None = Non
 
 
 def _finite_or_none(x) -> list:
+    """The values of x as floats, None for a non-finite one (an empty noise class), for JSON."""
     return [float(v) if np.isfinite(v) else None for v in x]
 
 

@@ -1,5 +1,5 @@
 """The simulated plant's fast path: the per-step numerics of `sim.plant.Plant` in the hand-written C of a model
-library (runtime/model/ckernels_plant.py), bit-identical to the numpy / math code in plant.py and sensors.py,
+library (runtime/native/csrc/plant.c), bit-identical to the numpy / math code in plant.py and sensors.py,
 which stays the reference (tests/test_plant_kernels.py) and takes every case the C does not cover: sensor
 faults, Stribeck friction, a slow viscously stiff joint (the implicit viscous step), substeps, obstacles, and
 the periods in which an event acts (between an event's pulses its plant takes the fast path).
@@ -21,7 +21,7 @@ def use_kernels(plant, lib) -> dict:
     fn = getattr(lib, "armguard_friction_cmd", None) if lib is not None else None
     plant._cf = None
     if fn is not None and plant.friction.Fs is None:
-        from armguard.runtime.model.ckernels_plant import FrictionStruct
+        from armguard.runtime.native.plant import FrictionStruct
 
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p]

@@ -34,7 +34,7 @@ Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction
 the step matches tau = ID(q, qd, qdd) exactly.
 
 Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
-step into hand-written C, bit-identical to the Python here (sim/fastpath.py, runtime/model/ckernels_plant.py).
+step into hand-written C, bit-identical to the Python here (sim/fastpath.py, runtime/native/csrc/plant.c).
 
 Units: rad, rad/s, N m, s; arrays are (n,).
 """

@@ -125,7 +125,7 @@ class Sensors:
 
     def use_kernels(self, lib) -> bool:
         """Take the fault-free finite-difference samples through `armguard_sensor_fd` of a model library
-        (runtime.model.ckernels_plant; bit-identical to the numpy path, which stays the reference). Returns
+        (runtime/native/csrc/plant.c; bit-identical to the numpy path, which stays the reference). Returns
         whether it is on: it needs velocity "fd" and the kernel in `lib`. Faults still take the numpy path."""
         fn = getattr(lib, "armguard_sensor_fd", None) if lib is not None else None
         if fn is None or self.model.velocity != "fd":
@@ -133,7 +133,7 @@ class Sensors:
             return False
         import ctypes
 
-        from armguard.runtime.model.ckernels_plant import SensorStruct
+        from armguard.runtime.native.plant import SensorStruct
 
         n, m = self.n, self.model
         fn.restype = None

@@ -213,7 +213,8 @@ def test_lazy_functions_compile_into_their_own_library_on_first_use(cache):
     ref_lib = os.path.join(one, "ref.so")
     shim = os.path.join(one, "shim.c")
     with open(shim, "w") as fh:
-        fh.write(comp.BENCH_SHIM)
+        from armguard.runtime.native import calls_source
+        fh.write(calls_source())
     subprocess.run(comp.find_compiler() + ["-O2", "-fPIC", "-shared", "-o", ref_lib, str(SRC), shim, "-lm"], check=True)
     from armguard.runtime.model.cfunction import CFunction
     ref = CFunction(ctypes.CDLL(ref_lib), dict((s["name"], s) for s in sigs)["C"], 0)(q, qd, a)

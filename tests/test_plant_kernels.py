@@ -1,4 +1,4 @@
-"""The plant's C numerics (runtime.model.ckernels_plant) against the numpy / math paths they replace, bit for bit:
+"""The plant's C numerics (runtime/native/csrc/plant.c) against the numpy / math paths they replace, bit for bit:
 the sensors' fault-free finite-difference sample and the explicit smooth friction of a one-substep step."""
 
 from __future__ import annotations

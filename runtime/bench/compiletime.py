@@ -65,11 +65,11 @@ def _env(**kw):
 
 def _single_o2(c_file: Path, out: Path) -> float:
     """The previous build: one translation unit at -O2 (same timing shim), wall seconds."""
-    from armguard.runtime.model.ckernels import BENCH_SHIM
     from armguard.runtime.model.compile import find_compiler
+    from armguard.runtime.native import calls_source
 
     shim = out.with_suffix(".shim.c")
-    shim.write_text(BENCH_SHIM + '\nconst char armguard_build_key[] = "x";\n')
+    shim.write_text(calls_source() + '\nconst char armguard_build_key[] = "x";\n')
     t = time.perf_counter()
     subprocess.run(find_compiler() + ["-O2", "-fPIC", "-shared", "-o", str(out), str(c_file), str(shim), "-lm"],
                    check=True, capture_output=True)

@@ -40,20 +40,14 @@ import math
 
 import numpy as np
 
+from armguard.runtime.native.adaptation import CompositeStruct
+
 _sum, _any, _all = np.add.reduce, np.logical_or.reduce, np.logical_and.reduce
 _D = ctypes.c_void_p
 
 
 def _addr(a: np.ndarray) -> int:
     return a.ctypes.data
-
-
-class _CP(ctypes.Structure):
-    """armguard_cp (runtime/model/ckernels_loop.py COMPOSITE): the filter's state, pointing at numpy buffers."""
-    _fields_ = [(k, ctypes.c_int) for k in ("n", "pb", "E", "m", "Lq", "Lt")] + \
-               [(k, ctypes.c_double) for k in ("h", "dt", "alpha", "cv", "v_stick")] + \
-               [(k, _D) for k in ("fv", "fc", "qbuf", "tbuf", "Q", "QD", "QDD", "R", "p1", "w2", "n1", "n2", "t1",
-                                  "t2", "s1", "s2", "W", "valid", "tau", "vs", "Yp", "Yn")] + [("first", ctypes.c_int)]
 
 
 def _lib_fn(model, name, restype, argtypes):
@@ -129,7 +123,7 @@ class FilteredPrediction:
                    "w2": self.w2, "n1": self.n1, "n2": self.n2, "t1": self.t1, "t2": self.t2, "s1": self.s1,
                    "s2": self.s2, "W": self.W, "valid": self._vbytes, "tau": self._scratch[0],
                    "vs": self._scratch[1], "Yp": self._scratch[2], "Yn": self._scratch[3]}
-            self._cs = _CP(n=n, pb=pb, E=self.E, m=self.m, Lq=self._Lq, Lt=self._Lt, h=self.h, dt=self.dt,
+            self._cs = CompositeStruct(n=n, pb=pb, E=self.E, m=self.m, Lq=self._Lq, Lt=self._Lt, h=self.h, dt=self.dt,
                            alpha=self.alpha, cv=self._cv, v_stick=self.v_stick, first=1,
                            **{k: _addr(v) for k, v in ptr.items()})
             self._cs_addr = ctypes.addressof(self._cs)

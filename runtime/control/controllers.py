@@ -11,6 +11,7 @@ import ctypes
 import numpy as np
 
 from armguard.runtime.model import Model
+from armguard.runtime.native.controller import CtrlStepStruct, ProjectStruct
 
 
 def default_gains(model: Model) -> dict:
@@ -256,14 +257,6 @@ class PDFFController:
         return self.tau_a, self.tau_d, self.s
 
 
-class _CTRL(ctypes.Structure):
-    """armguard_ctrl (runtime/model/ckernels_step.py CTRL_STEP)."""
-    _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_pr", "ls_hold")]
-                + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "q", "adapt", "a_hat", "a_next",
-                                                  "tau_cmd", "qbuf", "tbuf")]
-                + [(k, ctypes.c_int) for k in ("E", "Lq", "Lt", "pb")] + [("tick", ctypes.c_long)])
-
-
 class _CtrlStep:
     """AdaptiveController.step between two filtered samples in one C call (`armguard_ctrl_step`): the
     composite filter's ring writes and tick, the fused generated step, and the estimate's update. Bound when
@@ -287,7 +280,7 @@ class _CtrlStep:
         f, b, pr = ctrl.f, ctrl._b, ctrl.prediction
         addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
         arg, res, iw, w = f.work
-        st = _CTRL(n=ctrl.model.n, has_pr=pr is not None, ls_hold=ctrl.ls is not None, f=f.fn_address,
+        st = CtrlStepStruct(n=ctrl.model.n, has_pr=pr is not None, ls_hold=ctrl.ls is not None, f=f.fn_address,
                    arg=arg, res=res, iw=iw, w=w, q=addr(b.q), adapt=addr(b.adapt),
                    a_hat=addr(b.a_hat), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
         if pr is not None:
@@ -302,21 +295,15 @@ class _CtrlStep:
         return self._st.tick
 
 
-class _PL(ctypes.Structure):
-    """armguard_pl (runtime/model/ckernels_step.py PROJECT_LOWER)."""
-    _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
-        (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
-
-
 class ProjectLowerC:
-    """`armguard_project_lower` (runtime/model/ckernels_step.py) bound to fixed arrays: project_lower's loop
+    """`armguard_project_lower` (runtime/native/csrc/controller.c) bound to fixed arrays: project_lower's loop
     while at most one bound is active, in C. `bind` returns None when the library lacks it."""
 
     def __init__(self, fn, a, lower, P, max_iter):
         self._a0 = np.zeros(len(a))
         self._keep = (a, lower, P)
-        self._st = _PL(pb=len(a), max_iter=max_iter, a=a.ctypes.data, lower=lower.ctypes.data, P=P.ctypes.data,
-                       a0=self._a0.ctypes.data)
+        self._st = ProjectStruct(pb=len(a), max_iter=max_iter, a=a.ctypes.data, lower=lower.ctypes.data,
+                                 P=P.ctypes.data, a0=self._a0.ctypes.data)
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p]
         self._fn, self._addr = fn, ctypes.addressof(self._st)

@@ -16,6 +16,7 @@ import ctypes
 import numpy as np
 
 from armguard.runtime.model import Model
+from armguard.runtime.native.band import MAXN, BandRuleStruct
 
 
 class ThresholdRule:
@@ -174,16 +175,6 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, st
     return band
 
 
-class _BR(ctypes.Structure):
-    """armguard_br (runtime/model/ckernels_loop.py BAND_RULE)."""
-    _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_band", "has_scale", "has_suspect")]
-                + [(k, ctypes.c_void_p) for k in ("mu", "thr0", "suspect0", "a_hat", "fc_idx")]
-                + [(k, ctypes.c_double) for k in ("v_w", "stick", "v_stick", "w_stick", "margin", "pers",
-                                                   "suspect_s", "tol")]
-                + [(k, ctypes.c_void_p) for k in ("held", "held_s", "dev", "thr", "over")]
-                + [("hmax", ctypes.c_double), ("detected", ctypes.c_int), ("suspicious", ctypes.c_int)])
-
-
 class BandRuleC:
     """The monitor's threshold step in one C call (`armguard_band_rule`): `reversal_band` (optional) then
     `ThresholdRule._update_timed` on the rule's own state arrays, so the rule's properties (active,
@@ -194,7 +185,7 @@ class BandRuleC:
     @classmethod
     def from_rule(cls, model, rule: ThresholdRule, a_hat, fc_idx, band: dict | None):
         fn = getattr(getattr(model, "_lib", None), "armguard_band_rule", None)
-        if fn is None or rule.persistence_s is None:
+        if fn is None or rule.persistence_s is None or len(rule.thr) > MAXN:
             return None
         return cls(fn, rule, a_hat, fc_idx, band)
 
@@ -213,7 +204,7 @@ class BandRuleC:
                       else np.ascontiguousarray(np.broadcast_to(rule.suspect_thr, (n,)), float))
         self._keep = (rule.mu, rule.thr, a_hat)
         b = band or {}
-        st = _BR(n=n, has_band=band is not None, has_scale=0, has_suspect=rule.suspect_thr is not None,
+        st = BandRuleStruct(n=n, has_band=band is not None, has_scale=0, has_suspect=rule.suspect_thr is not None,
                  mu=rule.mu.ctypes.data, thr0=rule.thr.ctypes.data, suspect0=self._susp.ctypes.data,
                  a_hat=a_hat.ctypes.data, fc_idx=self._idx.ctypes.data,
                  v_w=b.get("v_w", 1.0), stick=b.get("stick", 0.0), v_stick=b.get("v_stick", 1.0),

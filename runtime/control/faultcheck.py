@@ -43,6 +43,8 @@ import math
 
 import numpy as np
 
+from armguard.runtime.native.faults import FaultCheckStruct
+
 TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
 _sum, _max, _any = np.add.reduce, np.maximum.reduce, np.logical_or.reduce   # without ndarray-method wrappers
 _D = ctypes.POINTER(ctypes.c_double)
@@ -61,17 +63,6 @@ def decode(code: int):
 KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau", 5: "nonfinite_estimate",
          6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency", 10: "stuck",
          11: "tracking"}   # the C kernel's codes
-
-
-class _CState(ctypes.Structure):
-    """runtime.model.ckernels.FAULTCHECK's armguard_fc."""
-    _fields_ = ([("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
-                ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
-                ("cmax", ctypes.c_double), ("changed_at", _D), ("qdes_at", _D), ("stuck_lim", ctypes.c_double),
-                ("stuck_travel", ctypes.c_double), ("tracking_max", ctypes.c_double), ("cand_at", _D),
-                ("fc_idx", ctypes.POINTER(ctypes.c_int)), ("stuck_torque", ctypes.c_double),
-                ("hold_lim", ctypes.c_double)]
-                + [(k, ctypes.c_void_p) for k in ("g", "g_arg", "g_res", "g_iw", "g_w", "g_q", "g_a", "g_out")])
 
 
 class FaultCheck:
@@ -113,7 +104,8 @@ class FaultCheck:
             fn.restype = ctypes.c_int
             fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int, ctypes.c_int]
             tmax = math.inf if opt.tracking_max is None else float(opt.tracking_max)
-            st = _CState(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half), acc=_ptr(self._integral_qd),
+            st = FaultCheckStruct(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half),
+                                  acc=_ptr(self._integral_qd),
                          anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
                          cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
                          qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,

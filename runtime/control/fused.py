@@ -1,8 +1,8 @@
 """The monitor's hot path in one C call: for the residual detector (`FusedResidual`, `armguard_monitor_residual`,
-runtime/model/ckernels_step.py MONITOR_STEP) the fault checks, r = tau - tau_ref and its finiteness test, then
-the threshold step with the reversal band; for the momentum observer (`FusedMomentum`, MONITOR_MOMENTUM) the
+runtime/native/csrc/monitor.c) the fault checks, r = tau - tau_ref and its finiteness test, then
+the threshold step with the reversal band; for the momentum observer (`FusedMomentum`, `armguard_monitor_momentum`) the
 observer's terms and recursion in place of the subtraction; for the residual detector with the prefilter and/or
-the observer alongside (`FusedResidualX`, MONITOR_X) the moving averages and the observer's recursion between
+the observer alongside (`FusedResidualX`, `armguard_monitor_residual_x`) the moving averages and the observer's recursion between
 the subtraction and the threshold step, in Monitor.update's order. On the monitor's own state (the
 FaultCheck's, the observer's, the moving averages' and the rule's arrays).
 
@@ -25,6 +25,12 @@ import ctypes
 import numpy as np
 
 from armguard.runtime.control.faultcheck import TOL, decode
+from armguard.runtime.native.monitor import (
+    MomentumMonitorStruct,
+    MonitorStruct,
+    MovingAverageStruct,
+    ResidualXStruct,
+)
 
 ACT = 65536
 
@@ -35,12 +41,6 @@ def _kernel(mon, name):
     fn.restype = ctypes.c_int
     fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
     return fn
-
-
-class _Mon(ctypes.Structure):
-    """armguard_mon."""
-    _fields_ = [(k, ctypes.c_void_p) for k in ("fc", "br", "r", "q_prev", "held", "scale")] + [
-        ("rule_on", ctypes.c_int)]
 
 
 class FusedResidual:
@@ -57,7 +57,7 @@ class FusedResidual:
         fn = _kernel(mon, "armguard_monitor_residual")
         cr, fc = mon._crule, mon.faults
         self._buf = fc._fin_all
-        self._st = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
+        self._st = MonitorStruct(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
                         held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
         self.rule_on = mon.detect
         self.kernel, self.state = fn, ctypes.addressof(self._st)
@@ -117,13 +117,6 @@ class FusedResidual:
         return st
 
 
-class _MonM(ctypes.Structure):
-    """armguard_monm."""
-    _fields_ = ([(k, ctypes.c_void_p) for k in ("fc", "br", "f", "arg", "res", "iw", "w", "f_in", "a_obs", "p",
-                                                 "beta", "p0", "K", "integral", "r", "q_prev", "held", "scale")]
-                + [("pb", ctypes.c_int)])
-
-
 def _addr(a) -> int:
     return a.__array_interface__["data"][0]
 
@@ -159,7 +152,7 @@ class FusedMomentum(FusedResidual):
         cr, fc, obs = mon._crule, mon.faults, mon.observer
         self._buf = fc._fin_des
         fields, keep = _observer_fields(obs, mon._a_obs)
-        self._st = _MonM(fc=fc._c_st, br=cr._addr, p0=0, r=_addr(obs.r), q_prev=_addr(mon._q_prev_buf),
+        self._st = MomentumMonitorStruct(fc=fc._c_st, br=cr._addr, p0=0, r=_addr(obs.r), q_prev=_addr(mon._q_prev_buf),
                          held=_addr(cr._mask), scale=_addr(cr._sc), pb=mon.model.p_b, **fields)
         self.kernel, self.state = fn, ctypes.addressof(self._st)
         self.rule_on = True
@@ -177,22 +170,10 @@ class FusedMomentum(FusedResidual):
         return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf), held)
 
 
-class _MA(ctypes.Structure):
-    """armguard_ma: a detectors.MovingAverage's arrays, and its count (the C copy of MovingAverage.k)."""
-    _fields_ = [("m", ctypes.c_int), ("k", ctypes.c_long)] + [(k, ctypes.c_void_p) for k in ("ring", "sum", "out")]
-
-
-class _MonX(ctypes.Structure):
-    """armguard_monx."""
-    _fields_ = ([("base", _Mon), ("pre", ctypes.c_void_p)]
-                + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "f_in", "a_obs", "p", "beta", "p0",
-                                                   "K", "integral", "r_mom", "pre_mom")])
-
-
-def _ma(a) -> _MA | None:
+def _ma(a) -> MovingAverageStruct | None:
     if a is None:
         return None
-    return _MA(m=a.m, k=a.k, ring=a.ring.ctypes.data, sum=a.sum.ctypes.data, out=a.out.ctypes.data)
+    return MovingAverageStruct(m=a.m, k=a.k, ring=a.ring.ctypes.data, sum=a.sum.ctypes.data, out=a.out.ctypes.data)
 
 
 class FusedResidualX(FusedResidual):
@@ -214,11 +195,11 @@ class FusedResidualX(FusedResidual):
         fn = _kernel(mon, "armguard_monitor_residual_x")
         cr, fc, obs = mon._crule, mon.faults, mon.observer_alongside
         self._buf = fc._fin_all
-        base = _Mon(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
+        base = MonitorStruct(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
                     held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
         self._pre, self._pre_mom = mon._pre, mon._pre_mom
         self._cpre, self._cpre_mom = _ma(mon._pre), _ma(mon._pre_mom)
-        st = _MonX(base=base, pre=0 if self._cpre is None else ctypes.addressof(self._cpre),
+        st = ResidualXStruct(base=base, pre=0 if self._cpre is None else ctypes.addressof(self._cpre),
                    pre_mom=0 if self._cpre_mom is None else ctypes.addressof(self._cpre_mom))
         keep = [mon._r, mon._q_prev_buf, cr._mask, cr._sc]
         if obs is not None:

@@ -4,7 +4,7 @@
 `Monitor.update` would, sample by sample, and leaves the monitor in the state streaming would leave it in:
   1. the stuck/tracking checks (they need only q, q_des and t) run ahead, sample by sample, in Python;
   2. the stateless checks and the consistency integral run ahead, vectorised (`Monitor.batch_ok`);
-  3. the samples that pass go through `armguard_momentum_rule` (runtime.model.ckernels): the observer's
+  3. the samples that pass go through `armguard_momentum_rule` (runtime/native/csrc/observer.c): the observer's
      recursion and the time-based k sigma rule with persistence, the same operations in the same order;
   4. from the first sample that fails a check (or whose residual is non-finite) on, `Monitor.update`.
 Bit-identical to the streaming Monitor (tests/test_replay.py), measured in `make bench` (bench/replay.json).
@@ -19,6 +19,7 @@ import ctypes
 import numpy as np
 
 from armguard.runtime.control.faultcheck import TOL
+from armguard.runtime.native.band import MAXN
 
 _D = ctypes.POINTER(ctypes.c_double)
 _U8 = ctypes.POINTER(ctypes.c_ubyte)
@@ -32,7 +33,7 @@ def eligible(mon) -> bool:
             and not mon._track_ng and o.noise_adapt_s is None and o.k_suspect is None and not o.antimasking
             and o.arm_settle_rate is None and mon._pre is None     # the C loop has no prefilter
             and mon.status.fault is None
-            and getattr(mon.model._lib, "armguard_momentum_rule", None) is not None)
+            and mon.n <= MAXN and getattr(mon.model._lib, "armguard_momentum_rule", None) is not None)
 
 
 def _kernel(lib):

@@ -39,6 +39,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from armguard.runtime.native.calls import SLOTS, CheckedCall
+
 if TYPE_CHECKING:
     from armguard.runtime.model.cbound import BatchPlan, Bound
 
@@ -79,13 +81,6 @@ def _addr(a: np.ndarray) -> int:
     return a.__array_interface__["data"][0]
 
 
-class _Chk(ctypes.Structure):
-    """armguard_chk (runtime/model/ckernels.py): one CFunction's checked call."""
-    _fields_ = ([(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "block")]
-                + [("n_strict", ctypes.c_long), ("n_all", ctypes.c_long), ("out", ctypes.c_void_p),
-                   ("rows", ctypes.c_void_p), ("r", ctypes.c_long), ("c", ctypes.c_long)])
-
-
 def _checked_entry(lib):
     """`armguard_checked` of the library, typed (None for a library built without it)."""
     fn = getattr(lib, "armguard_checked", None)
@@ -117,7 +112,6 @@ class Buffers(list):
         return list(self._index)
 
 
-SLOTS = 64   # armguard_call0 .. armguard_call63 (runtime/model/ckernels.py ARMGUARD_SLOTS)
 
 
 class SlotPool:
@@ -262,7 +256,7 @@ class CFunction:
         self._rows = np.zeros((r0, c0)) if self.n_out == 1 and c0 > 1 else None
         self._chk = _checked_entry(self._lib)
         if self._chk is not None:
-            self._chk_st = _Chk(f=self.fn_address, arg=self._args[0], res=self._args[1], iw=self._args[2],
+            self._chk_st = CheckedCall(f=self.fn_address, arg=self._args[0], res=self._args[1], iw=self._args[2],
                                 w=self._args[3], block=_addr(self._block), n_strict=self._n_strict, n_all=sum(sizes),
                                 out=_addr(self.outputs[0]), rows=None if self._rows is None else _addr(self._rows),
                                 r=r0, c=c0)

@@ -47,22 +47,11 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
     hot_opts,
     shim_opts,
 )
-from armguard.runtime.model.ckernels import BENCH_SHIM, FAULTCHECK, MOMENTUM_RULE
-from armguard.runtime.model.ckernels_loop import BAND_RULE, COMPOSITE
-from armguard.runtime.model.ckernels_plant import PLANT
-from armguard.runtime.model.ckernels_step import (
-    CTRL_STEP,
-    MONITOR_MOMENTUM,
-    MONITOR_STEP,
-    MONITOR_X,
-    PROJECT_LOWER,
-)
-from armguard.runtime.model.ckernels_tick import TICK
+from armguard.runtime.native import digest as native_digest
+from armguard.runtime.native import sources as native_sources
+from armguard.runtime.native.layout import check as check_layout
 
 SPLIT_FORMAT = 1   # bump when split_units changes (part of the cache key)
-# the hand-written C of every library
-SHIM = (BENCH_SHIM + MOMENTUM_RULE + FAULTCHECK + COMPOSITE + BAND_RULE + MONITOR_STEP + MONITOR_MOMENTUM + MONITOR_X
-        + PROJECT_LOWER + CTRL_STEP + PLANT + TICK)
 
 
 class CompilerNotFound(RuntimeError):
@@ -224,7 +213,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
         flags += f" cpu{_cpu_id()}"
     flags += f" split{SPLIT_FORMAT}"
     flags += " " + " ".join(shim_opts(cc))
-    return hashlib.sha256(src + SHIM.encode() + flags.encode()).hexdigest()[:24]
+    return hashlib.sha256(src + native_digest() + flags.encode()).hexdigest()[:24]
 
 
 def _run_parallel(cmds: list[list[str]], label: str, jobs: int, cwd: Path | None = None) -> None:
@@ -301,7 +290,12 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         tmp = Path(tmp)
         # relative names, run in the build folder: the library's bytes do not depend on the folder's
         # name, so concurrent builds of one key are identical
-        (tmp / "armguard_shim.c").write_text(SHIM + f'\nconst char armguard_build_key[] = "{key}";\n')
+        # the hand-written C (runtime/native/csrc/): its files, and one unit including them (unity.c) with the key
+        native = native_sources()
+        for name, text in native.items():
+            (tmp / name).write_text(text)
+        (tmp / "armguard_shim.c").write_text(f'#include "unity.c"\nconst char armguard_build_key[] = "{key}";\n')
+        shim_size = sum(len(t) for t in native.values())
         sources = [str(Path(c_source).resolve())] if units is None else []
         hot = hot_opts(cc)
         opts = [hot] if units is None else []
@@ -315,8 +309,8 @@ def compile_library(c_source: Path, tag: str, force: bool = False, jobs: int | N
         cmds = [cc + list(o) + list(CFLAGS) + ["-c", "-o", ob, s] for ob, s, o in zip(objs, sources, opts)]
         # longest job first (size, x1.7 at -O2 against -O1, measured on the Panda's units): the last to start
         # is short
-        order = sorted(range(len(cmds)), key=lambda i: -(tmp / sources[i]).stat().st_size
-                       * (1.7 if opts[i][0] == "-O2" else 1.0))
+        size = [shim_size if s == "armguard_shim.c" else (tmp / s).stat().st_size for s in sources]
+        order = sorted(range(len(cmds)), key=lambda i: -size[i] * (1.7 if opts[i][0] == "-O2" else 1.0))
         _run_parallel([cmds[i] for i in order], str(c_source), jobs or max(os.cpu_count() or 1, 1), cwd=tmp)
         tmp_lib = tmp / "lib.so"
         _run_parallel([cc + list(LDFLAGS) + ["-o", "lib.so"] + objs + ["-lm"]], str(c_source), 1, cwd=tmp)
@@ -361,4 +355,5 @@ def load_library(c_source: Path, tag: str, part: str = "main") -> tuple[ctypes.C
             fresh.unlink(missing_ok=True)
         if isinstance(dll, str):
             raise CompileError(f"the rebuilt library does not load: {dll}")
+    check_layout(dll, where=str(lib))         # the ctypes mirrors against the C's own layout table
     return dll, lib

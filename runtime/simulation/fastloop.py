@@ -1,4 +1,4 @@
-"""The simulated loop's calm steps with one C call each (`armguard_tick`, runtime/model/ckernels_tick.py).
+"""The simulated loop's calm steps with one C call each (`armguard_tick`, runtime/native/csrc/tick.c).
 
 A calm step is the common one: the plant in a quiet period on its C friction and C sensor sample, the adaptive
 controller between filtered samples on its C step, the monitor armed on its fused sample with nothing raised,
@@ -19,7 +19,7 @@ import numpy as np
 
 from armguard.runtime.control.faultcheck import TOL
 from armguard.runtime.control.fused import ACT
-from armguard.runtime.model.ckernels_tick import MAXD, TickStruct
+from armguard.runtime.native.tick import MAXD, TickStruct
 
 GO, MOTOR, CTRL_DUE, MID, NG_DUE = 0, 1, 3, 4, 5     # armguard_tick's returns
 

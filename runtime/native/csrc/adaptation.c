@@ -1,22 +1,9 @@
-"""Hand-written C for the closed loop's per-step work, compiled into every model library beside the
-generated code (stdlib only; `ckernels.py` holds the monitor's fault checks and the replay's kernel).
+/* Composite adaptation's hot path (control.composite): one filtered sample (FilteredPrediction.update, in
+   two calls around the batched regressor) and one recursive least-squares step (CompositeLS.update).
+   runtime/native/adaptation.py mirrors armguard_cp. The Python stays the reference (the filter to round-off:
+   tanh is libm's here and numpy's there; the RLS solves with partial-pivoting elimination, numpy with LAPACK). */
+#include "armguard.h"
 
-`armguard_cp_prepare` / `armguard_cp_filter`: one filtered sample of composite adaptation
-(`control.composite.FilteredPrediction.update`), around the batched regressor call.
-`armguard_rls`: one recursive least-squares step (`control.composite.CompositeLS.update`).
-`armguard_band_rule`: the monitor's threshold step (`detectors.reversal_band` + `ThresholdRule._update_timed`).
-The fused per-sample steps built on these (the monitor's, the controller's, the projection) are in
-`ckernels_step.py`.
-The Python implementations stay as the references they are tested against (tests/test_control_kernels.py).
-"""
-
-# Composite adaptation's hot path (`control.composite`): one filtered sample (FilteredPrediction.update, in
-# two calls around the batched regressor) and one recursive least-squares step (CompositeLS.update). The
-# Python implementations stay as the reference they are tested against (the filter to round-off: tanh is
-# libm's here and numpy's there; the RLS solves with partial-pivoting elimination where numpy calls LAPACK).
-COMPOSITE = r"""
-#include <math.h>
-#include <string.h>
 typedef struct {
   int n, pb, E, m, Lq, Lt;
   double h, dt, alpha, cv, v_stick;
@@ -197,62 +184,3 @@ int armguard_rls(int n, int pb, const double* W, const double* e, const double* 
   }
   return 0;
 }
-"""
-
-# The monitor's threshold step (`detectors.ThresholdRule._update_timed` with the reversal band of
-# `detectors.reversal_band`, the noise-model scale and the suspicion band) in one call. The Python pair stays
-# as the reference (tested to round-off: exp is libm's here and numpy's there).
-BAND_RULE = r"""
-#include <math.h>
-typedef struct {
-  int n, has_band, has_scale, has_suspect;
-  const double *mu, *thr0, *suspect0;   /* (n): mu, k sigma, k_suspect sigma */
-  const double *a_hat; const long long* fc_idx;   /* Fc^_i = |a_hat[fc_idx[i]]| */
-  double v_w, stick, v_stick, w_stick, margin, pers, suspect_s, tol;
-  double *held, *held_s;                /* (n) state: time over threshold, over the suspicion band */
-  double *dev, *thr;                    /* (n) out: |r - mu|, this step's threshold */
-  unsigned char* over;                  /* (n) out */
-  double hmax; int detected, suspicious;
-} armguard_br;
-
-/* r, qd_des, qd_meas (n): this sample; held_mask (n) 0/1 (joints held still: no band); scale (n) or unused.
-   Returns 1 when the rule holds (hmax >= pers (1 - tol)), else 0; detected latches. */
-int armguard_band_rule(armguard_br* s, const double* r, const double* qd_des, const double* qd_meas,
-                       const unsigned char* held_mask, const double* scale, double dt) {
-  int n = s->n, i;
-  double hmax = 0.0, smax = 0.0;
-  for (i = 0; i < n; ++i) {
-    double band = 0.0;
-    if (s->has_band) {
-      double fc = fabs(s->a_hat[s->fc_idx[i]]);
-      double x = qd_des[i] / s->v_w;
-      band = 2.0 * fc * exp(-(x * x));
-      if (s->stick > 0.0) {
-        double a = qd_meas[i] / s->w_stick, b = qd_des[i] / s->v_stick;
-        band = band + s->stick * fc * exp(-(a * a) - b * b);
-      }
-      if (s->margin > 0.0) band = band + s->margin * fc;
-      if (held_mask[i]) band = 0.0;
-    }
-    double sc = s->has_scale ? scale[i] : 1.0;
-    double d = fabs(r[i] - s->mu[i]);
-    double th = s->thr0[i] * sc + band;
-    s->dev[i] = d;
-    s->thr[i] = th;
-    int ov = d > th;
-    s->over[i] = (unsigned char)ov;
-    s->held[i] = ov ? s->held[i] + dt : 0.0;
-    if (i == 0 || s->held[i] > hmax) hmax = s->held[i];
-    if (s->has_suspect) {
-      double st = s->suspect0[i] * sc + band;
-      s->held_s[i] = d > st ? s->held_s[i] + dt : 0.0;
-      if (i == 0 || s->held_s[i] > smax) smax = s->held_s[i];
-    }
-  }
-  s->hmax = hmax;
-  if (s->has_suspect) s->suspicious = smax >= s->suspect_s * (1 - s->tol);
-  int act = hmax >= s->pers * (1 - s->tol);
-  if (act) s->detected = 1;
-  return act;
-}
-"""

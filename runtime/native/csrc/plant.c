@@ -1,22 +1,8 @@
-"""Hand-written C for the simulated plant's per-step numerics, compiled into every model library beside the
-generated code (stdlib only), and used by `sim.plant.Plant` / `sim.sensors.Sensors` when they are handed a
-model library (`Plant.use_kernels`; `simulation.loop.simulate` does).
+/* The simulated plant's per-step numerics (sim.plant.Plant, sim.sensors.Sensors); runtime/native/plant.py
+   mirrors armguard_sensor and armguard_friction. Every floating-point operation is the Python's, in the same
+   order: bit-identical to the numpy / math paths (tanh is libm's on both sides). */
+#include "armguard.h"
 
-`armguard_sensor_fd`: one fault-free encoder sample with a finite-difference velocity (`Sensors.sample`'s
-numpy fast path): q_meas = step * rint((q + q_noise z) / step), qd_meas = (q_meas - q_prev) / dt.
-`armguard_friction_cmd`: the torque a substep applies, tau - (Fv qd + Fc tanh(qd / v_eps)) (`Plant.step`'s
-explicit smooth friction), with a slow joint's Coulomb part on its velocity motor (the stiff treatment; the
-caller sets the motors when their forces change), or the word that the implicit viscous path is needed.
-
-Every floating-point operation is the Python's, in the same order, compiled without fused multiply-add
-(`cflags.shim_opts`, never FMA): the results are bit-identical to the numpy / math paths, which stay as the references
-they are tested against (tests/test_plant_kernels.py). tanh is libm's on both sides (math.tanh calls it).
-"""
-
-import ctypes
-
-PLANT = r"""
-#include <math.h>
 typedef struct {
   int n, has_noise, has_step;
   double q_noise, step, dt;
@@ -87,24 +73,3 @@ int armguard_friction_cmd(armguard_friction* s) {
   }
   return rc;
 }
-"""
-
-# the structs below mirror the C above (kept beside it, so the layouts stay one)
-
-_D = ctypes.c_void_p
-
-
-class SensorStruct(ctypes.Structure):
-    """`armguard_sensor` (pointers as addresses)."""
-
-    _fields_ = [("n", ctypes.c_int), ("has_noise", ctypes.c_int), ("has_step", ctypes.c_int),
-                ("q_noise", ctypes.c_double), ("step", ctypes.c_double), ("dt", ctypes.c_double),
-                ("q", _D), ("z", _D), ("q_prev", _D), ("ring", _D)]
-
-
-class FrictionStruct(ctypes.Structure):
-    """`armguard_friction` (pointers as addresses)."""
-
-    _fields_ = [("n", ctypes.c_int), ("stiff_possible", ctypes.c_int), ("inv_eps", ctypes.c_double),
-                ("fv", _D), ("fc", _D), ("v_implicit", _D), ("viscous_stiff", _D), ("in_", _D), ("out", _D),
-                ("motor", _D), ("motor_cur", _D)]

@@ -1,21 +1,7 @@
-"""Hand-written C for the simulated loop's calm steps (`runtime.simulation.fastloop`), compiled into every model
-library after the others (it calls their `armguard_ctrl_step`, the monitor steps of ckernels_step.py,
-`armguard_sensor_fd` and `armguard_friction_cmd`).
+/* The simulated loop's calm step in one call (runtime/simulation/calm_steps.py); runtime/native/tick.py
+   mirrors armguard_tk. Needs controller.c, monitor.c, plant.c, band.c. */
+#include "armguard.h"
 
-`armguard_tick`: everything of one control step of `simulation.loop.simulate` except the three PyBullet calls:
-the end of the previous step (its record row, its estimate sample, the sensors' sample of the state PyBullet
-returned, the delay line) and this step's start (the measurement, the controller's C step, the monitor's fused
-sample, the plant's friction command). It hands back to Python for a filtered sample of the controller and for
-a noise-gain update of the monitor (one model call each), and goes on after them; and it leaves the step to
-Python when the monitor's sample raised anything (a fault, suspicion, the rule, the anti-masking hold) or the
-friction needs the implicit path. It computes nothing itself: each value comes from the same kernel, on the same
-inputs, as in the general loop, so the run is the same bit for bit (tests/test_fastloop.py).
-"""
-
-import ctypes
-
-TICK = r"""
-#define ARMGUARD_MAXD 16
 typedef int (*armguard_monfn)(void*, double, double);
 typedef struct {
   int n, pb, nd, L;            /* joints, parameters, the delay line's length (delay + 1), the sensor ring's */
@@ -119,26 +105,3 @@ int armguard_tick(armguard_tk* s, long k, int stage) {
   s->k_pending = k;
   return (rc & 2) ? 1 : 0;
 }
-"""
-
-_D = ctypes.c_void_p
-_I = ctypes.c_int
-_L = ctypes.c_long
-MAXD = 16
-
-
-class TickStruct(ctypes.Structure):
-    """`armguard_tk` (pointers as addresses), the struct of `armguard_tick`; mirrors the C above."""
-
-    _fields_ = ([("n", _I), ("pb", _I), ("nd", _I), ("L", _I), ("dt", ctypes.c_double),
-                 ("sens", _D), ("sk", _L), ("zi", _L), ("sens_q", _D),
-                 ("dq", _D * MAXD), ("dqd", _D * MAXD), ("dhead", _I),
-                 ("ctrl", _D), ("ctrl_head", _D), ("adapt", _I),
-                 ("mon", _D), ("mon_st", _D), ("br", _D),
-                 ("fc_buf", _D)] + [(k, _I) for k in ("has_ref", "rule_on", "track_ng", "gain_every", "antimasking")]
-                + [("samples", _L), ("t_prev", ctypes.c_double), ("freeze_lim", ctypes.c_double),
-                   ("q_prev", _D), ("mask", _D), ("held", _D), ("tq", _D), ("tqd", _D), ("tqdd", _D)]
-                + [(k, _D) for k in ("tau_a", "tau_d", "eps", "tau_cmd", "a_hat", "r", "r_mom", "ng", "thr")]
-                + [("fr", _D), ("fr_in", _D), ("implicit", _L), ("x", _D),
-                   ("rec", _D), ("rec_w", _I), ("has_mom", _I), ("has_ng", _I), ("t_meas", _D), ("rec_adapt", _D),
-                   ("alog", _D), ("a_every", _L), ("meas", _D), ("pending", _I), ("k_pending", _L), ("code", _I)])

@@ -239,9 +239,69 @@ class Plant:
     def use_kernels(self, lib) -> dict:
         """Run the per-step numerics through the hand-written C of a model library (`sim.fastpath.use_kernels`:
         the sensors' fault-free sample, the friction of a one-substep step; bit-identical). Returns which are on."""
-        from armguard.sim.fastpath import use_kernels
+        from armguard.sim.fastpath import NativeFriction
 
-        return use_kernels(self, lib)
+        on = {"sensors": self.sensors.use_kernels(lib)}
+        self._cf = NativeFriction.bind(self, lib)
+        on["friction"] = self._cf is not None
+        return on
+
+    # ------------------------------------------------------------------ the C twins' interface
+    def native(self):
+        """The plant's C friction (`sim.fastpath.NativeFriction`, None when off, see use_kernels)."""
+        return self._cf
+
+    def stiffness(self) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(v_implicit (n,) rad/s, viscous_stiff (n,) bool, any joint can be slow): the stiff friction's split."""
+        return self._v_implicit, self._viscous_stiff, self._stiff_possible
+
+    @property
+    def motor(self) -> list:
+        """The velocity motors' forces now (N m, a list as PyBullet took it)."""
+        return self._motor
+
+    @motor.setter
+    def motor(self, forces: list) -> None:
+        self._motor = forces
+
+    @property
+    def q_now(self) -> np.ndarray:
+        """The true joint position PyBullet returned last (the plant's own array: not a copy)."""
+        return self._q
+
+    @property
+    def qd_now(self) -> np.ndarray:
+        """The true joint velocity PyBullet returned last (the plant's own array: not a copy)."""
+        return self._qd
+
+    @property
+    def zeros(self) -> list:
+        return self._zeros
+
+    @property
+    def client_kw(self) -> dict:
+        """{"physicsClientId": ...}: the keyword of every PyBullet call on this plant."""
+        return self._cid
+
+    @property
+    def has_penalty(self) -> bool:
+        """An obstacle acts before each substep (a penalty contact): no step is quiet."""
+        return bool(self._penalty)
+
+    def advance(self, t0, forces, quiet=None) -> None:
+        """One control period with the substep torques `forces()` (see _advance)."""
+        self._advance(t0, forces, quiet)
+
+    def resume(self, states, m: int, implicit: int) -> None:
+        """The plant after m control steps run elsewhere (the simulator's calm steps): PyBullet's last joint
+        states, the truth log's quiet steps, the step counts (as Plant._read and _advance's quiet branch)."""
+        self._qdl = [s[1] for s in states]
+        self._q = np.array([s[0] for s in states])
+        self._qd = np.array(self._qdl)
+        for s in range(self.steps + 1, self.steps + m + 1):
+            self.log.quiet_step(s * self.control_dt)
+        self.steps += m
+        self.implicit_steps += implicit
 
     # ------------------------------------------------------------------ stepping
     def step(self, tau) -> None:
@@ -251,7 +311,7 @@ class Plant:
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
         quiet = self._quiet(t0)
-        if quiet and self._cf is not None and self._cf_step(self, tau, t0):     # the C friction (sim.fastpath)
+        if quiet and self._cf is not None and self._cf.step(self, tau, t0):     # the C friction (sim.fastpath)
             return
         tl = tau.tolist()
         self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -101,6 +102,15 @@ class SensorFault:
     def active(self, t: float, dt: float) -> bool:
         """Active on the sample at t (s); a zero duration covers one sample."""
         return self.start - 1e-9 <= t < self.start + max(self.duration, dt) - 1e-9
+
+
+class NativeSample(NamedTuple):
+    """The sensors' C sample as the simulator's calm steps use it (`Sensors.native()`)."""
+    address: int          # the armguard_sensor struct
+    q_in: np.ndarray      # (n,) its input: the true q
+    views: list           # (L,) (q_meas, qd_meas) views of its ring rows
+    ring_len: int         # L
+    delay_len: int        # the delay line's length (delay steps + 1)
 
 
 class Sensors:
@@ -226,6 +236,26 @@ class Sensors:
                     old = self._hist[-1 - d]
                     qm[f.joint - 1], qdm[f.joint - 1] = old[0][f.joint - 1], old[1][f.joint - 1]
         return qm, qdm
+
+    # ------------------------------------------------------------------ the C twin's interface
+    def native(self) -> NativeSample | None:
+        """The C sample when it takes every sample (on, no fault, no delay history); else None."""
+        if self._c is None or self.faults or self._hist is not None:
+            return None
+        _, _, addr, qin, _, _, views, L = self._c
+        return NativeSample(addr, qin, views, L, self._buf.maxlen)
+
+    def delay_line(self) -> list:
+        """The delay line's samples (q_meas, qd_meas), oldest first, and the counts (sample k, noise row)."""
+        return list(self._buf), self._k, self._zi
+
+    def resume(self, k: int, zi: int, m: int) -> None:
+        """After m C samples taken elsewhere (the calm steps), the last of them sample k with the noise row zi
+        next: the delay line and the counts as Sensors.sample's C branch leaves them."""
+        views, L = self._c[6], self._c[7]
+        for j in range(k - min(m, self._buf.maxlen) + 1, k + 1):
+            self._buf.append(views[j % L])
+        self._k, self._zi = k, zi
 
     def c_ready(self) -> int:
         """Before a C sample: the C state is the live one (taken over from the numpy path's), and the noise block

@@ -25,14 +25,14 @@ def test_every_mirror_matches_its_c_struct(lib):
     assert c is not None
     assert LY.differences(c, LY.mirrors()) == []
     # the table covers every mirror, every field, and nothing else
-    assert set(c) == {s._c_name_ for s in LY.mirrors()}
+    assert set(c) == {s.C_NAME for s in LY.mirrors()}
     for s in LY.mirrors():
-        assert set(c[s._c_name_]) == set(LY.py_layout(s))
+        assert set(c[s.C_NAME]) == set(LY.py_layout(s))
     assert c["armguard_friction"]["in"] == LY.py_layout(FrictionStruct)["in"]
 
 
 def _mirror(name, fields, c_name):
-    return type(name, (ctypes.Structure,), {"_c_name_": c_name, "_fields_": fields})
+    return type(name, (ctypes.Structure,), {"C_NAME": c_name, "_fields_": fields})
 
 
 def test_a_planted_mismatch_is_refused(lib):

@@ -74,14 +74,15 @@ def test_friction_kernel_is_the_python_step(robot, v0):
         for pl in plants:
             pl.reset(q0, np.full(n, v0))
         codes = []
-        fn = plants[0]._cf[0]
+        cf = plants[0].native()
+        fn = cf.fn
 
         def recording(addr, _fn=fn):
             rc = _fn(addr)
             codes.append(rc)
             return rc
 
-        plants[0]._cf = (recording,) + plants[0]._cf[1:]
+        cf.fn = recording
         for k in range(1500):
             tau = 8.0 * np.sin(np.arange(n) + k / 80.0)
             for pl in plants:

@@ -185,7 +185,7 @@ def _casadi_rows(m, robot, rng, number):
     rows = []
     for name, f in m.functions.items():
         ins = _inputs(m, f, rng)
-        ext = ca.external(name, f._lib._name)        # the function's own library (C: the lazy one)
+        ext = ca.external(name, f.library._name)     # the function's own library (C: the lazy one)
         ext(*ins)
         rows.append({"robot": robot, "function": name, "mode": "casadi",
                      "median_us": _median_us(lambda ext=ext, ins=ins: ext(*ins), number)})

@@ -79,6 +79,38 @@ class ThresholdRule:
             return self.held >= self.persistence_s * (1 - self._tol)
         return self.count >= self.persistence
 
+    # ------------------------------------------------------------------ the C twins' interface
+    @property
+    def tol(self) -> float:
+        """The relative tolerance of the time-based persistence comparison (C: pers * (1 - tol))."""
+        return self._tol
+
+    @property
+    def step_threshold(self) -> np.ndarray:
+        """(n,) the buffer the C band rule writes this step's threshold into (BandRuleC)."""
+        return self._thr
+
+    def took_native(self, hmax: float, last_r=None) -> None:
+        """The rule after C steps wrote its arrays (held, dev, over, the step threshold): the persistence max
+        `hmax`; with last_r (n,), the residual of the last armed sample of a loop on k sigma alone (the replay's
+        kernel), from which dev and over are set."""
+        self._hmax = hmax
+        if last_r is None:
+            self._last_thr = self._thr
+            return
+        np.abs(last_r - self.mu, out=self._dev)
+        np.greater(self._dev, self.thr, out=self.over)
+        self._last_thr = self.thr
+
+    @property
+    def hmax(self) -> float:
+        """The longest time over the threshold (s) at the last update (time-based persistence)."""
+        return self._hmax
+
+    @hmax.setter
+    def hmax(self, value: float) -> None:
+        self._hmax = value
+
     def update(self, r, extra=None, scale=None, dt=None) -> bool:
         """One step with residual r (n,). For this step the thresholds are k sigma * scale + extra:
         `scale` (n,) multiplies sigma (noise-model scaling), `extra` (n,) N m is added (reversal band).
@@ -180,7 +212,9 @@ class BandRuleC:
     `ThresholdRule._update_timed` on the rule's own state arrays, so the rule's properties (active,
     active_joints, score, last_threshold) read the same state. `from_rule` returns None when the library
     lacks the kernel or the rule counts steps (no persistence_s): the caller then runs the Python pair,
-    which stays the reference (tests/test_control_kernels.py compares them)."""
+    which stays the reference (tests/test_control_kernels.py compares them). Its C twin's buffers are public:
+    `mask` (n,) uint8 (the joints held still), `scale` (n,) (the noise-model scale, see set_scale), `struct`
+    (the armguard_br mirror) at `address`, which the monitor's fused kernels point at."""
 
     @classmethod
     def from_rule(cls, model, rule: ThresholdRule, a_hat, fc_idx, band: dict | None):
@@ -196,9 +230,9 @@ class BandRuleC:
         self.rule, self._fn = rule, fn
         rule.held_s = np.ascontiguousarray(rule.held_s, float)
         self._in = np.zeros(4 * n)                       # r | qd_des | qd_meas | scale
-        self._r, self._qdd, self._qd, self._sc = (self._in[i * n:(i + 1) * n] for i in range(4))
+        self._r, self._qdd, self._qd, self.scale = (self._in[i * n:(i + 1) * n] for i in range(4))
         self._in3 = self._in[:3 * n]
-        self._mask = np.zeros(n, np.uint8)
+        self.mask = np.zeros(n, np.uint8)
         self._idx = np.ascontiguousarray(fc_idx, np.int64)
         self._susp = (np.zeros(n) if rule.suspect_thr is None
                       else np.ascontiguousarray(np.broadcast_to(rule.suspect_thr, (n,)), float))
@@ -212,26 +246,34 @@ class BandRuleC:
                  suspect_s=rule.suspect_s, tol=rule._tol, held=rule.held.ctypes.data,
                  held_s=rule.held_s.ctypes.data, dev=rule._dev.ctypes.data, thr=rule._thr.ctypes.data,
                  over=rule.over.view(np.uint8).ctypes.data)
-        self._st = st
-        self._addr = ctypes.addressof(st)
-        self._ptrs = tuple(a.ctypes.data for a in (self._r, self._qdd, self._qd, self._mask, self._sc))
+        self.struct = st
+        self.address = ctypes.addressof(st)
+        self._ptrs = tuple(a.ctypes.data for a in (self._r, self._qdd, self._qd, self.mask, self.scale))
+
+    def set_scale(self, scale) -> None:
+        """The noise-model scale (n,) of the next C step (None: unscaled)."""
+        if scale is None:
+            self.struct.has_scale = 0
+        else:
+            self.struct.has_scale = 1
+            self.scale[:] = scale
 
     def update(self, r, qd_des, qd_meas, held, scale, dt) -> bool:
         """One sample: residual r, desired and measured velocity (n,), held (n,) bool or a bool for all
         joints (no band there), scale (n,) or None; returns rule.detected (latched), as rule.update does."""
         np.concatenate((r, qd_des, qd_meas), out=self._in3)      # one copy into r | qd_des | qd_meas
-        self._mask[:] = held
-        st = self._st
+        self.mask[:] = held
+        st = self.struct
         if scale is None:
             st.has_scale = 0
         else:
             st.has_scale = 1
-            self._sc[:] = scale
-        return self.after(self._fn(self._addr, *self._ptrs, dt))
+            self.scale[:] = scale
+        return self.after(self._fn(self.address, *self._ptrs, dt))
 
     def after(self, act) -> bool:
         """The rule's bookkeeping after the C step (which wrote the state arrays): act, whether it held."""
-        st, rule = self._st, self.rule
+        st, rule = self.struct, self.rule
         rule._hmax = st.hmax
         rule._last_thr = rule._thr
         if rule.suspect_thr is not None:

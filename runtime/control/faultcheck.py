@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -63,6 +64,13 @@ def decode(code: int):
 KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau", 5: "nonfinite_estimate",
          6: "position_limit", 7: "velocity_limit", 8: "nonfinite_desired", 9: "consistency", 10: "stuck",
          11: "tracking"}   # the C kernel's codes
+
+
+class NativeChecks(NamedTuple):
+    """The fault checks' C twin as the monitor's fused kernels use it (`FaultCheck.native()`)."""
+    address: int              # the armguard_fc struct; its buf is `sample`
+    sample: np.ndarray        # (7n + p_b,) q | qd | tau | a_hat | q_des | qd_des | q_prev | tau_ref
+    sample_des: np.ndarray    # the first 6n + p_b of it (no reference torque)
 
 
 class FaultCheck:
@@ -114,7 +122,7 @@ class FaultCheck:
                          stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
             g = self._G
             if g is not None:
-                st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g._args[:4]
+                st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g.work
                 st.g_q, st.g_a, st.g_out = (x.ctypes.data for x in (g.inputs[0], g.inputs[1], g.outputs[0]))
             st.buf = _ptr(self._fin_des)          # one buffer: without a desired state only its head is used
             self._cst, self._c, self._c_st = st, fn, ctypes.addressof(st)
@@ -127,6 +135,25 @@ class FaultCheck:
         self._changed_at[:] = 0.0
         self._qdes_at_change[:] = 0.0
         self._cand_at[:] = math.inf
+
+    # ------------------------------------------------------------------ the C twin's interface
+    def native(self) -> NativeChecks | None:
+        """The C checks' struct and sample buffer (None: the Python reference runs, use_c=False or no kernel)."""
+        return None if self._c is None else NativeChecks(self._c_st, self._fin_all, self._fin_des)
+
+    def snapshot(self) -> tuple:
+        """The checks' history (the consistency integral and anchor, the stuck test's stamps): for `restore`."""
+        return (self._integral_qd.copy(), self._anchor_t, self._changed_at.copy(), self._qdes_at_change.copy(),
+                self._cand_at.copy())
+
+    def restore(self, snap: tuple) -> None:
+        """The history as `snapshot` took it (in place: the C state points at these arrays)."""
+        self._integral_qd[:], self._anchor_t = snap[0], snap[1]
+        self._changed_at[:], self._qdes_at_change[:], self._cand_at[:] = snap[2], snap[3], snap[4]
+
+    def stuck(self, t, q, q_des, qp, qd=None, tau=None, a_hat=None):
+        """The stuck-encoder and tracking checks of one sample alone (see _stuck): a fault or None."""
+        return self._stuck(t, q, q_des, qp, qd, tau, a_hat)
 
     @property
     def _anchor_t(self):

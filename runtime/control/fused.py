@@ -2,8 +2,8 @@
 runtime/native/csrc/monitor.c) the fault checks, r = tau - tau_ref and its finiteness test, then
 the threshold step with the reversal band; for the momentum observer (`FusedMomentum`, `armguard_monitor_momentum`) the
 observer's terms and recursion in place of the subtraction; for the residual detector with the prefilter and/or
-the observer alongside (`FusedResidualX`, `armguard_monitor_residual_x`) the moving averages and the observer's recursion between
-the subtraction and the threshold step, in Monitor.update's order. On the monitor's own state (the
+the observer alongside (`FusedResidualX`, `armguard_monitor_residual_x`) the moving averages and the observer's
+recursion between the subtraction and the threshold step, in Monitor.update's order. On the monitor's own state (the
 FaultCheck's, the observer's, the moving averages' and the rule's arrays).
 
 `Monitor.update` takes it for a sample when every piece it skips is idle there: the residual detector (or "none",
@@ -21,10 +21,10 @@ residual near 1e308 N m) could fault on one path only.
 from __future__ import annotations
 
 import ctypes
+from typing import NamedTuple
 
 import numpy as np
 
-from armguard.runtime.control.faultcheck import TOL, decode
 from armguard.runtime.native.monitor import (
     MomentumMonitorStruct,
     MonitorStruct,
@@ -32,7 +32,40 @@ from armguard.runtime.native.monitor import (
     ResidualXStruct,
 )
 
-ACT = 65536
+ACT = 65536          # a kernel's return when the rule holds
+
+
+class MonitorNative(NamedTuple):
+    """What a Monitor's C twins point into (`Monitor.native()`): fixed arrays and objects."""
+    rule: object                # detectors.BandRuleC, or None (the Python rule)
+    checks: object              # faultcheck.NativeChecks, or None (the Python checks)
+    r: np.ndarray               # (n,) the residual
+    q_prev: np.ndarray          # (n,) the previous q (its fixed buffer)
+    a_obs: np.ndarray           # (p_b,) the observer's estimate
+    pre: object                 # detectors.MovingAverage of the residual, or None
+    pre_mom: object             # the same of the observer's residual alongside, or None
+    fused: object               # the monitor's fused sample (a class below), or None
+    track_noise_gain: bool      # the noise gain is updated every gain_every samples
+
+
+def supports_native(mon, kernel: str) -> tuple[bool, str]:
+    """The conditions every fused sample needs: (ok, why not)."""
+    nat = mon.native()
+    if nat.rule is None:
+        return False, "the threshold rule runs in Python (no C band rule: counted persistence or no kernel)"
+    if nat.checks is None:
+        return False, "the fault checks run in Python"
+    if mon.opt.noise_adapt_s is not None:
+        return False, "the online noise estimate (noise_adapt_s) has no C form"
+    if getattr(mon.model.lib, kernel, None) is None:
+        return False, f"the library lacks {kernel}"
+    return True, ""
+
+
+def _observer_ok(obs) -> tuple[bool, str]:
+    if obs is not None and obs.f.leading_inputs(3) is None:
+        return False, "the observer's inputs are not one block"
+    return True, ""
 
 
 def _kernel(mon, name):
@@ -44,29 +77,41 @@ def _kernel(mon, name):
 
 
 class FusedResidual:
-    """Bound to one Monitor; `eligible(mon)` says whether its options allow the fused step at all."""
+    """Bound to one Monitor; `supports(mon)` says whether its options allow the fused step at all, and why not."""
 
-    @staticmethod
-    def eligible(mon) -> bool:
-        o = mon.opt
-        return (o.detector in ("residual", "none") and mon._crule is not None and mon.a_ref is None and mon._pre is None
-                and mon.observer_alongside is None and o.noise_adapt_s is None and mon.faults._c is not None
-                and getattr(mon.model.lib, "armguard_monitor_residual", None) is not None)
+    KERNEL = "armguard_monitor_residual"
+
+    @classmethod
+    def supports(cls, mon) -> tuple[bool, str]:
+        o, nat = mon.opt, mon.native()
+        if o.detector not in ("residual", "none"):
+            return False, f"detector {o.detector!r}"
+        if mon.a_ref is not None:
+            return False, "a lagged reference (reference_lag_s)"
+        if nat.pre is not None or mon.observer_alongside is not None:
+            return False, "a prefilter or the observer alongside (FusedResidualX)"
+        return supports_native(mon, cls.KERNEL)
+
+    @classmethod
+    def eligible(cls, mon) -> bool:
+        return cls.supports(mon)[0]
 
     def __init__(self, mon):
-        fn = _kernel(mon, "armguard_monitor_residual")
-        cr, fc = mon._crule, mon.faults
-        self._buf = fc._fin_all
-        self._st = MonitorStruct(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
-                        held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
+        fn = _kernel(mon, self.KERNEL)
+        nat = mon.native()
+        cr, fc = nat.rule, nat.checks
+        self._buf = fc.sample
+        self._st = MonitorStruct(fc=fc.address, br=cr.address, r=nat.r.ctypes.data, q_prev=nat.q_prev.ctypes.data,
+                                 held=cr.mask.ctypes.data, scale=cr.scale.ctypes.data, rule_on=int(mon.detect))
         self.rule_on = mon.detect
         self.kernel, self.state = fn, ctypes.addressof(self._st)
-        self._keep = (mon._r, mon._q_prev_buf, cr._mask, cr._sc)
+        self._rule, self._q_prev = cr, nat.q_prev
+        self._keep = (nat.r, nat.q_prev, cr.mask, cr.scale)
 
     momentum = False
 
     def prepare(self, mon) -> None:
-        """Before the kernel runs on the monitor's state (here, or in the simulator's fast loop): the state the
+        """Before the kernel runs on the monitor's state (here, or in the simulator's calm steps): the state the
         kernel keeps a C copy of, handed to it (none here)."""
 
     def take_back(self, mon) -> None:
@@ -74,47 +119,23 @@ class FusedResidual:
 
     def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
         """One sample (see the module docstring for when the monitor calls this); returns mon.status."""
-        # q_prev: the monitor's _q_prev (its fixed buffer; the kernel sets it to q after reading it here)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf, tau_ref), held)
+        # q_prev: the monitor's previous q (its fixed buffer; the kernel sets it to q after reading it here)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held)
 
     def _run(self, mon, t, parts, held):
-        cr = mon._crule
-        dt = t - mon._t_prev
+        cr = self._rule
+        clock = mon.clock()
         np.concatenate(parts, out=self._buf)
         if self.rule_on:
-            cr._mask[:] = held
-            scale = mon._scale
-            if scale is None:
-                cr._st.has_scale = 0
-            else:
-                cr._st.has_scale = 1
-                cr._sc[:] = scale
+            cr.mask[:] = held
+            cr.set_scale(clock[4])
         was = mon.rule.detected
-        return self.post(mon, t, self.kernel(self.state, t, dt), was)
+        return self.post(mon, t, self.kernel(self.state, t, t - clock[0]), was)
 
     def post(self, mon, t, code, was):
         """The sample's bookkeeping after the kernel returned `code` (was: rule.detected before it); returns
-        mon.status. Also the simulator's fast loop's (simulation.fastloop), which ran the kernel itself."""
-        st, o, cr, rule = mon.status, mon.opt, mon._crule, mon.rule
-        if 0 < code < ACT:                        # a fault: the checks come first, nothing else ran
-            kind, joint = decode(code)
-            mon._fault(kind, joint, t)
-            return st
-        mon._t_prev = t
-        st.noise_gain = mon._ng
-        mon._samples += 1
-        if code < 0:
-            mon._fault("residual", -code - 1, t)
-            return st
-        if not self.rule_on:                     # detector "none": eps for the record, the rule off
-            st.suspicious = rule.suspicious
-            st.freeze = o.antimasking and (rule.detected or t <= mon._freeze_until + TOL)
-            return st
-        cr.after(code)                            # BandRuleC.update's bookkeeping, then Monitor.update's
-        mon._after_rule(t, was)
-        st.suspicious = rule.suspicious
-        st.freeze = o.antimasking and (rule.detected or t <= mon._freeze_until + TOL)
-        return st
+        mon.status. Also the simulator's calm steps', which ran the kernel themselves."""
+        return mon.native_sample_done(t, code, was, self.rule_on)
 
 
 def _addr(a) -> int:
@@ -138,26 +159,32 @@ class FusedMomentum(FusedResidual):
     Taken for the same samples as FusedResidual, without a reference torque and without precomputed terms."""
 
     momentum = True
+    KERNEL = "armguard_monitor_momentum"
 
-    @staticmethod
-    def eligible(mon) -> bool:
-        o = mon.opt
-        return (o.detector == "momentum" and mon._crule is not None and mon._pre is None
-                and o.noise_adapt_s is None and mon.faults._c is not None and mon.observer is not None
-                and mon.observer.f.leading_inputs(3) is not None
-                and getattr(mon.model.lib, "armguard_monitor_momentum", None) is not None)
+    @classmethod
+    def supports(cls, mon) -> tuple[bool, str]:
+        if mon.opt.detector != "momentum":
+            return False, f"detector {mon.opt.detector!r}"
+        if mon.native().pre is not None:
+            return False, "a prefilter"
+        ok, why = _observer_ok(mon.observer)
+        if not ok:
+            return ok, why
+        return supports_native(mon, cls.KERNEL)
 
     def __init__(self, mon):
-        fn = _kernel(mon, "armguard_monitor_momentum")
-        cr, fc, obs = mon._crule, mon.faults, mon.observer
-        self._buf = fc._fin_des
-        fields, keep = _observer_fields(obs, mon._a_obs)
-        self._st = MomentumMonitorStruct(fc=fc._c_st, br=cr._addr, p0=0, r=_addr(obs.r), q_prev=_addr(mon._q_prev_buf),
-                         held=_addr(cr._mask), scale=_addr(cr._sc), pb=mon.model.p_b, **fields)
+        fn = _kernel(mon, self.KERNEL)
+        nat, obs = mon.native(), mon.observer
+        cr, fc = nat.rule, nat.checks
+        self._buf = fc.sample_des
+        fields, keep = _observer_fields(obs, nat.a_obs)
+        self._st = MomentumMonitorStruct(fc=fc.address, br=cr.address, p0=0, r=_addr(obs.r), q_prev=_addr(nat.q_prev),
+                                         held=_addr(cr.mask), scale=_addr(cr.scale), pb=mon.model.p_b, **fields)
         self.kernel, self.state = fn, ctypes.addressof(self._st)
         self.rule_on = True
+        self._rule, self._q_prev = cr, nat.q_prev
         self._obs, self._p0 = obs, None
-        self._keep = keep + (mon._q_prev_buf, cr._mask, cr._sc)
+        self._keep = keep + (nat.q_prev, cr.mask, cr.scale)
 
     def prepare(self, mon) -> None:
         obs = self._obs
@@ -167,7 +194,7 @@ class FusedMomentum(FusedResidual):
 
     def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
         self.prepare(mon)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf), held)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev), held)
 
 
 def _ma(a) -> MovingAverageStruct | None:
@@ -182,28 +209,38 @@ class FusedResidualX(FusedResidual):
     as FusedResidual. The MovingAverages' counts live in Python (`MovingAverage.k`): they are handed to the
     kernel before each sample and taken back after it, so fused and unfused samples mix."""
 
-    @staticmethod
-    def eligible(mon) -> bool:
-        o = mon.opt
-        obs = mon.observer_alongside
-        return (o.detector in ("residual", "none") and mon._crule is not None and mon.a_ref is None
-                and (mon._pre is not None or obs is not None) and mon.n >= 2 and o.noise_adapt_s is None
-                and mon.faults._c is not None and (obs is None or obs.f.leading_inputs(3) is not None)
-                and getattr(mon.model.lib, "armguard_monitor_residual_x", None) is not None)
+    KERNEL = "armguard_monitor_residual_x"
+
+    @classmethod
+    def supports(cls, mon) -> tuple[bool, str]:
+        o, nat, obs = mon.opt, mon.native(), mon.observer_alongside
+        if o.detector not in ("residual", "none"):
+            return False, f"detector {o.detector!r}"
+        if mon.a_ref is not None:
+            return False, "a lagged reference (reference_lag_s)"
+        if nat.pre is None and obs is None:
+            return False, "neither a prefilter nor the observer alongside (FusedResidual)"
+        if mon.n < 2:
+            return False, "one joint (the kernel's moving average sums rows as numpy does from two joints on)"
+        ok, why = _observer_ok(obs)
+        if not ok:
+            return ok, why
+        return supports_native(mon, cls.KERNEL)
 
     def __init__(self, mon):
-        fn = _kernel(mon, "armguard_monitor_residual_x")
-        cr, fc, obs = mon._crule, mon.faults, mon.observer_alongside
-        self._buf = fc._fin_all
-        base = MonitorStruct(fc=fc._c_st, br=cr._addr, r=mon._r.ctypes.data, q_prev=mon._q_prev_buf.ctypes.data,
-                    held=cr._mask.ctypes.data, scale=cr._sc.ctypes.data, rule_on=int(mon.detect))
-        self._pre, self._pre_mom = mon._pre, mon._pre_mom
-        self._cpre, self._cpre_mom = _ma(mon._pre), _ma(mon._pre_mom)
+        fn = _kernel(mon, self.KERNEL)
+        nat, obs = mon.native(), mon.observer_alongside
+        cr, fc = nat.rule, nat.checks
+        self._buf = fc.sample
+        base = MonitorStruct(fc=fc.address, br=cr.address, r=nat.r.ctypes.data, q_prev=nat.q_prev.ctypes.data,
+                             held=cr.mask.ctypes.data, scale=cr.scale.ctypes.data, rule_on=int(mon.detect))
+        self._pre, self._pre_mom = nat.pre, nat.pre_mom
+        self._cpre, self._cpre_mom = _ma(nat.pre), _ma(nat.pre_mom)
         st = ResidualXStruct(base=base, pre=0 if self._cpre is None else ctypes.addressof(self._cpre),
-                   pre_mom=0 if self._cpre_mom is None else ctypes.addressof(self._cpre_mom))
-        keep = [mon._r, mon._q_prev_buf, cr._mask, cr._sc]
+                             pre_mom=0 if self._cpre_mom is None else ctypes.addressof(self._cpre_mom))
+        keep = [nat.r, nat.q_prev, cr.mask, cr.scale]
         if obs is not None:
-            fields, kept = _observer_fields(obs, mon._a_obs)
+            fields, kept = _observer_fields(obs, nat.a_obs)
             for name, value in fields.items():
                 setattr(st, name, value)
             st.r_mom = _addr(obs.r)
@@ -211,10 +248,11 @@ class FusedResidualX(FusedResidual):
         self._st = st
         self.rule_on = mon.detect
         self.kernel, self.state = fn, ctypes.addressof(st)
+        self._rule, self._q_prev = cr, nat.q_prev
         self._obs, self._p0 = obs, None
         self._keep = tuple(keep)
         # status.r_mom as Monitor.update sets it: the observer's residual, through its prefilter when there is one
-        self._r_mom = None if obs is None else (obs.r if mon._pre_mom is None else mon._pre_mom.out)
+        self._r_mom = None if obs is None else (obs.r if nat.pre_mom is None else nat.pre_mom.out)
 
     def prepare(self, mon) -> None:
         """Before the kernel: the counts of the moving averages and the observer's p0 into the C state."""
@@ -229,7 +267,7 @@ class FusedResidualX(FusedResidual):
 
     def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
         self.prepare(mon)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, mon._q_prev_buf, tau_ref), held)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held)
 
     def take_back(self, mon) -> None:
         if self._cpre is not None:

@@ -65,8 +65,8 @@ from armguard.runtime.control.detectors import (
     ThresholdRule,
     reversal_band,
 )
-from armguard.runtime.control.faultcheck import TOL, FaultCheck
-from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
+from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
+from armguard.runtime.control.fused import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 
@@ -427,3 +427,63 @@ class Monitor:
         return st.fault
 
 
+
+    # ------------------------------------------------------------------ the C twins' interface
+    def native(self) -> MonitorNative:
+        """The state the monitor's C twins point into (control.fused, the simulator's calm steps, the replay's
+        kernel): fixed arrays and objects, the same for the monitor's life."""
+        return MonitorNative(self._crule, self.faults.native(), self._r, self._q_prev_buf, self._a_obs, self._pre,
+                             self._pre_mom, self._fused, self._track_ng)
+
+    def clock(self) -> tuple:
+        """(t_prev, t0, q_prev, samples, noise scale, anti-masking hold end): the per-sample bookkeeping a C
+        twin reads before it runs samples (see native_ran)."""
+        return self._t_prev, self._t0, self._q_prev, self._samples, self._scale, self._freeze_until
+
+    def native_ran(self, t_prev, samples: int, t0=None, q_prev=None) -> None:
+        """The bookkeeping after a C twin ran samples: the last sample's stamp, the sample count, and (the
+        replay's kernel) the first stamp and the previous q."""
+        self._t_prev, self._samples = t_prev, samples
+        if t0 is not None:
+            self._t0 = t0
+        if q_prev is not None:
+            self._q_prev = q_prev
+
+    def noise_gain_at(self, q) -> tuple:
+        """(noise gain (n,), threshold scale (n,) or None) at q on the live estimate, as `update` computes
+        them every gain_every samples (its fault checks passed), without taking them (see set_noise_gain)."""
+        ng = self._kd + self._lam * np.diag(self._H.fast(q, self.a_hat))
+        return ng, (self._scale if self._ng_cal is None else ng / self._ng_cal)
+
+    def set_noise_gain(self, ng, scale) -> None:
+        self._ng, self._scale = ng, scale
+
+    @property
+    def noise_gain(self):
+        """The noise gain (n,) of the last update (None: not tracked)."""
+        return self._ng
+
+    def fault(self, kind, joint, t):
+        """Stop on a fault found outside `update` (a C twin's): status.fault (joint 0-based or None)."""
+        return self._fault(kind, joint, t)
+
+    def native_sample_done(self, t, code, was, rule_on) -> Status:
+        """A fused sample's bookkeeping after its kernel returned `code` (fault code, -(1 + j) for a non-finite
+        residual at joint j, ACT when the rule holds, else 0; was: rule.detected before it); returns status."""
+        st, o, rule = self.status, self.opt, self.rule
+        if 0 < code < ACT:                        # a fault: the checks come first, nothing else ran
+            kind, joint = decode(code)
+            self._fault(kind, joint, t)
+            return st
+        self._t_prev = t
+        st.noise_gain = self._ng
+        self._samples += 1
+        if code < 0:
+            self._fault("residual", -code - 1, t)
+            return st
+        if rule_on:                                # detector "none": eps for the record, the rule off
+            self._crule.after(code)
+            self._after_rule(t, was)
+        st.suspicious = rule.suspicious
+        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
+        return st

@@ -27,13 +27,29 @@ _I = ctypes.POINTER(ctypes.c_int)
 _L = ctypes.POINTER(ctypes.c_long)
 
 
+def supports(mon) -> tuple[bool, str]:
+    """Whether the replay's C loop covers this monitor's samples: (ok, the first reason why not)."""
+    o, nat = mon.opt, mon.native()
+    why = [
+        (o.detector != "momentum", f"detector {o.detector!r} (the loop is the momentum observer's)"),
+        (nat.a_obs is mon.a_hat, "the observer on the live estimate (observer_model 'live')"),
+        (bool(o.reversal_band), "the reversal band"),
+        (nat.track_noise_gain or o.noise_adapt_s is not None, "noise-model scaling"),
+        (o.k_suspect is not None or bool(o.antimasking), "the suspicion band / anti-masking"),
+        (o.arm_settle_rate is not None, "arming on settling"),
+        (nat.pre is not None, "a prefilter"),
+        (mon.status.fault is not None, "the monitor has faulted"),
+        (mon.n > MAXN, f"more than {MAXN} joints"),
+        (getattr(mon.model.lib, "armguard_momentum_rule", None) is None, "the library lacks armguard_momentum_rule"),
+    ]
+    for bad, reason in why:
+        if bad:
+            return False, reason
+    return True, ""
+
+
 def eligible(mon) -> bool:
-    o = mon.opt
-    return (o.detector == "momentum" and mon._a_obs is not mon.a_hat and not o.reversal_band
-            and not mon._track_ng and o.noise_adapt_s is None and o.k_suspect is None and not o.antimasking
-            and o.arm_settle_rate is None and mon._pre is None     # the C loop has no prefilter
-            and mon.status.fault is None
-            and mon.n <= MAXN and getattr(mon.model._lib, "armguard_momentum_rule", None) is not None)
+    return supports(mon)[0]
 
 
 def _kernel(lib):
@@ -57,29 +73,29 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
     t = np.ascontiguousarray(t, float)
     N, n = len(t), mon.n
     R, T, A = np.zeros((N, n)), np.zeros((N, n)), np.zeros(N, bool)
-    snap = _snapshot(mon.faults)
+    snap = mon.faults.snapshot()
     ok = _prechecks(mon, t, q, qd, tau, q_des, qd_des, N) if o.check_faults else N
     # the C loop over the samples that passed every check run ahead
-    t_prev = mon._t_prev
+    t_prev, t0_mon, _, samples, _, _ = mon.clock()
     dt = np.diff(t[:ok], prepend=(t[0] - o.dt0) if t_prev is None else t_prev) if ok else np.zeros(0)
     if ok and t_prev is None:
         dt[0] = o.dt0                                # exactly as update() takes it (not t0 - (t0 - dt0))
-    t0 = t[0] if mon._t0 is None else mon._t0
+    t0 = t[0] if t0_mon is None else t0_mon
     armed = np.ascontiguousarray((t[:ok] - t0) >= o.arm_after_s - TOL, np.uint8) if mon.detect else \
         np.zeros(ok, np.uint8)
     tau_c = np.ascontiguousarray(tau[:ok], float)
     P, B = np.ascontiguousarray(P[:ok]), np.ascontiguousarray(B[:ok])
     have = ctypes.c_int(obs.p0 is not None)
     p0 = obs.p0.copy() if obs.p0 is not None else np.zeros(n)
-    hmax, det = ctypes.c_double(rule._hmax), ctypes.c_int(int(rule.detected))
+    hmax, det = ctypes.c_double(rule.hmax), ctypes.c_int(int(rule.detected))
     joints, kdet = np.zeros(n, np.uint8), ctypes.c_long(-1)
     act = np.zeros(ok, np.uint8)
     mu, thr, K = (np.ascontiguousarray(x, float) for x in (rule.mu, rule.thr, obs.K))
     done = 0
     if ok:
-        done = _kernel(mon.model._lib)(
+        done = _kernel(mon.model.lib)(
             ok, n, _p(dt), _p(tau_c), _p(P), _p(B), _p(K), _p(mu), _p(thr), _p(armed, _U8),
-            rule.persistence_s * (1 - rule._tol), _p(p0), ctypes.byref(have), _p(obs.integral), _p(obs.r),
+            rule.persistence_s * (1 - rule.tol), _p(p0), ctypes.byref(have), _p(obs.integral), _p(obs.r),
             _p(rule.held), ctypes.byref(hmax), ctypes.byref(det), _p(R), _p(act, _U8), _p(joints, _U8),
             ctypes.byref(kdet), int(o.check_faults))
     # the monitor's state after the samples the C loop took
@@ -89,27 +105,23 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
         last = (done if done < ok else ok) - 1      # the last sample whose update completed
         A[:done] = act[:done]
         T[:done] = rule.thr
-        mon._samples += done + (done < ok)
+        samples += done + (done < ok)
         if done < ok:                                # sample `done` has a non-finite residual: a fault there
             if o.check_faults:                       # the checks' state after that sample, as streaming
-                _restore(mon.faults, snap)
+                mon.faults.restore(snap)
                 _prechecks(mon, t, q, qd, tau, q_des, qd_des, done + 1)
-            mon._t_prev, mon._q_prev = _prev(mon, t, q, done + 1)   # update() set them before the observer
-            if mon._t0 is None:
-                mon._t0 = t0
-            mon._fault("residual", int(np.flatnonzero(~np.isfinite(obs.r))[0]), t[done])
+            tp, qp = _prev(mon, t, q, done + 1)       # update() set them before the observer
+            mon.native_ran(tp, samples, t0=t0 if t0_mon is None else None, q_prev=qp)
+            mon.fault("residual", int(np.flatnonzero(~np.isfinite(obs.r))[0]), t[done])
             st.t, st.detected_now = t[done], False
             return R[:done], T[:done], A[:done], done
         if last >= 0:
-            mon._t_prev, mon._q_prev = _prev(mon, t, q, last + 1)
-            mon._t0 = t0
-            rule._hmax, rule.detected = hmax.value, bool(det.value)
+            tp, qp = _prev(mon, t, q, last + 1)
+            mon.native_ran(tp, samples, t0=t0, q_prev=qp)
+            rule.hmax, rule.detected = hmax.value, bool(det.value)
             any_armed = bool(armed[:done].any())
             if any_armed:
-                k_last = int(np.flatnonzero(armed[:done])[-1])
-                np.abs(R[k_last] - rule.mu, out=rule._dev)
-                np.greater(rule._dev, rule.thr, out=rule.over)
-                rule._last_thr = rule.thr
+                rule.took_native(hmax.value, R[int(np.flatnonzero(armed[:done])[-1])])
                 st.active = bool(act[last])
                 st.threshold[:] = rule.thr
                 st.armed = True
@@ -119,16 +131,16 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
             st.t = t[last]
             st.detected_now = kdet.value == last
             st.suspicious, st.freeze = rule.suspicious, False
-            st.r_mom, st.noise_gain = st.residual, mon._ng
+            st.r_mom, st.noise_gain = st.residual, mon.noise_gain
     return R[:done], T[:done], A[:done], done
 
 
 def _stuck_ahead(mon, t, q, qd, tau, q_des, upto) -> int:
     """Run the stuck/tracking check (which needs q, qd, tau, q_des and t) over samples [0, upto); the first that
     fails it, or upto. Running it again on that sample (the streaming full check) gives the same answer."""
-    fc, qp = mon.faults, mon._q_prev
+    fc, qp = mon.faults, mon.clock()[2]
     for k in range(upto):
-        if fc._stuck(t[k], q[k], q_des[k], qp, qd[k], tau[k], mon.a_hat) is not None:
+        if fc.stuck(t[k], q[k], q_des[k], qp, qd[k], tau[k], mon.a_hat) is not None:
             return k
         qp = q[k]
     return upto
@@ -138,7 +150,7 @@ def _prechecks(mon, t, q, qd, tau, q_des, qd_des, upto) -> int:
     """How many leading samples of [0, upto) pass every check a batch can run ahead: the stateless ones and
     the consistency integral (`Monitor.batch_ok`) and, with a desired position, stuck/tracking. The checks'
     state is left as streaming leaves it after the last of them."""
-    snap = _snapshot(mon.faults)
+    snap = mon.faults.snapshot()
     des = q_des is not None
     ok = mon.batch_ok(t[:upto], q[:upto], qd[:upto], tau[:upto], q_des[:upto] if des else None,
                       qd_des[:upto] if des else None)
@@ -146,22 +158,13 @@ def _prechecks(mon, t, q, qd, tau, q_des, qd_des, upto) -> int:
         return ok
     s = _stuck_ahead(mon, t, q, qd, tau, q_des, ok)
     if s < ok:                                       # stuck first: both states as after sample s - 1
-        _restore(mon.faults, snap)
+        mon.faults.restore(snap)
         mon.batch_ok(t[:s], q[:s], qd[:s], tau[:s], q_des[:s], qd_des[:s])
         _stuck_ahead(mon, t, q, qd, tau, q_des, s)
     return s
 
 
-def _snapshot(fc):
-    return (fc._integral_qd.copy(), fc._anchor_t, fc._changed_at.copy(), fc._qdes_at_change.copy(),
-            fc._cand_at.copy())
-
-
-def _restore(fc, snap):
-    fc._integral_qd[:], fc._anchor_t = snap[0], snap[1]
-    fc._changed_at[:], fc._qdes_at_change[:], fc._cand_at[:] = snap[2], snap[3], snap[4]
-
-
 def _prev(mon, t, q, m):
-    qp = np.array(q[m - 1], float) if m > 0 else mon._q_prev
-    return t[m - 1] if m > 0 else mon._t_prev, qp
+    t_prev, _, q_prev = mon.clock()[:3]
+    qp = np.array(q[m - 1], float) if m > 0 else q_prev
+    return t[m - 1] if m > 0 else t_prev, qp

@@ -9,7 +9,7 @@ _D = ctypes.c_void_p
 
 class CompositeStruct(ctypes.Structure):
     """armguard_cp (pointers as addresses)."""
-    _c_name_ = "armguard_cp"
+    C_NAME = "armguard_cp"
     _fields_ = [(k, ctypes.c_int) for k in ("n", "pb", "E", "m", "Lq", "Lt")] + \
                [(k, ctypes.c_double) for k in ("h", "dt", "alpha", "cv", "v_stick")] + \
                [(k, _D) for k in ("fv", "fc", "qbuf", "tbuf", "Q", "QD", "QDD", "R", "p1", "w2", "n1", "n2", "t1",

@@ -9,7 +9,7 @@ MAXN = 64   # armguard.h ARMGUARD_MAXN: the joints band.c's scratch holds
 
 class BandRuleStruct(ctypes.Structure):
     """armguard_br (pointers as addresses)."""
-    _c_name_ = "armguard_br"
+    C_NAME = "armguard_br"
     _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_band", "has_scale", "has_suspect")]
                 + [(k, ctypes.c_void_p) for k in ("mu", "thr0", "suspect0", "a_hat", "fc_idx")]
                 + [(k, ctypes.c_double) for k in ("v_w", "stick", "v_stick", "w_stick", "margin", "pers",

@@ -9,7 +9,7 @@ SLOTS = 64   # armguard_call0 .. armguard_call63 (calls.c ARMGUARD_SLOTS)
 
 class CheckedCall(ctypes.Structure):
     """armguard_chk."""
-    _c_name_ = "armguard_chk"
+    C_NAME = "armguard_chk"
     _fields_ = ([(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "block")]
                 + [("n_strict", ctypes.c_long), ("n_all", ctypes.c_long), ("out", ctypes.c_void_p),
                    ("rows", ctypes.c_void_p), ("r", ctypes.c_long), ("c", ctypes.c_long)])

@@ -8,7 +8,7 @@ C_FILE = "controller.c"
 
 class CtrlStepStruct(ctypes.Structure):
     """armguard_ctrl (pointers as addresses)."""
-    _c_name_ = "armguard_ctrl"
+    C_NAME = "armguard_ctrl"
     _fields_ = ([(k, ctypes.c_int) for k in ("n", "has_pr", "ls_hold")]
                 + [(k, ctypes.c_void_p) for k in ("f", "arg", "res", "iw", "w", "q", "adapt", "a_hat", "a_next",
                                                   "tau_cmd", "qbuf", "tbuf")]
@@ -17,7 +17,7 @@ class CtrlStepStruct(ctypes.Structure):
 
 class ProjectStruct(ctypes.Structure):
     """armguard_pl (pointers as addresses)."""
-    _c_name_ = "armguard_pl"
+    C_NAME = "armguard_pl"
     _fields_ = [("pb", ctypes.c_int), ("max_iter", ctypes.c_int)] + [
         (k, ctypes.c_void_p) for k in ("a", "lower", "P", "a0")]
 

@@ -9,7 +9,7 @@ _D = ctypes.POINTER(ctypes.c_double)
 
 class FaultCheckStruct(ctypes.Structure):
     """armguard_fc (pointers as addresses)."""
-    _c_name_ = "armguard_fc"
+    C_NAME = "armguard_fc"
     _fields_ = ([("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
                 ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
                 ("cmax", ctypes.c_double), ("changed_at", _D), ("qdes_at", _D), ("stuck_lim", ctypes.c_double),

@@ -46,7 +46,7 @@ def c_layout(lib) -> dict[str, dict[str, tuple[int, int]]] | None:
 
 def py_layout(s) -> dict[str, tuple[int, int]]:
     """{C field name: (offset, size)} ("" -> (0, sizeof)) of one ctypes mirror."""
-    ren = getattr(s, "_c_fields_", {})
+    ren = getattr(s, "C_FIELDS", {})
     out = {"": (0, ctypes.sizeof(s))}
     for f in s._fields_:
         d = getattr(s, f[0])
@@ -58,7 +58,7 @@ def differences(c: dict, structs) -> list[str]:
     """What differs between the C table `c` and the mirrors `structs` (empty: every layout matches)."""
     bad = []
     for s in structs:
-        name, want = s._c_name_, py_layout(s)
+        name, want = s.C_NAME, py_layout(s)
         got = c.get(name)
         if got is None:
             bad.append(f"{name}: not in the library's layout table (mirror {s.__module__}.{s.__name__})")

@@ -9,13 +9,13 @@ _P = ctypes.c_void_p
 
 class MonitorStruct(ctypes.Structure):
     """armguard_mon: the residual detector's sample."""
-    _c_name_ = "armguard_mon"
+    C_NAME = "armguard_mon"
     _fields_ = [(k, _P) for k in ("fc", "br", "r", "q_prev", "held", "scale")] + [("rule_on", ctypes.c_int)]
 
 
 class MomentumMonitorStruct(ctypes.Structure):
     """armguard_monm: the momentum observer's sample."""
-    _c_name_ = "armguard_monm"
+    C_NAME = "armguard_monm"
     _fields_ = ([(k, _P) for k in ("fc", "br", "f", "arg", "res", "iw", "w", "f_in", "a_obs", "p", "beta", "p0",
                                    "K", "integral", "r", "q_prev", "held", "scale")]
                 + [("pb", ctypes.c_int)])
@@ -23,13 +23,13 @@ class MomentumMonitorStruct(ctypes.Structure):
 
 class MovingAverageStruct(ctypes.Structure):
     """armguard_ma: a detectors.MovingAverage's arrays, and its count (the C copy of MovingAverage.k)."""
-    _c_name_ = "armguard_ma"
+    C_NAME = "armguard_ma"
     _fields_ = [("m", ctypes.c_int), ("k", ctypes.c_long)] + [(k, _P) for k in ("ring", "sum", "out")]
 
 
 class ResidualXStruct(ctypes.Structure):
     """armguard_monx: the residual detector's sample with the prefilter and/or the observer alongside."""
-    _c_name_ = "armguard_monx"
+    C_NAME = "armguard_monx"
     _fields_ = ([("base", MonitorStruct), ("pre", _P)]
                 + [(k, _P) for k in ("f", "arg", "res", "iw", "w", "f_in", "a_obs", "p", "beta", "p0", "K",
                                      "integral", "r_mom", "pre_mom")])

@@ -12,7 +12,7 @@ MAXD = 16   # armguard.h ARMGUARD_MAXD: the delay line's longest length
 
 class TickStruct(ctypes.Structure):
     """armguard_tk (pointers as addresses), the struct of `armguard_tick`."""
-    _c_name_ = "armguard_tk"
+    C_NAME = "armguard_tk"
     _fields_ = ([("n", _I), ("pb", _I), ("nd", _I), ("L", _I), ("dt", ctypes.c_double),
                  ("sens", _D), ("sk", _L), ("zi", _L), ("sens_q", _D),
                  ("dq", _D * MAXD), ("dqd", _D * MAXD), ("dhead", _I),

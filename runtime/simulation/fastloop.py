@@ -39,22 +39,38 @@ class FastLoop:
     def bind(cls, model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref):
         from armguard.sim.fastpath import loud_steps  # the simulator side (pybullet): imported when used
 
-        lib = model.lib
-        fz = mon._fused
-        sens = plant.sensors
-        if (getattr(lib, "armguard_tick", None) is None or fz is None or (not fz.momentum and not pass_ref)
-                or getattr(ctrl, "c_step", None) is None or ctrl.f.leading_inputs(5) is None
-                or plant._cf is None or sens._c is None or sens.faults or sens._hist is not None
-                or plant.obstacles or plant._penalty or plant.substeps != 1
-                or sens._buf.maxlen > MAXD or not mon.opt.check_faults
-                or not all(_f64(a) for a in (traj.q, traj.qd, traj.qdd))
-                or (held is not None and not (held.dtype == np.bool_ and held.flags.c_contiguous))
-                or react.kind not in ("none", "stop", "brake", "float", "reflex")):
+        ok, _ = cls.supports(model, plant, ctrl, mon, react, traj, held, pass_ref)
+        if not ok:
             return None
         loud = loud_steps(plant, rec.N)
         if loud is None:
             return None
-        return cls(model, plant, ctrl, mon, react, traj, held, rec, a_every, fz, loud)
+        return cls(model, plant, ctrl, mon, react, traj, held, rec, a_every, mon.native().fused, loud)
+
+    @staticmethod
+    def supports(model, plant, ctrl, mon, react, traj, held, pass_ref) -> tuple[bool, str]:
+        """Whether a run's set-up has calm steps the tick covers: (ok, the first reason why not)."""
+        fz, sens = mon.native().fused, plant.sensors.native()
+        why = [
+            (getattr(model.lib, "armguard_tick", None) is None, "the library lacks armguard_tick"),
+            (fz is None, "the monitor has no fused sample (control.fused: see its supports)"),
+            (fz is not None and not fz.momentum and not pass_ref, "the residual detector without the reference torque"),
+            (getattr(ctrl, "c_step", None) is None, "the controller has no C step (controllers._CtrlStep.bind)"),
+            (ctrl.f.leading_inputs(5) is None, "the controller's inputs are not one block"),
+            (plant.native() is None, "the plant's friction has no C form (Stribeck, or no kernel)"),
+            (sens is None, "the sensors' sample is not the C one (faults, a delay fault's history, no kernel)"),
+            (bool(plant.obstacles) or plant.has_penalty, "obstacles"),
+            (plant.substeps != 1, "physics substeps"),
+            (sens is not None and sens.delay_len > MAXD, f"a sensor delay longer than {MAXD - 1} steps"),
+            (not mon.opt.check_faults, "fault checks off"),
+            (not all(_f64(a) for a in (traj.q, traj.qd, traj.qdd)), "a trajectory not in contiguous float64"),
+            (held is not None and not (held.dtype == np.bool_ and held.flags.c_contiguous), "held not contiguous bool"),
+            (react.kind not in ("none", "stop", "brake", "float", "reflex"), f"reaction {react.kind!r}"),
+        ]
+        for bad, reason in why:
+            if bad:
+                return False, reason
+        return True, ""
 
     def __init__(self, model, plant, ctrl, mon, react, traj, held, rec, a_every, fz, loud):
         fn = model.lib.armguard_tick
@@ -63,30 +79,32 @@ class FastLoop:
         self.plant, self.ctrl, self.mon, self.react, self.rec, self.fz = plant, ctrl, mon, react, rec, fz
         n = model.n
         self.n, self.a_every = n, a_every
-        sens, cf, cr = plant.sensors, plant._cf, mon._crule
+        sens, cf, nat = plant.sensors.native(), plant.native(), mon.native()
+        cr = nat.rule
         self.x = np.zeros(2 * n)
         self.meas = np.zeros(2 * n)          # the last calm step's measurement (for the reaction's copy)
         self.alog = np.zeros((rec.N // a_every + 1, model.p_b))
-        st = TickStruct(n=n, pb=model.p_b, nd=sens._buf.maxlen, L=sens._c[7], dt=plant.control_dt,
-                        sens=sens._c[2], sens_q=_addr(sens._c[3]), ctrl=ctrl.c_step.addr,
+        st = TickStruct(n=n, pb=model.p_b, nd=sens.delay_len, L=sens.ring_len, dt=plant.control_dt,
+                        sens=sens.address, sens_q=_addr(sens.q_in), ctrl=ctrl.c_step.addr,
                         ctrl_head=_addr(ctrl.f.leading_inputs(5)), mon=ctypes.cast(fz.kernel, ctypes.c_void_p).value,
-                        mon_st=fz.state, br=cr._addr, fc_buf=_addr(mon.faults._fin_all), has_ref=int(not fz.momentum),
-                        rule_on=int(fz.rule_on), track_ng=int(mon._track_ng), gain_every=mon.opt.gain_every,
-                        antimasking=int(mon.opt.antimasking), q_prev=_addr(mon._q_prev_buf), mask=_addr(cr._mask),
+                        mon_st=fz.state, br=cr.address, fc_buf=_addr(nat.checks.sample), has_ref=int(not fz.momentum),
+                        rule_on=int(fz.rule_on), track_ng=int(nat.track_noise_gain), gain_every=mon.opt.gain_every,
+                        antimasking=int(mon.opt.antimasking), q_prev=_addr(nat.q_prev), mask=_addr(cr.mask),
                         held=0 if held is None else _addr(held), tq=_addr(traj.q), tqd=_addr(traj.qd),
                         tqdd=_addr(traj.qdd), tau_a=_addr(ctrl.tau_a), tau_d=_addr(ctrl.tau_d), eps=_addr(ctrl.eps),
                         tau_cmd=_addr(ctrl.tau_cmd), a_hat=_addr(ctrl.a_hat), r=_addr(mon.status.residual),
-                        thr=_addr(mon.rule._thr if fz.rule_on else mon.status.threshold), fr=cf[2],
-                        fr_in=_addr(cf[3]), x=_addr(self.x), alog=_addr(self.alog), a_every=a_every)
+                        thr=_addr(mon.rule.step_threshold if fz.rule_on else mon.status.threshold), fr=cf.address,
+                        fr_in=_addr(cf.inputs), x=_addr(self.x), alog=_addr(self.alog), a_every=a_every)
         self._zero = np.zeros(n)
+        block, has_mom, has_ng = rec.native()
         if rec.record:
-            st.rec, st.rec_w = _addr(rec._block), rec._block.shape[1]
-            st.has_mom, st.has_ng = int(rec._momentum), int(rec._gain)
+            st.rec, st.rec_w = _addr(block), block.shape[1]
+            st.has_mom, st.has_ng = int(has_mom), int(has_ng)
             st.t_meas = _addr(rec.t_meas)
         st.rec_adapt = _addr(rec.adapt)
         self._st, self._fn, self._addr = st, fn, ctypes.addressof(st)
         self._keep = (traj, held, rec, self.x, self.alog)
-        self._out, self._motor = cf[4], cf[5]
+        self._cf, self._rule = cf, cr
         self._meas_copy = react.kind == "reflex" or getattr(react, "_damped", False)
         st.meas = _addr(self.meas)              # the noise gain's q; the reaction's latest measurement
         self._skip_until, self._backoff = 0, 1
@@ -102,36 +120,31 @@ class FastLoop:
         i = bisect_left(self._loud, k)
         loud_next = self._loud[i] if i < len(self._loud) else 1 << 62
         latched = ms.alarm or rule.detected      # with no reaction the run goes on after a detection
+        t_prev, _, _, samples, scale, freeze_until = mon.clock()
         if (loud_next == k or plant.steps != k or ms.fault is not None or (latched and react.kind != "none")
                 or (mon.detect and not ms.armed)
-                or mon._t_prev is None or react.hold is not None or react.applied is not None or react.braking
-                or (plant.payload is not None and not plant._payload_attached)):
+                or t_prev is None or react.hold is not None or react.applied is not None or react.braking
+                or (plant.payload is not None and not plant.payload_attached)):
             return None
         st, sens = self._st, plant.sensors
         left = sens.c_ready()                   # as Sensors.sample does before its C sample
         ke = min(k + left if left else 1 << 62, loud_next)   # the segment's samples stay within the noise block
-        if plant._motor is not plant._cf_motor:  # as fastpath.step does
-            plant._cf[6][:] = plant._motor
-            plant._cf_motor = plant._motor
-        for i, (qm, qdm) in enumerate(sens._buf):
+        self._cf.sync_motors(plant)              # as NativeFriction.step does
+        line, sk, zi = sens.delay_line()
+        for i, (qm, qdm) in enumerate(line):
             st.dq[i], st.dqd[i] = _addr(qm), _addr(qdm)
-        st.dhead, st.sk, st.zi = 0, sens._k, sens._zi
-        st.samples, st.t_prev, st.implicit, st.pending = mon._samples, mon._t_prev, 0, 0
-        st.freeze_lim = mon._freeze_until + TOL
+        st.dhead, st.sk, st.zi = 0, sk, zi
+        st.samples, st.t_prev, st.implicit, st.pending = samples, t_prev, 0, 0
+        st.freeze_lim = freeze_until + TOL
         st.adapt = int(ctrl.adapt_enabled)
-        cr = mon._crule
         if self.fz.rule_on:                     # as FusedResidual._run does every sample
-            if mon._scale is None:
-                cr._st.has_scale = 0
-            else:
-                cr._st.has_scale = 1
-                cr._sc[:] = mon._scale
+            self._rule.set_scale(scale)
         self.fz.prepare(mon)                     # the state the monitor's kernel keeps a C copy of
         ng = ms.noise_gain if ms.noise_gain is not None else self._zero
         rm = ms.r_mom if ms.r_mom is not None else self._zero
         self._hold = (ng, rm)
         st.ng, st.r_mom = _addr(ng), _addr(rm)
-        self.x[:self.n], self.x[self.n:] = plant._q, plant._qd
+        self.x[:self.n], self.x[self.n:] = plant.q_now, plant.qd_now
         return ke
 
     def _sync(self, k0, k1, states) -> None:
@@ -142,31 +155,17 @@ class FastLoop:
             return
         st, plant, mon, rec = self._st, self.plant, self.mon, self.rec
         n, cdt = self.n, plant.control_dt
-        # the plant and its truth log (Plant._read, _advance's quiet branch)
-        plant._qdl = [s[1] for s in states]
-        plant._q = np.array([s[0] for s in states])
-        plant._qd = np.array(plant._qdl)
-        log = plant.log
-        for s in range(plant.steps + 1, plant.steps + m + 1):
-            log.quiet_step(s * cdt)
-        plant.steps += m
-        plant.implicit_steps += st.implicit
+        # the plant and its truth log, the sensors (Sensors.sample's C branch)
+        plant.resume(states, m, st.implicit)
         st.implicit = 0
-        # the sensors (Sensors.sample's C branch)
-        sens = plant.sensors
-        views, L = sens._c[6], sens._c[7]
-        for j in range(st.sk - min(m, sens._buf.maxlen) + 1, st.sk + 1):
-            sens._buf.append(views[j % L])
-        sens._k, sens._zi = st.sk, st.zi
-        # the monitor (FusedResidual.post with code 0, _after_rule; Monitor.update's start)
+        plant.sensors.resume(st.sk, st.zi, m)
+        # the monitor (Monitor.native_sample_done with code 0; Monitor.update's start)
         t = (k1 - 1) * cdt
         ms, rule = mon.status, mon.rule
-        mon._t_prev, mon._samples = st.t_prev, st.samples
-        ms.t, ms.detected_now, ms.noise_gain = t, False, mon._ng
+        mon.native_ran(st.t_prev, st.samples)
+        ms.t, ms.detected_now, ms.noise_gain = t, False, mon.noise_gain
         if self.fz.rule_on:
-            cr = mon._crule
-            rule._hmax = cr._st.hmax
-            rule._last_thr = rule._thr
+            rule.took_native(self._rule.struct.hmax)
             if rule.suspect_thr is not None:
                 rule.suspicious = False
             ms.active = rule.active
@@ -178,7 +177,7 @@ class FastLoop:
         for k in range(-(-k0 // self.a_every) * self.a_every, k1, self.a_every):
             rec.estimate(k * cdt, self.alog[k // self.a_every])
         if rec.record:
-            rec._thr_seen = True
+            rec.threshold_seen()
         if self._meas_copy:
             self.react.after_monitor(k1 - 1, self.meas[:n].copy(), ms, self.meas[n:].copy())
 
@@ -197,9 +196,10 @@ class FastLoop:
         import pybullet as p
 
         plant, ctrl = self.plant, self.ctrl
-        fn, addr, x, out, n = self._fn, self._addr, self.x, self._out, self.n
+        cf = self._cf
+        fn, addr, x, out, n = self._fn, self._addr, self.x, cf.out, self.n
         body, joints, cid = plant.body, plant.joints, plant.client
-        TQ, VEL, zeros = p.TORQUE_CONTROL, p.VELOCITY_CONTROL, plant._zeros
+        TQ, VEL, zeros = p.TORQUE_CONTROL, p.VELOCITY_CONTROL, plant.zeros
         adapt = bool(ctrl.adapt_enabled)
         k0, states, rc = k, None, GO
         while k < ke:
@@ -212,10 +212,10 @@ class FastLoop:
             if rc > MOTOR:
                 break
             if rc:
-                motor = self._motor.tolist()
+                motor = cf.motor.tolist()
                 p.setJointMotorControlArray(body, joints, VEL, targetVelocities=zeros, forces=motor,
                                             physicsClientId=cid)
-                plant._motor = plant._cf_motor = motor
+                cf.set_motors(plant, motor)
             p.setJointMotorControlArray(body, joints, TQ, forces=out.tolist(), physicsClientId=cid)
             p.stepSimulation(physicsClientId=cid)
             states = p.getJointStates(body, joints, physicsClientId=cid)
@@ -244,15 +244,12 @@ class FastLoop:
         kernel (stage 3). The new gain is the monitor's unless the fault checks stopped the sample (as there,
         where the update comes after them). Returns the tick's code."""
         mon, st, n = self.mon, self._st, self.n
-        ng = mon._kd + mon._lam * np.diag(mon._H.fast(self.meas[:n], mon.a_hat))
-        scale = mon._scale if mon._ng_cal is None else ng / mon._ng_cal
-        cr = mon._crule
+        ng, scale = mon.noise_gain_at(self.meas[:n])
         if self.fz.rule_on and scale is not None:
-            cr._st.has_scale = 1
-            cr._sc[:] = scale
+            self._rule.set_scale(scale)
         rc = self._fn(self._addr, k, 3)
         if rc != MID or not 0 < st.code < ACT:
-            mon._ng, mon._scale = ng, scale
+            mon.set_noise_gain(ng, scale)
             self._hold = (ng, self._hold[1])
             st.ng = _addr(ng)
         return rc

@@ -38,6 +38,14 @@ class Recorder:
         self.a_t, self.a_log = [], []
         self._thr_seen = False
 
+    def native(self) -> tuple[np.ndarray | None, bool, bool]:
+        """(the record rows (N, width) or None, has r_mom, has noise_gain): what the calm steps write into."""
+        return self._block, self._momentum, self._gain
+
+    def threshold_seen(self) -> None:
+        """A step recorded the monitor's threshold (the calm steps do)."""
+        self._thr_seen = True
+
     def step(self, k, t, qm, qdm, tau_mon, qdes, qddes, qdddes, plant, cmd, tau_d, r, eps, r_mom, ng, thr=None):
         if not self.record:
             return

@@ -34,7 +34,7 @@ Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction
 the step matches tau = ID(q, qd, qdd) exactly.
 
 Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
-step into hand-written C, bit-identical to the Python here (sim/fastpath.py, runtime/native/csrc/plant.c).
+step into hand-written C, bit-identical to the Python here (sim/plant_native.py, runtime/native/csrc/plant.c).
 
 Units: rad, rad/s, N m, s; arrays are (n,).
 """
@@ -237,9 +237,9 @@ class Plant:
         return joint_axes(self.spec, self.frames())
 
     def use_kernels(self, lib) -> dict:
-        """Run the per-step numerics through the hand-written C of a model library (`sim.fastpath.use_kernels`:
+        """Run the per-step numerics through the hand-written C of a model library (`sim.plant_native.use_kernels`:
         the sensors' fault-free sample, the friction of a one-substep step; bit-identical). Returns which are on."""
-        from armguard.sim.fastpath import NativeFriction
+        from armguard.sim.plant_native import NativeFriction
 
         on = {"sensors": self.sensors.use_kernels(lib)}
         self._cf = NativeFriction.bind(self, lib)
@@ -248,7 +248,7 @@ class Plant:
 
     # ------------------------------------------------------------------ the C twins' interface
     def native(self):
-        """The plant's C friction (`sim.fastpath.NativeFriction`, None when off, see use_kernels)."""
+        """The plant's C friction (`sim.plant_native.NativeFriction`, None when off, see use_kernels)."""
         return self._cf
 
     def stiffness(self) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -311,7 +311,7 @@ class Plant:
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
         quiet = self._quiet(t0)
-        if quiet and self._cf is not None and self._cf.step(self, tau, t0):     # the C friction (sim.fastpath)
+        if quiet and self._cf is not None and self._cf.step(self, tau, t0):     # the C friction (sim.plant_native)
             return
         tl = tau.tolist()
         self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)

@@ -10,7 +10,7 @@ The layers, lowest first (a module may import its own layer and the layers below
   0 base        armguard (the package, errors, fileio, paths, console), armguard.robots, armguard.scenarios
   1 spec        armguard.derive.spec, armguard.validate, armguard.sim.kinematics (numpy DH kinematics of a spec)
   2 derive      armguard.derive (the rest), armguard.generated
-  3 model       armguard.runtime.model, armguard.runtime (the package)
+  3 model       armguard.runtime.model, armguard.runtime.native (the hand-written C), armguard.runtime (the package)
   4 control     armguard.runtime.control (controllers, the monitor and its detectors)
   5 scenario    armguard.runtime.scenarios, armguard.sim
   6 loop        armguard.runtime.simulation
@@ -44,7 +44,7 @@ PREFIX = {
     "armguard": "base", "armguard.robots": "base", "armguard.scenarios": "base",
     "armguard.derive.spec": "spec", "armguard.validate": "spec",
     "armguard.derive": "derive", "armguard.generated": "derive",
-    "armguard.runtime": "model", "armguard.runtime.model": "model",
+    "armguard.runtime": "model", "armguard.runtime.model": "model", "armguard.runtime.native": "model",
     "armguard.runtime.control": "control",
     "armguard.sim.kinematics": "spec",
     "armguard.runtime.scenarios": "scenario", "armguard.sim": "scenario",

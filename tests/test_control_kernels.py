@@ -166,14 +166,14 @@ def test_controller_state_in_one_copy_equals_five(robot, monkeypatch):
     (False, "none", True, "pre+mom")])
 @pytest.mark.parametrize("case", ["collision", "nan_q", "nan_ref", "stuck", "velocity"])
 def test_fused_monitor_step_equals_the_unfused_sequence(robot, scaling, detector, band, extra, case):
-    """control.fused (fault checks + residual + threshold step in one C call) against Monitor.update's own
+    """control.native_monitor (fault checks + residual + threshold step in one C call) against Monitor.update's own
     sequence of C calls (the fused step refused), on the same stream: every Status field bit for bit at every
     sample, through a collision, a NaN position, a NaN reference torque (a residual fault), a frozen encoder and
     a velocity beyond the limit, for the residual detector (with and without the band, with the inertia
     scaling), "none" (eps only) and the momentum observer (FusedMomentum; its NaN case is a NaN torque); with
     the 8 ms prefilter and/or the observer alongside (FusedResidualX: status.r_mom too); and the fused step
     took most samples."""
-    from armguard.runtime.control import fused as F
+    from armguard.runtime.control import native_monitor as F
 
     m = load_model(robot)
     kw = {"prefilter_s": 8e-3 if "pre" in extra else None, "also_momentum": "mom" in extra}

@@ -1,4 +1,4 @@
-"""Reflex reaction law (runtime.control.reactions): tau = G + K_R r pushes away from the contact."""
+"""Reflex reaction law (runtime.control.reaction_laws): tau = G + K_R r pushes away from the contact."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from armguard.derive.spec import load_spec
-from armguard.runtime.control.reactions import float_torque, reflex_torque
+from armguard.runtime.control.reaction_laws import float_torque, reflex_torque
 from armguard.sim.kinematics import forward_kinematics, joint_axes, joint_torque_of_force
 
 

@@ -5,7 +5,7 @@ Rows (medians of `repeats` runs, each figure measured in this run; none computed
                                                       plant's own body (no wrapper): the floor
   {"robot", "mode": "plant", ...}          Plant.step + Plant.measure alone (sim.bench.realtime_factor, 'fall')
   {"robot", "mode": "closed_loop", ...}    plant + Slotine-Li controller + residual detector (+ reversal band),
-                                           as simulate runs it (its calm steps through simulation.fastloop)
+                                           as simulate runs it (its calm steps through simulation.calm_steps)
   {"robot", "mode": "closed_loop_general"}  the same run with fast_loop=False (every step the general sequence)
   {"robot", "mode": "momentum", ...}       closed loop with the momentum observer as detector
   {"robot", "mode": "python_overhead", "us_per_step"}  controller + detector per step without the plant
@@ -163,7 +163,7 @@ def run(robots=("arm3", "panda"), quick=False, repeats=3) -> list[dict]:
                 rtf.append(seconds / r.wall_s)
                 us.append(r.step_us["total"])
                 frac.append(r.fast_steps / len(r.t))
-            how = ("the calm steps in one C call each (simulation.fastloop)" if fast else
+            how = ("the calm steps in one C call each (simulation.calm_steps)" if fast else
                    "fast_loop=False: every step through simulate's general sequence (the same run, bit for bit)")
             rows.append({"robot": robot, "mode": mode, "realtime_factor": statistics.median(rtf),
                          "us_per_step": statistics.median(us), "fast_step_fraction": statistics.median(frac),

@@ -9,7 +9,7 @@ with 0.02 rad/s noise, stamps 1 ms apart with 20 us jitter and a 2-9 ms gap ever
   {"mode": "replay_momentum[_no_fault_checks]_per_sample", ...}  a plain loop of Monitor.update(t, q, qd, tau),
                                                         nothing precomputed: what a user's own loop costs
   (the fault checks' cost is read as the difference of two measured rows; no row is computed)
-The momentum rows take the C fast path (runtime.logs.fastreplay), bit-identical to the streaming Monitor.
+The momentum rows take the C fast path (runtime.logs.replay_kernel), bit-identical to the streaming Monitor.
   {"mode": "machine", "np_add_us"}                      a 7-vector np.add, to read the figures on a loaded host
 Target: momentum replay of the 20 s log in <= 1 s of wall time (>= 20x real time).
 """
@@ -76,7 +76,7 @@ def run(robot="panda", quick=False, repeats=3) -> list[dict]:
                 return _user_loop(log, model, o)
         w = statistics.median(run_once() for _ in range(repeats))
         name = f"replay_{det}" + ("" if checks else "_no_fault_checks") + ("" if mode == "batch" else "_per_sample")
-        how = ("run_monitor: C fast path (runtime.logs.fastreplay)" if det == "momentum" and mode == "batch" else
+        how = ("run_monitor: C fast path (runtime.logs.replay_kernel)" if det == "momentum" and mode == "batch" else
                "run_monitor: checks run ahead, Monitor.update per sample" if mode == "batch" else
                "Monitor.update(t, q, qd, tau) per sample, nothing precomputed (a user's own loop)")
         rows.append({"robot": robot, "mode": name, "samples": len(log.t), "log_s": seconds, "wall_s": w,

@@ -267,12 +267,22 @@ class _CtrlStep:
 
     @classmethod
     def bind(cls, ctrl):
-        fn = getattr(ctrl.model.lib, "armguard_ctrl_step", None)
-        pr, ls = ctrl.prediction, ctrl.ls
-        if (fn is None or ctrl.gamma_matrix is not None or ctrl.upper is not None
-                or (ls is not None and ls.track_gain != 0.0) or (pr is not None and not pr.on_c)):
+        if not cls.supports(ctrl)[0]:
             return None
-        return cls(fn, ctrl)
+        return cls(ctrl.model.lib.armguard_ctrl_step, ctrl)
+
+    @staticmethod
+    def supports(ctrl) -> tuple[bool, str]:
+        """Whether the controller's step between filtered samples is all the C step does: (ok, why not)."""
+        pr, ls = ctrl.prediction, ctrl.ls
+        why = [(getattr(ctrl.model.lib, "armguard_ctrl_step", None) is None, "the library lacks armguard_ctrl_step"),
+               (ctrl.gamma_matrix is not None, "a Gamma matrix"), (ctrl.upper is not None, "an upper bound"),
+               (ls is not None and ls.track_gain != 0.0, "the least-squares law with a tracking term"),
+               (pr is not None and not pr.on_c, "the composite filter in Python")]
+        for bad, reason in why:
+            if bad:
+                return False, reason
+        return True, ""
 
     def __init__(self, fn, ctrl):
         fn.restype = ctypes.c_int

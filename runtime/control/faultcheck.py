@@ -92,7 +92,7 @@ class FaultCheck:
         self._half = np.concatenate([(q_hi - q_lo) / 2, qd_max])
         self._fin = np.zeros(3 * n + model.p_b)
         # the sample with a desired state (q, qd, tau, a_hat, q_des, qd_des, q_prev), and one more n for the
-        # reference torque the fused monitor step reads after it (control.fused)
+        # reference torque the fused monitor step reads after it (control.native_monitor)
         self._fin_all = np.zeros(7 * n + model.p_b)
         self._fin_des = self._fin_all[:6 * n + model.p_b]
         self._zn = np.zeros(n)

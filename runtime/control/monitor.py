@@ -66,7 +66,7 @@ from armguard.runtime.control.detectors import (
     reversal_band,
 )
 from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
-from armguard.runtime.control.fused import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
+from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 
@@ -267,12 +267,8 @@ class Monitor:
             return st
         t_prev = self._t_prev
         fz = self._fused
-        if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None
-                and (st.armed or not self.detect)
-                and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
-                and qd_des is not None and o.check_faults and not prechecked and t_prev is not None
-                and not (self._track_ng and self._samples % o.gain_every == 0)):
-            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.fused)
+        if fz is not None and not self.why_not_fused(tau_ref, held, qd, q_des, qd_des, prechecked, momentum_terms):
+            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.native_monitor)
                              False if held is None else held)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
@@ -429,8 +425,32 @@ class Monitor:
 
 
     # ------------------------------------------------------------------ the C twins' interface
+    def why_not_fused(self, tau_ref, held, qd, q_des, qd_des, prechecked=False, momentum_terms=None) -> str:
+        """Why the next sample cannot take the fused C step (control.native_monitor), "" when it can: the step
+        covers a sample whose every skipped piece is idle there (its set-up: `native_monitor.*.supports`)."""
+        fz, o = self._fused, self.opt
+        if fz is None:
+            return "no fused step for this set-up"
+        if tau_ref is None and not fz.momentum:
+            return "no reference torque"
+        if momentum_terms is not None or prechecked:
+            return "a batch caller's precomputed terms or checks"
+        if self.detect and not self.status.armed:
+            return "the rule is not armed yet"
+        if held is None and o.reversal_band:
+            return "the reversal band without `held`"
+        if qd is None or q_des is None or qd_des is None:
+            return "no measured velocity or desired state"
+        if not o.check_faults:
+            return "fault checks off"
+        if self._t_prev is None:
+            return "the first sample"
+        if self._track_ng and self._samples % o.gain_every == 0:
+            return "a noise-gain update is due"
+        return ""
+
     def native(self) -> MonitorNative:
-        """The state the monitor's C twins point into (control.fused, the simulator's calm steps, the replay's
+        """The state the monitor's C twins point into (control.native_monitor, the simulator's calm steps, the replay's
         kernel): fixed arrays and objects, the same for the monitor's life."""
         return MonitorNative(self._crule, self.faults.native(), self._r, self._q_prev_buf, self._a_obs, self._pre,
                              self._pre_mom, self._fused, self._track_ng)

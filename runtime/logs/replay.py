@@ -26,7 +26,7 @@ import numpy as np
 
 from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.logs import fastreplay
+from armguard.runtime.logs import replay_kernel
 from armguard.runtime.logs.scoring import alarm_episodes, label_intervals, label_mask, rising, score_labels
 from armguard.runtime.logs.signals import GAP_FACTOR, gap_limit, segment_ids, segments
 
@@ -54,7 +54,7 @@ def run_monitor(log, model, options: MonitorOptions, calibration=None, a_hat=Non
     """Feed every sample of `log` to one Monitor, restarting it at every gap (`signals.segments`); returns
     (residual, threshold, active, monitor, wall_s), cut at a fault. tau: torques to use instead of log.tau
     (injections); held: (N, n) bool for the reversal band. fast: take the C fast path where the options allow
-    it (`fastreplay`; the same numbers bit for bit)."""
+    it (`replay_kernel`; the same numbers bit for bit)."""
     mon = Monitor(model, calibration, options, a_hat=a_hat)
     N, n = len(log.t), model.n
     R, T, A = np.zeros((N, n)), np.zeros((N, n)), np.zeros(N, bool)
@@ -86,8 +86,8 @@ def _run_segment(mon, log, sl, tau, held, terms, fast, R, T, A) -> int:
     upd = mon.update
     P, B = (None, None) if terms is None else terms
     start, ok = 0, N
-    if fast and P is not None and held is None and fastreplay.eligible(mon):
-        r0, t0_, a0, start = fastreplay.run_fast(mon, t, q, qd, tau, P, B, q_des, qd_des)
+    if fast and P is not None and held is None and replay_kernel.eligible(mon):
+        r0, t0_, a0, start = replay_kernel.run_fast(mon, t, q, qd, tau, P, B, q_des, qd_des)
         R[:start], T[:start], A[:start] = r0, t0_, a0
         if mon.status.fault is not None:
             return start

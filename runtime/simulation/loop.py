@@ -7,7 +7,7 @@ the measured position; brake: velocity motors to zero; float: gravity compensati
 with the momentum residual; on a fault: brake; simulation/reaction.py) -> plant.step(tau). The monitor's
 status.freeze (anti-masking) and a detection with a reaction freeze adaptation from the next step.
 The calm steps (quiet plant, controller between filtered samples, monitor armed and quiet, no reaction) run in
-`simulation.fastloop`, one C call each around the PyBullet calls; the run is the same bit for bit.
+`simulation.calm_steps`, one C call each around the PyBullet calls; the run is the same bit for bit.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import numpy as np
 
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.scenarios.build import build_controller, build_plant, trajectory_for
-from armguard.runtime.simulation.fastloop import FastLoop
+from armguard.runtime.simulation.calm_steps import CalmSteps
 from armguard.runtime.simulation.reaction import BRAKE_S, Reaction
 from armguard.runtime.simulation.recorder import Recorder
 
@@ -50,7 +50,7 @@ class RunResult:
     armed: dict | None = None      # {t_s, by}: when the monitor armed its rule, and why (delay, settled, timeout)
     a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
     monitor_options: MonitorOptions | None = None
-    fast_steps: int = 0            # steps run by the fast loop (simulation.fastloop), of len(t)
+    fast_steps: int = 0            # steps run by the fast loop (simulation.calm_steps), of len(t)
     alarm_joints: list | None = None   # joints (1-based) over their threshold when the rule fired
     reaction: dict | None = None   # {kind, delay_ms, t_s}: the reaction to the alarm (t_s: when it engaged;
                                    # None: not engaged, e.g. a fault braked the arm first)
@@ -99,7 +99,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     log["r"] is the residual the detector uses, log["eps"] always tau_a - tau_d; with record_momentum (or
     the momentum detector) log["r_mom"] is De Luca's observer residual on the same run. On a fault the arm
     brakes for BRAKE_S and the run ends there (res.fault). fast_loop: run the calm steps in one C call each
-    (simulation.fastloop; the same run bit for bit); False: every step through the general sequence.
+    (simulation.calm_steps; the same run bit for bit); False: every step through the general sequence.
     """
     from armguard.runtime.model import load_model
     from armguard.sim.readback import true_base_params
@@ -130,13 +130,13 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     bar = _progress(N, progress)
     t_detect, fault, adapt, k_end, alarm_joints = None, None, True, None, None
     zeros = np.zeros(n)
-    fast = FastLoop.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref) if fast_loop else None
+    fast = CalmSteps.bind(model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref) if fast_loop else None
     snap_ks = sorted(snaps)
     k = 0
     t0 = time.perf_counter()
     while k < N:
         st = None
-        if fast is not None and adapt:          # calm steps in one C call each (simulation.fastloop)
+        if fast is not None and adapt:          # calm steps in one C call each (simulation.calm_steps)
             k0 = k
             k, st = fast.run(k, min([N] + [j for j in snap_ks if j >= k]))
             if bar is not None and k > k0:      # the 500-step ticks of the steps it took

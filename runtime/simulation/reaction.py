@@ -11,7 +11,7 @@
   reflex  De Luca et al., IROS 2006, sec. V: tau = clip(G^(q) + K_R r, +-tau_max), r (n,) N m the momentum
           residual (an estimate of tau_ext), K_R = `[reaction] gain` (scalar or (n,), dimensionless, >= 0;
           default REFLEX_GAIN): the arm is pushed along the external torque, away from the contact.
-          float is the K_R = 0 case (control.reactions.reflex_torque).
+          float is the K_R = 0 case (control.reaction_laws.reflex_torque).
   none    keep tracking (open-loop evaluation)
 float and reflex take an optional joint damping `[reaction] damping` D (scalar or (n,), N m s/rad, >= 0; default
 0, the pure laws): tau = G^(q) + K_R r - D qd_meas. Measured on the panda (bench/reactions.json): without it the
@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from armguard.errors import InputError
-from armguard.runtime.control.reactions import float_torque, reflex_torque
+from armguard.runtime.control.reaction_laws import float_torque, reflex_torque
 
 BRAKE_S = 0.5          # s of braking simulated after a fault
 KINDS = ("stop", "brake", "float", "reflex", "none")

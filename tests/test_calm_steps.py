@@ -1,4 +1,4 @@
-"""The simulator's fast loop (runtime.simulation.fastloop, C `armguard_tick`) against the general per-step
+"""The simulator's fast loop (runtime.simulation.calm_steps, C `armguard_tick`) against the general per-step
 sequence it stands in for: the same run, bit for bit (every log array, the estimate and its samples, the
 detection, the fault, the arming), with most steps taken by the fast loop."""
 
@@ -12,8 +12,8 @@ from armguard.runtime.model import load_model
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 from armguard.sim.events import pulse, ramp, step
-from armguard.sim.fastpath import loud_steps
 from armguard.sim.plant import Plant
+from armguard.sim.plant_native import loud_steps
 
 
 def _same(a, b) -> list[str]:
@@ -86,7 +86,7 @@ def test_fast_loop_with_faults_and_snapshots_stays_general(tmp_path):
 
 
 def test_loud_steps_are_the_steps_quiet_rejects():
-    """sim.fastpath.loud_steps against Plant._quiet at every step of a 3 s run (pulse, ramp with hold, a step
+    """sim.plant_native.loud_steps against Plant._quiet at every step of a 3 s run (pulse, ramp with hold, a step
     force to the end and one that starts on a step boundary)."""
     with Plant("arm3") as plant:
         for ev in (pulse(2, 10.0, 0.4003, 0.05), ramp(1, 5.0, 1.0, 0.2, hold=0.3), step(3, 2.0, 2.5),

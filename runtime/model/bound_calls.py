@@ -5,11 +5,15 @@ returns (N states in one C loop on buffers allocated once)."""
 from __future__ import annotations
 
 import ctypes
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armguard.runtime.model.cfunction import CFunction, slot_pool
-from armguard.runtime.model.cfunction import address as _addr
+from armguard.runtime.model.call_slots import address as _addr
+from armguard.runtime.model.call_slots import slot_pool
+
+if TYPE_CHECKING:
+    from armguard.runtime.model.cfunction import CFunction
 
 
 class Bound:
@@ -20,7 +24,7 @@ class Bound:
     status (0 = success) and the caller checks it. It is the cheapest call from Python (bench kernels row
     python_bound_raw)."""
 
-    def __init__(self, f: CFunction, xs, outs):
+    def __init__(self, f: "CFunction", xs, outs):
         self.f, self.inputs, self.outputs = f, xs, outs
         sz_arg, sz_res, sz_iw, sz_w = f.sizes
         self._arg = (ctypes.c_void_p * sz_arg)(*[_addr(x) for x in xs])
@@ -45,7 +49,7 @@ class BatchPlan:
     RuntimeError if the generated code reports a failure. NaN passes through (unchecked path).
     """
 
-    def __init__(self, f: CFunction, N: int):
+    def __init__(self, f: "CFunction", N: int):
         self.f, self.N = f, int(N)
         N = self.N
         # raw_inputs / raw_outputs: the C-side buffers, (N, cols, rows) = column-major per state

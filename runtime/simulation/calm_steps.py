@@ -7,7 +7,7 @@ call, with Python continuations for the controller's filtered samples (`Adaptive
 the monitor's noise-gain updates (`_noise_gain_step`).
 Every other step, and every step the tick hands back (see armguard_tick), runs `simulate`'s own sequence: the
 state that sequence reads (the plant's, the sensors', the monitor's, the recorder's) is written back before
-(`_sync`). The same kernels on the same inputs: the run is the same bit for bit (tests/test_fastloop.py).
+(`_sync`). The same kernels on the same inputs: the run is the same bit for bit (tests/test_calm_steps.py).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from bisect import bisect_left
 import numpy as np
 
 from armguard.runtime.control.faultcheck import TOL
-from armguard.runtime.control.fused import ACT
+from armguard.runtime.control.native_monitor import ACT
 from armguard.runtime.native.tick import MAXD, TickStruct
 
 GO, MOTOR, CTRL_DUE, MID, NG_DUE = 0, 1, 3, 4, 5     # armguard_tick's returns
@@ -32,12 +32,12 @@ def _f64(a) -> bool:
     return isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous
 
 
-class FastLoop:
+class CalmSteps:
     """Bound to one simulated run; `bind` returns None when its set-up has no calm steps the tick covers."""
 
     @classmethod
     def bind(cls, model, plant, ctrl, mon, react, traj, held, rec, a_every, pass_ref):
-        from armguard.sim.fastpath import loud_steps  # the simulator side (pybullet): imported when used
+        from armguard.sim.plant_native import loud_steps  # the simulator side (pybullet): imported when used
 
         ok, _ = cls.supports(model, plant, ctrl, mon, react, traj, held, pass_ref)
         if not ok:
@@ -53,7 +53,7 @@ class FastLoop:
         fz, sens = mon.native().fused, plant.sensors.native()
         why = [
             (getattr(model.lib, "armguard_tick", None) is None, "the library lacks armguard_tick"),
-            (fz is None, "the monitor has no fused sample (control.fused: see its supports)"),
+            (fz is None, "the monitor has no fused sample (control.native_monitor: see its supports)"),
             (fz is not None and not fz.momentum and not pass_ref, "the residual detector without the reference torque"),
             (getattr(ctrl, "c_step", None) is None, "the controller has no C step (controllers._CtrlStep.bind)"),
             (ctrl.f.leading_inputs(5) is None, "the controller's inputs are not one block"),
@@ -109,22 +109,18 @@ class FastLoop:
         st.meas = _addr(self.meas)              # the noise gain's q; the reaction's latest measurement
         self._skip_until, self._backoff = 0, 1
         self.calm_steps = 0                     # steps run here (whole: their end included)
-        self._loud = loud.tolist()             # the steps an event acts in (sim.fastpath.loud_steps): general ones
+        self._loud = loud.tolist()             # the steps an event acts in (sim.plant_native.loud_steps): general ones
 
     # ------------------------------------------------------------------ entering and leaving
     def _enter(self, k) -> int | None:
         """Write the live state into the tick before step k; the last step the segment may run (exclusive), or
         None when step k cannot start calm."""
-        plant, mon, react, ctrl = self.plant, self.mon, self.react, self.ctrl
-        ms, rule = mon.status, mon.rule
+        plant, mon, ctrl = self.plant, self.mon, self.ctrl
+        ms = mon.status
         i = bisect_left(self._loud, k)
         loud_next = self._loud[i] if i < len(self._loud) else 1 << 62
-        latched = ms.alarm or rule.detected      # with no reaction the run goes on after a detection
         t_prev, _, _, samples, scale, freeze_until = mon.clock()
-        if (loud_next == k or plant.steps != k or ms.fault is not None or (latched and react.kind != "none")
-                or (mon.detect and not ms.armed)
-                or t_prev is None or react.hold is not None or react.applied is not None or react.braking
-                or (plant.payload is not None and not plant.payload_attached)):
+        if self.why_not_calm(k, loud_next, t_prev):
             return None
         st, sens = self._st, plant.sensors
         left = sens.c_ready()                   # as Sensors.sample does before its C sample
@@ -146,6 +142,26 @@ class FastLoop:
         st.ng, st.r_mom = _addr(ng), _addr(rm)
         self.x[:self.n], self.x[self.n:] = plant.q_now, plant.qd_now
         return ke
+
+    def why_not_calm(self, k, loud_next, t_prev) -> str:
+        """Why step k cannot start calm ("" when it can): the state of the run at k (`supports`: its set-up)."""
+        plant, mon, react = self.plant, self.mon, self.react
+        ms = mon.status
+        if loud_next == k:
+            return "an event acts in this step"
+        if plant.steps != k or t_prev is None:
+            return "the plant or the monitor is not at this step"
+        if ms.fault is not None:
+            return "the monitor has faulted"
+        if (ms.alarm or mon.rule.detected) and react.kind != "none":   # with no reaction the run goes on
+            return "a detection with a reaction"
+        if mon.detect and not ms.armed:
+            return "the rule is not armed yet"
+        if react.hold is not None or react.applied is not None or react.braking:
+            return "a reaction is engaged"
+        if plant.payload is not None and not plant.payload_attached:
+            return "the payload is not attached yet"
+        return ""
 
     def _sync(self, k0, k1, states) -> None:
         """Write the tick's state back after the calm steps k0 .. k1 - 1 (all ended; states: PyBullet's last

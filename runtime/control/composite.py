@@ -124,8 +124,8 @@ class FilteredPrediction:
                    "s2": self.s2, "W": self.W, "valid": self._vbytes, "tau": self._scratch[0],
                    "vs": self._scratch[1], "Yp": self._scratch[2], "Yn": self._scratch[3]}
             self._cs = CompositeStruct(n=n, pb=pb, E=self.E, m=self.m, Lq=self._Lq, Lt=self._Lt, h=self.h, dt=self.dt,
-                           alpha=self.alpha, cv=self._cv, v_stick=self.v_stick, first=1,
-                           **{k: _addr(v) for k, v in ptr.items()})
+                                       alpha=self.alpha, cv=self._cv, v_stick=self.v_stick, first=1,
+                                       **{k: _addr(v) for k, v in ptr.items()})
             self._cs_addr = ctypes.addressof(self._cs)
         else:
             self._cprep = self._cfilt = None

@@ -291,8 +291,9 @@ class _CtrlStep:
         addr = lambda a: a.__array_interface__["data"][0]      # noqa: E731
         arg, res, iw, w = f.work
         st = CtrlStepStruct(n=ctrl.model.n, has_pr=pr is not None, ls_hold=ctrl.ls is not None, f=f.fn_address,
-                   arg=arg, res=res, iw=iw, w=w, q=addr(b.q), adapt=addr(b.adapt),
-                   a_hat=addr(b.a_hat), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd), pb=ctrl.model.p_b)
+                            arg=arg, res=res, iw=iw, w=w, q=addr(b.q), adapt=addr(b.adapt),
+                            a_hat=addr(b.a_hat), a_next=addr(ctrl._a_next), tau_cmd=addr(ctrl.tau_cmd),
+                            pb=ctrl.model.p_b)
         if pr is not None:
             qbuf, tbuf, Lq, Lt = pr.rings()
             st.qbuf, st.tbuf, st.E, st.Lq, st.Lt, st.tick = addr(qbuf), addr(tbuf), pr.E, Lq, Lt, pr.tick

@@ -239,13 +239,13 @@ class BandRuleC:
         self._keep = (rule.mu, rule.thr, a_hat)
         b = band or {}
         st = BandRuleStruct(n=n, has_band=band is not None, has_scale=0, has_suspect=rule.suspect_thr is not None,
-                 mu=rule.mu.ctypes.data, thr0=rule.thr.ctypes.data, suspect0=self._susp.ctypes.data,
-                 a_hat=a_hat.ctypes.data, fc_idx=self._idx.ctypes.data,
-                 v_w=b.get("v_w", 1.0), stick=b.get("stick", 0.0), v_stick=b.get("v_stick", 1.0),
-                 w_stick=b.get("w_stick", 1.0), margin=b.get("margin", 0.0), pers=rule.persistence_s,
-                 suspect_s=rule.suspect_s, tol=rule._tol, held=rule.held.ctypes.data,
-                 held_s=rule.held_s.ctypes.data, dev=rule._dev.ctypes.data, thr=rule._thr.ctypes.data,
-                 over=rule.over.view(np.uint8).ctypes.data)
+                            mu=rule.mu.ctypes.data, thr0=rule.thr.ctypes.data, suspect0=self._susp.ctypes.data,
+                            a_hat=a_hat.ctypes.data, fc_idx=self._idx.ctypes.data,
+                            v_w=b.get("v_w", 1.0), stick=b.get("stick", 0.0), v_stick=b.get("v_stick", 1.0),
+                            w_stick=b.get("w_stick", 1.0), margin=b.get("margin", 0.0), pers=rule.persistence_s,
+                            suspect_s=rule.suspect_s, tol=rule._tol, held=rule.held.ctypes.data,
+                            held_s=rule.held_s.ctypes.data, dev=rule._dev.ctypes.data, thr=rule._thr.ctypes.data,
+                            over=rule.over.view(np.uint8).ctypes.data)
         self.struct = st
         self.address = ctypes.addressof(st)
         self._ptrs = tuple(a.ctypes.data for a in (self._r, self._qdd, self._qd, self.mask, self.scale))

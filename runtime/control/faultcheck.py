@@ -114,12 +114,12 @@ class FaultCheck:
             tmax = math.inf if opt.tracking_max is None else float(opt.tracking_max)
             st = FaultCheckStruct(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half),
                                   acc=_ptr(self._integral_qd),
-                         anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
-                         cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
-                         qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
-                         stuck_travel=float(opt.stuck_travel), tracking_max=tmax, cand_at=_ptr(self._cand_at),
-                         fc_idx=self._fc_idx.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
-                         stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
+                                  anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
+                                  cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
+                                  qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
+                                  stuck_travel=float(opt.stuck_travel), tracking_max=tmax, cand_at=_ptr(self._cand_at),
+                                  fc_idx=self._fc_idx.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
+                                  stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
             g = self._G
             if g is not None:
                 st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g.work

@@ -288,13 +288,9 @@ class Plant:
         """An obstacle acts before each substep (a penalty contact): no step is quiet."""
         return bool(self._penalty)
 
-    def advance(self, t0, forces, quiet=None) -> None:
-        """One control period with the substep torques `forces()` (see _advance)."""
-        self._advance(t0, forces, quiet)
-
     def resume(self, states, m: int, implicit: int) -> None:
         """The plant after m control steps run elsewhere (the simulator's calm steps): PyBullet's last joint
-        states, the truth log's quiet steps, the step counts (as Plant._read and _advance's quiet branch)."""
+        states, the truth log's quiet steps, the step counts (as Plant._read and advance's quiet branch)."""
         self._qdl = [s[1] for s in states]
         self._q = np.array([s[0] for s in states])
         self._qd = np.array(self._qdl)
@@ -314,7 +310,7 @@ class Plant:
         if quiet and self._cf is not None and self._cf.step(self, tau, t0):     # the C friction (sim.plant_native)
             return
         tl = tau.tolist()
-        self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)
+        self.advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)
 
     def _quiet(self, t0) -> bool:
         """This period is one substep with no obstacle and no event acting: every event's force is 0 where its
@@ -328,7 +324,7 @@ class Plant:
         # an event without a force profile (not a sim.events.ForceEvent) always takes the general loop
         return all(hasattr(ev, "profile") and ev.profile(tm) == 0.0 for ev in self.events)
 
-    def _advance(self, t0, forces, quiet=None) -> None:
+    def advance(self, t0, forces, quiet=None) -> None:
         """The substeps of one control period from t0 (s): joint torques forces() (a list, N m, called once
         per substep), events, penalty obstacles, the physics step, the obstacles' contacts, the truth log;
         then the step count, the log's step end and the sensor sample. Shared by step and brake. quiet: the
@@ -378,7 +374,7 @@ class Plant:
             p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                         forces=lim, **self._cid)
             self._motor = lim
-        self._advance(self.t, lambda: (-self.friction.torque(self._qd)).tolist())
+        self.advance(self.t, lambda: (-self.friction.torque(self._qd)).tolist())
 
     def release_brake(self) -> None:
         """Disengage the brake motors (torque control again from the next ``step``)."""

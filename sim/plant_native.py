@@ -62,7 +62,9 @@ class NativeFriction:
         """Plant.step's body through the C friction for a quiet period (`Plant._quiet`: one substep, no obstacle,
         no event acting; the caller checked) (tau (n,) float array, t0 the period's start, s); False when the step
         is not one the kernel covers (the caller then runs its own path, from the start)."""
-        self.sync_motors(plant)
+        if plant.motor is not self.synced:             # the motors were set elsewhere (brake, reload, Python path)
+            self.motor_cur[:] = plant.motor
+            self.synced = plant.motor
         np.concatenate((tau, plant.qd_now), out=self.inputs)
         rc = self.fn(self.address)
         if rc == 4:                                    # a slow viscously stiff joint: the implicit path (Python)

@@ -233,9 +233,9 @@ def test_native_flags_are_in_the_key_and_can_be_turned_off(monkeypatch):
     monkeypatch.delenv("ARMGUARD_NATIVE", raising=False)
     on = CO.hot_opts(cc)
     assert on[:len(CO.OPT_HOT)] == CO.OPT_HOT
-    assert (CO.NATIVE[0] in on) == CO._accepts(tuple(cc), CO.NATIVE)
+    assert (CO.NATIVE[0] in on) == CO.accepts(tuple(cc), CO.NATIVE)
     k_on = CO.cache_key(b"int x;", cc)
     monkeypatch.setenv("ARMGUARD_NATIVE", "0")
     assert CO.hot_opts(cc) == CO.OPT_HOT
     assert (CO.cache_key(b"int x;", cc) != k_on) == (CO.NATIVE[0] in on)
-    assert not CO._accepts(tuple(cc), ("-fthis-flag-does-not-exist",))
+    assert not CO.accepts(tuple(cc), ("-fthis-flag-does-not-exist",))

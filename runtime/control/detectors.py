@@ -79,6 +79,11 @@ class ThresholdRule:
             return self.held >= self.persistence_s * (1 - self._tol)
         return self.count >= self.persistence
 
+    @property
+    def deviation(self) -> np.ndarray:
+        """(n,) |r - mu| at the last update (the rule's own buffer: not a copy)."""
+        return self._dev
+
     # ------------------------------------------------------------------ the C twins' interface
     @property
     def tol(self) -> float:

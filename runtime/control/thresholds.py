@@ -237,7 +237,7 @@ class ContactLevel:
         np.subtract(self.rule.last_threshold, self.dk if scale is None else self.dk * scale, out=self.thr)
         h = self.held
         h += dt
-        h *= self.rule._dev > self.thr
+        h *= self.rule.deviation > self.thr
         on = h >= self.persistence_s * (1 - 1e-6)
         joints[:] = on
         return bool(on.any())

@@ -43,7 +43,7 @@ SHIM_OPT_NATIVE = ("-O3", "-fno-math-errno", "-ffp-contract=off") + NATIVE
 
 
 @functools.lru_cache(maxsize=None)
-def _accepts(cc: tuple[str, ...], flags: tuple[str, ...]) -> bool:
+def accepts(cc: tuple[str, ...], flags: tuple[str, ...]) -> bool:
     """Whether the compiler preprocesses an empty C file with these flags (exit 0)."""
     try:
         return subprocess.run(list(cc) + list(flags) + ["-E", "-x", "c", os.devnull], stdout=subprocess.DEVNULL,
@@ -52,7 +52,7 @@ def _accepts(cc: tuple[str, ...], flags: tuple[str, ...]) -> bool:
         return False
 
 
-def _cpu_id() -> str:
+def cpu_id() -> str:
     """This machine's CPU identity for the cache key: its architecture and /proc/cpuinfo's model and flags."""
     import platform
 
@@ -73,6 +73,6 @@ def shim_opts(cc: list[str]) -> tuple[str, ...]:
 
 def hot_opts(cc: list[str]) -> tuple[str, ...]:
     """OPT_HOT plus NATIVE when ARMGUARD_NATIVE is not "0" and the compiler accepts it."""
-    if os.environ.get("ARMGUARD_NATIVE", "1").strip() != "0" and _accepts(tuple(cc), NATIVE):
+    if os.environ.get("ARMGUARD_NATIVE", "1").strip() != "0" and accepts(tuple(cc), NATIVE):
         return OPT_HOT + NATIVE
     return OPT_HOT

@@ -42,8 +42,8 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
     OPT_HOT,
     SHIM_OPT,
     SHIM_OPT_NATIVE,
-    _accepts,
-    _cpu_id,
+    accepts,
+    cpu_id,
     hot_opts,
     shim_opts,
 )
@@ -210,7 +210,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
     hot = hot_opts(cc)
     flags = " ".join(cc + list(OPT) + list(hot) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
     if NATIVE[0] in hot:
-        flags += f" cpu{_cpu_id()}"
+        flags += f" cpu{cpu_id()}"
     flags += f" split{SPLIT_FORMAT}"
     flags += " " + " ".join(shim_opts(cc))
     return hashlib.sha256(src + native_digest() + flags.encode()).hexdigest()[:24]

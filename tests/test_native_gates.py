@@ -73,3 +73,35 @@ def test_replay_and_controller_predicates():
                              1e-3)
     ok, why = C._CtrlStep.supports(g)
     assert (ok, why) == (False, "a Gamma matrix") and getattr(g, "c_step", None) is None
+
+
+def test_the_inline_gate_is_the_predicate():
+    """Monitor.update tests why_not_fused's conditions inline: on every combination of the per-sample inputs
+    (and the noise-gain update every gain_every samples), the fused step runs exactly when the predicate is ""."""
+    import itertools
+
+    m = load_model("arm3")
+    mon = _monitor(m, reversal_band=True, kd=np.full(m.n, 10.0), lam=np.full(m.n, 5.0), track_noise_gain=True,
+                   gain_every=3)
+    z, held = np.zeros(m.n), np.zeros(m.n, bool)
+    t = 0.0
+    while not mon.status.armed:
+        t += 1e-3
+        mon.update(t, z, z, z, z, z, tau_ref=z, held=held)
+    calls = []
+    real = mon.native().fused.update
+    mon.native().fused.update = lambda *a: calls.append(1) or real(*a)
+    seen = set()
+    for tau_ref, h, qd, q_des, pre in itertools.product((z, None), (held, None), (z, None), (z, None), (False, True)):
+        for _ in range(3):                             # through a noise-gain update
+            t += 1e-3
+            why = mon.why_not_fused(tau_ref, h, qd, q_des, z, pre)
+            n0 = len(calls)
+            d = z if q_des is not None else None
+            mon.update(t, z, qd, z, q_des, d, d, tau_ref=tau_ref, held=h,
+                       prechecked=pre and q_des is not None)
+            if not (pre and q_des is None):
+                assert (len(calls) - n0 == 1) == (why == ""), (tau_ref is None, h is None, qd is None, why)
+                seen.add(why)
+            assert mon.status.fault is None
+    assert "" in seen and "a noise-gain update is due" in seen and len(seen) >= 5

@@ -267,9 +267,13 @@ class Monitor:
             return st
         t_prev = self._t_prev
         fz = self._fused
-        if fz is not None and not self.why_not_fused(tau_ref, held, qd, q_des, qd_des, prechecked, momentum_terms):
+        # why_not_fused(...) == "", inline (the hot path: no call); tests/test_native_gates.py holds them equal
+        if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None and not prechecked
+                and (st.armed or not self.detect) and (held is not None or not o.reversal_band)
+                and qd is not None and q_des is not None and qd_des is not None and o.check_faults
+                and t_prev is not None and not (self._track_ng and self._samples % o.gain_every == 0)):
             return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.native_monitor)
-                             False if held is None else held)
+                             False if held is None else held, t - t_prev, self._scale)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
@@ -427,7 +431,8 @@ class Monitor:
     # ------------------------------------------------------------------ the C twins' interface
     def why_not_fused(self, tau_ref, held, qd, q_des, qd_des, prechecked=False, momentum_terms=None) -> str:
         """Why the next sample cannot take the fused C step (control.native_monitor), "" when it can: the step
-        covers a sample whose every skipped piece is idle there (its set-up: `native_monitor.*.supports`)."""
+        covers a sample whose every skipped piece is idle there (its set-up: `native_monitor.*.supports`).
+        `update` tests the same conditions inline."""
         fz, o = self._fused, self.opt
         if fz is None:
             return "no fused step for this set-up"

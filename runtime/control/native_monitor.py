@@ -109,6 +109,7 @@ class FusedResidual:
         self._keep = (nat.r, nat.q_prev, cr.mask, cr.scale)
 
     momentum = False
+    takes_back = False                           # state the kernel keeps a C copy of, handed back (take_back)
 
     def prepare(self, mon) -> None:
         """Before the kernel runs on the monitor's state (here, or in the simulator's calm steps): the state the
@@ -117,24 +118,33 @@ class FusedResidual:
     def take_back(self, mon) -> None:
         """After the kernel ran past the fault checks: that state handed back (none here)."""
 
-    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
-        """One sample (see the module docstring for when the monitor calls this); returns mon.status."""
+    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held, dt, scale):
+        """One sample (see the module docstring for when the monitor calls this): dt the time since the previous
+        sample (s), scale the noise-model scale (n,) or None; returns mon.status."""
         # q_prev: the monitor's previous q (its fixed buffer; the kernel sets it to q after reading it here)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held, dt, scale)
 
-    def _run(self, mon, t, parts, held):
-        cr = self._rule
-        clock = mon.clock()
+    def _run(self, mon, t, parts, held, dt, scale):
         np.concatenate(parts, out=self._buf)
         if self.rule_on:
+            cr = self._rule
             cr.mask[:] = held
-            cr.set_scale(clock[4])
+            if scale is None:                     # BandRuleC.set_scale, inline (per sample)
+                cr.struct.has_scale = 0
+            else:
+                cr.struct.has_scale = 1
+                cr.scale[:] = scale
         was = mon.rule.detected
-        return self.post(mon, t, self.kernel(self.state, t, t - clock[0]), was)
+        code = self.kernel(self.state, t, dt)
+        if self.takes_back and not 0 < code < ACT:     # the checks passed: the filters and the observer ran
+            self.take_back(mon)
+        return mon.native_sample_done(t, code, was, self.rule_on)
 
     def post(self, mon, t, code, was):
         """The sample's bookkeeping after the kernel returned `code` (was: rule.detected before it); returns
-        mon.status. Also the simulator's calm steps', which ran the kernel themselves."""
+        mon.status. The simulator's calm steps', which ran the kernel themselves."""
+        if self.takes_back and not 0 < code < ACT:
+            self.take_back(mon)
         return mon.native_sample_done(t, code, was, self.rule_on)
 
 
@@ -192,9 +202,9 @@ class FusedMomentum(FusedResidual):
             self._st.p0 = obs.p0.__array_interface__["data"][0]
             self._p0 = obs.p0
 
-    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
+    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held, dt, scale):
         self.prepare(mon)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev), held)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev), held, dt, scale)
 
 
 def _ma(a) -> MovingAverageStruct | None:
@@ -210,6 +220,7 @@ class FusedResidualX(FusedResidual):
     kernel before each sample and taken back after it, so fused and unfused samples mix."""
 
     KERNEL = "armguard_monitor_residual_x"
+    takes_back = True
 
     @classmethod
     def supports(cls, mon) -> tuple[bool, str]:
@@ -265,9 +276,9 @@ class FusedResidualX(FusedResidual):
             self._st.p0 = obs.p0.__array_interface__["data"][0]
             self._p0 = obs.p0
 
-    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held):
+    def update(self, mon, t, q, qd, tau, q_des, qd_des, tau_ref, held, dt, scale):
         self.prepare(mon)
-        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held)
+        return self._run(mon, t, (q, qd, tau, mon.a_hat, q_des, qd_des, self._q_prev, tau_ref), held, dt, scale)
 
     def take_back(self, mon) -> None:
         if self._cpre is not None:
@@ -277,7 +288,3 @@ class FusedResidualX(FusedResidual):
         if self._r_mom is not None:
             mon.status.r_mom = self._r_mom
 
-    def post(self, mon, t, code, was):
-        if not 0 < code < ACT:                    # the checks passed: the filters and the observer ran
-            self.take_back(mon)
-        return super().post(mon, t, code, was)

@@ -34,7 +34,7 @@ Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction
 the step matches tau = ID(q, qd, qdd) exactly.
 
 Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
-step into hand-written C, bit-identical to the Python here (sim/fastpath.py, runtime/model/ckernels_plant.py).
+step into hand-written C, bit-identical to the Python here (sim/plant_native.py, runtime/native/csrc/plant.c).
 
 Units: rad, rad/s, N m, s; arrays are (n,).
 """
@@ -237,11 +237,67 @@ class Plant:
         return joint_axes(self.spec, self.frames())
 
     def use_kernels(self, lib) -> dict:
-        """Run the per-step numerics through the hand-written C of a model library (`sim.fastpath.use_kernels`:
+        """Run the per-step numerics through the hand-written C of a model library (`sim.plant_native.use_kernels`:
         the sensors' fault-free sample, the friction of a one-substep step; bit-identical). Returns which are on."""
-        from armguard.sim.fastpath import use_kernels
+        from armguard.sim.plant_native import NativeFriction
 
-        return use_kernels(self, lib)
+        on = {"sensors": self.sensors.use_kernels(lib)}
+        self._cf = NativeFriction.bind(self, lib)
+        on["friction"] = self._cf is not None
+        return on
+
+    # ------------------------------------------------------------------ the C twins' interface
+    def native(self):
+        """The plant's C friction (`sim.plant_native.NativeFriction`, None when off, see use_kernels)."""
+        return self._cf
+
+    def stiffness(self) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(v_implicit (n,) rad/s, viscous_stiff (n,) bool, any joint can be slow): the stiff friction's split."""
+        return self._v_implicit, self._viscous_stiff, self._stiff_possible
+
+    @property
+    def motor(self) -> list:
+        """The velocity motors' forces now (N m, a list as PyBullet took it)."""
+        return self._motor
+
+    @motor.setter
+    def motor(self, forces: list) -> None:
+        self._motor = forces
+
+    @property
+    def q_now(self) -> np.ndarray:
+        """The true joint position PyBullet returned last (the plant's own array: not a copy)."""
+        return self._q
+
+    @property
+    def qd_now(self) -> np.ndarray:
+        """The true joint velocity PyBullet returned last (the plant's own array: not a copy)."""
+        return self._qd
+
+    @property
+    def zeros(self) -> list:
+        return self._zeros
+
+    @property
+    def client_kw(self) -> dict:
+        """{"physicsClientId": ...}: the keyword of every PyBullet call on this plant."""
+        return self._cid
+
+    @property
+    def has_penalty(self) -> bool:
+        """An obstacle acts before each substep (a penalty contact): no step is quiet."""
+        return bool(self._penalty)
+
+    def resume(self, states, m: int, implicit: int) -> None:
+        """The plant after m control steps run elsewhere (the simulator's calm steps): PyBullet's last joint
+        states, the truth log's quiet steps, the step counts (as Plant._read and advance's quiet branch)."""
+        self._qdl = [s[1] for s in states]
+        self._q = np.array([s[0] for s in states])
+        self._qd = np.array(self._qdl)
+        for s in range(self.steps + 1, self.steps + m + 1):
+            self.log.quiet_step(s * self.control_dt)
+        self.steps += m
+        self.implicit_steps += implicit
 
     # ------------------------------------------------------------------ stepping
     def step(self, tau) -> None:
@@ -251,10 +307,10 @@ class Plant:
         if self.payload is not None and not self._payload_attached and t0 >= self.payload.attach_time - 1e-12:
             self._load_arm(True)
         quiet = self._quiet(t0)
-        if quiet and self._cf is not None and self._cf_step(self, tau, t0):     # the C friction (sim.fastpath)
+        if quiet and self._cf is not None and self._cf.step(self, tau, t0):     # the C friction (sim.plant_native)
             return
         tl = tau.tolist()
-        self._advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)
+        self.advance(t0, lambda: [a - b for a, b in zip(tl, self._friction_torque(tau))], quiet)
 
     def _quiet(self, t0) -> bool:
         """This period is one substep with no obstacle and no event acting: every event's force is 0 where its
@@ -268,7 +324,7 @@ class Plant:
         # an event without a force profile (not a sim.events.ForceEvent) always takes the general loop
         return all(hasattr(ev, "profile") and ev.profile(tm) == 0.0 for ev in self.events)
 
-    def _advance(self, t0, forces, quiet=None) -> None:
+    def advance(self, t0, forces, quiet=None) -> None:
         """The substeps of one control period from t0 (s): joint torques forces() (a list, N m, called once
         per substep), events, penalty obstacles, the physics step, the obstacles' contacts, the truth log;
         then the step count, the log's step end and the sensor sample. Shared by step and brake. quiet: the
@@ -318,7 +374,7 @@ class Plant:
             p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                         forces=lim, **self._cid)
             self._motor = lim
-        self._advance(self.t, lambda: (-self.friction.torque(self._qd)).tolist())
+        self.advance(self.t, lambda: (-self.friction.torque(self._qd)).tolist())
 
     def release_brake(self) -> None:
         """Disengage the brake motors (torque control again from the next ``step``)."""

@@ -213,7 +213,8 @@ def test_lazy_functions_compile_into_their_own_library_on_first_use(cache):
     ref_lib = os.path.join(one, "ref.so")
     shim = os.path.join(one, "shim.c")
     with open(shim, "w") as fh:
-        fh.write(comp.BENCH_SHIM)
+        from armguard.runtime.native import calls_source
+        fh.write(calls_source())
     subprocess.run(comp.find_compiler() + ["-O2", "-fPIC", "-shared", "-o", ref_lib, str(SRC), shim, "-lm"], check=True)
     from armguard.runtime.model.cfunction import CFunction
     ref = CFunction(ctypes.CDLL(ref_lib), dict((s["name"], s) for s in sigs)["C"], 0)(q, qd, a)
@@ -232,9 +233,9 @@ def test_native_flags_are_in_the_key_and_can_be_turned_off(monkeypatch):
     monkeypatch.delenv("ARMGUARD_NATIVE", raising=False)
     on = CO.hot_opts(cc)
     assert on[:len(CO.OPT_HOT)] == CO.OPT_HOT
-    assert (CO.NATIVE[0] in on) == CO._accepts(tuple(cc), CO.NATIVE)
+    assert (CO.NATIVE[0] in on) == CO.accepts(tuple(cc), CO.NATIVE)
     k_on = CO.cache_key(b"int x;", cc)
     monkeypatch.setenv("ARMGUARD_NATIVE", "0")
     assert CO.hot_opts(cc) == CO.OPT_HOT
     assert (CO.cache_key(b"int x;", cc) != k_on) == (CO.NATIVE[0] in on)
-    assert not CO._accepts(tuple(cc), ("-fthis-flag-does-not-exist",))
+    assert not CO.accepts(tuple(cc), ("-fthis-flag-does-not-exist",))

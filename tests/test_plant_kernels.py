@@ -1,4 +1,4 @@
-"""The plant's C numerics (runtime.model.ckernels_plant) against the numpy / math paths they replace, bit for bit:
+"""The plant's C numerics (runtime/native/csrc/plant.c) against the numpy / math paths they replace, bit for bit:
 the sensors' fault-free finite-difference sample and the explicit smooth friction of a one-substep step."""
 
 from __future__ import annotations
@@ -74,14 +74,15 @@ def test_friction_kernel_is_the_python_step(robot, v0):
         for pl in plants:
             pl.reset(q0, np.full(n, v0))
         codes = []
-        fn = plants[0]._cf[0]
+        cf = plants[0].native()
+        fn = cf.fn
 
         def recording(addr, _fn=fn):
             rc = _fn(addr)
             codes.append(rc)
             return rc
 
-        plants[0]._cf = (recording,) + plants[0]._cf[1:]
+        cf.fn = recording
         for k in range(1500):
             tau = 8.0 * np.sin(np.arange(n) + k / 80.0)
             for pl in plants:

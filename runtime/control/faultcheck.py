@@ -40,8 +40,11 @@ from __future__ import annotations
 
 import ctypes
 import math
+from typing import NamedTuple
 
 import numpy as np
+
+from armguard.runtime.native.faults import FaultCheckStruct
 
 TOL = 1e-9   # s, tolerance of time comparisons (float stamps k * dt)
 _sum, _max, _any = np.add.reduce, np.maximum.reduce, np.logical_or.reduce   # without ndarray-method wrappers
@@ -63,15 +66,11 @@ KINDS = {1: "timestamp", 2: "nonfinite_q", 3: "nonfinite_qd", 4: "nonfinite_tau"
          11: "tracking"}   # the C kernel's codes
 
 
-class _CState(ctypes.Structure):
-    """runtime.model.ckernels.FAULTCHECK's armguard_fc."""
-    _fields_ = ([("n", ctypes.c_int), ("pb", ctypes.c_int), ("buf", _D), ("mid", _D), ("half", _D), ("acc", _D),
-                ("anchor", ctypes.c_double), ("anchored", ctypes.c_int), ("window", ctypes.c_double),
-                ("cmax", ctypes.c_double), ("changed_at", _D), ("qdes_at", _D), ("stuck_lim", ctypes.c_double),
-                ("stuck_travel", ctypes.c_double), ("tracking_max", ctypes.c_double), ("cand_at", _D),
-                ("fc_idx", ctypes.POINTER(ctypes.c_int)), ("stuck_torque", ctypes.c_double),
-                ("hold_lim", ctypes.c_double)]
-                + [(k, ctypes.c_void_p) for k in ("g", "g_arg", "g_res", "g_iw", "g_w", "g_q", "g_a", "g_out")])
+class NativeChecks(NamedTuple):
+    """The fault checks' C twin as the monitor's fused kernels use it (`FaultCheck.native()`)."""
+    address: int              # the armguard_fc struct; its buf is `sample`
+    sample: np.ndarray        # (7n + p_b,) q | qd | tau | a_hat | q_des | qd_des | q_prev | tau_ref
+    sample_des: np.ndarray    # the first 6n + p_b of it (no reference torque)
 
 
 class FaultCheck:
@@ -93,7 +92,7 @@ class FaultCheck:
         self._half = np.concatenate([(q_hi - q_lo) / 2, qd_max])
         self._fin = np.zeros(3 * n + model.p_b)
         # the sample with a desired state (q, qd, tau, a_hat, q_des, qd_des, q_prev), and one more n for the
-        # reference torque the fused monitor step reads after it (control.fused)
+        # reference torque the fused monitor step reads after it (control.native_monitor)
         self._fin_all = np.zeros(7 * n + model.p_b)
         self._fin_des = self._fin_all[:6 * n + model.p_b]
         self._zn = np.zeros(n)
@@ -113,16 +112,17 @@ class FaultCheck:
             fn.restype = ctypes.c_int
             fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int, ctypes.c_int]
             tmax = math.inf if opt.tracking_max is None else float(opt.tracking_max)
-            st = _CState(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half), acc=_ptr(self._integral_qd),
-                         anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
-                         cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
-                         qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
-                         stuck_travel=float(opt.stuck_travel), tracking_max=tmax, cand_at=_ptr(self._cand_at),
-                         fc_idx=self._fc_idx.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
-                         stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
+            st = FaultCheckStruct(n=n, pb=model.p_b, mid=_ptr(self._mid), half=_ptr(self._half),
+                                  acc=_ptr(self._integral_qd),
+                                  anchor=0.0, anchored=0, window=float(opt.consistency_window_s),
+                                  cmax=float(opt.consistency_max), changed_at=_ptr(self._changed_at),
+                                  qdes_at=_ptr(self._qdes_at_change), stuck_lim=opt.stuck_s - TOL,
+                                  stuck_travel=float(opt.stuck_travel), tracking_max=tmax, cand_at=_ptr(self._cand_at),
+                                  fc_idx=self._fc_idx.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
+                                  stuck_torque=float(opt.stuck_torque), hold_lim=float(opt.stuck_hold_s) - TOL)
             g = self._G
             if g is not None:
-                st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g._args[:4]
+                st.g, st.g_arg, st.g_res, st.g_iw, st.g_w = g.fn_address, *g.work
                 st.g_q, st.g_a, st.g_out = (x.ctypes.data for x in (g.inputs[0], g.inputs[1], g.outputs[0]))
             st.buf = _ptr(self._fin_des)          # one buffer: without a desired state only its head is used
             self._cst, self._c, self._c_st = st, fn, ctypes.addressof(st)
@@ -135,6 +135,25 @@ class FaultCheck:
         self._changed_at[:] = 0.0
         self._qdes_at_change[:] = 0.0
         self._cand_at[:] = math.inf
+
+    # ------------------------------------------------------------------ the C twin's interface
+    def native(self) -> NativeChecks | None:
+        """The C checks' struct and sample buffer (None: the Python reference runs, use_c=False or no kernel)."""
+        return None if self._c is None else NativeChecks(self._c_st, self._fin_all, self._fin_des)
+
+    def snapshot(self) -> tuple:
+        """The checks' history (the consistency integral and anchor, the stuck test's stamps): for `restore`."""
+        return (self._integral_qd.copy(), self._anchor_t, self._changed_at.copy(), self._qdes_at_change.copy(),
+                self._cand_at.copy())
+
+    def restore(self, snap: tuple) -> None:
+        """The history as `snapshot` took it (in place: the C state points at these arrays)."""
+        self._integral_qd[:], self._anchor_t = snap[0], snap[1]
+        self._changed_at[:], self._qdes_at_change[:], self._cand_at[:] = snap[2], snap[3], snap[4]
+
+    def stuck(self, t, q, q_des, qp, qd=None, tau=None, a_hat=None):
+        """The stuck-encoder and tracking checks of one sample alone (see _stuck): a fault or None."""
+        return self._stuck(t, q, q_des, qp, qd, tau, a_hat)
 
     @property
     def _anchor_t(self):

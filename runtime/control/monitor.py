@@ -65,8 +65,8 @@ from armguard.runtime.control.detectors import (
     ThresholdRule,
     reversal_band,
 )
-from armguard.runtime.control.faultcheck import TOL, FaultCheck
-from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
+from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
+from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 
@@ -267,13 +267,13 @@ class Monitor:
             return st
         t_prev = self._t_prev
         fz = self._fused
-        if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None
-                and (st.armed or not self.detect)
-                and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
-                and qd_des is not None and o.check_faults and not prechecked and t_prev is not None
-                and not (self._track_ng and self._samples % o.gain_every == 0)):
-            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.fused)
-                             False if held is None else held)
+        # why_not_fused(...) == "", inline (the hot path: no call); tests/test_native_gates.py holds them equal
+        if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None and not prechecked
+                and (st.armed or not self.detect) and (held is not None or not o.reversal_band)
+                and qd is not None and q_des is not None and qd_des is not None and o.check_faults
+                and t_prev is not None and not (self._track_ng and self._samples % o.gain_every == 0)):
+            return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.native_monitor)
+                             False if held is None else held, t - t_prev, self._scale)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
@@ -427,3 +427,88 @@ class Monitor:
         return st.fault
 
 
+
+    # ------------------------------------------------------------------ the C twins' interface
+    def why_not_fused(self, tau_ref, held, qd, q_des, qd_des, prechecked=False, momentum_terms=None) -> str:
+        """Why the next sample cannot take the fused C step (control.native_monitor), "" when it can: the step
+        covers a sample whose every skipped piece is idle there (its set-up: `native_monitor.*.supports`).
+        `update` tests the same conditions inline."""
+        fz, o = self._fused, self.opt
+        if fz is None:
+            return "no fused step for this set-up"
+        if tau_ref is None and not fz.momentum:
+            return "no reference torque"
+        if momentum_terms is not None or prechecked:
+            return "a batch caller's precomputed terms or checks"
+        if self.detect and not self.status.armed:
+            return "the rule is not armed yet"
+        if held is None and o.reversal_band:
+            return "the reversal band without `held`"
+        if qd is None or q_des is None or qd_des is None:
+            return "no measured velocity or desired state"
+        if not o.check_faults:
+            return "fault checks off"
+        if self._t_prev is None:
+            return "the first sample"
+        if self._track_ng and self._samples % o.gain_every == 0:
+            return "a noise-gain update is due"
+        return ""
+
+    def native(self) -> MonitorNative:
+        """The state the monitor's C twins point into (control.native_monitor, the simulator's calm steps, the replay's
+        kernel): fixed arrays and objects, the same for the monitor's life."""
+        return MonitorNative(self._crule, self.faults.native(), self._r, self._q_prev_buf, self._a_obs, self._pre,
+                             self._pre_mom, self._fused, self._track_ng)
+
+    def clock(self) -> tuple:
+        """(t_prev, t0, q_prev, samples, noise scale, anti-masking hold end): the per-sample bookkeeping a C
+        twin reads before it runs samples (see native_ran)."""
+        return self._t_prev, self._t0, self._q_prev, self._samples, self._scale, self._freeze_until
+
+    def native_ran(self, t_prev, samples: int, t0=None, q_prev=None) -> None:
+        """The bookkeeping after a C twin ran samples: the last sample's stamp, the sample count, and (the
+        replay's kernel) the first stamp and the previous q."""
+        self._t_prev, self._samples = t_prev, samples
+        if t0 is not None:
+            self._t0 = t0
+        if q_prev is not None:
+            self._q_prev = q_prev
+
+    def noise_gain_at(self, q) -> tuple:
+        """(noise gain (n,), threshold scale (n,) or None) at q on the live estimate, as `update` computes
+        them every gain_every samples (its fault checks passed), without taking them (see set_noise_gain)."""
+        ng = self._kd + self._lam * np.diag(self._H.fast(q, self.a_hat))
+        return ng, (self._scale if self._ng_cal is None else ng / self._ng_cal)
+
+    def set_noise_gain(self, ng, scale) -> None:
+        self._ng, self._scale = ng, scale
+
+    @property
+    def noise_gain(self):
+        """The noise gain (n,) of the last update (None: not tracked)."""
+        return self._ng
+
+    def fault(self, kind, joint, t):
+        """Stop on a fault found outside `update` (a C twin's): status.fault (joint 0-based or None)."""
+        return self._fault(kind, joint, t)
+
+    def native_sample_done(self, t, code, was, rule_on) -> Status:
+        """A fused sample's bookkeeping after its kernel returned `code` (fault code, -(1 + j) for a non-finite
+        residual at joint j, ACT when the rule holds, else 0; was: rule.detected before it); returns status."""
+        st, o, rule = self.status, self.opt, self.rule
+        if 0 < code < ACT:                        # a fault: the checks come first, nothing else ran
+            kind, joint = decode(code)
+            self._fault(kind, joint, t)
+            return st
+        self._t_prev = t
+        st.noise_gain = self._ng
+        self._samples += 1
+        if code < 0:
+            self._fault("residual", -code - 1, t)
+            return st
+        if rule_on:                                # detector "none": eps for the record, the rule off
+            self._crule.after(code)
+            self._after_rule(t, was)
+        st.suspicious = rule.suspicious
+        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
+        return st

@@ -9,7 +9,7 @@ gravity compensation; reflex: gravity + K_R r with the momentum residual; on a f
 step) -> record. The monitor's status.freeze (anti-masking) and a detection with a reaction freeze adaptation
 from the next step.
 The calm steps (quiet plant, controller between filtered samples, monitor armed and quiet, no reaction) run in
-`simulation.fastloop`, one C call each around the PyBullet calls; the run is the same bit for bit.
+`simulation.calm_steps`, one C call each around the PyBullet calls; the run is the same bit for bit.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import numpy as np
 
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.scenarios.build import build_plant, controller_for, controller_setup, trajectory_for
-from armguard.runtime.simulation.fastloop import FastLoop
+from armguard.runtime.simulation.calm_steps import CalmSteps
 from armguard.runtime.simulation.reaction import BRAKE_S, Reaction
 from armguard.runtime.simulation.recorder import Recorder
 
@@ -50,7 +50,7 @@ class RunResult:
     armed: dict | None = None      # {t_s, by}: when the monitor armed its rule, and why (delay, settled, timeout)
     a_monitor: np.ndarray | None = None   # the estimate the monitor's observer used (identified model)
     monitor_options: MonitorOptions | None = None
-    fast_steps: int = 0            # steps run by the fast loop (simulation.fastloop), of len(t)
+    fast_steps: int = 0            # steps run by the fast loop (simulation.calm_steps), of len(t)
     alarm_joints: list | None = None   # joints (1-based) over their threshold when the rule fired
     reaction: dict | None = None   # {kind, delay_ms, t_s}: the reaction to the alarm (t_s: when it engaged;
                                    # None: not engaged, e.g. a fault braked the arm first)
@@ -99,7 +99,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
     log["r"] is the residual the detector uses, log["eps"] always tau_a - tau_d; with record_momentum (or
     the momentum detector) log["r_mom"] is De Luca's observer residual on the same run. On a fault the arm
     brakes for BRAKE_S and the run ends there (res.fault). fast_loop: run the calm steps in one C call each
-    (simulation.fastloop; the same run bit for bit); False: every step through the general sequence.
+    (simulation.calm_steps; the same run bit for bit); False: every step through the general sequence.
     """
     run = ClosedLoop(sc, model, calibration, controller, detector, a0, gui, record, record_momentum, momentum_gain,
                      a_log_every, snapshots, stop_on_detect, fast_loop)
@@ -112,7 +112,7 @@ def simulate(sc, model=None, calibration=None, controller=None, detector=None, a
 
 class ClosedLoop:
     """The objects of one simulated run and its step: sense -> control -> monitor -> react (and step the plant)
-    -> record. `run` repeats it (the calm steps through `simulation.fastloop`), `result` collects the run."""
+    -> record. `run` repeats it (the calm steps through `simulation.calm_steps`), `result` collects the run."""
 
     def __init__(self, sc, model, calibration, controller, detector, a0, gui, record, record_momentum,
                  momentum_gain, a_log_every, snapshots, stop_on_detect, fast_loop):
@@ -143,7 +143,7 @@ class ClosedLoop:
         self.a_every = max(1, int(round(a_log_every / self.dt)))
         self.snaps = {min(max(int(round(ts / self.dt)) - 1, 0), self.N - 1): path for ts, path in snapshots}
         self.stop_on_detect = stop_on_detect
-        self.fast = (FastLoop.bind(model, plant, ctrl, mon, react, traj, self.held, self.rec, self.a_every,
+        self.fast = (CalmSteps.bind(model, plant, ctrl, mon, react, traj, self.held, self.rec, self.a_every,
                                    self.pass_ref) if fast_loop else None)
         self.t_detect = self.fault = self.k_end = self.alarm_joints = None
         self.adapt, self.bar, self.wall, self.steps_done = True, None, 0.0, 0
@@ -155,7 +155,7 @@ class ClosedLoop:
         k, t0 = 0, time.perf_counter()
         while k < self.N:
             st = None
-            if self.fast is not None and self.adapt:      # calm steps in one C call each (simulation.fastloop)
+            if self.fast is not None and self.adapt:      # calm steps in one C call each (simulation.calm_steps)
                 k, st = self._fast(k, min([self.N] + [j for j in snap_ks if j >= k]))
                 if k >= self.N:
                     break

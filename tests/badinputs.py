@@ -270,7 +270,7 @@ SCENARIO_CASES = [
     ("lam empty list", S(C + ("lam",), []), "controller.lam", "empty"),
     ("kd negative", S(C + ("kd",), -10.0), "controller.kd", "> 0"),
     ("kp negative", S(C + ("kp",), [-1.0, 1.0]), "controller.kp[0]", "> 0"),
-    ("gamma negative", S(C + ("gamma",), -1.0), "controller.gamma", "> 0"),
+    ("gamma negative", S(C + ("gamma",), -1.0), "controller.gamma", ">= 0"),
     ("gamma 1e9", S(C + ("gamma",), 1e9), "controller.gamma", "<="),
     ("initial_error negative", S(C + ("initial_error",), -0.5), "controller.initial_error", ">= 0"),
     ("kd_scale 0", S(C + ("kd_scale",), 0.0), "controller.kd_scale", "> 0"),

@@ -37,7 +37,7 @@ RANGES = {
     ("controller", "lam"): (0.0, 1e4, True, "1/s"),
     ("controller", "kd"): (0.0, 1e6, True, "N m s/rad"),
     ("controller", "kp"): (0.0, 1e8, True, "1/s^2"),
-    ("controller", "gamma"): (0.0, 1e6, True, ""),
+    ("controller", "gamma"): (0.0, 1e6, False, "(0: no adaptation)"),
     ("controller", "initial_error"): (0.0, 10.0, False, "(relative)"),
     ("controller", "kd_scale"): (0.0, 1e4, True, ""),
     ("controller", "gamma_reg"): (0.0, 1e3, False, ""),

@@ -34,7 +34,8 @@ def run_summary(res, model, calibration=None) -> dict:
            "obstacles": res.obstacles, "param_relative_error": rel, "wall_s": res.wall_s,
            "us_per_step": res.step_us.get("total"),
            "base_param_names": model.base_param_names, "a_hat": res.a_hat.tolist(),
-           "a_true_readback": res.a_true.tolist(), "fault": getattr(res, "fault", None)}
+           "a_true_readback": res.a_true.tolist(), "fault": getattr(res, "fault", None),
+           "armed": getattr(res, "armed", None)}
     out.update(alarm_report(res))
     if eps is not None and len(eps):
         out["residual_mean_Nm"] = eps.mean(axis=0).tolist()

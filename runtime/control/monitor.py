@@ -145,7 +145,10 @@ class Monitor:
         self.a_hat = a_hat                              # live reference when the caller mutates it
         mu, sigma = (np.zeros(n), np.ones(n)) if calibration is None else (calibration.mu, calibration.sigma)
         # time-based persistence: update() always passes dt, so the step count (1) is unused
-        self.rule = ThresholdRule(mu, sigma, o.k, 1, k_suspect=o.k_suspect,
+        quiet = o.arming if o.detector != "none" else None
+        self._k_armed = np.broadcast_to(np.asarray(o.k, float), (n,)).copy()
+        # quiet arming: the rule runs at k_unarmed until armed (arming.py), then at k
+        self.rule = ThresholdRule(mu, sigma, o.k if quiet is None else quiet["k_unarmed"], 1, k_suspect=o.k_suspect,
                                   persistence_s=o.persistence_s,
                                   suspect_s=o.persistence_s if o.suspect_s is None else o.suspect_s)
         self.detect = o.detector != "none"
@@ -170,8 +173,11 @@ class Monitor:
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
         self._contact = None if o.k_contact is None else ContactLevel(self.rule, o.k_contact, o.persistence_s, o.dt0)
+        self._kc = None if o.k_contact is None else np.broadcast_to(np.asarray(o.k_contact, float), (n,)).copy()
         self._zeros = np.zeros(n)
-        self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s)
+        self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s, quiet)
+        self._quiet = None if quiet is None else ContactLevel(self.rule, self._k_armed, o.persistence_s, o.dt0)
+        self._quiet_joints = np.zeros(n, bool)
         self.status = Status(n)
         if self._contact is None:
             self.status.contact = None     # the rule has no contact level (a file without one, or k only)
@@ -197,7 +203,8 @@ class Monitor:
 
     @property
     def armed_by(self) -> str | None:
-        """Why it armed: "delay" (arm_after_s), "settled" (arm_settle_rate) or "timeout" (arm_settle_max_s)."""
+        """Why it armed: "delay" (arm_after_s), "settled" (arm_settle_rate), "timeout" (arm_settle_max_s),
+        "quiet" (the calibrated quiet criterion, options.arming) or "quiet-timeout" (its max_s)."""
         return self._arming.by
 
     @property
@@ -225,6 +232,9 @@ class Monitor:
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
         self._arming.reset()
+        if self._quiet is not None:
+            self._set_level(self._arming.quiet["k_unarmed"])
+            self._quiet.reset()
         self._svf = None
         self._q_prev = None
         self.faults.reset()
@@ -321,7 +331,7 @@ class Monitor:
         rule = self.rule
         scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
         if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
-            st.armed = True
+            st.armed = self._quiet is None or st.armed
             band = None
             if self._crule is not None:                 # one C call: band + rule (detectors.BandRuleC)
                 qdd = self._zeros if qd_des is None else qd_des
@@ -340,6 +350,10 @@ class Monitor:
                 was = rule.detected
                 rule.update(r, band, scale, dt)
             self._after_rule(t, was)
+            if not st.armed and self._arming.observe(t, t - self._t0, self._quiet.update(t, self._scale,
+                                                                                            self._quiet_joints)):
+                self._set_level(self._k_armed)
+                st.armed = True
         st.suspicious = rule.suspicious
         if self.a_ref is not None and not (rule.suspicious or rule.detected):
             self.a_ref += (dt / o.reference_lag_s) * (self.a_hat - self.a_ref)
@@ -360,6 +374,15 @@ class Monitor:
             self._freeze_until = t + o.freeze_hold_s
         if self._contact is not None:
             st.contact = self._contact.update(t, self._scale, st.contact_joints)
+
+    def _set_level(self, k) -> None:
+        """The collision level k (n,) in place (the C rule reads the same buffers); the contact level keeps its
+        own k_contact below it."""
+        rule = self.rule
+        rule.k[:] = k
+        np.multiply(rule.k, rule.sigma, out=rule.thr)
+        if self._contact is not None:
+            self._contact.dk[:] = np.maximum(rule.k - self._kc, 0.0) * rule.sigma
 
     def contact_threshold(self) -> np.ndarray:
         """(n,) N m about mu: the contact level at the last update (a copy; the collision level's threshold

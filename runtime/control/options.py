@@ -29,6 +29,8 @@ class MonitorOptions:
                                           # (the same kind of observable criterion as identification's drift)
     arm_settle_window_s: float = 1.0      # s
     arm_settle_max_s: float = 15.0        # s after the first sample: armed then even if not settled
+    arming: dict | None = None            # the calibrated quiet criterion {min_s, quiet_s, max_s, k_unarmed}
+                                          # (arming.py; replaces arm_after_s / arm_settle_rate when set)
     k_suspect: float | None = None        # suspicion band (anti-masking, lagged reference)
     suspect_s: float | None = None        # s the suspicion band must hold (default persistence_s)
     antimasking: bool = False             # status.freeze while suspicious (+ freeze_hold_s) and after detection

@@ -35,7 +35,7 @@ STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, 
              "inertia_scaling": False}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
 RULE_KEYS = OPTION_KEYS + ("false_alarm_rate_per_h", "expected_false_alarms_per_h", "contact_rate_per_h",
-                           "tail", "origin")
+                           "tail", "origin", "arming")
 
 
 def band_options(structure: dict) -> dict:
@@ -120,6 +120,9 @@ def apply_rule(options, rule: dict):
     kw = {k: rule[k] for k in OPTION_KEYS if k in rule}
     kw["k"] = list(rule["k"])
     kw["k_contact"] = list(rule["k_contact"])
+    from armguard.runtime.control.arming_choice import monitor_arming
+
+    kw["arming"] = monitor_arming(rule.get("arming"))      # None: a rule without one arms after arm_after_s
     return replace(options, **kw)
 
 
@@ -157,6 +160,10 @@ def check_rule(path, where: str, rule, n: int) -> None:
         for key in ("reversal_band", "inertia_scaling"):
             if not isinstance(rule[key], bool):
                 raise CalibrationError(path, f"{where}.{key}", "must be true or false")
+        if rule.get("arming") is not None:
+            from armguard.runtime.control.arming_choice import check_arming
+
+            check_arming(path, f"{where}.arming", rule["arming"], rule["k"])
     except CalibrationError:
         raise
     except InputError as e:
@@ -243,11 +250,18 @@ class ContactLevel:
         return bool(on.any())
 
 
-def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, **fields):
-    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]}."""
+def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, starts=None,
+                              **fields):
+    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]};
+    with starts {det: [(r, b), ...]} (the runs from their first sample) each rule gets its arming criterion
+    (arming_choice.choose_arming)."""
+    from armguard.runtime.control.arming_choice import choose_arming
     from armguard.runtime.control.calibration import Calibration
 
     out = {d: choose_rule(s, dt, rate) for d, s in segs.items()}
+    for d, v in out.items():
+        if starts and starts.get(d):
+            v["rule"]["arming"] = choose_arming(starts[d], dt, v["mu"], v["sigma"], v["rule"])
     main = out[detector]
     secs = {d: {"mu": v["mu"].tolist(), "sigma": v["sigma"].tolist(), "rule": v["rule"]}
             for d, v in out.items() if d != detector} or None

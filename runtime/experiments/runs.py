@@ -69,12 +69,15 @@ def _band(run, model, qd_des, structure) -> np.ndarray:
 
 
 def calibration_segments(sc, model, a_hat, detectors=("residual", "momentum", "id"), repeats=3, skip=0.2,
-                         seed0=100, structure=None):
+                         seed0=100, structure=None, starts=None):
     """Collision-free runs of `sc` (obstacles, events removed; adaptive from a_hat, which each run hands on) with
     the rule's prefilter: {detector: [(r (N, n), band (N, n)), ...]} after `skip` s, the final a_hat, the mean
     noise gain (n,) and the step (s). The residual and the observer's come from the loop (the monitor with its
-    rule off), `id`'s from the logged measurements on the run's starting estimate (bench.residuals)."""
+    rule off), `id`'s from the logged measurements on the run's starting estimate (bench.residuals). starts: a
+    dict filled with {detector: [(r, band), ...]} of the runs' first START_S s from their first sample (the
+    transients the arming criterion is chosen from, control.arming_choice)."""
     from armguard.runtime.bench.residuals import logged_residual
+    from armguard.runtime.control.arming_choice import START_S
     from armguard.runtime.control.thresholds import STRUCTURE
     from armguard.runtime.scenarios.build import trajectory_for
 
@@ -88,7 +91,9 @@ def calibration_segments(sc, model, a_hat, detectors=("residual", "momentum", "i
         r = simulate(run_sc, model=model, a0=a, detector="none", record_momentum=True,
                      momentum_gain=st["observer_gain"], a_log_every=0.01)
         keep = r.t > skip
-        band = _band(r, model, trajectory_for(run_sc, model.spec, model=model).qd, st)[keep]
+        full = _band(r, model, trajectory_for(run_sc, model.spec, model=model).qd, st)
+        band = full[keep]
+        head = r.t < r.t[0] + START_S
         if "noise_gain" in r.log:
             gains.append(r.log["noise_gain"][keep])
         for d in detectors:
@@ -98,6 +103,8 @@ def calibration_segments(sc, model, a_hat, detectors=("residual", "momentum", "i
             else:
                 x = r.log["r_mom" if d == "momentum" else "r"]
             segs[d].append((x[keep], band))
+            if starts is not None:
+                starts.setdefault(d, []).append((np.asarray(x)[head], full[head]))
         a = r.a_hat
     gain = np.vstack(gains).mean(axis=0) if gains else None
     return segs, a, gain, sc.control_dt
@@ -111,8 +118,9 @@ def calibrate_rule(sc, model, a_hat, detector="residual", repeats=3, rate_per_h=
 
     rate = DEFAULT_RATE_PER_H if rate_per_h is None else rate_per_h
     dets = tuple(dict.fromkeys((detector,) + tuple(detectors or ("residual", "momentum", "id"))))
-    segs, a_end, gain, dt = calibration_segments(sc, model, a_hat, dets, repeats)
-    return calibration_from_segments(segs, detector, model, a_end, dt, rate, gain, scenario=sc.name,
+    starts = {}
+    segs, a_end, gain, dt = calibration_segments(sc, model, a_hat, dets, repeats, starts=starts)
+    return calibration_from_segments(segs, detector, model, a_end, dt, rate, gain, starts=starts, scenario=sc.name,
                                      controller="adaptive", **fields)
 
 

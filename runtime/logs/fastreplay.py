@@ -30,7 +30,7 @@ def eligible(mon) -> bool:
     o = mon.opt
     return (o.detector == "momentum" and mon._a_obs is not mon.a_hat and not o.reversal_band
             and not mon._track_ng and o.noise_adapt_s is None and o.k_suspect is None and not o.antimasking
-            and o.arm_settle_rate is None and mon._pre is None     # the C loop has no prefilter
+            and o.arm_settle_rate is None and o.arming is None and mon._pre is None   # no prefilter in C
             and mon.status.fault is None
             and getattr(mon.model._lib, "armguard_momentum_rule", None) is not None)
 

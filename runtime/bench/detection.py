@@ -4,10 +4,11 @@ Phases (each a list of independent jobs, run on a local process pool of `workers
 dask.distributed cluster with `dask=ADDRESS` / $ARMGUARD_DASK; every job is a pure function of its
 case and seed, so the records do not depend on the executor):
   1. identification per robot (experiments.identify, 60 s; a_hat shared by every run of the robot)
-  2. calibration per (robot, condition) on collision-free runs with their own seeds: mu, sigma of each
-     detector's residual and k_i = max(paper k_i, the tail fit of the 5 ms persistent excursion beyond the
-     reversal band at 0.1 false alarms per hour: calibstats.pool_stats, the fit `armguard calibrate` makes,
-     runtime/control/thresholds.py) (stage 2: adaptive+ on the same runs, suspicion band on adaptive's sigma)
+  2. calibration per (robot, condition) on collision-free runs with their own seeds: each detector's rule as
+     `armguard calibrate` chooses it from them (calibrated_entry: thresholds.choose_rule, the tail fit at 0.1
+     false alarms per hour with its floor and friction-band decision, and arming_choice.choose_arming, the
+     quiet arming criterion; $ARMGUARD_BENCH_K_RULE=tail / margin: the former rules, for comparison)
+     (stage 2: adaptive+ on the same runs, suspicion band on adaptive's sigma)
   3. evaluation cases (runtime.bench_cases): per case a warm-up on the same task (adaptation only), then
        A  = adaptive controller, eps recorded with De Luca's observer alongside (-> adaptive, momentum)
        A+ = adaptive with anti-masking (-> adaptive+)        P = PD+FF with a_bar = a_id (-> pdff)
@@ -16,8 +17,9 @@ case and seed, so the records do not depend on the executor):
      a run without detection
   4. compute time of controller + detector per control step, per robot
 Detection is the shared rule |r_i - mu_i| > k_i sigma_i + 2 Fc^_i exp(-(qd_d,i / REV_V)^2) for 5 ms
-(detectors.ThresholdRule with the reversal band), applied offline as alarm events (runtime.bench.evaluate;
-the first one equals the in-loop latch), armed 0.2 s after the start; the sequential tests of
+(detectors.ThresholdRule with the reversal band, when calibration kept it), applied offline as alarm events
+(runtime.bench.evaluate; the first one equals the in-loop latch), armed by the calibrated quiet criterion
+(jobs.offline_arming; the comparison rules: 0.2 s after the start); the sequential tests of
 runtime.bench.seqdet (adaptive+cusum, momentum+cusum, adaptive+mahal, momentum+mahal) run on the logged
 residuals of the adaptive run, calibrated on the same collision-free runs (stage 1). Scoring rules:
 runtime.bench.scoring / evaluate (every impact pulse on its own window). ablation() compares adaptive+ variants.
@@ -134,18 +136,55 @@ class Runner:
             self.client.close()
 
 
-def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
-    """Per detector: mu, sigma, calibrated k (calibstats.pool_stats; floor: the paper's k); with raw residual
-    streams (stage 1), the sequential detectors' designs (seqdet.design)."""
-    import os
+K_RULES = ("calibrate", "tail", "margin")   # ARMGUARD_BENCH_K_RULE: the default first, then labelled comparisons
 
+
+def k_rule() -> str:
+    """The benchmark's threshold rule: "calibrate" (default: `armguard calibrate`'s rule choice, its k, contact
+    level, band decision and arming criterion), "tail" (the tail fit's k floored at the paper's k, band always,
+    armed 0.2 s after the start) or "margin" (the former k = 1.4 x the largest persistent deviation, band always,
+    armed 0.2 s after the start); from $ARMGUARD_BENCH_K_RULE."""
+    rule = os.environ.get("ARMGUARD_BENCH_K_RULE") or "calibrate"
+    if rule not in K_RULES:
+        from armguard.errors import InputError
+
+        raise InputError("$ARMGUARD_BENCH_K_RULE", "ARMGUARD_BENCH_K_RULE", f"must be one of {', '.join(K_RULES)}, "
+                                                                          f"got {rule!r}")
+    return rule
+
+
+def calibrated_entry(segs: list[dict], dt: float) -> dict:
+    """mu, sigma, k and the rule (`rule`: k, k_contact, band on/off, arming) that `armguard calibrate` chooses from
+    these collision-free runs: thresholds.choose_rule on their residuals after ARM_S (the tail fit at the default
+    0.1 false alarms per hour, floor 3, with and without the friction band) and arming_choice.choose_arming on
+    their first START_S s. segs: the runs' jobs._segment records."""
+    from armguard.runtime.control import thresholds as TH
+    from armguard.runtime.control.arming_choice import choose_arming
+
+    fit = [(np.asarray(s["fit"][0], float), np.asarray(s["fit"][1], float)) for s in segs]
+    out = TH.choose_rule(fit, dt, TH.DEFAULT_RATE_PER_H)
+    starts = [(np.asarray(s["start"][0], float), np.asarray(s["start"][1], float)) for s in segs]
+    rule = out["rule"]
+    rule["arming"] = choose_arming(starts, dt, out["mu"], out["sigma"], rule)
+    return {"mu": out["mu"].tolist(), "sigma": out["sigma"].tolist(), "k": list(rule["k"]), "samples": out["samples"],
+            "k_rule": "calibrate", "rule": rule}
+
+
+def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
+    """Per detector: mu, sigma, calibrated k (k_rule(): by default `armguard calibrate`'s choice, calibrated_entry;
+    the comparisons: calibstats.pool_stats, floor the paper's k); with raw residual streams (stage 1), the
+    sequential detectors' designs (seqdet.design)."""
     from armguard.runtime.bench import seqdet as SQ
     from armguard.runtime.scenarios.build import paper_k
 
-    # k: the runtime calibration's tail fit (calibstats.pool_stats, the same as `armguard calibrate`);
-    # ARMGUARD_BENCH_K_RULE=margin: the former rule, MARGIN x the largest persistent deviation (for comparison)
-    margin = MARGIN if os.environ.get("ARMGUARD_BENCH_K_RULE") == "margin" else None
-    out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n), margin) for det in parts[0] if det != "_raw"}
+    rule = k_rule()
+    margin = MARGIN if rule == "margin" else None
+    out = {det: CS.pool_stats([p[det] for p in parts], paper_k(n), margin) for det in parts[0]
+           if not det.startswith("_")}
+    if rule == "calibrate" and "_seg" in parts[0]:
+        for det in parts[0]["_seg"]:
+            e = calibrated_entry([p["_seg"][det] for p in parts], dt)
+            out[det] = {**out[det], **e}
     if "_raw" in parts[0]:
         for det, (res, test) in SQ.SEQ.items():
             out[det] = SQ.design([np.asarray(p["_raw"][res], float) for p in parts], test, dt, MARGIN)

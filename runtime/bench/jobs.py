@@ -65,12 +65,14 @@ def _det_table(plus: bool, k=None, ctx=None) -> dict:
 
 
 def _cal(robot, det, entry):
-    """A runtime Calibration (mu, sigma) from a calibration entry of pool_stats."""
+    """A runtime Calibration (mu, sigma; with the rule calibration chose, when the entry has one: the monitor then
+    applies it as it is, k, band, arming) from a calibration entry of detection.pool_calibration."""
     from armguard.runtime.control.calibration import Calibration
 
     kind = det if det in ("momentum", "id") else "residual"      # adaptive, adaptive+, pdff: the paper's residual
     return Calibration(robot=robot, detector=kind, mu=tuple(entry["mu"]), sigma=tuple(entry["sigma"]), a_hat=None,
-                       base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S)
+                       base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S, rule=entry.get("rule"),
+                       format=2 if entry.get("rule") else 1)
 
 
 def _extra(run, model, qd_des) -> np.ndarray:
@@ -157,7 +159,20 @@ def calib_job(case, ctx) -> dict:
     keep = A.t > ARM_S          # the streams of the sequential tests (whitening, threshold; seqdet.design)
     out["_raw"] = {"adaptive": A.log["r"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
         np.float32)}
+    out["_seg"] = {det: _segment(run, r, _extra(run, model, qd))
+                   for det, run, r in (("adaptive", A, A.log["r"]), ("momentum", A, A.log["r_mom"]),
+                                       ("id", A, r_id), ("pdff", P, P.log["r"]))}
     return out
+
+
+def _segment(run, r, band) -> dict:
+    """What `armguard calibrate`'s rule choice sees of one collision-free run (calibration_segments): the residual
+    and its friction band after ARM_S (the tail fit) and over the first START_S s (the arming choice), float32."""
+    from armguard.runtime.control.arming_choice import START_S
+
+    keep, head = run.t > ARM_S, run.t < run.t[0] + START_S
+    f = lambda x: np.asarray(x, np.float32)     # noqa: E731
+    return {"fit": (f(r[keep]), f(band[keep])), "start": (f(r[head]), f(band[head]))}
 
 
 def calib_plus_job(case, ctx) -> dict:
@@ -173,7 +188,9 @@ def calib_plus_job(case, ctx) -> dict:
     A = simulate(sc, model=model, a0=a0, detector="residual", calibration=_cal(case.robot, "adaptive", cal),
                  a_log_every=A_LOG_S)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    return {"adaptive+": CS.calib_stats(A.log["r"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
+    band = _extra(A, model, _qd_des(sc, model))
+    return {"adaptive+": CS.calib_stats(A.log["r"], band, A.t > ARM_S, p),
+            "_seg": {"adaptive+": _segment(A, A.log["r"], band)}}
 
 
 def eval_job(case, ctx) -> list[dict]:
@@ -189,7 +206,8 @@ def eval_job(case, ctx) -> list[dict]:
     kplus = np.asarray(cal["adaptive+"]["k"]) * np.asarray(cal["adaptive+"]["sigma"]) / np.asarray(
         cal["adaptive"]["sigma"])
     cals = {d: _cal(case.robot, d, cal[d]) for d in DETECTORS}
-    cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"]})
+    cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"],
+                                                       "rule": _on_sigma(cal["adaptive+"], cal["adaptive"]["sigma"])})
     sc = {d: base.replace(detector=_det_table(d == "adaptive+", kplus if d == "adaptive+" else cal[d]["k"], ctx))
           for d in DETECTORS}
     kw = {"model": model, "a_log_every": A_LOG_S, "record_momentum": True, "momentum_gain": OBSERVER_GAIN}
@@ -226,19 +244,56 @@ def eval_job(case, ctx) -> list[dict]:
     return recs
 
 
+def _on_sigma(entry, sigma):
+    """adaptive+'s rule with its levels (k, k_contact, k_unarmed) expressed on another sigma (adaptive's)."""
+    rule = entry.get("rule")
+    if not rule:
+        return None
+    f = np.asarray(entry["sigma"]) / np.asarray(sigma)
+    out = {**rule, "k": (np.asarray(rule["k"]) * f).tolist(), "k_contact": (np.asarray(rule["k_contact"]) * f).tolist()}
+    if rule.get("arming"):
+        out["arming"] = {**rule["arming"], "k_unarmed": (np.asarray(rule["arming"]["k_unarmed"]) * f).tolist()}
+    return out
+
+
+def offline_arming(t, z, k, P: int, arming) -> tuple[np.ndarray, int, float, str]:
+    """The monitor's quiet arming (control.arming) applied to a record: (z with its unarmed samples scaled by
+    k / k_unarmed, so that z > k there means z > k_unarmed; the first sample the rule runs at; the stamp it arms
+    at; why). z (N, n) the excess (|r - mu| - band) / sigma, k (n,), P samples of persistence."""
+    from armguard.runtime.control.arming import arming_time
+
+    k = np.asarray(k, float)
+    over = M.run_lengths(z > k).max(axis=1) >= P
+    t = np.asarray(t, float)
+    t_arm, by = arming_time(t, over, arming)
+    zz = np.array(z, float)
+    pre = t < t_arm - 1e-9
+    zz[pre] *= k / np.asarray(arming["k_unarmed"], float)
+    first = int(np.argmax(t - t[0] >= arming["min_s"] - 1e-9))
+    return zz, first, t_arm, by
+
+
 def _sources(det, run, r, cal, extra, n, arm, refr, P):
-    """(event source, grid, threshold N m or None, paper-rule source or None) of one detector on one run."""
+    """(event source, grid, threshold N m or None, paper-rule source or None, over, arm, arming) of one detector
+    on one run; with the calibrated arming (the entry's rule) the rule runs from its min_s at k_unarmed and at k
+    from the instant the criterion arms it (offline_arming), else from `arm` at k."""
     from armguard.runtime.scenarios.build import paper_k
 
     if det in SEQ:
         src = EV.SeqGrid(SQ.Source(cal[det], r, arm, refr))
-        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0
+        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0, arm, None
     c = cal[det]
-    z = CS.excess(r, c["mu"], c["sigma"], extra)
+    band = c.get("rule") is None or c["rule"]["reversal_band"]
+    z = CS.excess(r, c["mu"], c["sigma"], extra if band else 0.0)
+    armed = None
+    ar = (c.get("rule") or {}).get("arming")
+    if ar:
+        z, arm, t_arm, by = offline_arming(run.t[:len(z)], z, c["k"], P, ar)
+        armed = {"t_s": t_arm, "by": by, "after_s": t_arm - float(run.t[0])}
     src = EV.RuleSource(z, c["k"], P, arm, refr)
     paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)
     thr = np.asarray(c["k"]) * np.asarray(c["sigma"])
-    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0
+    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0, arm, armed
 
 
 def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
@@ -253,13 +308,14 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
     P = int(round(PERSISTENCE_MS * 1e-3 / dt))
     arm = int(round(ARM_S / dt))
     refr = int(round(REFRACTORY_S / dt))
-    src, grid, thr, paper, over = _sources(det, run, r, cal, extra, n, arm, refr, P)
+    src, grid, thr, paper, over, arm, armed = _sources(det, run, r, cal, extra, n, arm, refr, P)
     force = np.asarray(run.log["contact_force"]).sum(axis=1)
     t_c = run.t_contact
     rec = {"case": case.id, "robot": case.robot, "scenario": case.family, "condition": case.condition,
            "seed": case.seed, "detector": det, "closed_loop": case.closed_loop, "truth": case.truth,
            "duration_s": N * dt, "contact": t_c is not None and case.family not in ("free", "payload_step"),
-           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None),
+           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None), "armed": armed,
+           "in_loop_armed": getattr(run, "armed", None),
            "timing": {"sim_wall_s": run.wall_s, "us_per_step": run.step_us.get("total")}}
     ev = src.events()
     rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)

@@ -15,6 +15,7 @@ import json
 from pathlib import Path
 
 from armguard.fileio import atomic_write_text
+from armguard.runtime.bench.compare import section as compare_section
 
 DEFAULT_RESULTS = Path("bench/results")
 DEFAULT_PAGE = Path("docs/results.md")
@@ -177,6 +178,7 @@ def build_page(folder: Path) -> str:
            "file of that folder, and names it. Re-run a benchmark, then this command, to refresh the page.", ""]
     missing = []
     out += detection_section(folder)
+    out += compare_section(folder)
     for name, fn in SECTIONS:
         d = _load(folder, name)
         if d is None:

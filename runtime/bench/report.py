@@ -88,10 +88,22 @@ def _ci(d):
     return ", ".join(f"{k}: [{_f(v[0], 0)}, {_f(v[1], 0)}]" for k, v in sorted(d.items(), key=lambda kv: int(kv[0])))
 
 
+def _k_rule_text(cfg) -> str:
+    """How k (and the arming) were chosen, by the results' k_rule (results without one: the margin rule)."""
+    rule = cfg.get("k_rule", "margin")
+    if rule == "calibrate":
+        return ("k, the friction band and the arming as `armguard calibrate` chooses them (tail fit at 0.1 false "
+                "alarms per hour, floor 3; quiet arming criterion)")
+    if rule == "tail":
+        return "k = the tail fit at 0.1 false alarms per hour floored at the paper's k, armed 0.2 s after the start"
+    return f"k = {cfg.get('margin', 1.4)} x the largest persistent deviation seen there, armed 0.2 s after the start"
+
+
 def _headline_md(rb, h, roc) -> list[str]:
     L = [f"## Headline: {rb}, noise + friction + payload", "",
          "Threshold rule (adaptive, adaptive+, pdff, momentum, id): |r_i - mu_i| > k_i sigma_i + 2 Fc^_i "
-         "exp(-(qd_d,i / 0.05)^2) for 5 ms on any joint, k_i calibrated on collision-free runs (below). "
+         "exp(-(qd_d,i / 0.05)^2) for 5 ms on any joint, k_i (and the band's use and the arming) calibrated on "
+         "collision-free runs (below). "
          "`id`: the monitor's inverse-dynamics residual (state-variable filter, jobs.ID_BANDWIDTH) on the "
          "adaptive run's logged measurements, open-loop cases only. "
          "`<residual>+cusum` / `+mahal`: sequential tests on the same logged residual (runtime.bench.seqdet). "
@@ -121,6 +133,13 @@ def _headline_md(rb, h, roc) -> list[str]:
                  f"{_ci(x.get('F90_ci_N'))} | {floor} | "
                  f"{iso_s} | "
                  f"{_frac(x.get('push_detected', 0), x.get('push_runs', 0))} |")
+    ua = [(det, x) for det, x in h.items() if x.get("unarmed_s")]
+    if ua:
+        L += ["", "Unarmed time (the calibrated arming: the rule at its unarmed level k_unarmed until the quiet "
+              "criterion arms it at k; free and impact runs):", ""]
+        L += [f"- {det}: median {_f(x['unarmed_s'].get('median'), 3)} s, p95 {_f(x['unarmed_s'].get('p95'), 3)} s, "
+              f"max {_f(x['unarmed_s'].get('max'), 3)} s after the start of {x['unarmed_s'].get('n')} runs; "
+              f"{x['arm_timeouts']} armed by the max_s bound" for det, x in ua]
     L += ["", "Targets:"]
     for det, x in h.items():
         bits = []
@@ -184,8 +203,8 @@ def findings(results, rb) -> list[str]:
         if free:
             L.append(f"- {det}: false alarms in {len(free)} of the free runs (first at "
                      + ", ".join(f"{r['first_alarm_s']:.1f} s" for r in free[:6] if r.get("first_alarm_s"))
-                     + f"); thresholds from {cal.get('runs')} collision-free calibration runs, k = "
-                     f"{results['config']['margin']} x the largest persistent deviation seen there.")
+                     + f"); thresholds from {cal.get('runs')} collision-free calibration runs, "
+                     + _k_rule_text(results["config"]) + ".")
     pa = {d: _sel(records, rb, d, "push", HEAD) for d in ("adaptive", "adaptive+")}
     if all(pa.values()):
         o = {d: np.mean([r.get("over_fraction", 0.0) for r in v]) for d, v in pa.items()}
@@ -284,15 +303,20 @@ def report(results) -> str:
                  f"{_vec(a.get('residual_mean_Nm'))} | {_vec(a.get('residual_sigma_Nm'))} | {_f(pe, 3)} |")
     L += ["", "## Calibration (collision-free runs, seeds disjoint from evaluation)", "",
           "| robot/condition | runs | detector | sigma, N m | largest persistent deviation / sigma | k "
-          "| threshold k sigma, N m |",
-          "|---|---|---|---|---|---|---|"]
+          "| threshold k sigma, N m | band | arming |",
+          "|---|---|---|---|---|---|---|---|---|"]
     seq = []
     for key, c in results["calibration"].items():
         for det in DETS:
             e = c.get(det)
             if e and "sigma" in e:
+                ru = e.get("rule") or {}
+                ar = ru.get("arming")
+                arm = ("0.2 s after the start" if not ar else f"quiet {ar['quiet_s']:g} s (from {ar['min_s']:g} s, "
+                       f"at most {ar['max_s']:g} s), k_unarmed {_vec(ar['k_unarmed'])}")
                 L.append(f"| {key} | {c['runs']} | {det} | {_vec(e['sigma'])} | {_vec(e['max_dev'])} | "
-                         f"{_vec(e['k'])} | {_vec(np.asarray(e['k']) * np.asarray(e['sigma']))} |")
+                         f"{_vec(e['k'])} | {_vec(np.asarray(e['k']) * np.asarray(e['sigma']))} | "
+                         f"{'off' if ru and not ru['reversal_band'] else 'on'} | {arm} |")
             elif e:
                 ar = [a[0] if a else None for a in e["whitener"]["A"]]
                 seq.append(f"| {key} | {det} | {_vec(e['whitener']['s'], 3)} | {_vec(ar)} | "
@@ -318,7 +342,7 @@ def report(results) -> str:
           "(unknown, from the start), full = all three (the headline). Each case first adapts for 5 s on its own "
           "task (warm-up) unless it is a cold start; pdff uses the identified a_bar (no payload knowledge).",
           "- Calibration: per (robot, condition), collision-free runs with their own seeds; sigma_i from all "
-          "samples, k_i = max(paper k_i, margin x the largest deviation beyond the reversal band that lasted 5 ms). "
+          "samples; " + _k_rule_text(results["config"]) + ". "
           "The paper's fixed k = (4, 3, 3) without the band is reported alongside (its false-alarm count).",
           "- Each case is a pure function of its seed; detectors see the same plant, sensors and contact. Open-loop "
           "families (reaction none) apply the rule offline to the recorded residual; body and cup run each detector "

@@ -34,6 +34,7 @@ def _cfg():
     from armguard.runtime.bench import seqdet as SQ
 
     return {"ks": B.KS, "persistence_steps": B.PS, "persistence_ms": B.PERSISTENCE_MS, "margin": B.MARGIN,
+            "k_rule": B.k_rule(),
             "reversal_velocity": B.REV_V, "adaptive_plus": B.ADAPTIVE_PLUS, "observer_gain": B.OBSERVER_GAIN,
             "arm_s": B.ARM_S, "grace_s": B.GRACE_S, "refractory_s": B.REFRACTORY_S, "controller": BC.CONTROLLER,
             "robots": BC.ROBOTS, "force_edges": B.FORCE_EDGES, "pulse_N": BC.PULSE_N, "pulse_s": BC.PULSE_S,
@@ -173,6 +174,10 @@ def headline(records, robot) -> dict:
             row["F90_ci_N"] = {k: v["f90"]["ci_N"] for k, v in ft.items()}
             row["floor_N"] = {k: v["floor_N"] for k, v in ft.items()}
             row["floor_ref_N"] = {k: v["floor_ref_N"] for k, v in ft.items()}
+        runs = {r.get("run_case", r["case"]): r["armed"] for r in free + imp if r.get("armed")}
+        if runs:                 # the calibrated arming: how long the rule stayed at its unarmed level
+            row["unarmed_s"] = M.percentiles([a["after_s"] for a in runs.values()])
+            row["arm_timeouts"] = sum(a["by"] == "quiet-timeout" for a in runs.values())
         push = _sel(records, robot, det, "push", HEAD)
         if push:
             row.update({"push_runs": len(push), "push_detected": sum(r["detected"] for r in push),

@@ -35,7 +35,8 @@ STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, 
              "inertia_scaling": False}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
 RULE_KEYS = OPTION_KEYS + ("false_alarm_rate_per_h", "expected_false_alarms_per_h", "contact_rate_per_h",
-                           "tail", "origin", "arming")
+                           "tail", "origin")
+ARMING_KEY = "arming"          # the calibrated arming criterion (arming_choice.py); a rule without one: arm_after_s
 
 
 def band_options(structure: dict) -> dict:
@@ -135,7 +136,7 @@ def check_rule(path, where: str, rule, n: int) -> None:
     if not isinstance(rule, dict):
         raise CalibrationError(path, where, "must be an object")
     for key in rule:
-        if key not in RULE_KEYS:
+        if key not in RULE_KEYS and key != ARMING_KEY:
             raise CalibrationError(path, f"{where}.{key}", "unknown field")
     for key in OPTION_KEYS:
         if key not in rule:

@@ -16,8 +16,10 @@ GAP_FACTOR = 5.0
 K_TINY = 1e-12
 
 
-def log_segments(log, model, detector, a_hat=None, structure=None, held=None):
-    """[(r, b), ...] of one detector over a log (logs.io.RobotLog), cut at gaps; and the step dt (s)."""
+def log_segments(log, model, detector, a_hat=None, structure=None, held=None, starts=None):
+    """[(r, b), ...] of one detector over a log (logs.io.RobotLog), cut at gaps; and the step dt (s). starts: a
+    list filled with each segment's first START_S s from its first sample (the arming choice's transients)."""
+    from armguard.runtime.control.arming_choice import START_S
     from armguard.runtime.control.monitor import MonitorOptions
     from armguard.runtime.control.thresholds import STRUCTURE, apply_rule
     from armguard.runtime.logs.replay import run_monitor
@@ -25,7 +27,7 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None):
     st = dict(STRUCTURE if structure is None else structure)
     dt = float(np.median(np.diff(log.t)))
     n = model.n
-    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n}
+    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n, "arm_after_s": 0.0}   # the band from the start
     opts = apply_rule(MonitorOptions(detector=detector, dt0=dt, check_faults=False), rule)
     R, T, _, _, _ = run_monitor(log, model, opts, None, a_hat, held=held)
     t = log.t[:len(R)]
@@ -33,6 +35,9 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None):
     cut = np.flatnonzero(np.diff(t) > GAP_FACTOR * dt) + 1
     segs = []
     for part in np.split(np.arange(len(t)), cut):
+        if starts is not None and len(part) > 1:
+            head = part[t[part] < t[part[0]] + START_S]
+            starts.append((R[head], np.maximum(T[head] - K_TINY, 0.0)))
         part = part[keep[part]]
         if len(part) > 1:
             segs.append((R[part], np.maximum(T[part] - K_TINY, 0.0)))
@@ -49,14 +54,14 @@ def calibrate_log(log, model, detector="momentum", detectors=None, a_hat=None, r
     if detector not in dets:
         raise ValueError("the residual detector needs the log's desired trajectory (qdes*, qddes*, qdddes*)")
     a = model.nominal_base_params.copy() if a_hat is None else np.asarray(a_hat, float)
-    segs, dt = {}, None
+    segs, dt, starts = {}, None, {}
     for d in dets:
-        segs[d], dt = log_segments(log, model, d, a)
+        segs[d], dt = log_segments(log, model, d, a, starts=starts.setdefault(d, []))
     if sum(len(r) for r, _ in segs[detector]) * dt < 4.0:
         raise ValueError("less than 4 s of collision-free log after the arming window")
     rate = DEFAULT_RATE_PER_H if rate_per_h is None else rate_per_h
     cal = calibration_from_segments(segs, detector, model, a, dt, rate, source=source, params_source=params_source,
-                                    scenario=source)
+                                    scenario=source, starts=starts)
     return replace(cal, skip_s=float(cal.rule["arm_after_s"]))
 
 

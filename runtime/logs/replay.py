@@ -269,7 +269,7 @@ def _levels(res, o) -> dict:
     if o.k_contact is not None and len(res.t):
         kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
         holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
-                              o.persistence_s, armed_from=res.t[0] + o.arm_after_s)
+                              o.persistence_s, armed_from=res.t[0] + (o.arming["min_s"] if o.arming else o.arm_after_s))
         lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
     return lv
 

@@ -196,7 +196,10 @@ class MonitorCore:
             self.level, self.message = WARN, f"contact: {', '.join(self.joint_names(self.over))} over threshold"
         elif not st.armed:
             self.level = OK
-            self.message = f"arming: the rule arms {self.options.arm_after_s:g} s after the first sample"
+            a = self.options.arming
+            self.message = (f"arming: the rule arms {self.options.arm_after_s:g} s after the first sample" if not a
+                            else f"arming: at the unarmed level until quiet for {a['quiet_s']:g} s "
+                                 f"(at most {a['max_s']:g} s after the first sample)")
         else:
             self.level, self.message = OK, "OK"
 

@@ -19,7 +19,7 @@ case and seed, so the records do not depend on the executor):
 Detection is the shared rule |r_i - mu_i| > k_i sigma_i + 2 Fc^_i exp(-(qd_d,i / REV_V)^2) for 5 ms
 (detectors.ThresholdRule with the reversal band, when calibration kept it), applied offline as alarm events
 (runtime.bench.evaluate; the first one equals the in-loop latch), armed by the calibrated quiet criterion
-(jobs.offline_arming; the comparison rules: 0.2 s after the start); the sequential tests of
+(calibrated.offline_arming; the comparison rules: 0.2 s after the start); the sequential tests of
 runtime.bench.seqdet (adaptive+cusum, momentum+cusum, adaptive+mahal, momentum+mahal) run on the logged
 residuals of the adaptive run, calibrated on the same collision-free runs (stage 1). Scoring rules:
 runtime.bench.scoring / evaluate (every impact pulse on its own window). ablation() compares adaptive+ variants.
@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from armguard.runtime.bench import calibrated as CB
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import metrics as M
@@ -153,23 +154,6 @@ def k_rule() -> str:
     return rule
 
 
-def calibrated_entry(segs: list[dict], dt: float) -> dict:
-    """mu, sigma, k and the rule (`rule`: k, k_contact, band on/off, arming) that `armguard calibrate` chooses from
-    these collision-free runs: thresholds.choose_rule on their residuals after ARM_S (the tail fit at the default
-    0.1 false alarms per hour, floor 3, with and without the friction band) and arming_choice.choose_arming on
-    their first START_S s. segs: the runs' jobs._segment records."""
-    from armguard.runtime.control import thresholds as TH
-    from armguard.runtime.control.arming_choice import choose_arming
-
-    fit = [(np.asarray(s["fit"][0], float), np.asarray(s["fit"][1], float)) for s in segs]
-    out = TH.choose_rule(fit, dt, TH.DEFAULT_RATE_PER_H)
-    starts = [(np.asarray(s["start"][0], float), np.asarray(s["start"][1], float)) for s in segs]
-    rule = out["rule"]
-    rule["arming"] = choose_arming(starts, dt, out["mu"], out["sigma"], rule)
-    return {"mu": out["mu"].tolist(), "sigma": out["sigma"].tolist(), "k": list(rule["k"]), "samples": out["samples"],
-            "k_rule": "calibrate", "rule": rule}
-
-
 def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
     """Per detector: mu, sigma, calibrated k (k_rule(): by default `armguard calibrate`'s choice, calibrated_entry;
     the comparisons: calibstats.pool_stats, floor the paper's k); with raw residual streams (stage 1), the
@@ -183,7 +167,7 @@ def pool_calibration(parts: list[dict], n: int, dt: float = 1e-3) -> dict:
            if not det.startswith("_")}
     if rule == "calibrate" and "_seg" in parts[0]:
         for det in parts[0]["_seg"]:
-            e = calibrated_entry([p["_seg"][det] for p in parts], dt)
+            e = CB.calibrated_entry([p["_seg"][det] for p in parts], dt)
             out[det] = {**out[det], **e}
     if "_raw" in parts[0]:
         for det, (res, test) in SQ.SEQ.items():

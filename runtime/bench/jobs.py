@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from armguard.runtime.bench import calibrated as CB
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
@@ -159,20 +160,10 @@ def calib_job(case, ctx) -> dict:
     keep = A.t > ARM_S          # the streams of the sequential tests (whitening, threshold; seqdet.design)
     out["_raw"] = {"adaptive": A.log["r"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
         np.float32)}
-    out["_seg"] = {det: _segment(run, r, _extra(run, model, qd))
+    out["_seg"] = {det: CB.segment(run, r, _extra(run, model, qd))
                    for det, run, r in (("adaptive", A, A.log["r"]), ("momentum", A, A.log["r_mom"]),
                                        ("id", A, r_id), ("pdff", P, P.log["r"]))}
     return out
-
-
-def _segment(run, r, band) -> dict:
-    """What `armguard calibrate`'s rule choice sees of one collision-free run (calibration_segments): the residual
-    and its friction band after ARM_S (the tail fit) and over the first START_S s (the arming choice), float32."""
-    from armguard.runtime.control.arming_choice import START_S
-
-    keep, head = run.t > ARM_S, run.t < run.t[0] + START_S
-    f = lambda x: np.asarray(x, np.float32)     # noqa: E731
-    return {"fit": (f(r[keep]), f(band[keep])), "start": (f(r[head]), f(band[head]))}
 
 
 def calib_plus_job(case, ctx) -> dict:
@@ -190,7 +181,7 @@ def calib_plus_job(case, ctx) -> dict:
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
     band = _extra(A, model, _qd_des(sc, model))
     return {"adaptive+": CS.calib_stats(A.log["r"], band, A.t > ARM_S, p),
-            "_seg": {"adaptive+": _segment(A, A.log["r"], band)}}
+            "_seg": {"adaptive+": CB.segment(A, A.log["r"], band)}}
 
 
 def eval_job(case, ctx) -> list[dict]:
@@ -207,7 +198,7 @@ def eval_job(case, ctx) -> list[dict]:
         cal["adaptive"]["sigma"])
     cals = {d: _cal(case.robot, d, cal[d]) for d in DETECTORS}
     cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"],
-                                                       "rule": _on_sigma(cal["adaptive+"], cal["adaptive"]["sigma"])})
+                                                       "rule": CB.on_sigma(cal["adaptive+"], cal["adaptive"]["sigma"])})
     sc = {d: base.replace(detector=_det_table(d == "adaptive+", kplus if d == "adaptive+" else cal[d]["k"], ctx))
           for d in DETECTORS}
     kw = {"model": model, "a_log_every": A_LOG_S, "record_momentum": True, "momentum_gain": OBSERVER_GAIN}
@@ -244,35 +235,6 @@ def eval_job(case, ctx) -> list[dict]:
     return recs
 
 
-def _on_sigma(entry, sigma):
-    """adaptive+'s rule with its levels (k, k_contact, k_unarmed) expressed on another sigma (adaptive's)."""
-    rule = entry.get("rule")
-    if not rule:
-        return None
-    f = np.asarray(entry["sigma"]) / np.asarray(sigma)
-    out = {**rule, "k": (np.asarray(rule["k"]) * f).tolist(), "k_contact": (np.asarray(rule["k_contact"]) * f).tolist()}
-    if rule.get("arming"):
-        out["arming"] = {**rule["arming"], "k_unarmed": (np.asarray(rule["arming"]["k_unarmed"]) * f).tolist()}
-    return out
-
-
-def offline_arming(t, z, k, P: int, arming) -> tuple[np.ndarray, int, float, str]:
-    """The monitor's quiet arming (control.arming) applied to a record: (z with its unarmed samples scaled by
-    k / k_unarmed, so that z > k there means z > k_unarmed; the first sample the rule runs at; the stamp it arms
-    at; why). z (N, n) the excess (|r - mu| - band) / sigma, k (n,), P samples of persistence."""
-    from armguard.runtime.control.arming import arming_time
-
-    k = np.asarray(k, float)
-    over = M.run_lengths(z > k).max(axis=1) >= P
-    t = np.asarray(t, float)
-    t_arm, by = arming_time(t, over, arming)
-    zz = np.array(z, float)
-    pre = t < t_arm - 1e-9
-    zz[pre] *= k / np.asarray(arming["k_unarmed"], float)
-    first = int(np.argmax(t - t[0] >= arming["min_s"] - 1e-9))
-    return zz, first, t_arm, by
-
-
 def _sources(det, run, r, cal, extra, n, arm, refr, P):
     """(event source, grid, threshold N m or None, paper-rule source or None, over, arm, arming) of one detector
     on one run; with the calibrated arming (the entry's rule) the rule runs from its min_s at k_unarmed and at k
@@ -288,7 +250,7 @@ def _sources(det, run, r, cal, extra, n, arm, refr, P):
     armed = None
     ar = (c.get("rule") or {}).get("arming")
     if ar:
-        z, arm, t_arm, by = offline_arming(run.t[:len(z)], z, c["k"], P, ar)
+        z, arm, t_arm, by = CB.offline_arming(run.t[:len(z)], z, c["k"], P, ar)
         armed = {"t_s": t_arm, "by": by, "after_s": t_arm - float(run.t[0])}
     src = EV.RuleSource(z, c["k"], P, arm, refr)
     paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)

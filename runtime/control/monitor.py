@@ -12,6 +12,10 @@ prefilter, bands, arming, observer gain and id bandwidth (`thresholds.apply_rule
 rest: fault checks, gains of the noise model, dt0). A calibration for another detector than options.detector
 (a file's, or any format-2 one), or for other parameters than `a_hat` (format 2), is refused (CalibrationError).
 
+Arming (arming.py): a rule calibration chose carries its arming (options.arming, the quiet criterion): from
+min_s the rule runs at k_unarmed >= k, and at k once the k-level condition has not held for quiet_s (at max_s
+at the latest); without it, armed arm_after_s after the first sample (or once the estimate settled).
+
 Two levels: the collision level (k, latched: st.alarm, the reaction) and the contact level (k_contact <= k:
 |r_i - mu_i| > k_contact,i sigma_i s_i + b_i for the persistence time; st.contact while it holds, never latched).
 

@@ -13,7 +13,7 @@ for the residual, momentum and id detectors. Per run: the alarm before the conta
 delay, when and why the rule armed (summary.json `armed`), the cup's peak force and whether it was crushed.
 
     nice -n 5 .venv/bin/python studies/fast_start.py [--work /tmp/armguard_fast_start]
-        [--out studies/out/fast_start.json]
+        [--out studies/out/fast_start.json]          # then --summary reprints the summary table
 """
 
 from __future__ import annotations
@@ -102,11 +102,36 @@ def run(work, tag, toml_text, thr, detector):
             "peak_N": None if not cup else round(cup["peak_force"], 2), "fault": s.get("fault")}
 
 
+def summary(rows) -> str:
+    """Per speed, detector and arming: false alarms (of the 4 runs), contacts detected after the start (of the 3
+    cup and 1 s-pulse runs), the 0.02 s pulse detected, the arming instants (range) and the cups crushed."""
+    out = ["| speed | detector | arming | false alarms | contacts after the start detected (delay, ms) | "
+           "pulse at 0.02 s detected (delay, ms) | armed at, s | cups crushed |", "|---|---|---|---|---|---|---|---|"]
+    keys = dict.fromkeys((r["speed"], r["detector"], r["arming"]) for r in rows)
+    for sp, det, arm in keys:
+        rs = [r for r in rows if (r["speed"], r["detector"], r["arming"]) == (sp, det, arm)]
+        late = [r for r in rs if not r["case"].endswith("0.02 s")]
+        early = [r for r in rs if r["case"].endswith("0.02 s")]
+        d = [r["delay_ms"] for r in late if r["detected"]]
+        e = [r["delay_ms"] for r in early if r["detected"]]
+        at = [r["armed_s"] for r in rs if r["armed_s"] is not None]
+        cups = [r for r in rs if r["crushed"] is not None]
+        out.append(f"| {sp} | {det} | {arm} | {sum(r['false_alarm'] for r in rs)} | {len(d)}/{len(late)} "
+                   f"({', '.join(f'{x:.0f}' for x in d)}) | {len(e)}/{len(early)}"
+                   f"{' (' + ', '.join(f'{x:.0f}' for x in e) + ')' if e else ''} | "
+                   f"{min(at):.3f}-{max(at):.3f} | {sum(bool(r['crushed']) for r in cups)}/{len(cups)} |")
+    return "\n".join(out)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--work", default="/tmp/armguard_fast_start")
     ap.add_argument("--out", default="studies/out/fast_start.json")
+    ap.add_argument("--summary", action="store_true", help="only print the summary table of --out (no runs)")
     a = ap.parse_args(argv)
+    if a.summary:
+        print(summary(json.loads(Path(a.out).read_text())["rows"]))
+        return
     work = Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
     thr = files(work)
@@ -136,6 +161,8 @@ def main(argv=None):
         d = "–" if r["delay_ms"] is None else f"{r['delay_ms']:.0f}"
         print(f"| {r['case']} | {r['speed']} | {r['detector']} | {r['arming']} | {fa} | "
               f"{'yes' if r['detected'] else 'no'} | {d} | {arm} | {c} |")
+    print()
+    print(summary(rows))
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     Path(a.out).write_text(json.dumps({"rows": rows, "thresholds": {k: str(v) for k, v in thr.items()},
                                        "arming": json.loads(thr["calibrated (quiet)"].read_text())["rule"]["arming"]},

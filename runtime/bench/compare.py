@@ -124,3 +124,51 @@ def write_json(folder, out=None) -> Path | None:
     p = Path(out or folder / "detection_compare.json")
     atomic_write_text(p, json.dumps(compare(new, old), indent=1) + "\n")
     return p
+
+
+def merge_runs(out_dir, *dirs) -> dict:
+    """One results folder from runs of disjoint robots (e.g. one process per robot): records, identification,
+    calibration, compute time and the per-robot summary joined, the derived tables recomputed (report.rebuild's
+    way); wall_s the longest run's (they ran side by side). Writes out_dir's results.json, report.md, plots."""
+    from armguard.runtime.bench import metrics as M
+    from armguard.runtime.bench.detection import KS, PS
+    from armguard.runtime.bench.report import write_all
+    from armguard.runtime.bench.results import _cfg, force_tables, headline, roc_tables
+
+    runs = [json.loads((Path(d) / "results.json").read_text()) for d in dirs]
+    recs = [r for x in runs for r in x["records"]]
+    robots = sorted({r["robot"] for r in recs})
+    res = dict(runs[0])
+    res["records"] = recs
+    for key in ("identification", "calibration", "compute_us"):
+        res[key] = {k: v for x in runs for k, v in x[key].items()}
+    s = {k: v for k, v in runs[0]["summary"].items() if k != "per_robot"}
+    s.update({"records": len(recs), "cases": sum(x["summary"]["cases"] for x in runs),
+              "simulations": sum(x["summary"]["simulations"] for x in runs),
+              "wall_s": max(x["summary"]["wall_s"] for x in runs),
+              "executor": " + ".join(f"{x['summary']['executor']}" for x in runs) + " (side by side)",
+              "per_robot": {k: v for x in runs for k, v in x["summary"]["per_robot"].items()}})
+    res["summary"] = s
+    res["suite"] = "; ".join(x["suite"] for x in runs)
+    res.update({"config": {**_cfg(), "k_rule": runs[0]["config"].get("k_rule", "margin")},
+                "headline": {rb: headline(recs, rb) for rb in robots},
+                "roc": {rb: roc_tables(recs, rb, KS, PS) for rb in robots},
+                "force": force_tables(recs, robots), "aggregate": M.aggregate(recs)})
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    write_all(Path(out_dir), res)
+    return res
+
+
+if __name__ == "__main__":
+    import argparse
+
+    ap = argparse.ArgumentParser(description="detection benchmark: join per-robot runs; the comparison JSON")
+    ap.add_argument("--merge", nargs="+", metavar="DIR", help="per-robot results folders to join into --out")
+    ap.add_argument("--out", default="bench/results/detection")
+    ap.add_argument("--results", default="bench/results", help="write RESULTS/detection_compare.json")
+    a = ap.parse_args()
+    if a.merge:
+        r = merge_runs(a.out, *a.merge)
+        print(f"wrote {a.out}: {r['summary']['records']} records of {', '.join(sorted(r['headline']))}")
+    p = write_json(a.results)
+    print(f"wrote {p}" if p else "no comparison: detection/ or detection_margin/ missing")

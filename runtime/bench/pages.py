@@ -6,7 +6,8 @@ it came from and the machine and date that file records. A benchmark that has no
 missing, never filled in from another row.
 
 Inputs (all optional): kernels.json, loop.json, replay.json, derive.json, compile.json, isolation.json,
-reactions.json, cup_speed.json, ros2.json, detection/report.md (its headline sections are copied verbatim).
+reactions.json, cup_speed.json, ros2.json, detection/report.md (its headline sections are copied verbatim), and
+detection/results.json with detection_margin/results.json (the former rule's run: the comparison, compare.py).
 """
 
 from __future__ import annotations

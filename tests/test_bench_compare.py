@@ -27,17 +27,19 @@ def test_compare_scores_only_the_common_cases(monkeypatch):
 
     def fake_headline(records, robot):
         seen.setdefault(robot, []).append(sorted({r.get("run_case", r["case"]) for r in records}))
-        assert all(r.get("duration_s") != 4.0 for r in records)
         return {"adaptive": {"strong_impacts": 2, "strong_detected": 1, "min_detectable_N": {}}}
 
     import armguard.runtime.bench.results as R
     monkeypatch.setattr(R, "headline", fake_headline)
-    def rec(case, run=None, dur=16.0):
-        return {"robot": "arm3", "case": case, "duration_s": dur, **({"run_case": run} if run else {})}
+    def rec(case, run=None):
+        return {"robot": "arm3", "case": case, **({"run_case": run} if run else {})}
 
-    new = {"config": {"k_rule": "calibrate"}, "records": [rec("a#0", "a"), rec("a#1", "a"), rec("f"), rec("h")]}
-    old = {"config": {}, "records": [rec("a#0", "a"), rec("b#0", "b"), rec("f"), rec("g"), rec("h", dur=4.0)]}
+    new = {"config": {"k_rule": "calibrate"}, "suite": "reduced", "records": [rec("a#0", "a"), rec("a#1", "a"),
+                                                                               rec("f")]}
+    old = {"config": {}, "suite": "default", "records": [rec("a#0", "a"), rec("b#0", "b"), rec("f"), rec("g")]}
     c = C.compare(new, old)
     assert c["cases"] == 2 and seen["arm3"] == [["a", "f"], ["a", "f"]]
     assert c["rule_new"] == "calibrate" and c["rule_old"] == "margin"
     assert c["robots"]["arm3"]["adaptive"]["checks"]["strong_within"]
+    with pytest.raises(ValueError, match="quick"):
+        C.compare({**new, "suite": "quick"}, old)

@@ -26,8 +26,11 @@ def compare(new: dict, old: dict) -> dict:
     """{robot: {detector: {"new": row, "old": row, "checks": {...}}}} on the cases of `new` that `old` ran too."""
     from armguard.runtime.bench.results import headline
 
-    def case_of(r):          # a case is its id and its length (a quick suite's case of the same id is shorter)
-        return r.get("run_case", r["case"]), round(float(r.get("duration_s", 0.0)), 3)
+    if (new.get("suite") == "quick") != (old.get("suite") == "quick"):
+        raise ValueError("a quick suite's cases are not the default suite's of the same id: compare like with like")
+
+    def case_of(r):
+        return r.get("run_case", r["case"])
 
     common = {case_of(r) for r in new["records"]} & {case_of(r) for r in old["records"]}
     recs_new = [r for r in new["records"] if case_of(r) in common]

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from armguard.runtime.bench import calibrated as CB
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import evaluate as EV
@@ -65,12 +66,14 @@ def _det_table(plus: bool, k=None, ctx=None) -> dict:
 
 
 def _cal(robot, det, entry):
-    """A runtime Calibration (mu, sigma) from a calibration entry of pool_stats."""
+    """A runtime Calibration (mu, sigma; with the rule calibration chose, when the entry has one: the monitor then
+    applies it as it is, k, band, arming) from a calibration entry of detection.pool_calibration."""
     from armguard.runtime.control.calibration import Calibration
 
     kind = det if det in ("momentum", "id") else "residual"      # adaptive, adaptive+, pdff: the paper's residual
     return Calibration(robot=robot, detector=kind, mu=tuple(entry["mu"]), sigma=tuple(entry["sigma"]), a_hat=None,
-                       base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S)
+                       base_param_names=(), samples=int(entry["samples"]), skip_s=ARM_S, rule=entry.get("rule"),
+                       format=2 if entry.get("rule") else 1)
 
 
 def _extra(run, model, qd_des) -> np.ndarray:
@@ -157,6 +160,9 @@ def calib_job(case, ctx) -> dict:
     keep = A.t > ARM_S          # the streams of the sequential tests (whitening, threshold; seqdet.design)
     out["_raw"] = {"adaptive": A.log["r"][keep].astype(np.float32), "momentum": A.log["r_mom"][keep].astype(
         np.float32)}
+    out["_seg"] = {det: CB.segment(run, r, _extra(run, model, qd))
+                   for det, run, r in (("adaptive", A, A.log["r"]), ("momentum", A, A.log["r_mom"]),
+                                       ("id", A, r_id), ("pdff", P, P.log["r"]))}
     return out
 
 
@@ -173,7 +179,9 @@ def calib_plus_job(case, ctx) -> dict:
     A = simulate(sc, model=model, a0=a0, detector="residual", calibration=_cal(case.robot, "adaptive", cal),
                  a_log_every=A_LOG_S)
     p = int(round(PERSISTENCE_MS * 1e-3 / sc.control_dt))
-    return {"adaptive+": CS.calib_stats(A.log["r"], _extra(A, model, _qd_des(sc, model)), A.t > ARM_S, p)}
+    band = _extra(A, model, _qd_des(sc, model))
+    return {"adaptive+": CS.calib_stats(A.log["r"], band, A.t > ARM_S, p),
+            "_seg": {"adaptive+": CB.segment(A, A.log["r"], band)}}
 
 
 def eval_job(case, ctx) -> list[dict]:
@@ -189,7 +197,8 @@ def eval_job(case, ctx) -> list[dict]:
     kplus = np.asarray(cal["adaptive+"]["k"]) * np.asarray(cal["adaptive+"]["sigma"]) / np.asarray(
         cal["adaptive"]["sigma"])
     cals = {d: _cal(case.robot, d, cal[d]) for d in DETECTORS}
-    cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"]})
+    cals["adaptive+"] = _cal(case.robot, "adaptive+", {**cal["adaptive+"], "sigma": cal["adaptive"]["sigma"],
+                                                       "rule": CB.on_sigma(cal["adaptive+"], cal["adaptive"]["sigma"])})
     sc = {d: base.replace(detector=_det_table(d == "adaptive+", kplus if d == "adaptive+" else cal[d]["k"], ctx))
           for d in DETECTORS}
     kw = {"model": model, "a_log_every": A_LOG_S, "record_momentum": True, "momentum_gain": OBSERVER_GAIN}
@@ -227,18 +236,26 @@ def eval_job(case, ctx) -> list[dict]:
 
 
 def _sources(det, run, r, cal, extra, n, arm, refr, P):
-    """(event source, grid, threshold N m or None, paper-rule source or None) of one detector on one run."""
+    """(event source, grid, threshold N m or None, paper-rule source or None, over, arm, arming) of one detector
+    on one run; with the calibrated arming (the entry's rule) the rule runs from its min_s at k_unarmed and at k
+    from the instant the criterion arms it (offline_arming), else from `arm` at k."""
     from armguard.runtime.scenarios.build import paper_k
 
     if det in SEQ:
         src = EV.SeqGrid(SQ.Source(cal[det], r, arm, refr))
-        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0
+        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0, arm, None
     c = cal[det]
-    z = CS.excess(r, c["mu"], c["sigma"], extra)
+    band = c.get("rule") is None or c["rule"]["reversal_band"]
+    z = CS.excess(r, c["mu"], c["sigma"], extra if band else 0.0)
+    armed = None
+    ar = (c.get("rule") or {}).get("arming")
+    if ar:
+        z, arm, t_arm, by = CB.offline_arming(run.t[:len(z)], z, c["k"], P, ar)
+        armed = {"t_s": t_arm, "by": by, "after_s": t_arm - float(run.t[0])}
     src = EV.RuleSource(z, c["k"], P, arm, refr)
     paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)
     thr = np.asarray(c["k"]) * np.asarray(c["sigma"])
-    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0
+    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0, arm, armed
 
 
 def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
@@ -253,13 +270,14 @@ def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
     P = int(round(PERSISTENCE_MS * 1e-3 / dt))
     arm = int(round(ARM_S / dt))
     refr = int(round(REFRACTORY_S / dt))
-    src, grid, thr, paper, over = _sources(det, run, r, cal, extra, n, arm, refr, P)
+    src, grid, thr, paper, over, arm, armed = _sources(det, run, r, cal, extra, n, arm, refr, P)
     force = np.asarray(run.log["contact_force"]).sum(axis=1)
     t_c = run.t_contact
     rec = {"case": case.id, "robot": case.robot, "scenario": case.family, "condition": case.condition,
            "seed": case.seed, "detector": det, "closed_loop": case.closed_loop, "truth": case.truth,
            "duration_s": N * dt, "contact": t_c is not None and case.family not in ("free", "payload_step"),
-           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None),
+           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None), "armed": armed,
+           "in_loop_armed": getattr(run, "armed", None),
            "timing": {"sim_wall_s": run.wall_s, "us_per_step": run.step_us.get("total")}}
     ev = src.events()
     rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)

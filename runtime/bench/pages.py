@@ -6,7 +6,8 @@ it came from and the machine and date that file records. A benchmark that has no
 missing, never filled in from another row.
 
 Inputs (all optional): kernels.json, loop.json, replay.json, derive.json, compile.json, isolation.json,
-reactions.json, cup_speed.json, ros2.json, detection/report.md (its headline sections are copied verbatim).
+reactions.json, cup_speed.json, ros2.json, detection/report.md (its headline sections are copied verbatim), and
+detection/results.json with detection_margin/results.json (the former rule's run: the comparison, compare.py).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import json
 from pathlib import Path
 
 from armguard.fileio import atomic_write_text
+from armguard.runtime.bench.compare import section as compare_section
 
 DEFAULT_RESULTS = Path("bench/results")
 DEFAULT_PAGE = Path("docs/results.md")
@@ -177,6 +179,7 @@ def build_page(folder: Path) -> str:
            "file of that folder, and names it. Re-run a benchmark, then this command, to refresh the page.", ""]
     missing = []
     out += detection_section(folder)
+    out += compare_section(folder)
     for name, fn in SECTIONS:
         d = _load(folder, name)
         if d is None:

@@ -114,6 +114,8 @@ class MonitorOptions:
     arm_settle_rate: float | None = _D.arm_settle_rate
     arm_settle_window_s: float = 1.0                 # s
     arm_settle_max_s: float = _D.arm_settle_max_s    # s after the first sample: armed then even if not settled
+    arming: dict | None = None                       # the calibrated quiet criterion {min_s, quiet_s, max_s,
+                                                     # k_unarmed} (arming.py; replaces arm_after_s / arm_settle_rate)
     k_suspect: float | None = None                   # suspicion band (anti-masking, lagged reference; None: off)
     suspect_s: float | None = None                   # s the suspicion band must hold (default persistence_s)
     antimasking: bool = _D.antimasking               # status.freeze while suspicious (+ freeze_hold_s), after detection

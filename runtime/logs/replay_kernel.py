@@ -37,6 +37,7 @@ def supports(mon) -> tuple[bool, str]:
         (nat.track_noise_gain or o.noise_adapt_s is not None, "noise-model scaling"),
         (o.k_suspect is not None or bool(o.antimasking), "the suspicion band / anti-masking"),
         (o.arm_settle_rate is not None, "arming on settling"),
+        (o.arming is not None, "the calibrated quiet arming"),
         (nat.pre is not None, "a prefilter"),
         (mon.status.fault is not None, "the monitor has faulted"),
         (mon.n > MAXN, f"more than {MAXN} joints"),

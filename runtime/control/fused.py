@@ -83,7 +83,7 @@ class FusedResidual:
         np.concatenate(parts, out=self._buf)
         if self.rule_on:
             cr._mask[:] = held
-            scale = mon._scale
+            scale = mon._rscale
             if scale is None:
                 cr._st.has_scale = 0
             else:

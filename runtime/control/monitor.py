@@ -69,6 +69,7 @@ from armguard.runtime.control.faultcheck import TOL, FaultCheck
 from armguard.runtime.control.fused import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
+from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
@@ -166,6 +167,8 @@ class Monitor:
         self._track_ng = self._kd is not None and self._lam is not None and (self._ng_cal is not None
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
+        self._terms = UncertaintyTerms.from_options(model, o) if self.detect else None
+        self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
@@ -220,7 +223,10 @@ class Monitor:
         self._t_prev = None
         self._t0 = None
         self._freeze_until = -math.inf
-        self._scale = None
+        self._scale = None                  # the noise model's threshold scale (n,) or None
+        self._rscale = None                 # the rule's: the noise scale and the uncertainty terms (rule_scale)
+        if self._terms is not None:
+            self._terms.reset()
         self._nvar = None                   # online noise estimate, (n,) in calibrated sigma^2 units
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
@@ -271,7 +277,7 @@ class Monitor:
                 and (st.armed or not self.detect)
                 and (held is not None or not o.reversal_band) and qd is not None and q_des is not None
                 and qd_des is not None and o.check_faults and not prechecked and t_prev is not None
-                and not (self._track_ng and self._samples % o.gain_every == 0)):
+                and not (self._periodic and self._samples % o.gain_every == 0)):
             return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.fused)
                              False if held is None else held)
         dt = o.dt0 if t_prev is None else t - t_prev
@@ -307,19 +313,15 @@ class Monitor:
                 st.r_mom = self._pre_mom.update(st.r_mom)
         elif kind == "momentum":
             st.r_mom = r
-        if self._track_ng and self._samples % o.gain_every == 0:
-            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
-            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
-            self._ng = self._kd + self._lam * np.diag(H)
-            if self._ng_cal is not None:
-                self._scale = self._ng / self._ng_cal
+        if self._periodic and self._samples % o.gain_every == 0:
+            self._periodic_step(t, q, qd, q_des, qd_des, qdd_des)
         st.noise_gain = self._ng
         self._samples += 1
         if o.check_faults and not math.isfinite(_sum(r)):
             self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
             return st
         rule = self.rule
-        scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
+        scale = self._rscale if o.noise_adapt_s is None else self._noise_scale(r, dt)
         if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
             st.armed = True
             band = None
@@ -347,6 +349,29 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
+    def _periodic_step(self, t, q, qd, q_des, qd_des, qdd_des, commit=True):
+        """Every gain_every samples: the noise gain K_D + Lambda diag H^(q) (and its threshold scale) and the
+        uncertainty terms (uncertainty.py) at the desired state (the measured one without it); returns
+        (noise gain, noise scale, rule scale). commit: keep them (the fast loop commits after its kernel)."""
+        o = self.opt
+        ng, scale = self._ng, self._scale
+        if self._track_ng:
+            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
+            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
+            ng = self._kd + self._lam * np.diag(H)
+            if self._ng_cal is not None:
+                scale = ng / self._ng_cal
+        extra = None
+        if self._terms is not None:
+            z = self._zeros
+            qs = (q, qd, z) if q_des is None else (q_des, z if qd_des is None else qd_des,
+                                                   z if qdd_des is None else qdd_des)
+            extra = self._terms.update(*qs, qd, self.a_hat, t)
+        rscale = rule_scale(scale, extra, self.rule.thr)
+        if commit:
+            self._ng, self._scale, self._rscale = ng, scale, rscale
+        return ng, scale, rscale
+
     def _after_rule(self, t, was) -> None:
         """The Status after the threshold step (was: rule.detected before it): active, threshold, the
         detection (latched), the anti-masking hold."""
@@ -377,7 +402,8 @@ class Monitor:
         if not (rule.suspicious or rule.detected) and bool(np.all(z2 < o.noise_gate ** 2 * self._nvar)):
             self._nvar += min(dt / o.noise_adapt_s, 1.0) * (z2 - self._nvar)
         s = np.clip(np.sqrt(self._nvar), 1.0, o.noise_max_scale)
-        return s if self._scale is None else s * self._scale
+        s = s if self._scale is None else s * self._scale
+        return rule_scale(s, None if self._terms is None else self._terms.extra, rule.thr)
 
     def _held(self, t, qd_des):
         """Causal: joint i held still when |qd_d,i| < 1e-3 rad/s for the last held_window_s."""

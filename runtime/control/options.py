@@ -39,6 +39,12 @@ class MonitorOptions:
     stick_velocity: float = 0.5           # rad/s, |qd_d| width of that term
     stick_width: float = 0.3              # rad/s, |qd| (measured) width of that term
     friction_margin: float = 0.3          # x Fc^ added to the band everywhere (friction drift after calibration)
+    viscous_margin: float = 0.0           # x |Fv^ qd| added to the thresholds (viscous drift; uncertainty.py)
+    coulomb_margin: float = 0.0           # x |Fc^| added to the thresholds (Coulomb drift beyond friction_margin)
+    payload_kg: float = 0.0               # kg: the torque bound of a payload this heavy at the tool, added ...
+    payload_radius: float = 0.1           # m: ... with its centre of mass anywhere within this of the flange
+    adapt_margin: float = 0.0             # x |Y (a^(t) - a^(t - adapt_window_s))|: the estimate in motion
+    adapt_window_s: float = 1.0           # s
     held_window_s: float = 0.5            # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = None  # lagged reference a_ref (residual detector)
     inertia_scaling: bool = False         # needs kd, lam and calibration.noise_gain

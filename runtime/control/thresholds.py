@@ -32,7 +32,14 @@ CONTACT_FLOOR_K = 2.0
 STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, "reversal_velocity": 0.05,
              "stick_band": 2.0, "stick_velocity": 0.5, "stick_width": 0.3, "friction_margin": 0.3,
              "arm_after_s": 0.2, "arm_settle_rate": None, "observer_gain": 50.0, "id_bandwidth": 120.0,
-             "inertia_scaling": False}
+             "inertia_scaling": False,
+             # the terms that follow the model's uncertainty on a plant that changes (uncertainty.py; measured in
+             # studies/changed_plant_long.py, docs/calibration.md): friction and payload drift after calibration
+             "viscous_margin": 0.5, "coulomb_margin": 0.2, "payload_kg": 1.0, "payload_radius": 0.1,
+             "adapt_margin": 0.0, "adapt_window_s": 1.0}
+# rule fields a file may lack (written from the uncertainty terms on): absent, the Monitor's options decide (off)
+TERM_KEYS = ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin", "adapt_window_s")
+TERMS_OFF = {"viscous_margin": 0.0, "coulomb_margin": 0.0, "payload_kg": 0.0, "adapt_margin": 0.0}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
 RULE_KEYS = OPTION_KEYS + ("false_alarm_rate_per_h", "expected_false_alarms_per_h", "contact_rate_per_h",
                            "tail", "origin")
@@ -135,7 +142,7 @@ def check_rule(path, where: str, rule, n: int) -> None:
         if key not in RULE_KEYS:
             raise CalibrationError(path, f"{where}.{key}", "unknown field")
     for key in OPTION_KEYS:
-        if key not in rule:
+        if key not in rule and key not in TERM_KEYS:
             raise CalibrationError(path, f"{where}.{key}", "missing")
     try:
         for key in ("k", "k_contact"):
@@ -154,6 +161,12 @@ def check_rule(path, where: str, rule, n: int) -> None:
             V.number(path, f"{where}.{key}", rule[key], 0.0, lo_open=True)
         for key in ("stick_band", "friction_margin", "arm_after_s"):
             V.number(path, f"{where}.{key}", rule[key], 0.0)
+        for key in ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin"):
+            if key in rule:
+                V.number(path, f"{where}.{key}", rule[key], 0.0, unit={"payload_kg": "kg", "payload_radius": "m"}
+                         .get(key, ""))
+        if "adapt_window_s" in rule:
+            V.number(path, f"{where}.adapt_window_s", rule["adapt_window_s"], 0.0, lo_open=True, unit="s")
         for key in ("reversal_band", "inertia_scaling"):
             if not isinstance(rule[key], bool):
                 raise CalibrationError(path, f"{where}.{key}", "must be true or false")

@@ -19,13 +19,15 @@ K_TINY = 1e-12
 def log_segments(log, model, detector, a_hat=None, structure=None, held=None):
     """[(r, b), ...] of one detector over a log (logs.io.RobotLog), cut at gaps; and the step dt (s)."""
     from armguard.runtime.control.monitor import MonitorOptions
-    from armguard.runtime.control.thresholds import STRUCTURE, apply_rule
+    from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, apply_rule
     from armguard.runtime.logs.replay import run_monitor
 
     st = dict(STRUCTURE if structure is None else structure)
     dt = float(np.median(np.diff(log.t)))
     n = model.n
-    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n}
+    # the band b: the friction band alone (the uncertainty terms widen the rule for a plant that changes after
+    # calibration; the fit sees the residual of the plant it calibrates on)
+    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n, **TERMS_OFF}
     opts = apply_rule(MonitorOptions(detector=detector, dt0=dt, check_faults=False), rule)
     R, T, _, _, _ = run_monitor(log, model, opts, None, a_hat, held=held)
     t = log.t[:len(R)]

@@ -61,6 +61,7 @@ class FastLoop:
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
         self.plant, self.ctrl, self.mon, self.react, self.rec, self.fz = plant, ctrl, mon, react, rec, fz
+        self.traj = traj
         n = model.n
         self.n, self.a_every = n, a_every
         sens, cf, cr = plant.sensors, plant._cf, mon._crule
@@ -71,7 +72,7 @@ class FastLoop:
                         sens=sens._c[2], sens_q=_addr(sens._c[3]), ctrl=ctrl.c_step.addr,
                         ctrl_head=_addr(ctrl.f.leading_inputs(5)), mon=ctypes.cast(fz.kernel, ctypes.c_void_p).value,
                         mon_st=fz.state, br=cr._addr, fc_buf=_addr(mon.faults._fin_all), has_ref=int(not fz.momentum),
-                        rule_on=int(fz.rule_on), track_ng=int(mon._track_ng), gain_every=mon.opt.gain_every,
+                        rule_on=int(fz.rule_on), track_ng=int(mon._periodic), gain_every=mon.opt.gain_every,
                         antimasking=int(mon.opt.antimasking), q_prev=_addr(mon._q_prev_buf), mask=_addr(cr._mask),
                         held=0 if held is None else _addr(held), tq=_addr(traj.q), tqd=_addr(traj.qd),
                         tqdd=_addr(traj.qdd), tau_a=_addr(ctrl.tau_a), tau_d=_addr(ctrl.tau_d), eps=_addr(ctrl.eps),
@@ -121,11 +122,11 @@ class FastLoop:
         st.adapt = int(ctrl.adapt_enabled)
         cr = mon._crule
         if self.fz.rule_on:                     # as FusedResidual._run does every sample
-            if mon._scale is None:
+            if mon._rscale is None:
                 cr._st.has_scale = 0
             else:
                 cr._st.has_scale = 1
-                cr._sc[:] = mon._scale
+                cr._sc[:] = mon._rscale
         self.fz.prepare(mon)                     # the state the monitor's kernel keeps a C copy of
         ng = ms.noise_gain if ms.noise_gain is not None else self._zero
         rm = ms.r_mom if ms.r_mom is not None else self._zero
@@ -239,22 +240,24 @@ class FastLoop:
         return k, self.fz.post(mon, t, self._st.code, mon.rule.detected)
 
     def _noise_gain_step(self, k) -> int:
-        """Step k's monitor sample with the noise-gain update Monitor.update makes every gain_every samples: H^ at
-        the measured q on the live estimate, the threshold scale from it into the rule's buffer, then the
-        kernel (stage 3). The new gain is the monitor's unless the fault checks stopped the sample (as there,
-        where the update comes after them). Returns the tick's code."""
-        mon, st, n = self.mon, self._st, self.n
-        ng = mon._kd + mon._lam * np.diag(mon._H.fast(self.meas[:n], mon.a_hat))
-        scale = mon._scale if mon._ng_cal is None else ng / mon._ng_cal
+        """Step k's monitor sample with the update Monitor.update makes every gain_every samples
+        (`Monitor._periodic_step`: the noise gain, H^ at the measured q on the live estimate, and the uncertainty
+        terms at the desired state), the rule's scale from them into its buffer, then the kernel (stage 3). The
+        new values are the monitor's unless the fault checks stopped the sample (as there, where the update comes
+        after them). Returns the tick's code."""
+        mon, st, n, tr = self.mon, self._st, self.n, self.traj
+        ng, scale, rscale = mon._periodic_step(k * self.plant.control_dt, self.meas[:n], self.meas[n:], tr.q[k],
+                                               tr.qd[k], tr.qdd[k], commit=False)
         cr = mon._crule
-        if self.fz.rule_on and scale is not None:
+        if self.fz.rule_on and rscale is not None:
             cr._st.has_scale = 1
-            cr._sc[:] = scale
+            cr._sc[:] = rscale
         rc = self._fn(self._addr, k, 3)
         if rc != MID or not 0 < st.code < ACT:
-            mon._ng, mon._scale = ng, scale
-            self._hold = (ng, self._hold[1])
-            st.ng = _addr(ng)
+            mon._ng, mon._scale, mon._rscale = ng, scale, rscale
+            if mon._track_ng:
+                self._hold = (ng, self._hold[1])
+                st.ng = _addr(ng)
         return rc
 
     def _back_off(self, k) -> None:

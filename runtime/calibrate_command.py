@@ -5,10 +5,13 @@ written by Calibration.save (temp file + rename) and replaces an existing file o
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from armguard.console import LOG, fixed, kv_table, num, progress_enabled
 from armguard.errors import InputError
+from armguard.runtime.control.thresholds import STRUCTURE, with_payload
 
 LATER_CHANGES = ("payload", "friction_scale_v", "friction_scale_c", "stribeck")
 
@@ -49,6 +52,7 @@ def _cmd_calibrate(args) -> int:
     # written by Calibration.save (temp file + rename); an existing file only if it is a thresholds file
     out = check_out_file(args.out, "--out", replaces=is_thresholds_file, what="an armguard thresholds file")
     rate = _rate_arg(args)
+    payload = _payload_arg(args)
     robot = args.robot_opt or args.robot
     if robot is None:
         raise InputError("<command line>", "robot", "name the robot (positional or --robot)")
@@ -85,6 +89,7 @@ def _cmd_calibrate(args) -> int:
                          f"{e} (make the calibration runs longer)") from None
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
                               controller="adaptive")
+    cal = with_payload(cal, payload)
     cal.save(out)
     LOG.info(calibrate_table(model, sc.name, args.identify, ident, cal, args.out))
     return 0
@@ -95,6 +100,13 @@ def _rate_arg(args) -> float:
     if not (np.isfinite(r) and 0.0 < r <= 3600.0):
         raise InputError("<command line>", "--false-alarm-rate", f"must be a rate per hour in (0, 3600], got {r}")
     return float(r)
+
+
+def _payload_arg(args) -> float | None:
+    kg = getattr(args, "payload", None)
+    if kg is not None and not (math.isfinite(kg) and 0.0 <= kg <= 1e3):
+        raise InputError("<command line>", "--payload", f"must be a mass in [0, 1000] kg, got {kg}")
+    return kg
 
 
 def _detectors_arg(det: str):
@@ -141,4 +153,7 @@ def add_calibrate_command(sub) -> None:
                    help="detector(s) to calibrate (default all: the file holds residual, momentum and id)")
     p.add_argument("--identify", type=arg_seconds, default=60.0, help="identification time, s (default 60)")
     p.add_argument("--repeats", type=arg_count, default=6, help="calibration runs (default 6)")
+    p.add_argument("--payload", type=float, default=None, metavar="KG",
+                   help="payload allowance: the thresholds tolerate the torque of a payload this heavy at the tool "
+                        f"(default {STRUCTURE['payload_kg']:g} kg; 0: off; docs/calibration.md)")
     p.set_defaults(func=_cmd_calibrate)

@@ -8,7 +8,7 @@ import pytest
 
 from armguard.runtime.control.calibration import Calibration
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.control.thresholds import STRUCTURE, contact_holds
+from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, contact_holds
 from armguard.runtime.model import load_model
 
 
@@ -19,7 +19,7 @@ def arm3():
 
 def _cal(model, k=10.0, kc=4.0):
     n = model.n
-    rule = {**STRUCTURE, "prefilter_s": None, "reversal_band": False, "k": [k] * n, "k_contact": [kc] * n,
+    rule = {**STRUCTURE, **TERMS_OFF, "prefilter_s": None, "reversal_band": False, "k": [k] * n, "k_contact": [kc] * n,
             "false_alarm_rate_per_h": 0.1, "expected_false_alarms_per_h": 0.01, "contact_rate_per_h": 10.0,
             "tail": {}, "origin": "test"}
     return Calibration(robot=model.name, detector="residual", mu=(0.0,) * n, sigma=(1.0,) * n,

@@ -114,7 +114,7 @@ def test_monitor_threshold_is_k_sigma_plus_the_terms(robot):
     fv = a[[names.index(f"Fv{i + 1}") for i in range(n)]]
     fc = a[[names.index(f"Fc{i + 1}") for i in range(n)]]
     t, q_des, qd_des, qdd_des, q, qd = _stream(m)
-    checked = 0
+    checked, e_prev = 0, None
     for k in range(len(t)):
         e = 0.5 * np.abs(fv * qd[k]) + 0.2 * np.abs(fc) + payload_bound(m, q_des[k], qd_des[k], qdd_des[k], 1.0, 0.1)
         r = np.asarray(cal.mu) + 3.0 * sigma + 0.5 * e          # above k sigma, below k sigma + e

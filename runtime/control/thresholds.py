@@ -119,6 +119,18 @@ def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dic
     return {"mu": mu, "sigma": sigma, "rule": rule, "samples": int(len(allr)), "seconds": float(len(allr) * dt)}
 
 
+def with_payload(cal, payload_kg: float | None):
+    """The Calibration `cal` with its rules' payload allowance (payload_kg, kg at the tool; uncertainty.py) set to
+    payload_kg (None: as calibrated). The terms are not part of the tail fit, so this is the file calibration would
+    have written with that allowance."""
+    from dataclasses import replace
+
+    if payload_kg is None or cal.rule is None:
+        return cal
+    secs = {d: {**v, "rule": {**v["rule"], "payload_kg": float(payload_kg)}} for d, v in (cal.sections or {}).items()}
+    return replace(cal, rule={**cal.rule, "payload_kg": float(payload_kg)}, sections=secs or cal.sections)
+
+
 def apply_rule(options, rule: dict):
     """A copy of MonitorOptions `options` with the rule's settings (k, k_contact, persistence, prefilter,
     bands, arming, observer gain, id bandwidth, inertia scaling)."""

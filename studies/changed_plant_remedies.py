@@ -10,6 +10,11 @@ calibration's rule without terms, "default" the terms of thresholds.STRUCTURE.
 
     nice -n 5 .venv/bin/python studies/changed_plant_remedies.py [--robots arm3] [--seconds 120]
         [--work /tmp/armguard_default_arms] [--rec /tmp/armguard_remedies] [--out studies/out/remedies.json]
+
+--nominal WORK: instead, the nominal plant's pulse runs of studies/default_arms.py in WORK (recorded with the
+thresholds of WORK/ROBOT/thr.json, `recorded` = its rule's terms, default "payload allowance"): the detection of
+each remedy whose thresholds are nowhere above the recorded ones (a run stopped at its detection is then judged on
+the samples it has; a detection can only come earlier).
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ REMEDIES = {
     "default": None,                                  # thresholds.STRUCTURE
     "default + adaptation 1.0": "adapt",
     "default, Coulomb +0.4": "coulomb",
+    "friction 0.5 + payload 1 kg": (0.5, 0.2, 1.0, 0.1, 0.0),
 }
 
 
@@ -103,6 +109,39 @@ def terms_of(name):
     return v
 
 
+def nominal(robots, work: Path, recorded: str):
+    """Detection delays (ms, None: missed) per remedy on default_arms' runs (see the module docstring)."""
+    from armguard.runtime.control.calibration import load_calibration
+    from armguard.runtime.model import load_model
+
+    base_terms = terms_of(recorded)
+    print("| arm | remedy | pulses detected | delays, ms (distal x, distal y, middle x, middle y) |")
+    print("|---|---|---|---|")
+    rows = []
+    for robot in robots:
+        m = load_model(robot)
+        cal = load_calibration(work / robot / "thr.json", m, detector="residual")
+        runs = [dict(np.load(p / "log.npz")) for p in sorted((work / robot).glob("run_*_residual_s0"))]
+        for d in runs:
+            d["a_t"] = d["a_log_t"]
+        for name in REMEDIES:
+            terms = terms_of(name)
+            if any(x > y + 1e-12 for x, y in zip(terms[:3] + terms[4:], base_terms[:3] + base_terms[4:])):
+                continue
+            delays = []
+            for d in runs:
+                thr = d["threshold"] - extra(m, d, base_terms) + extra(m, d, terms)
+                ep = episodes(m, cal, {**d, "threshold": thr}, 0.0)
+                if len(ep) and ep[0] < 5.0 - 1e-9:
+                    delays.append("false alarm")          # before the contact: that run would have stopped there
+                    continue
+                delays.append(round((ep[0] - 5.0) * 1e3) if len(ep) and ep[0] < 5.26 else None)
+            rows.append({"robot": robot, "remedy": name, "terms": terms, "delays_ms": delays})
+            print(f"| {robot} | {name} | {sum(x is not None for x in delays)}/{len(delays)} | "
+                  f"{', '.join('-' if x is None else str(x) for x in delays)} |", flush=True)
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--robots", default=",".join(C.ROBOTS))
@@ -110,7 +149,15 @@ def main(argv=None):
     ap.add_argument("--work", default="/tmp/armguard_default_arms")
     ap.add_argument("--rec", default="/tmp/armguard_remedies")
     ap.add_argument("--out", default="studies/out/changed_plant_remedies.json")
+    ap.add_argument("--nominal", help="default_arms work folder to judge instead (see the module docstring)")
+    ap.add_argument("--recorded", default="friction 0.5 + payload 1 kg", choices=list(REMEDIES),
+                    help="with --nominal: the remedy the runs were recorded with")
     a = ap.parse_args(argv)
+    if a.nominal:
+        rows = nominal(a.robots.split(","), Path(a.nominal), a.recorded)
+        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.out).write_text(json.dumps(rows, indent=1))
+        return
     rows = []
     print("| arm | remedy | false alarms (before / after the payload) | pulses detected | median delay, ms |")
     print("|---|---|---|---|---|")

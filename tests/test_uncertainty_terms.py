@@ -167,7 +167,8 @@ def test_fast_loop_with_the_terms_is_the_general_loop():
     from armguard.runtime.simulation.loop import simulate
 
     m = load_model("arm3")
-    rule = {**STRUCTURE, "k": [3.0] * m.n, "k_contact": [2.0] * m.n, "adapt_margin": 0.5}
+    rule = {**STRUCTURE, "k": [3.0] * m.n, "k_contact": [2.0] * m.n, "payload_kg": 1.0, "coulomb_margin": 0.2,
+            "adapt_margin": 0.5}
     cal = calibrate(np.random.default_rng(0).standard_normal((100, m.n)) * 0.3, m.name, "residual", None,
                     m.base_param_names, 0.2, rule=rule)
     sc = load_scenario("converge", robot_override="arm3").replace(
@@ -186,8 +187,8 @@ def test_rule_fields_in_a_thresholds_file(tmp_path):
     """The calibration's rule carries the terms; a file without them (written before them) still loads (the terms
     off); a negative payload or a zero window is refused naming the field."""
     n = 3
-    rule = {**STRUCTURE, "k": [3.0] * n, "k_contact": [2.0] * n}
-    assert all(k in rule for k in TERM_KEYS) and rule["payload_kg"] > 0
+    assert all(k in STRUCTURE for k in TERM_KEYS) and STRUCTURE["viscous_margin"] > 0
+    rule = {**STRUCTURE, "k": [3.0] * n, "k_contact": [2.0] * n, "payload_kg": 1.0}
     check_rule("thr.json", "rule", rule, n)
     old = {k: v for k, v in rule.items() if k not in TERM_KEYS}
     check_rule("thr.json", "rule", old, n)
@@ -208,3 +209,24 @@ def test_rule_fields_in_a_thresholds_file(tmp_path):
     mon = Monitor(m, load_calibration(path, m, detector="residual"))
     assert mon._terms is not None and mon.opt.payload_kg == rule["payload_kg"]
     assert dataclasses.asdict(mon.opt)["coulomb_margin"] == rule["coulomb_margin"]
+
+
+def test_calibrate_payload_option(tmp_path, capsys):
+    """`armguard calibrate --payload KG` refuses a negative or non-finite mass before any simulation (exit 2,
+    naming the option); with_payload sets the allowance in the rule and every section, nothing else."""
+    from armguard.cli import main
+    from armguard.runtime.control.thresholds import with_payload
+
+    for bad in ("-1", "nan"):
+        assert main(["calibrate", "arm3", "--payload", bad, "--out", str(tmp_path / "thr.json")]) == 2
+        assert "--payload" in capsys.readouterr().err
+    assert not (tmp_path / "thr.json").exists()
+    m = load_model("arm3")
+    rule = {**STRUCTURE, "k": [3.0] * m.n, "k_contact": [2.0] * m.n}
+    cal = calibrate(np.ones((10, m.n)) + np.arange(10)[:, None], "arm3", "residual", None, m.base_param_names, 0.2,
+                    rule=rule, sections={"momentum": {"mu": [0.0] * m.n, "sigma": [1.0] * m.n, "rule": rule}})
+    two = with_payload(cal, 2.5)
+    assert two.rule["payload_kg"] == 2.5 and two.sections["momentum"]["rule"]["payload_kg"] == 2.5
+    assert {k: v for k, v in two.rule.items() if k != "payload_kg"} == {k: v for k, v in cal.rule.items()
+                                                                        if k != "payload_kg"}
+    assert with_payload(cal, None) is cal

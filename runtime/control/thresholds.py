@@ -35,7 +35,7 @@ STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, 
              "inertia_scaling": False,
              # the terms that follow the model's uncertainty on a plant that changes (uncertainty.py; measured in
              # studies/changed_plant_long.py, docs/calibration.md): friction and payload drift after calibration
-             "viscous_margin": 0.5, "coulomb_margin": 0.2, "payload_kg": 1.0, "payload_radius": 0.1,
+             "viscous_margin": 0.5, "coulomb_margin": 0.0, "payload_kg": 0.0, "payload_radius": 0.1,
              "adapt_margin": 0.0, "adapt_window_s": 1.0}
 # rule fields a file may lack (written from the uncertainty terms on): absent, the Monitor's options decide (off)
 TERM_KEYS = ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin", "adapt_window_s")

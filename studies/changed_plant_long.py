@@ -9,6 +9,10 @@ detected when an episode starts within [start, start + 60 ms + 200 ms].
 
     nice -n 5 .venv/bin/python studies/changed_plant_long.py [--robots arm3] [--seconds 600]
         [--work /tmp/armguard_default_arms] [--out studies/out/changed_plant_long.json] [--rule JSON]
+
+--rule merges rule fields into the file's rule, e.g. the payload allowance of `armguard calibrate --payload 1`
+and the Coulomb margin: --rule '{"payload_kg": 1.0, "coulomb_margin": 0.2}' (runtime/control/uncertainty.py;
+the terms are not part of the tail fit, so this is the file calibration writes with them).
 """
 
 from __future__ import annotations

@@ -30,7 +30,9 @@ persistence_s of consecutive samples, where s_i is the noise-model scaling (iner
 H^_ii(q)) / its calibration mean) and b_i the friction band (reversal_band: 2 Fc^_i exp(-(qd_d,i / v_w)^2)
 + the static-friction term stick_band Fc^_i where the joint is measured near still at a low desired speed
 + friction_margin Fc^_i; `detectors.reversal_band`). The last two keep a plant whose friction rose with a
-Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). Time is taken
+Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). The
+uncertainty terms e_i (viscous_margin, coulomb_margin, payload_kg, adapt_margin; uncertainty.py) add to k_i
+sigma_i s_i: evaluated every gain_every samples, they reach the rule as part of its scale. Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and

@@ -5,13 +5,11 @@ written by Calibration.save (temp file + rename) and replaces an existing file o
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from armguard.console import LOG, fixed, kv_table, num, progress_enabled
 from armguard.errors import InputError
-from armguard.runtime.control.thresholds import STRUCTURE, with_payload
+from armguard.runtime.control.thresholds import STRUCTURE, check_payload_kg, with_payload
 
 LATER_CHANGES = ("payload", "friction_scale_v", "friction_scale_c", "stribeck")
 
@@ -103,10 +101,7 @@ def _rate_arg(args) -> float:
 
 
 def _payload_arg(args) -> float | None:
-    kg = getattr(args, "payload", None)
-    if kg is not None and not (math.isfinite(kg) and 0.0 <= kg <= 1e3):
-        raise InputError("<command line>", "--payload", f"must be a mass in [0, 1000] kg, got {kg}")
-    return kg
+    return check_payload_kg(getattr(args, "payload", None))
 
 
 def _detectors_arg(det: str):

@@ -119,6 +119,13 @@ def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dic
     return {"mu": mu, "sigma": sigma, "rule": rule, "samples": int(len(allr)), "seconds": float(len(allr) * dt)}
 
 
+def check_payload_kg(kg, path="<command line>", field="--payload") -> float | None:
+    """A payload allowance in [0, 1000] kg (None: as calibrated); InputError naming the field otherwise."""
+    from armguard import validate as V
+
+    return None if kg is None else V.number(path, field, kg, 0.0, 1e3, unit="kg")
+
+
 def with_payload(cal, payload_kg: float | None):
     """The Calibration `cal` with its rules' payload allowance (payload_kg, kg at the tool; uncertainty.py) set to
     payload_kg (None: as calibrated). The terms are not part of the tail fit, so this is the file calibration would

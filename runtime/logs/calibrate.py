@@ -79,10 +79,9 @@ def cmd_calibrate_log(args, model, out, rate) -> int:
                             params_source=(f"--params {args.params}" if args.params else "the nominal spec"))
     except ValueError as e:
         raise InputError(args.log, "--log", str(e)) from None
-    from armguard.runtime.calibrate_command import _payload_arg
-    from armguard.runtime.control.thresholds import with_payload
+    from armguard.runtime.control.thresholds import check_payload_kg, with_payload
 
-    cal = with_payload(cal, _payload_arg(args))
+    cal = with_payload(cal, check_payload_kg(getattr(args, "payload", None)))
     cal.save(out)
     LOG.info(f"calibrated {model.name} on {cal.data['seconds']:.1f} s of {args.log} "
              f"({cal.data['segments']} segments); written to {out}\n" + levels_table(cal))

@@ -230,3 +230,17 @@ def test_calibrate_payload_option(tmp_path, capsys):
     assert {k: v for k, v in two.rule.items() if k != "payload_kg"} == {k: v for k, v in cal.rule.items()
                                                                         if k != "payload_kg"}
     assert with_payload(cal, None) is cal
+
+
+def test_calibration_writes_the_terms_and_fits_k_without_them():
+    """choose_rule (what `armguard calibrate` writes) carries the terms of STRUCTURE, and its k does not depend on
+    them (they widen the rule for a plant that changes after calibration; the fit sees the calibrated plant)."""
+    from armguard.runtime.control.thresholds import choose_rule
+
+    rng = np.random.default_rng(5)
+    segs = [(rng.standard_normal((20000, 2)) * [0.1, 0.3], None) for _ in range(2)]
+    a = choose_rule(segs, 1e-3, structure={**STRUCTURE, "reversal_band": False}, boot=20)
+    b = choose_rule(segs, 1e-3, structure={**STRUCTURE, "reversal_band": False, "payload_kg": 3.0,
+                                           "viscous_margin": 2.0}, boot=20)
+    assert all(a["rule"][k] == STRUCTURE[k] for k in TERM_KEYS)
+    assert b["rule"]["payload_kg"] == 3.0 and a["rule"]["k"] == b["rule"]["k"]

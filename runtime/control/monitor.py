@@ -34,7 +34,9 @@ persistence_s of consecutive samples, where s_i is the noise-model scaling (iner
 H^_ii(q)) / its calibration mean) and b_i the friction band (reversal_band: 2 Fc^_i exp(-(qd_d,i / v_w)^2)
 + the static-friction term stick_band Fc^_i where the joint is measured near still at a low desired speed
 + friction_margin Fc^_i; `detectors.reversal_band`). The last two keep a plant whose friction rose with a
-Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). Time is taken
+Stribeck effect after calibration free of false alarms (scripts/changed_plant.py; defaults 2.0 and 0.3). The
+uncertainty terms e_i (viscous_margin, coulomb_margin, payload_kg, adapt_margin; uncertainty.py) add to k_i
+sigma_i s_i: evaluated every gain_every samples, they reach the rule as part of its scale. Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
@@ -73,6 +75,7 @@ from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
 from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
+from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
@@ -173,6 +176,8 @@ class Monitor:
         self._track_ng = self._kd is not None and self._lam is not None and (self._ng_cal is not None
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
+        self._terms = UncertaintyTerms.from_options(model, o) if self.detect else None
+        self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
         self._crule = BandRuleC.from_rule(model, self.rule, self.a_hat, self._fc_idx, band) if use_c else None
@@ -231,7 +236,10 @@ class Monitor:
         self._t_prev = None
         self._t0 = None
         self._freeze_until = -math.inf
-        self._scale = None
+        self._scale = None                  # the noise model's threshold scale (n,) or None
+        self._rscale = None                 # the rule's: the noise scale and the uncertainty terms (rule_scale)
+        if self._terms is not None:
+            self._terms.reset()
         self._nvar = None                   # online noise estimate, (n,) in calibrated sigma^2 units
         self._ng = None if self._kd is None or self._lam is None else self._kd + self._lam
         self._samples = 0
@@ -285,9 +293,9 @@ class Monitor:
         if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None and not prechecked
                 and (st.armed or not self.detect) and (held is not None or not o.reversal_band)
                 and qd is not None and q_des is not None and qd_des is not None and o.check_faults
-                and t_prev is not None and not (self._track_ng and self._samples % o.gain_every == 0)):
+                and t_prev is not None and not (self._periodic and self._samples % o.gain_every == 0)):
             return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.native_monitor)
-                             False if held is None else held, t - t_prev, self._scale)
+                             False if held is None else held, t - t_prev, self._rscale)
         dt = o.dt0 if t_prev is None else t - t_prev
         if qd is None:
             qd = np.zeros(self.n) if self._q_prev is None else (np.asarray(q, float) - self._q_prev) / dt
@@ -321,19 +329,15 @@ class Monitor:
                 st.r_mom = self._pre_mom.update(st.r_mom)
         elif kind == "momentum":
             st.r_mom = r
-        if self._track_ng and self._samples % o.gain_every == 0:
-            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
-            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
-            self._ng = self._kd + self._lam * np.diag(H)
-            if self._ng_cal is not None:
-                self._scale = self._ng / self._ng_cal
+        if self._periodic and self._samples % o.gain_every == 0:
+            self.periodic_update(t, q, qd, q_des, qd_des, qdd_des)
         st.noise_gain = self._ng
         self._samples += 1
         if o.check_faults and not math.isfinite(_sum(r)):
             self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
             return st
         rule = self.rule
-        scale = self._scale if o.noise_adapt_s is None else self._noise_scale(r, dt)
+        scale = self._rscale if o.noise_adapt_s is None else self._noise_scale(r, dt)
         if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
             st.armed = self._quiet is None or st.armed
             band = None
@@ -365,6 +369,29 @@ class Monitor:
         return st
 
     # ------------------------------------------------------------------ pieces
+    def periodic_update(self, t, q, qd, q_des, qd_des, qdd_des, commit=True):
+        """Every gain_every samples: the noise gain K_D + Lambda diag H^(q) (and its threshold scale) and the
+        uncertainty terms (uncertainty.py) at the desired state (the measured one without it); returns
+        (noise gain, noise scale, rule scale). commit: keep them (the calm steps commit after their kernel, set_periodic)."""
+        o = self.opt
+        ng, scale = self._ng, self._scale
+        if self._track_ng:
+            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
+            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
+            ng = self._kd + self._lam * np.diag(H)
+            if self._ng_cal is not None:
+                scale = ng / self._ng_cal
+        extra = None
+        if self._terms is not None:
+            z = self._zeros
+            qs = (q, qd, z) if q_des is None else (q_des, z if qd_des is None else qd_des,
+                                                   z if qdd_des is None else qdd_des)
+            extra = self._terms.update(*qs, qd, self.a_hat, t)
+        rscale = rule_scale(scale, extra, self.rule.thr)
+        if commit:
+            self._ng, self._scale, self._rscale = ng, scale, rscale
+        return ng, scale, rscale
+
     def _after_rule(self, t, was) -> None:
         """The Status after the threshold step (was: rule.detected before it): active, threshold, the
         detection (latched), the anti-masking hold."""
@@ -404,7 +431,8 @@ class Monitor:
         if not (rule.suspicious or rule.detected) and bool(np.all(z2 < o.noise_gate ** 2 * self._nvar)):
             self._nvar += min(dt / o.noise_adapt_s, 1.0) * (z2 - self._nvar)
         s = np.clip(np.sqrt(self._nvar), 1.0, o.noise_max_scale)
-        return s if self._scale is None else s * self._scale
+        s = s if self._scale is None else s * self._scale
+        return rule_scale(s, None if self._terms is None else self._terms.extra, rule.thr)
 
     def _held(self, t, qd_des):
         """Causal: joint i held still when |qd_d,i| < 1e-3 rad/s for the last held_window_s."""
@@ -477,20 +505,20 @@ class Monitor:
             return "fault checks off"
         if self._t_prev is None:
             return "the first sample"
-        if self._track_ng and self._samples % o.gain_every == 0:
-            return "a noise-gain update is due"
+        if self._periodic and self._samples % o.gain_every == 0:
+            return "a periodic update (noise gain, uncertainty terms) is due"
         return ""
 
     def native(self) -> MonitorNative:
         """The state the monitor's C twins point into (control.native_monitor, the simulator's calm steps, the replay's
         kernel): fixed arrays and objects, the same for the monitor's life."""
         return MonitorNative(self._crule, self.faults.native(), self._r, self._q_prev_buf, self._a_obs, self._pre,
-                             self._pre_mom, self._fused, self._track_ng)
+                             self._pre_mom, self._fused, self._track_ng, self._periodic)
 
     def clock(self) -> tuple:
-        """(t_prev, t0, q_prev, samples, noise scale, anti-masking hold end): the per-sample bookkeeping a C
+        """(t_prev, t0, q_prev, samples, the rule's scale, anti-masking hold end): the per-sample bookkeeping a C
         twin reads before it runs samples (see native_ran)."""
-        return self._t_prev, self._t0, self._q_prev, self._samples, self._scale, self._freeze_until
+        return self._t_prev, self._t0, self._q_prev, self._samples, self._rscale, self._freeze_until
 
     def native_ran(self, t_prev, samples: int, t0=None, q_prev=None) -> None:
         """The bookkeeping after a C twin ran samples: the last sample's stamp, the sample count, and (the
@@ -501,14 +529,9 @@ class Monitor:
         if q_prev is not None:
             self._q_prev = q_prev
 
-    def noise_gain_at(self, q) -> tuple:
-        """(noise gain (n,), threshold scale (n,) or None) at q on the live estimate, as `update` computes
-        them every gain_every samples (its fault checks passed), without taking them (see set_noise_gain)."""
-        ng = self._kd + self._lam * np.diag(self._H.fast(q, self.a_hat))
-        return ng, (self._scale if self._ng_cal is None else ng / self._ng_cal)
-
-    def set_noise_gain(self, ng, scale) -> None:
-        self._ng, self._scale = ng, scale
+    def set_periodic(self, ng, scale, rscale) -> None:
+        """Take the values `periodic_update(..., commit=False)` returned (a C twin ran the sample)."""
+        self._ng, self._scale, self._rscale = ng, scale, rscale
 
     @property
     def noise_gain(self):

@@ -46,6 +46,7 @@ class MonitorNative(NamedTuple):
     pre_mom: object             # the same of the observer's residual alongside, or None
     fused: object               # the monitor's fused sample (a class below), or None
     track_noise_gain: bool      # the noise gain is updated every gain_every samples
+    periodic: bool              # the every-gain_every-samples update runs (noise gain or uncertainty terms)
 
 
 def supports_native(mon, kernel: str) -> tuple[bool, str]:

@@ -126,6 +126,13 @@ class MonitorOptions:
     stick_velocity: float = _D.stick_velocity        # rad/s, |qd_d| width of that term
     stick_width: float = _D.stick_width              # rad/s, |qd| (measured) width of that term
     friction_margin: float = _D.friction_margin      # x Fc^ added to the band everywhere (friction drift)
+    # threshold terms of a plant that changes after calibration (uncertainty.py), all off in a bare Monitor:
+    viscous_margin: float = 0.0                      # x |Fv^ qd| (viscous drift)
+    coulomb_margin: float = 0.0                      # x |Fc^| (Coulomb drift beyond friction_margin)
+    payload_kg: float = 0.0                          # kg: the torque bound of a payload this heavy at the tool, ...
+    payload_radius: float = 0.1                      # m: ... its centre of mass anywhere within this of the flange
+    adapt_margin: float = 0.0                        # x |Y (a^(t) - a^(t - adapt_window_s))|: the estimate moving
+    adapt_window_s: float = 1.0                      # s
     held_window_s: float = 0.5                       # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = _D.reference_lag_s   # lagged reference a_ref (residual detector)
     inertia_scaling: bool = _D.inertia_scaling       # needs kd, lam and calibration.noise_gain

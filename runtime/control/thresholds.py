@@ -32,7 +32,14 @@ CONTACT_FLOOR_K = 2.0
 STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, "reversal_velocity": 0.05,
              "stick_band": 2.0, "stick_velocity": 0.5, "stick_width": 0.3, "friction_margin": 0.3,
              "arm_after_s": 0.2, "arm_settle_rate": None, "observer_gain": 50.0, "id_bandwidth": 120.0,
-             "inertia_scaling": False}
+             "inertia_scaling": False,
+             # the terms that follow the model's uncertainty on a plant that changes (uncertainty.py; measured in
+             # studies/changed_plant_long.py, docs/calibration.md): friction and payload drift after calibration
+             "viscous_margin": 0.5, "coulomb_margin": 0.0, "payload_kg": 0.0, "payload_radius": 0.1,
+             "adapt_margin": 0.0, "adapt_window_s": 1.0}
+# rule fields a file may lack (written from the uncertainty terms on): absent, the Monitor's options decide (off)
+TERM_KEYS = ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin", "adapt_window_s")
+TERMS_OFF = {"viscous_margin": 0.0, "coulomb_margin": 0.0, "payload_kg": 0.0, "adapt_margin": 0.0}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
 RULE_KEYS = OPTION_KEYS + ("false_alarm_rate_per_h", "expected_false_alarms_per_h", "contact_rate_per_h",
                            "tail", "origin")
@@ -113,6 +120,25 @@ def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dic
     return {"mu": mu, "sigma": sigma, "rule": rule, "samples": int(len(allr)), "seconds": float(len(allr) * dt)}
 
 
+def check_payload_kg(kg, path="<command line>", field="--payload") -> float | None:
+    """A payload allowance in [0, 1000] kg (None: as calibrated); InputError naming the field otherwise."""
+    from armguard import validate as V
+
+    return None if kg is None else V.number(path, field, kg, 0.0, 1e3, unit="kg")
+
+
+def with_payload(cal, payload_kg: float | None):
+    """The Calibration `cal` with its rules' payload allowance (payload_kg, kg at the tool; uncertainty.py) set to
+    payload_kg (None: as calibrated). The terms are not part of the tail fit, so this is the file calibration would
+    have written with that allowance."""
+    from dataclasses import replace
+
+    if payload_kg is None or cal.rule is None:
+        return cal
+    secs = {d: {**v, "rule": {**v["rule"], "payload_kg": float(payload_kg)}} for d, v in (cal.sections or {}).items()}
+    return replace(cal, rule={**cal.rule, "payload_kg": float(payload_kg)}, sections=secs or cal.sections)
+
+
 def apply_rule(options, rule: dict):
     """A copy of MonitorOptions `options` with the rule's settings (k, k_contact, persistence, prefilter,
     bands, arming, observer gain, id bandwidth, inertia scaling)."""
@@ -139,7 +165,7 @@ def check_rule(path, where: str, rule, n: int) -> None:
         if key not in RULE_KEYS and key != ARMING_KEY:
             raise CalibrationError(path, f"{where}.{key}", "unknown field")
     for key in OPTION_KEYS:
-        if key not in rule:
+        if key not in rule and key not in TERM_KEYS:
             raise CalibrationError(path, f"{where}.{key}", "missing")
     try:
         for key in ("k", "k_contact"):
@@ -158,6 +184,12 @@ def check_rule(path, where: str, rule, n: int) -> None:
             V.number(path, f"{where}.{key}", rule[key], 0.0, lo_open=True)
         for key in ("stick_band", "friction_margin", "arm_after_s"):
             V.number(path, f"{where}.{key}", rule[key], 0.0)
+        for key in ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin"):
+            if key in rule:
+                V.number(path, f"{where}.{key}", rule[key], 0.0, unit={"payload_kg": "kg", "payload_radius": "m"}
+                         .get(key, ""))
+        if "adapt_window_s" in rule:
+            V.number(path, f"{where}.adapt_window_s", rule["adapt_window_s"], 0.0, lo_open=True, unit="s")
         for key in ("reversal_band", "inertia_scaling"):
             if not isinstance(rule[key], bool):
                 raise CalibrationError(path, f"{where}.{key}", "must be true or false")

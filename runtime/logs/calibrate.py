@@ -21,13 +21,15 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None, st
     list filled with each segment's first START_S s from its first sample (the arming choice's transients)."""
     from armguard.runtime.control.arming_choice import START_S
     from armguard.runtime.control.monitor import MonitorOptions
-    from armguard.runtime.control.thresholds import STRUCTURE, apply_rule
+    from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, apply_rule
     from armguard.runtime.logs.replay import run_monitor
 
     st = dict(STRUCTURE if structure is None else structure)
     dt = float(np.median(np.diff(log.t)))
     n = model.n
-    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n, "arm_after_s": 0.0}   # the band from the start
+    # the band b: the friction band alone, from the start (the uncertainty terms widen the rule for a plant that
+    # changes after calibration; the fit sees the residual of the plant it calibrates on)
+    rule = {**st, "k": [K_TINY] * n, "k_contact": [K_TINY] * n, "arm_after_s": 0.0, **TERMS_OFF}
     opts = apply_rule(MonitorOptions(detector=detector, dt0=dt, check_faults=False), rule)
     R, T, _, _, _ = run_monitor(log, model, opts, None, a_hat, held=held)
     t = log.t[:len(R)]
@@ -82,6 +84,9 @@ def cmd_calibrate_log(args, model, out, rate) -> int:
                             params_source=(f"--params {args.params}" if args.params else "the nominal spec"))
     except ValueError as e:
         raise InputError(args.log, "--log", str(e)) from None
+    from armguard.runtime.control.thresholds import check_payload_kg, with_payload
+
+    cal = with_payload(cal, check_payload_kg(getattr(args, "payload", None)))
     cal.save(out)
     LOG.info(f"calibrated {model.name} on {cal.data['seconds']:.1f} s of {args.log} "
              f"({cal.data['segments']} segments); written to {out}\n" + levels_table(cal))

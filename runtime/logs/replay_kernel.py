@@ -35,6 +35,7 @@ def supports(mon) -> tuple[bool, str]:
         (nat.a_obs is mon.a_hat, "the observer on the live estimate (observer_model 'live')"),
         (bool(o.reversal_band), "the reversal band"),
         (nat.track_noise_gain or o.noise_adapt_s is not None, "noise-model scaling"),
+        (nat.periodic, "the uncertainty terms of the threshold (their periodic update)"),
         (o.k_suspect is not None or bool(o.antimasking), "the suspicion band / anti-masking"),
         (o.arm_settle_rate is not None, "arming on settling"),
         (o.arming is not None, "the calibrated quiet arming"),

@@ -77,6 +77,7 @@ class CalmSteps:
         fn.restype = ctypes.c_int
         fn.argtypes = [ctypes.c_void_p, ctypes.c_long, ctypes.c_int]
         self.plant, self.ctrl, self.mon, self.react, self.rec, self.fz = plant, ctrl, mon, react, rec, fz
+        self.traj = traj
         n = model.n
         self.n, self.a_every = n, a_every
         sens, cf, nat = plant.sensors.native(), plant.native(), mon.native()
@@ -88,7 +89,7 @@ class CalmSteps:
                         sens=sens.address, sens_q=_addr(sens.q_in), ctrl=ctrl.c_step.addr,
                         ctrl_head=_addr(ctrl.f.leading_inputs(5)), mon=ctypes.cast(fz.kernel, ctypes.c_void_p).value,
                         mon_st=fz.state, br=cr.address, fc_buf=_addr(nat.checks.sample), has_ref=int(not fz.momentum),
-                        rule_on=int(fz.rule_on), track_ng=int(nat.track_noise_gain), gain_every=mon.opt.gain_every,
+                        rule_on=int(fz.rule_on), track_ng=int(nat.periodic), gain_every=mon.opt.gain_every,
                         antimasking=int(mon.opt.antimasking), q_prev=_addr(nat.q_prev), mask=_addr(cr.mask),
                         held=0 if held is None else _addr(held), tq=_addr(traj.q), tqd=_addr(traj.qd),
                         tqdd=_addr(traj.qdd), tau_a=_addr(ctrl.tau_a), tau_d=_addr(ctrl.tau_d), eps=_addr(ctrl.eps),
@@ -255,19 +256,22 @@ class CalmSteps:
         return k, self.fz.post(mon, t, self._st.code, mon.rule.detected)
 
     def _noise_gain_step(self, k) -> int:
-        """Step k's monitor sample with the noise-gain update Monitor.update makes every gain_every samples: H^ at
-        the measured q on the live estimate, the threshold scale from it into the rule's buffer, then the
-        kernel (stage 3). The new gain is the monitor's unless the fault checks stopped the sample (as there,
-        where the update comes after them). Returns the tick's code."""
-        mon, st, n = self.mon, self._st, self.n
-        ng, scale = mon.noise_gain_at(self.meas[:n])
-        if self.fz.rule_on and scale is not None:
-            self._rule.set_scale(scale)
+        """Step k's monitor sample with the update Monitor.update makes every gain_every samples
+        (`Monitor.periodic_update`: the noise gain, H^ at the measured q on the live estimate, and the uncertainty
+        terms at the desired state), the rule's scale from them into its buffer, then the kernel (stage 3). The
+        new values are the monitor's unless the fault checks stopped the sample (as there, where the update comes
+        after them). Returns the tick's code."""
+        mon, st, n, tr = self.mon, self._st, self.n, self.traj
+        ng, scale, rscale = mon.periodic_update(k * self.plant.control_dt, self.meas[:n], self.meas[n:], tr.q[k],
+                                                tr.qd[k], tr.qdd[k], commit=False)
+        if self.fz.rule_on and rscale is not None:
+            self._rule.set_scale(rscale)
         rc = self._fn(self._addr, k, 3)
         if rc != MID or not 0 < st.code < ACT:
-            mon.set_noise_gain(ng, scale)
-            self._hold = (ng, self._hold[1])
-            st.ng = _addr(ng)
+            mon.set_periodic(ng, scale, rscale)
+            if ng is not None:
+                self._hold = (ng, self._hold[1])
+                st.ng = _addr(ng)
         return rc
 
     def _back_off(self, k) -> None:

@@ -372,7 +372,8 @@ class Monitor:
     def periodic_update(self, t, q, qd, q_des, qd_des, qdd_des, commit=True):
         """Every gain_every samples: the noise gain K_D + Lambda diag H^(q) (and its threshold scale) and the
         uncertainty terms (uncertainty.py) at the desired state (the measured one without it); returns
-        (noise gain, noise scale, rule scale). commit: keep them (the calm steps commit after their kernel, set_periodic)."""
+        (noise gain, noise scale, rule scale). commit: keep them (the calm steps commit after their kernel:
+        set_periodic)."""
         o = self.opt
         ng, scale = self._ng, self._scale
         if self._track_ng:

@@ -104,4 +104,4 @@ def test_the_inline_gate_is_the_predicate():
                 assert (len(calls) - n0 == 1) == (why == ""), (tau_ref is None, h is None, qd is None, why)
                 seen.add(why)
             assert mon.status.fault is None
-    assert "" in seen and "a noise-gain update is due" in seen and len(seen) >= 5
+    assert "" in seen and "a periodic update (noise gain, uncertainty terms) is due" in seen and len(seen) >= 5

@@ -41,7 +41,7 @@ MIN_CALIBRATION_S = 5.0     # s of calibration data asked for up front (the tail
 def _cmd_calibrate(args) -> int:
     import dataclasses
 
-    from armguard.runtime.experiments.identify import identification_scenario, identify_robot, plant_of
+    from armguard.runtime.experiments.adaptive_identification import identification_scenario, identify_robot, plant_of
     from armguard.runtime.experiments.runs import calibrate_rule
     from armguard.runtime.model import load_model
     from armguard.runtime.scenarios.scenario import load_scenario

@@ -29,7 +29,7 @@ import time
 import numpy as np
 
 from armguard.runtime import load_model
-from armguard.runtime.experiments.identify import identify_robot
+from armguard.runtime.experiments.adaptive_identification import identify_robot
 from armguard.runtime.experiments.runs import calibrate_scenario
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate

@@ -26,7 +26,7 @@ ROBOTS = ("planar2", "arm3", "puma560", "ur5", "panda")
 
 
 def free_log(model, seconds, seed):
-    from armguard.runtime.experiments.identify import identification_scenario
+    from armguard.runtime.experiments.adaptive_identification import identification_scenario
     from armguard.runtime.logs.io import degrade, run_log
     from armguard.runtime.simulation.loop import simulate
 

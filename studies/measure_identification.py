@@ -11,7 +11,7 @@ from pathlib import Path
 
 from armguard.fileio import atomic_write_text
 from armguard.runtime import load_model
-from armguard.runtime.experiments.identify import identify_robot
+from armguard.runtime.experiments.adaptive_identification import identify_robot
 
 
 def table(rows) -> str:

@@ -22,7 +22,7 @@ import numpy as np
 
 from armguard.runtime.control import tailfit as TF
 from armguard.runtime.control import thresholds as TH
-from armguard.runtime.experiments.identify import identification_scenario, identify_robot
+from armguard.runtime.experiments.adaptive_identification import identification_scenario, identify_robot
 from armguard.runtime.experiments.runs import calibration_segments
 from armguard.runtime.model import load_model
 

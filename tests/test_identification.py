@@ -94,7 +94,7 @@ def test_not_converged_exits_3_without_thresholds(tmp_path, capsys):
 
 
 def test_saturating_gains_are_not_converged():
-    from armguard.runtime.experiments.identify import identify_robot
+    from armguard.runtime.experiments.adaptive_identification import identify_robot
 
     m = load_model("planar2")
     _, ident, setup = identify_robot(m, duration=11.0, overrides={"controller": {"kd": 5000.0}})

@@ -16,7 +16,7 @@ import pytest
 import armguard.runtime.control.composite as composite
 from armguard.runtime import load_model
 from armguard.runtime.control.controllers import project_lower
-from armguard.runtime.experiments.identify import identification_scenario
+from armguard.runtime.experiments.adaptive_identification import identification_scenario
 from armguard.runtime.simulation.loop import simulate
 
 

@@ -92,7 +92,7 @@ def test_no_alarm_reports_no_joints_and_no_reaction_row(tmp_path, capsys):
 def test_identification_scenario_takes_the_named_plant():
     """identify_robot's scenario runs on the plant it is given (seed 7): the plant read back differs from the
     default plant's and equals that of a scenario naming seed 7 itself."""
-    from armguard.runtime.experiments.identify import describe_plant, identification_scenario
+    from armguard.runtime.experiments.adaptive_identification import describe_plant, identification_scenario
     from armguard.runtime.scenarios.scenario import load_scenario
     from armguard.runtime.simulation.loop import simulate
 
@@ -109,7 +109,7 @@ def test_identification_scenario_takes_the_named_plant():
 def test_calibrate_identifies_on_the_scenario_plant(tmp_path, monkeypatch, capsys):
     """`armguard calibrate --scenario S` hands S's [plant] seed to the identification (captured; the run is
     cut short by an unconverged result, exit 3)."""
-    from armguard.runtime.experiments import identify
+    from armguard.runtime.experiments import adaptive_identification as identify
 
     seen = {}
 

@@ -3,7 +3,7 @@
 Phases (each a list of independent jobs, run on a local process pool of `workers` cores, or on a
 dask.distributed cluster with `dask=ADDRESS` / $ARMGUARD_DASK; every job is a pure function of its
 case and seed, so the records do not depend on the executor):
-  1. identification per robot (experiments.identify, 60 s; a_hat shared by every run of the robot)
+  1. identification per robot (experiments.adaptive_identification, 60 s; a_hat shared by every run of the robot)
   2. calibration per (robot, condition) on collision-free runs with their own seeds: each detector's rule as
      `armguard calibrate` chooses it from them (calibrated_entry: thresholds.choose_rule, the tail fit at 0.1
      false alarms per hour with its floor and friction-band decision, and arming_choice.choose_arming, the

@@ -106,7 +106,7 @@ def identify_job(robot: str, duration: float) -> dict:
     sc = load_scenario("identify", robot_override=robot).replace(duration=duration, seed=0)
     r = simulate(sc, model=model, record=False)
     err = M.param_error(r.a_log, r.a_true)
-    out = {"robot": robot, "duration_s": duration, "method": "experiments.identify (converge, 50 % off)",
+    out = {"robot": robot, "duration_s": duration, "method": "experiments.adaptive_identification (converge, 50 % off)",
            "t": r.a_log_t[::10].tolist(), "error": np.nan_to_num(err[::10], nan=1e9).tolist()}
     final = float(err[-1]) if np.isfinite(err[-1]) else math.inf
     out["converge_error_final"] = final

@@ -332,7 +332,7 @@ def report(results) -> str:
         L.append(f"- {rb}: {i['method']}, {i['duration_s']:.0f} s: final error {100 * i['error_final']:.2f} %, "
                  f"below 10 % from {_f(i['t_conv_s'], 1, ' s')}"
                  + ("" if i["converge_error_final"] <= 0.3 else
-                    f" (experiments.identify itself ended at error {i['converge_error_final']:.3g})"))
+                    f" (experiments.adaptive_identification itself ended at error {i['converge_error_final']:.3g})"))
     for rb, t in results["compute_us"].items():
         L.append(f"- {rb}: controller + detector per control step (Python loop, compiled model): "
                  + ", ".join(f"{d} {v:.1f} µs" for d, v in t["us_per_step"].items()))

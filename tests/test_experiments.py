@@ -126,11 +126,11 @@ def test_antimasking_keeps_a_slow_push_in_the_residual(arm3):
                  "point": [-0.15, 0, 0], "start": 4.0, "duration": 6.0, "hold": 10.0},))
     from armguard.runtime.control.calibration import calibrate
 
-    # k = 1e9: the rule never fires; k_suspect = 0: every step is suspicious, so with anti-masking the
+    # k = 1e6: the rule never fires; k_suspect = 1e-9: every step is suspicious, so with anti-masking the
     # adaptation stays frozen through the push, and without it the update law runs as in the paper
     cal = calibrate(1e-3 * np.random.default_rng(0).standard_normal((100, 3)), "arm3", "residual", None,
                     arm3.base_param_names, 0.2)
-    big = {"k": 1e9, "k_suspect": 0.0, "freeze_hold_ms": 0.0, "persistence_ms": 1.0}
+    big = {"k": 1e6, "k_suspect": 1e-9, "freeze_hold_ms": 0.0, "persistence_ms": 1.0}
     out = {}
     for am in (False, True):
         sc = base.replace(detector={"antimasking": am, **big}, reaction={"kind": "none"})

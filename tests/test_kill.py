@@ -117,8 +117,9 @@ if os.environ.get("ARMGUARD_TEST_CHEAP_PLOTS"):
     cheap_plots()
 if os.environ.get("ARMGUARD_TEST_CHEAP_TABLE"):
     cheap_table()
-from armguard.cli import main
-sys.exit(main(sys.argv[2:]))
+if __name__ == "__main__":               # not in the demo's spawned workers, which import this file
+    from armguard.cli import main
+    sys.exit(main(sys.argv[2:]))
 '''
 
 

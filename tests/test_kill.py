@@ -259,6 +259,17 @@ def test_sigkill_during_demo(tmp_path, monkeypatch):
     assert {p.name for p in tmp_path.iterdir()} == {"demo", "wrapper.py"}     # orphans cleaned
 
 
+def _children(pid: int) -> list[int]:
+    """The child processes of pid (Linux /proc)."""
+    out = []
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            out += [int(c) for c in (task / "children").read_text().split()]
+        except OSError:
+            pass
+    return out
+
+
 def _interrupted_demo(tmp_path, out: Path):
     """`armguard demo` with 2 worker processes, sent SIGINT (Ctrl-C: to its whole process group) while it runs.
     Returns (exit status, stderr, whether any process of its group outlived it)."""
@@ -275,7 +286,11 @@ def _interrupted_demo(tmp_path, out: Path):
     while not list(tmp_path.glob(f".{out.name}.staging-*")) and time.monotonic() - t0 < 120:
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.05)
-    time.sleep(2.0)                          # the workers are running their plants by now
+    t0 = time.monotonic()                    # until the worker processes run (the demo's pool of 2)
+    while len(_children(proc.pid)) < 2 and time.monotonic() - t0 < 120:
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    time.sleep(0.3)
     assert proc.poll() is None
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=120)

@@ -79,6 +79,10 @@ WRAPPER = CHEAP_PLOTS + CHEAP_TABLE + r'''
 import os, signal, sys, pathlib
 import armguard.fileio as F
 
+# Ctrl-C as in a terminal, even when the test runner was started in the background (which ignores SIGINT,
+# inherited by every child): the demo and its spawned workers (they import this file) get the default handler
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 point, count = sys.argv[1].split(":")
 count = int(count)
 seen = [0]

@@ -74,6 +74,7 @@ from armguard.runtime.control.detectors import (
 from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
 from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
+from armguard.runtime.control.payload_watch import PayloadWatch
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 
@@ -84,7 +85,8 @@ class Status:
     """What one update returns (the same object every call; arrays are the monitor's buffers)."""
 
     __slots__ = ("t", "alarm", "active", "detected_now", "t_detect", "joints", "residual", "threshold",
-                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed", "contact", "contact_joints")
+                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed", "contact", "contact_joints",
+                 "payload_kg", "payload_changes", "estimate")
 
     def __init__(self, n):
         self.t = 0.0
@@ -103,12 +105,16 @@ class Status:
         self.armed = False
         self.contact = False               # the contact level holds at this sample (not latched; None: no level)
         self.contact_joints = np.zeros(n, bool)
+        self.payload_kg = None             # kg: the payload watch's fit when it judged this sample a load change
+        self.payload_changes = 0           # load changes the payload watch followed (payload_watch.py)
+        self.estimate = None               # (p_b,) while it follows one: the estimate the controller should hold
 
     def as_dict(self) -> dict:
         return {"t": self.t, "alarm": self.alarm, "active": self.active, "t_detect": self.t_detect,
                 "contact": self.contact, "contact_joints": (np.flatnonzero(self.contact_joints) + 1).tolist(),
                 "joints": (np.flatnonzero(self.joints) + 1).tolist(), "residual": self.residual.tolist(),
-                "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze}
+                "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze,
+                "payload_kg": self.payload_kg}
 
 
 class Monitor:
@@ -177,6 +183,10 @@ class Monitor:
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
         self._terms = UncertaintyTerms.from_options(model, o) if self.detect else None
+        self._payload = PayloadWatch.from_options(model, o) if self.detect else None
+        self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
+        self._following = False             # the watch follows a load change (the Python path then)
+        self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
@@ -198,6 +208,7 @@ class Monitor:
         self._pre_mom = MovingAverage(n, m) if m > 1 and self.observer_alongside is not None else None
         if self._pre is not None:
             self.status.residual = self._pre.out
+        self._pre_live = MovingAverage(n, m) if m > 1 and self._payload is not None else None
         self._q_prev_buf = np.zeros(n)
         self._fused = None
         if use_c:
@@ -215,6 +226,11 @@ class Monitor:
         """Why it armed: "delay" (arm_after_s), "settled" (arm_settle_rate), "timeout" (arm_settle_max_s),
         "quiet" (the calibrated quiet criterion, options.arming) or "quiet-timeout" (its max_s)."""
         return self._arming.by
+
+    @property
+    def following_load(self) -> bool:
+        """The payload watch follows a load change (payload_watch.py): the samples take the Python path."""
+        return self._following
 
     @property
     def observer_estimate(self) -> np.ndarray:
@@ -258,6 +274,12 @@ class Monitor:
         else:
             st.contact = None
         st.t_detect, st.fault = None, None
+        st.payload_kg, st.payload_changes, st.estimate = None, 0, None
+        if self._payload is not None:
+            self._payload.reset()
+            self._following = False
+            if self._pre_live is not None:
+                self._pre_live.reset()
         st.joints[:] = False
         st.residual[:] = 0.0
         st.threshold[:] = self.rule.thr
@@ -287,13 +309,16 @@ class Monitor:
         st.detected_now = False
         if st.fault is not None:
             return st
+        if self._payload is not None:
+            self.desired_now(q, qd, q_des, qd_des, qdd_des)
         t_prev = self._t_prev
         fz = self._fused
         # why_not_fused(...) == "", inline (the hot path: no call); tests/test_native_gates.py holds them equal
         if (fz is not None and (tau_ref is not None or fz.momentum) and momentum_terms is None and not prechecked
                 and (st.armed or not self.detect) and (held is not None or not o.reversal_band)
                 and qd is not None and q_des is not None and qd_des is not None and o.check_faults
-                and t_prev is not None and not (self._periodic and self._samples % o.gain_every == 0)):
+                and t_prev is not None and not (self._periodic and self._samples % o.gain_every == 0)
+                and not self._following):
             return fz.update(self, t, q, qd, tau, q_des, qd_des, tau_ref,   # one C call (control.native_monitor)
                              False if held is None else held, t - t_prev, self._rscale)
         dt = o.dt0 if t_prev is None else t - t_prev
@@ -315,7 +340,11 @@ class Monitor:
         elif kind == "id":
             r[:] = self._id_residual(q, qd, tau, dt)
         elif q_des is not None:                       # residual (or none: eps for the record)
-            if self.a_ref is not None:
+            if self._following:                       # on the estimate frozen at the change; the live one aside
+                np.subtract(tau, tau_ref if tau_ref is not None else self._id(q_des, qd_des, qdd_des, self.a_hat),
+                            out=self._r_live)
+                np.subtract(tau, self._id(q_des, qd_des, qdd_des, self._payload.a0), out=r)
+            elif self.a_ref is not None:
                 np.subtract(tau, self._id(q_des, qd_des, qdd_des, self.a_ref), out=r)
             elif tau_ref is not None:
                 np.subtract(tau, tau_ref, out=r)
@@ -337,6 +366,8 @@ class Monitor:
             self._fault("residual", int(np.flatnonzero(~np.isfinite(r))[0]), t)
             return st
         rule = self.rule
+        if self._following:
+            r = self._follow(t, r, dt)
         scale = self._rscale if o.noise_adapt_s is None else self._noise_scale(r, dt)
         if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
             st.armed = self._quiet is None or st.armed
@@ -365,7 +396,7 @@ class Monitor:
         st.suspicious = rule.suspicious
         if self.a_ref is not None and not (rule.suspicious or rule.detected):
             self.a_ref += (dt / o.reference_lag_s) * (self.a_hat - self.a_ref)
-        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
+        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or self._following
         return st
 
     # ------------------------------------------------------------------ pieces
@@ -399,6 +430,25 @@ class Monitor:
         st, o, rule = self.status, self.opt, self.rule
         st.active = rule.active
         st.threshold[:] = rule.last_threshold
+        st.payload_kg = st.estimate = None
+        w = self._payload
+        if w is not None and self._following:
+            st.payload_kg = float(w.theta[0])
+            st.estimate = w.estimate()
+            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des):
+                st.active = False                   # the change's onset: each sample judged on its own fit
+                if not was:
+                    rule.detected = False
+        elif (rule.active and w is not None and self._des is not None and not (was and st.alarm)
+                and w.explains(st.residual, rule.mu, st.threshold, *self._des)):
+            st.active = False                       # a load change (payload_watch.py): followed from now on
+            st.payload_kg = w.mass_kg
+            st.payload_changes += 1
+            if not was:
+                rule.detected = False
+            w.start(t, self.a_hat, st.threshold)
+            self._following = True
+            st.estimate = w.estimate()
         if rule.detected and not was:
             st.alarm, st.detected_now, st.t_detect = True, True, t
             st.joints[:] = rule.active_joints
@@ -406,6 +456,27 @@ class Monitor:
             self._freeze_until = t + o.freeze_hold_s
         if self._contact is not None:
             st.contact = self._contact.update(t, self._scale, st.contact_joints)
+
+    def _follow(self, t, r, dt) -> np.ndarray:
+        """A sample while the watch follows a load change: the residual the rule judges (r - G theta), and the end
+        of the following once the live residual has stayed within the collision level (payload_watch.py)."""
+        w, rule = self._payload, self.rule
+        live = self._r_live if self.opt.detector == "residual" else None
+        if live is not None and self._pre_live is not None:
+            live = self._pre_live.update(live)
+        self._r_raw = r
+        rc = w.correct(r, rule.mu, self.status.threshold, *self._des, dt, rule.active, t)
+        if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
+            w.stop(t)
+            self._following = False
+        return rc
+
+    def desired_now(self, q, qd, q_des, qd_des, qdd_des) -> None:
+        """The state of this sample for the payload watch: the desired one (the measured q, qd and no
+        acceleration where it is not given). The simulator's calm steps call it before their sample's bookkeeping."""
+        z = self._zeros
+        self._des = ((q, z if qd is None else qd, z) if q_des is None else
+                     (q_des, z if qd_des is None else qd_des, z if qdd_des is None else qdd_des))
 
     def _set_level(self, k) -> None:
         """The collision level k (n,) in place (the C rule reads the same buffers); the contact level keeps its
@@ -508,6 +579,8 @@ class Monitor:
             return "the first sample"
         if self._periodic and self._samples % o.gain_every == 0:
             return "a periodic update (noise gain, uncertainty terms) is due"
+        if self._following:
+            return "a load change is being followed (payload_watch.py)"
         return ""
 
     def native(self) -> MonitorNative:
@@ -561,5 +634,5 @@ class Monitor:
             self._crule.after(code)
             self._after_rule(t, was)
         st.suspicious = rule.suspicious
-        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
+        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or self._following
         return st

@@ -133,6 +133,10 @@ class MonitorOptions:
     payload_radius: float = 0.1                      # m: ... its centre of mass anywhere within this of the flange
     adapt_margin: float = 0.0                        # x |Y (a^(t) - a^(t - adapt_window_s))|: the estimate moving
     adapt_window_s: float = 1.0                      # s
+    # the payload watch (payload_watch.py; off in a bare Monitor): a detection that a load of at most this many kg
+    # within payload_watch_radius of the flange explains is reported as a payload change, not latched
+    payload_watch_kg: float = 0.0
+    payload_watch_radius: float = 0.1                # m
     held_window_s: float = 0.5                       # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = _D.reference_lag_s   # lagged reference a_ref (residual detector)
     inertia_scaling: bool = _D.inertia_scaling       # needs kd, lam and calibration.noise_gain

@@ -39,6 +39,7 @@ def supports(mon) -> tuple[bool, str]:
         (o.k_suspect is not None or bool(o.antimasking), "the suspicion band / anti-masking"),
         (o.arm_settle_rate is not None, "arming on settling"),
         (o.arming is not None, "the calibrated quiet arming"),
+        (o.payload_watch_kg > 0, "the payload watch"),
         (nat.pre is not None, "a prefilter"),
         (mon.status.fault is not None, "the monitor has faulted"),
         (mon.n > MAXN, f"more than {MAXN} joints"),

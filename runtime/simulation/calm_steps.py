@@ -158,6 +158,8 @@ class CalmSteps:
             return "a detection with a reaction"
         if mon.detect and not ms.armed:
             return "the rule is not armed yet"
+        if mon.following_load:
+            return "the monitor follows a load change"
         if react.hold is not None or react.applied is not None or react.braking:
             return "a reaction is engaged"
         if plant.payload is not None and not plant.payload_attached:
@@ -253,6 +255,8 @@ class CalmSteps:
         mon = self.mon
         t = k * plant.control_dt
         mon.status.t, mon.status.detected_now = t, False
+        tr = self.traj
+        mon.desired_now(None, None, tr.q[k], tr.qd[k], tr.qdd[k])
         return k, self.fz.post(mon, t, self._st.code, mon.rule.detected)
 
     def _noise_gain_step(self, k) -> int:

@@ -220,6 +220,8 @@ class ClosedLoop:
             if self.stop_on_detect:
                 self.N = k + 1
         self.adapt = not (st.freeze or (st.alarm and self.react.kind != "none"))
+        if st.estimate is not None and self.ctrl.kind == "adaptive":
+            self.ctrl.a_hat[:] = st.estimate          # the payload watch's estimate with the load (frozen)
         return cmd
 
     def record(self, k, qm, qdm, tau_m, des, cmd, tau_d, st) -> None:

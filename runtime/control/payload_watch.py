@@ -1,0 +1,247 @@
+"""The payload watch: a collision-level detection that a rigid load at the tool explains is not latched.
+
+A load picked up (or put down) after calibration adds its torque to the residual until the adaptive estimate
+has absorbed it, which takes tens of seconds (studies/changed_plant_long.py). A load of mass m (kg) with its
+centre of mass at c (m, last DH frame) adds Y(q, qd, qdd) da(m, c) (uncertainty.payload_params); to first order
+in c (its inertia about the frame origin, m (|c|^2 I - c c^T) <= m R^2, is left out)
+
+    tau_p = G(q, qd, qdd) theta,   theta = (m, m c_x, m c_y, m c_z),   G (n, 4) = Y (q, qd, qdd) [e_m e_x e_y e_z]
+
+with e_m the base parameters of a unit mass at the frame origin and e_x, e_y, e_z those of a unit first moment.
+When the collision rule's condition has held for its persistence time (the sample it would latch), the watch
+fits theta to the residual the rule saw, weighted by the rule's threshold thr (n,) N m about mu:
+
+    min_theta sum_i ((r_i - mu_i - (G theta)_i) / thr_i)^2    s.t.   |m| <= max_kg,   |m c| <= radius |m|
+
+(both signs of m: a load picked up, or one the estimate had absorbed and that was put down), and the detection
+stands unless the best theta explains the residual below the collision level on every joint:
+|r_i - mu_i - (G theta)_i| <= thr_i. Otherwise the sample is reported as a load change (Status.payload_kg, the
+fitted m) and the watch follows it:
+
+- the residual detector's reference is taken on the estimate frozen at the change, a0 (the live one is in an
+  adaptation transient until it has absorbed the load); the momentum and id residuals are used as they are;
+- theta is re-fitted at every sample by exponentially weighted least squares on r - mu = G theta (memory
+  MEMORY_S), over the change's first ONSET_S and then the samples where the rule did not hold (a contact is not
+  fitted);
+- the rule judges the corrected residual r - G theta (a contact during the change latches as usual); over the
+  first ONSET_S a sample the rule holds is also judged on its own bounded fit, as at the start;
+- the monitor hands the controller a0 + da(theta) as its estimate, with its adaptation frozen
+  (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over a load, with a tracking
+  error 10-20 times the usual one meanwhile, which no fit of the residual follows;
+- it stops following once the detector's residual on the live estimate has been within the collision level for
+  QUIET_S (the adaptation then resumes from the estimate with the load).
+A load heavier than max_kg, or a contact, leaves a corrected residual over the collision level: it latches.
+
+What it cannot tell apart (docs/calibration.md, "The payload watch"): a force on the tool that a load of at most
+max_kg within radius of the flange would make, i.e. a push along gravity of at most max_kg g near the flange.
+The default max_kg (thresholds.STRUCTURE) is half the weight equivalent of the 60 N design contact (3 kg),
+so that such a contact at the tool is never taken for a load; the contact level (not latched) still reports it.
+
+Solver: the two convex problems (m >= 0, m <= 0) in x = (R m, m c) (a truncated second-order cone), by
+accelerated projected gradient on the 4 x 4 normal equations; the unconstrained least-squares point when it is
+feasible. An approximate optimum only errs towards a detection (the fit explains less). Units: N m, kg, m.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from armguard.runtime.control.uncertainty import PARAMS_PER_LINK, payload_params
+
+ITERATIONS = 60          # projected-gradient steps per sign (warm started from the last fit)
+MEMORY_S = 5.0           # s, the following fit's memory
+QUIET_S = 2.0            # s the live residual stays within the collision level before the following ends
+SOLVE_EVERY = 10         # samples between the following fit's solves (its sums are updated every sample) ...
+ONSET_S = 1.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
+
+
+class PayloadWatch:
+    """The watch of one Monitor: explains(r, mu, thr, q, qd, qdd) -> bool, and the last fit (mass_kg, com_m)."""
+
+    def __init__(self, model, max_kg: float, radius: float):
+        if not (max_kg > 0 and radius >= 0):
+            raise ValueError(f"payload watch needs max_kg > 0 and radius >= 0, got {max_kg!r}, {radius!r}")
+        self.model, self.max_kg, self.radius = model, float(max_kg), float(radius)
+        e_m = payload_params(model, 1.0)
+        # first moments: payload_params(1, c) - e_m is linear in c apart from the inertia m |c|^2 terms; take the
+        # first-moment entries alone (unit mc along each axis, no inertia)
+        full = np.zeros(model.p)
+        b = (model.n - 1) * PARAMS_PER_LINK
+        cols = [e_m]
+        for j in range(3):
+            full[:] = 0.0
+            full[b + 1 + j] = 1.0
+            cols.append(model.base_params(full))
+        self._cols = cols
+        self._f = model.functions["inverse_dynamics"]
+        self._G = np.zeros((model.n, 4))
+        self._x = {1.0: np.zeros(4), -1.0: np.zeros(4)}
+        self.mass_kg, self.com_m = None, None
+        self._Q, self._c, self.theta = np.zeros((4, 4)), np.zeros(4), np.zeros(4)
+        self._out = np.zeros(model.n)
+        self.following, self.a0, self._quiet_since = False, None, None
+        self.changes = []                   # [t start, t end or None, fitted mass kg] of each followed change
+
+    @classmethod
+    def from_options(cls, model, o):
+        """The watch a MonitorOptions `o` asks for (payload_watch_kg > 0), or None."""
+        kg = getattr(o, "payload_watch_kg", 0.0) or 0.0
+        return cls(model, kg, o.payload_watch_radius) if kg > 0 else None
+
+    def reset(self) -> None:
+        for x in self._x.values():
+            x[:] = 0.0
+        self.mass_kg, self.com_m = None, None
+        self.following, self.a0, self._quiet_since = False, None, None
+        self.changes = []
+
+    # ------------------------------------------------------------------ following a change
+    def start(self, t, a_hat, thr) -> None:
+        """Follow the change just explained (explains() returned True at stamp t): freeze the estimate a0 and seed
+        the fit with that sample's (the fit keeps the sign of m found there)."""
+        R = max(self.radius, 1e-9)
+        self._sign = s = 1.0 if (self.mass_kg or 0.0) >= 0 else -1.0
+        x = self._x[s]
+        self._xf = x.copy()
+        self.theta[:] = [s * x[0] / R, *(s * x[1:])]
+        A = self._scaled(self._G, thr)
+        self._Q[:] = A.T @ A
+        self._c[:] = self._Q @ x
+        self._n, self._t_start = 0, float(t)
+        self.a0 = np.array(a_hat, float)
+        self.following, self._quiet_since = True, None
+        self.changes.append([float(t), None, float(self.mass_kg)])
+
+    def _scaled(self, G, thr) -> np.ndarray:
+        """W G' (n, 4): the regressor in x = s (R m, m c), rows weighted by 1 / thr."""
+        w = 1.0 / np.maximum(np.asarray(thr, float), 1e-12)
+        A = G * w[:, None]
+        A[:, 0] /= max(self.radius, 1e-9)
+        return A * getattr(self, "_sign", 1.0)
+
+    def correct(self, r, mu, thr, q, qd, qdd, dt, over, t) -> np.ndarray:
+        """The corrected residual r - G theta (n,) of one following sample (r: the detector's residual, on a0 for
+        the residual detector); over: the rule held at the last sample (the fit then keeps its theta)."""
+        G = self.regressor(q, qd, qdd)
+        onset = t - self._t_start <= ONSET_S
+        if onset or not over:
+            A = self._scaled(G, thr)
+            w = 1.0 / np.maximum(np.asarray(thr, float), 1e-12)
+            lam = np.exp(-dt / MEMORY_S)
+            self._Q *= lam
+            self._Q += A.T @ A
+            self._c *= lam
+            self._c += A.T @ ((np.asarray(r, float) - mu) * w)
+            self._n += 1
+            if onset or self._n % SOLVE_EVERY == 0:
+                R, s = max(self.radius, 1e-9), self._sign
+                self._xf = x = self._solve(self._Q, self._c, self._xf, R * self.max_kg)
+                self.theta[:] = [s * x[0] / R, *(s * x[1:])]
+        np.subtract(r, G @ self.theta, out=self._out)
+        return self._out
+
+    def live_quiet(self, t, quiet: bool) -> bool:
+        """The live residual within the collision level at stamp t (quiet); True once it has been for QUIET_S."""
+        if not quiet:
+            self._quiet_since = None
+            return False
+        if self._quiet_since is None:
+            self._quiet_since = t
+        return t - self._quiet_since >= QUIET_S
+
+    def in_onset(self, t) -> bool:
+        """Within ONSET_S of the followed change's start: the rule's samples are judged by explains() (each on its
+        own fit) as well, while the following fit gathers the change."""
+        return self.following and t - self._t_start <= ONSET_S
+
+    def estimate(self) -> np.ndarray:
+        """(p_b,) a0 + da(theta): the frozen estimate with the followed load's base parameters."""
+        est = self.a0 + self.theta[0] * self._cols[0]
+        for j in range(3):
+            est += self.theta[1 + j] * self._cols[1 + j]
+        return est
+
+    def stop(self, t) -> None:
+        """The following ends at stamp t."""
+        self.following, self.a0 = False, None
+        if self.changes and self.changes[-1][1] is None:
+            self.changes[-1][1] = float(t)
+
+    def regressor(self, q, qd, qdd) -> np.ndarray:
+        """G (n, 4) at (q, qd, qdd): the torque of a unit mass at the last frame's origin and of unit first
+        moments along its x, y, z."""
+        G = self._G
+        for j, e in enumerate(self._cols):
+            G[:, j] = self._f(q, qd, qdd, e)
+        return G
+
+    def explains(self, r, mu, thr, q, qd, qdd) -> bool:
+        """True when a load within the bounds explains r (n,) about mu (n,) below thr (n,) on every joint, at the
+        state (q, qd, qdd) (desired where known); the fit is kept in mass_kg, com_m."""
+        thr = np.asarray(thr, float)
+        if not np.all(thr > 0):
+            return False
+        w = 1.0 / thr
+        dev = (np.asarray(r, float) - np.asarray(mu, float)) * w
+        G = self.regressor(q, qd, qdd)
+        R = max(self.radius, 1e-9)
+        A = G * w[:, None]
+        A[:, 0] /= R                      # x = (R m, m c): the cone ||x[1:]|| <= x[0]
+        Q, c = A.T @ A, A.T @ dev
+        best, best_x, best_s = np.inf, None, 1.0
+        for s in (1.0, -1.0):
+            x = self._solve(Q, c * s, self._x[s], R * self.max_kg)
+            self._x[s][:] = x
+            res = dev - s * (A @ x)
+            worst = float(np.max(np.abs(res)))
+            if worst < best:
+                best, best_x, best_s = worst, x, s
+        m = best_s * best_x[0] / R
+        self.mass_kg = float(m)
+        self.com_m = (best_x[1:] * best_s / m).tolist() if abs(m) > 1e-12 else [0.0, 0.0, 0.0]
+        return best <= 1.0
+
+    @staticmethod
+    def _solve(Q, c, x0, smax) -> np.ndarray:
+        """min 1/2 x'Qx - c'x over ||x[1:]|| <= x[0] <= smax (x (4,)), from x0."""
+        try:
+            x = np.linalg.lstsq(Q, c, rcond=1e-10)[0]
+        except np.linalg.LinAlgError:
+            x = None
+        if x is not None and _feasible(x, smax):
+            return x
+        L = float(np.linalg.eigvalsh(Q)[-1])
+        if not L > 0:
+            return np.zeros(4)
+        x = _project(np.array(x0, float), smax)
+        y, tk = x.copy(), 1.0
+        for _ in range(ITERATIONS):
+            xn = _project(y - (Q @ y - c) / L, smax)
+            tn = 0.5 * (1.0 + (1.0 + 4.0 * tk * tk) ** 0.5)
+            y = xn + ((tk - 1.0) / tn) * (xn - x)
+            if float(np.abs(xn - x).max()) < 1e-9 * (1.0 + smax):
+                x = xn
+                break
+            x, tk = xn, tn
+        return x
+
+
+def _feasible(x, smax) -> bool:
+    return 0.0 <= x[0] <= smax * (1 + 1e-12) and float(np.linalg.norm(x[1:])) <= x[0] * (1 + 1e-12)
+
+
+def _project(x, smax) -> np.ndarray:
+    """Onto {||x[1:]|| <= x[0] <= smax}: the cone's projection, then the cap's when above it."""
+    s, v = x[0], x[1:]
+    nv = float(np.linalg.norm(v))
+    if nv > abs(s) or s < 0:
+        if nv <= -s:
+            return np.zeros(4)
+        a = 0.5 * (s + nv)
+        s, v = a, (v * (a / nv) if nv > 0 else v)
+    if s > smax:
+        nv = float(np.linalg.norm(v))
+        s, v = smax, (v * (smax / nv) if nv > smax else v)
+    out = np.empty(4)
+    out[0], out[1:] = s, v
+    return out

@@ -53,7 +53,15 @@ def alarm_report(res) -> dict:
     fa = bool(getattr(res, "false_alarm", False))
     joints = getattr(res, "alarm_joints", None)
     return {"false_alarm": fa, "alarm_joints": None if not res.detected else joints,
-            "reaction": getattr(res, "reaction", None)}
+            "reaction": getattr(res, "reaction", None), "load_changes": getattr(res, "load_changes", None) or []}
+
+
+def _loads_row(changes) -> str | None:
+    """The payload watch's followed load changes: "2: 1.00 kg at 60.010 s, ..." (None: none)."""
+    if not changes:
+        return None
+    shown = ", ".join(f"{c['mass_kg']:+.2f} kg at {c['t_start_s']:.3f} s" for c in changes[:3])
+    return f"{len(changes)}: {shown}" + (", ..." if len(changes) > 3 else "")
 
 
 def _joints(js) -> str:
@@ -114,6 +122,7 @@ def run_table(s: dict, out) -> str:
             ("detected", _detected_row(s), ""),
             ("delay after contact", fixed(s["delay_ms"], 1) if s["delay_ms"] is not None else None, "ms"),
             ("reaction", _reaction_row(s), ""),
+            ("load changes followed", _loads_row(s.get("load_changes")), ""),
             ("peak contact force", fixed(s.get("peak_contact_force_N"), 2) if "peak_contact_force_N" in s else None,
              "N"),
             ("parameter error", fixed(100 * s["param_relative_error"], 2), "% (||a_hat - a|| / ||a||, a read back "

@@ -88,7 +88,7 @@ def arm(robot, seconds, work: Path, rule=None):
     return {"robot": robot, "seconds": seconds, "false_alarms": int(len(ep)),
             "false_alarms_before_payload": int((ep < half).sum()),
             "false_alarms_after_payload": int((ep >= half).sum()),
-            "false_alarm_times_s": ep[:30].round(3).tolist(), "fault": free.fault, "fault_pulses": hit.fault,
+            "false_alarm_times_s": ep[:60].round(3).tolist(), "fault": free.fault, "fault_pulses": hit.fault,
             "pulses": len(ps), "detected": int(sum(det)),
             "median_delay_ms": float(np.median(delays)) if delays else None,
             "false_alarms_in_pulse_run": int(sum(not inside(e) for e in eh)),

@@ -39,6 +39,12 @@ uncertainty terms e_i (viscous_margin, coulomb_margin, payload_kg, adapt_margin;
 sigma_i s_i: evaluated every gain_every samples, they reach the rule as part of its scale. Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
+Payload watch (payload_watch_kg > 0, payload_watch.py; a plain calibration turns it on): a sample the collision
+rule holds whose residual a load of at most payload_watch_kg within payload_watch_radius of the flange explains is
+a load change, not a collision: the watch follows it (st.payload_kg, st.estimate: the estimate with the load that
+an adaptive controller should take, with st.freeze set meanwhile; the simulator does both) and the rule judges the
+residual less the load's torque until the live estimate has absorbed it (Monitor.load_changes lists them).
+
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
 status.r_mom see the causal moving average of the residual over round(prefilter_s / dt0) samples
 (`detectors.MovingAverage`). The finite-difference velocity's noise is a differenced sequence whose average
@@ -74,7 +80,7 @@ from armguard.runtime.control.detectors import (
 from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
 from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
-from armguard.runtime.control.payload_watch import PayloadWatch
+from armguard.runtime.control.payload_watch import OVERSHOOT, PayloadWatch
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 
@@ -231,6 +237,13 @@ class Monitor:
     def following_load(self) -> bool:
         """The payload watch follows a load change (payload_watch.py): the samples take the Python path."""
         return self._following
+
+    @property
+    def load_changes(self) -> list:
+        """The load changes the payload watch followed: [{t_start_s, t_end_s (None: still followed), mass_kg (the
+        following fit's latest)}]."""
+        w = self._payload
+        return [] if w is None else [{"t_start_s": a, "t_end_s": b, "mass_kg": m} for a, b, m in w.changes]
 
     @property
     def observer_estimate(self) -> np.ndarray:
@@ -435,11 +448,12 @@ class Monitor:
         if w is not None and self._following:
             st.payload_kg = float(w.theta[0])
             st.estimate = w.estimate()
-            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des):
+            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
+                                                                       overshoot=OVERSHOOT):
                 st.active = False                   # the change's onset: each sample judged on its own fit
                 if not was:
                     rule.detected = False
-        elif (rule.active and w is not None and self._des is not None and not (was and st.alarm)
+        elif (rule.active and w is not None and self._des is not None
                 and w.explains(st.residual, rule.mu, st.threshold, *self._des)):
             st.active = False                       # a load change (payload_watch.py): followed from now on
             st.payload_kg = w.mass_kg

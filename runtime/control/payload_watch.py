@@ -24,7 +24,9 @@ fitted m) and the watch follows it:
   MEMORY_S), over the change's first ONSET_S and then the samples where the rule did not hold (a contact is not
   fitted);
 - the rule judges the corrected residual r - G theta (a contact during the change latches as usual); over the
-  first ONSET_S a sample the rule holds is also judged on its own bounded fit, as at the start;
+  first ONSET_S a sample the rule holds is also judged on its own bounded fit, as at the start, with the
+  unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
+  overshoots its torque, by up to about 2x, before the controller holds the load;
 - the monitor hands the controller a0 + da(theta) as its estimate, with its adaptation frozen
   (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over a load, with a tracking
   error 10-20 times the usual one meanwhile, which no fit of the residual follows;
@@ -53,6 +55,7 @@ MEMORY_S = 5.0           # s, the following fit's memory
 QUIET_S = 2.0            # s the live residual stays within the collision level before the following ends
 SOLVE_EVERY = 10         # samples between the following fit's solves (its sums are updated every sample) ...
 ONSET_S = 1.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
+OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
 
 
 class PayloadWatch:
@@ -80,7 +83,7 @@ class PayloadWatch:
         self._Q, self._c, self.theta = np.zeros((4, 4)), np.zeros(4), np.zeros(4)
         self._out = np.zeros(model.n)
         self.following, self.a0, self._quiet_since = False, None, None
-        self.changes = []                   # [t start, t end or None, fitted mass kg] of each followed change
+        self.changes = []                   # [t start, t end or None, the fit's mass kg] of each followed change
 
     @classmethod
     def from_options(cls, model, o):
@@ -137,6 +140,7 @@ class PayloadWatch:
                 R, s = max(self.radius, 1e-9), self._sign
                 self._xf = x = self._solve(self._Q, self._c, self._xf, R * self.max_kg)
                 self.theta[:] = [s * x[0] / R, *(s * x[1:])]
+                self.changes[-1][2] = float(self.theta[0])
         np.subtract(r, G @ self.theta, out=self._out)
         return self._out
 
@@ -175,9 +179,10 @@ class PayloadWatch:
             G[:, j] = self._f(q, qd, qdd, e)
         return G
 
-    def explains(self, r, mu, thr, q, qd, qdd) -> bool:
+    def explains(self, r, mu, thr, q, qd, qdd, overshoot=0.0) -> bool:
         """True when a load within the bounds explains r (n,) about mu (n,) below thr (n,) on every joint, at the
-        state (q, qd, qdd) (desired where known); the fit is kept in mass_kg, com_m."""
+        state (q, qd, qdd) (desired where known): |r - mu - G theta| <= thr + overshoot |G theta|; the fit is kept
+        in mass_kg, com_m."""
         thr = np.asarray(thr, float)
         if not np.all(thr > 0):
             return False
@@ -192,8 +197,8 @@ class PayloadWatch:
         for s in (1.0, -1.0):
             x = self._solve(Q, c * s, self._x[s], R * self.max_kg)
             self._x[s][:] = x
-            res = dev - s * (A @ x)
-            worst = float(np.max(np.abs(res)))
+            tau = s * (A @ x)
+            worst = float(np.max(np.abs(dev - tau) / (1.0 + overshoot * np.abs(tau))))
             if worst < best:
                 best, best_x, best_s = worst, x, s
         m = best_s * best_x[0] / R

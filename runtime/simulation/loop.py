@@ -56,6 +56,7 @@ class RunResult:
                                    # None: not engaged, e.g. a fault braked the arm first)
     setup: dict | None = None      # what the adaptive controller was given (scenarios.build.controller_setup)
     pred_stats: tuple | None = None   # the controller's (sum |e|^2, sum |tau_f|^2, samples) of its prediction
+    load_changes: list | None = None  # the payload watch's followed load changes: {t_start_s, t_end_s, mass_kg}
 
     @property
     def false_alarm(self) -> bool:
@@ -257,7 +258,8 @@ class ClosedLoop:
             fast_steps=0 if self.fast is None else self.fast.calm_steps, alarm_joints=self.alarm_joints,
             reaction=_reaction_record(self.react, dt, steps),
             setup=controller_setup(ctrl) if ctrl.kind == "adaptive" else None,
-            pred_stats=tuple(float(x) for x in ctrl.pred_stats) if hasattr(ctrl, "pred_stats") else None)
+            pred_stats=tuple(float(x) for x in ctrl.pred_stats) if hasattr(ctrl, "pred_stats") else None,
+            load_changes=mon.load_changes)
 
 
 def _reaction_record(react, dt, steps_done) -> dict:

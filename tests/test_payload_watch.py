@@ -1,0 +1,131 @@
+"""The payload watch (runtime/control/payload_watch.py): its fit against the closed form of a point mass (the
+position Jacobian of its point from the DH forward kinematics, by central differences; independent of the
+generated dynamics), what it refuses (a horizontal contact at the flange, a load beyond its bound), and in the closed loop: a 1 kg load picked up mid-run on a calibrated arm raises no alarm with the
+watch and does without it, while a contact during the change is still detected."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from armguard.derive.kinematics import fk_numeric
+from armguard.runtime.control.payload_watch import PayloadWatch
+from armguard.runtime.model import load_model
+
+ROBOTS = ("arm3", "ur5", "panda")
+
+
+def _point(spec, q, c):
+    T = fk_numeric(spec, q)[-1]
+    return T[:3, :3] @ c + T[:3, 3]
+
+
+def _jacobian(spec, q, c, h=1e-6):
+    J = np.zeros((3, len(q)))
+    for i in range(len(q)):
+        dq = np.zeros(len(q))
+        dq[i] = h
+        J[:, i] = (_point(spec, q + dq, c) - _point(spec, q - dq, c)) / (2 * h)
+    return J
+
+
+def _state(m, rng):
+    lim = m.spec.limits()
+    return rng.uniform(lim["q_min"], lim["q_max"]) * 0.8
+
+
+def _load_torque(m, q, mass, c):
+    """The static torque of a point mass at c (last DH frame): -J^T m g."""
+    return -_jacobian(m.spec, q, c).T @ (mass * np.asarray(m.spec.gravity, float))
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_a_load_within_the_bounds_is_explained_and_its_mass_found(robot):
+    m = load_model(robot)
+    rng = np.random.default_rng(5)
+    w = PayloadWatch(m, 3.0, 0.1)
+    z = np.zeros(m.n)
+    for sign in (1.0, -1.0):                     # picked up, and put down after the estimate had absorbed it
+        for _ in range(4):
+            q = _state(m, rng)
+            c = rng.uniform(-0.05, 0.05, 3)
+            tau = sign * _load_torque(m, q, 1.2, c)
+            thr = np.full(m.n, 0.02 * max(np.abs(tau).max(), 1.0))
+            assert w.explains(tau, z, thr, q, z, z)
+            assert w.mass_kg == pytest.approx(sign * 1.2, rel=0.05)
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_a_horizontal_contact_and_a_heavy_load_are_not(robot):
+    m = load_model(robot)
+    rng = np.random.default_rng(6)
+    w = PayloadWatch(m, 3.0, 0.1)
+    z = np.zeros(m.n)
+    g = np.asarray(m.spec.gravity, float)
+    horizontal = np.cross(g, [1.0, 0.0, 0.0] if abs(g[0]) < abs(g).max() else [0.0, 1.0, 0.0])
+    horizontal /= np.linalg.norm(horizontal)
+    refused = {"contact": 0, "heavy": 0}
+    for _ in range(6):
+        q = _state(m, rng)
+        # 60 N along a horizontal direction at the flange
+        J = _jacobian(m.spec, q, np.zeros(3))
+        cases = {"contact": J.T @ (60.0 * horizontal),
+                 "heavy": _load_torque(m, q, 6.0, np.zeros(3))}
+        for name, tau in cases.items():
+            thr = np.full(m.n, 0.02 * max(np.abs(tau).max(), 1.0))
+            refused[name] += not w.explains(tau, z, thr, q, z, z)
+    # a configuration can make a case look like a load (e.g. the flange's axis along gravity); most cannot
+    assert refused["contact"] >= 5 and refused["heavy"] == 6, refused
+
+
+def test_the_fit_is_the_generated_dynamics_of_the_load():
+    """G theta from the generated inverse dynamics equals the point-mass closed form, with inertial terms."""
+    m = load_model("panda")
+    rng = np.random.default_rng(7)
+    w = PayloadWatch(m, 3.0, 0.1)
+    q, qdd = _state(m, rng), rng.normal(0.0, 2.0, m.n)
+    c, mass = np.array([0.01, -0.02, 0.05]), 1.5
+    J = _jacobian(m.spec, q, c)
+    ref = J.T @ (mass * (J @ qdd - np.asarray(m.spec.gravity, float)))
+    G = w.regressor(q, np.zeros(m.n), qdd)
+    got = G @ np.r_[mass, mass * c]
+    # the point mass's own inertia about the frame origin (m |c|^2) is left out of G: first order in c
+    np.testing.assert_allclose(got, ref, atol=mass * (c @ c) * np.abs(qdd).max() * 3 + 1e-6)
+
+
+@pytest.mark.slow
+def test_a_load_picked_up_mid_run_is_followed_and_a_contact_during_it_detected(tmp_path):
+    """planar2, calibrated by `armguard calibrate`; 40 s of the identify motion with friction +30 % and Stribeck
+    and a 1 kg load at 20 s: 0 alarm episodes with the watch, some without; a 60 N pulse 0.5 s and one 5 s after
+    the load's attachment, on the middle link, are detected."""
+    from armguard.runtime.cli import main as cli
+    from armguard.runtime.control.calibration import load_calibration
+    from armguard.runtime.scenarios.scenario import load_scenario
+    from armguard.runtime.simulation.loop import simulate
+
+    m = load_model("planar2")
+    out = tmp_path / "thr.json"
+    assert cli(["-q", "calibrate", "planar2", "--out", str(out)]) in (0, None)
+    cal = load_calibration(out, m, detector="residual")
+    assert cal.rule["payload_watch_kg"] > 0
+
+    def run(cal, events=()):
+        sc = load_scenario("identify", robot_override="planar2").replace(
+            duration=40.0, seed=7, controller={"initial": "calibrated"}, detector={"kind": "residual"},
+            reaction={"kind": "none"}, events=tuple(events),
+            plant={"friction_scale_v": 1.3, "friction_scale_c": 1.3, "stribeck": 1.5,
+                   "payload": {"mass": 1.0, "com": [0.0, 0.0, 0.05], "attach_time": 20.0}})
+        res = simulate(sc, model=m, calibration=cal, record=True)
+        a = res.log["alarm"]
+        return res.t[np.flatnonzero(a & ~np.r_[False, a[:-1]])]
+
+    assert len(run(cal)) == 0
+    off = dataclasses.replace(cal, rule={**cal.rule, "payload_watch_kg": 0.0})
+    assert len(run(off)) > 0
+    pulses = [{"shape": "pulse", "link": 1, "magnitude": 60.0, "direction": [1.0, 0.0, 0.0], "start": s,
+               "duration": 0.06} for s in (20.5, 25.0)]
+    ep = run(cal, pulses)
+    for p in pulses:
+        assert any(p["start"] <= e < p["start"] + 0.26 for e in ep), (p["start"], ep)

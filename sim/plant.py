@@ -17,21 +17,12 @@ obstacles read their contacts. The ground truth lands in ``plant.log``
 (``armguard.sim.world``, ``armguard.sim.events``).
 
 Payload: attaching it *reloads* the arm from a URDF whose last link carries the payload (state kept,
-obstacles re-bound), because PyBullet's ``calculateInverseDynamics`` / ``calculateMassMatrix`` build
-their model on the first call and never see a later ``changeDynamics``. So every PyBullet function,
-and ``armguard.sim.readback``, stays exact after the attach; ``plant.body`` changes then.
+obstacles re-bound; ``armguard.sim.plant_body``, which says why), so ``plant.body`` changes then.
 
-Stiff friction: with the spec's values some joints are stiff at 1 ms (ur5 joint 6: dt Fv / m = 2.7 with
-m its effective inertia; the smooth Coulomb slope Fc / v_eps is up to ~1000 near qd = 0; and a saturated
-Coulomb level can reverse a light joint within one step), where explicit friction chatters or diverges.
-``friction.stiff_speeds`` gives per joint the |qd| below which that can happen (m: 0.8 x the sampled minimum
-of 1/(H^-1)_ii, threshold dt * slope > 0.8 m or dt Fc > 0.8 m |qd|). Below it, the joint's Coulomb part is
-applied by PyBullet's velocity motor (target 0, max force = the Coulomb level), i.e. solved implicitly
-in the constraint solver: the joint sticks while the other torques stay below Fc and slips at exactly
-Fc otherwise (hard Coulomb there, where the smooth law is too stiff to integrate explicitly; equal to
-it to 1e-8 Fc once |qd| > 0.1 rad/s). Viscously stiff joints (ur5 6, puma560 5-6) take Fv by backward
-Euler (``implicit.implicit_viscous``, H and h from PyBullet). Elsewhere friction is the explicit smooth law and
-the step matches tau = ID(q, qd, qdd) exactly.
+Stiff friction: on joints too stiff for explicit friction at the physics step, the Coulomb part goes to
+PyBullet's velocity motor (solved implicitly) and stiff viscous friction is taken by backward Euler;
+elsewhere friction is the explicit smooth law and the step matches tau = ID(q, qd, qdd) exactly
+(``armguard.sim.friction_step``, which gives the criteria and the measurements).
 
 Speed: `use_kernels(model._lib)` (the simulator calls it) moves the friction and the sensor sample of the common
 step into hand-written C, bit-identical to the Python here (sim/plant_native.py, runtime/native/csrc/plant.c).
@@ -42,25 +33,22 @@ Units: rad, rad/s, N m, s; arrays are (n,).
 from __future__ import annotations
 
 import contextlib
-import math
-import os
-import tempfile
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pybullet as p
 
 from armguard.derive.spec import RobotSpec, load_spec
-from armguard.sim.friction import Friction, stiff_speeds
-from armguard.sim.implicit import implicit_viscous
+from armguard.sim.friction import Friction
+from armguard.sim.friction_step import FrictionStep
 from armguard.sim.kinematics import forward_kinematics, joint_axes
+from armguard.sim.plant_body import ArmBody
 from armguard.sim.sensors import SensorModel, Sensors
 from armguard.sim.truth import GroundTruth
 from armguard.sim.urdf import DEFAULT_RADIUS, Payload, urdf_string
 
 
-class Plant:
+class Plant(ArmBody, FrictionStep):
     """A simulated arm. ``reset(q, qd)``, ``step(tau)``, ``state()``, ``measure()``; ``t`` s, ``steps``.
 
     spec: RobotSpec or shipped robot name / spec path. control_dt: control period, s.
@@ -107,78 +95,14 @@ class Plant:
         self.body = None
         self._load_arm(payload is not None and payload.attach_time <= 0.0)
         self._h_min = self._sample_inertia_diagonal()
-        self.implicit_ratio = 0.8  # explicit friction is monotone (no chatter) below dt slope / H = 1
-        self._v_implicit = stiff_speeds(self.friction, self._h_min, self.physics_dt, self.implicit_ratio)
-        self._viscous_stiff = np.isinf(self._v_implicit)
-        self._stiff_possible = bool(np.any(self._v_implicit > 0.0))
-        self._motor = [0.0] * self.n
-        self._vimp_list = self._v_implicit.tolist()
-        self._vstiff_list = self._viscous_stiff.tolist()
-        self._fc_list = self.friction.Fc.tolist()
-        self._fv_list = self.friction.Fv.tolist()
+        self._setup_friction()
         self.implicit_steps = 0  # substeps that used the implicit friction (diagnostics)
         self._cf = None          # the C friction (use_kernels)
         self.log = GroundTruth(self.n)
         self.steps = 0
         self.reset(np.zeros(self.n), np.zeros(self.n))
 
-    # ------------------------------------------------------------------ set-up
-    @staticmethod
-    def _display_available() -> bool:
-        if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
-            return True
-        warnings.warn("gui=True but no display: using p.DIRECT", RuntimeWarning, stacklevel=3)
-        return False
-
-    def _load(self, text: str) -> int:
-        fd, tmp = tempfile.mkstemp(prefix=f"armguard_{self.spec.name}_", suffix=".urdf")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            return p.loadURDF(tmp, basePosition=[0, 0, 0], useFixedBase=True,
-                              flags=p.URDF_USE_INERTIA_FROM_FILE, **self._cid)
-        finally:
-            os.unlink(tmp)
-
-    def _load_arm(self, with_payload: bool) -> None:
-        """(Re)load the arm with or without the payload; keeps q, qd and re-binds the obstacles."""
-        state = None
-        if self.body is not None:
-            state = (self._q.copy(), self._qd.copy())
-            p.removeBody(self.body, **self._cid)
-        text = urdf_string(self.spec, payload=self.payload, **self._urdf_kw) if with_payload else self.urdf_text
-        self.body = self._load(text)
-        self.payload_link = self.n if with_payload else None
-        self._payload_attached = with_payload
-        nlinks = p.getNumJoints(self.body, **self._cid)
-        for link in range(-1, nlinks):
-            p.changeDynamics(self.body, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                             maxJointVelocity=1000.0, **self._cid)
-        p.changeDynamics(self.body, -1, activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, **self._cid)
-        p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, forces=self._zeros, **self._cid)
-        self._motor = [0.0] * self.n
-        if state is not None:
-            for j in self.joints:
-                p.resetJointState(self.body, j, float(state[0][j]), float(state[1][j]), **self._cid)
-            for thing in self.obstacles:
-                if hasattr(thing, "rebind"):
-                    thing.rebind(self)
-
-    def _sample_inertia_diagonal(self, samples: int = 64) -> np.ndarray:
-        """(n,) 0.8 x the smallest effective joint inertia 1 / (H^-1)_ii over random configurations within
-        the limits, kg m^2 (what a torque on joint i alone accelerates, the other joints free)."""
-        rng = np.random.default_rng(0)
-        lim = self.spec.limits()
-        eff = [1.0 / np.diag(np.linalg.inv(p.calculateMassMatrix(
-            self.body, rng.uniform(lim["q_min"], lim["q_max"]).tolist(), **self._cid)))
-            for _ in range(samples)]
-        return 0.8 * np.min(eff, axis=0)
-
-    @property
-    def payload_attached(self) -> bool:
-        """True once the payload is part of the last link."""
-        return self._payload_attached
-
+    # ------------------------------------------------------------------ set-up (the body: sim.plant_body)
     def add(self, thing):
         """Add an obstacle (sim.world) or an external-force event (sim.events); returns it."""
         thing.attach(self)
@@ -251,9 +175,6 @@ class Plant:
         """The plant's C friction (`sim.plant_native.NativeFriction`, None when off, see use_kernels)."""
         return self._cf
 
-    def stiffness(self) -> tuple[np.ndarray, np.ndarray, bool]:
-        """(v_implicit (n,) rad/s, viscous_stiff (n,) bool, any joint can be slow): the stiff friction's split."""
-        return self._v_implicit, self._viscous_stiff, self._stiff_possible
 
     @property
     def motor(self) -> list:
@@ -382,50 +303,6 @@ class Plant:
         p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
                                     forces=zero, **self._cid)
         self._motor = zero
-
-    def implicit_joints(self, qd) -> np.ndarray:
-        """(n,) bool: the joints whose friction a substep at velocity qd (rad/s) treats implicitly."""
-        return np.abs(np.asarray(qd, dtype=float)) < self._v_implicit
-
-    def _friction_torque(self, tau: np.ndarray) -> list:
-        """(n,) friction torque to apply this substep, plain floats; on stiff joints the Coulomb part goes to
-        a velocity motor (see the module docstring) and stiff viscous friction is taken implicitly.
-
-        Plain floats (math.tanh) rather than numpy: for n <= 7 a handful of numpy calls cost more than the
-        arithmetic (measured: the plant's friction was a third of its step time)."""
-        vl = self._qdl
-        fr = self.friction
-        if fr.Fs is None:
-            ie = 1.0 / fr.v_eps
-            f = [fv * x + fc * math.tanh(x * ie) for x, fv, fc in zip(vl, self._fv_list, self._fc_list)]
-        else:
-            f = fr.torque(self._qd).tolist()
-        if not self._stiff_possible:
-            return f
-        act = [abs(x) < t for x, t in zip(vl, self._vimp_list)]
-        if True not in act:                              # the common case: every joint moving (no motor)
-            if self._motor != self._zeros:
-                p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL,
-                                            targetVelocities=self._zeros, forces=self._zeros, **self._cid)
-                self._motor = list(self._zeros)
-            return f
-        if fr.Fs is None:
-            motor = [c if a else 0.0 for a, c in zip(act, self._fc_list)]
-        else:
-            motor = [c if a else 0.0 for a, c in zip(act, fr.level(self._qd).tolist())]
-        if motor != self._motor:
-            p.setJointMotorControlArray(self.body, self.joints, p.VELOCITY_CONTROL, targetVelocities=self._zeros,
-                                        forces=motor, **self._cid)
-            self._motor = motor
-        self.implicit_steps += 1
-        fv = self._fv_list
-        for i, a in enumerate(act):
-            if a:
-                f[i] = fv[i] * vl[i]
-        if any(a and s for a, s in zip(act, self._vstiff_list)):
-            visc = np.array(act) & self._viscous_stiff
-            return implicit_viscous(self, tau, self._qd, np.array(f), visc).tolist()
-        return f
 
     # ------------------------------------------------------------------ misc
     def render(self, path, **kwargs):

@@ -1,5 +1,5 @@
 """The simulated plant's fast path: the per-step numerics of `sim.plant.Plant` in the hand-written C of a model
-library (runtime/native/csrc/plant.c), bit-identical to the numpy / math code in plant.py and sensors.py,
+library (runtime/native/csrc/plant.c), bit-identical to the numpy / math code in friction_step.py and sensors.py,
 which stays the reference (tests/test_plant_kernels.py) and takes every case the C does not cover: sensor
 faults, Stribeck friction, a slow viscously stiff joint (the implicit viscous step), substeps, obstacles, and
 the periods in which an event acts (between an event's pulses its plant takes the fast path).

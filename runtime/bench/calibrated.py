@@ -10,7 +10,7 @@ import numpy as np
 
 from armguard.runtime.bench import metrics as M
 
-ARM_S = 0.2          # s: where the tail fit's data start (jobs.ARM_S, calibration_segments' skip), the former arming
+ARM_S = 0.2  # s: where the tail fit's data start (settings.ARM_S, calibration_segments' skip), the former arming
 
 
 def segment(run, r, band) -> dict:

@@ -39,7 +39,8 @@ from armguard.runtime.bench import calibrated as CB
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
 from armguard.runtime.bench import metrics as M
-from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the benchmark's settings)
+from armguard.runtime.bench.jobs import _model, job
+from armguard.runtime.bench.settings import (  # noqa: F401  (re-exported: the benchmark's settings)
     ADAPTIVE_PLUS,
     ALL_DETECTORS,
     ARM_S,
@@ -54,8 +55,6 @@ from armguard.runtime.bench.jobs import (  # noqa: F401  (re-exported: the bench
     PS,
     REFRACTORY_S,
     REV_V,
-    _model,
-    job,
 )
 
 # --- execution -------------------------------------------------------------------------------------

@@ -1,8 +1,9 @@
-"""Worker jobs of the detection benchmark (runtime.bench_detection): identification, calibration,
+"""Worker jobs of the detection benchmark (runtime.bench.detection): identification, calibration,
 evaluation of one case (all four detectors), compute time. Each is a pure function of its arguments
 (a Case and the shared context: identified a_hat, calibration), so records do not depend on where a job
-runs. Runs use runtime.loop.simulate; the shared rule is applied offline (metrics) as
-detectors.ThresholdRule does in the loop: |r_i - mu_i| > k_i sigma_i + reversal band, for P steps.
+runs. Runs use runtime.simulation.loop.simulate; the shared rule is applied offline (runtime.bench.evaluate
+scores each run) as detectors.ThresholdRule does in the loop: |r_i - mu_i| > k_i sigma_i + reversal band, for
+P steps. The benchmark's settings live in runtime.bench.settings (re-exported here).
 """
 
 from __future__ import annotations
@@ -16,36 +17,29 @@ import numpy as np
 from armguard.runtime.bench import calibrated as CB
 from armguard.runtime.bench import calibstats as CS
 from armguard.runtime.bench import cases as BC
-from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import metrics as M
-from armguard.runtime.bench import seqdet as SQ
+from armguard.runtime.bench.evaluate import evaluate
 from armguard.runtime.bench.residuals import logged_residual
 from armguard.runtime.bench.seqdet import SEQ
-
-DETECTORS = ("adaptive", "adaptive+", "pdff", "momentum")     # simulated (each its own run or log)
-# the monitor's inverse-dynamics residual ("id": tau_f - Y(q, qd_f, qdd_f) a^, state-variable filter of
-# ID_BANDWIDTH) re-run on the adaptive run's logged measurements with its fixed estimate, as the momentum
-# observer is: open-loop cases only. 120 rad/s from scripts/observer_gain.py's sweep (30-240 rad/s) on arm3's
-# impact cases 0-11 and free runs 0-11, which are also cases of this suite.
-OFFLINE = ("id",)
-ID_BANDWIDTH = 120.0                                          # rad/s
-ALL_DETECTORS = DETECTORS + OFFLINE + tuple(SEQ)              # + sequential tests on logged residuals
-KS = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0)   # ROC grid: k (uniform over joints)
-PS = (1, 3, 5, 10, 20)                                  # ROC grid: persistence, control steps (ms at 1 kHz)
-PERSISTENCE_MS = 5.0                                    # the shared rule's persistence
-# every detector's residual passes the monitor's prefilter (a causal moving average over PREFILTER_MS,
-# MonitorOptions.prefilter_s) before its rule, calibration and isolation: in the loop (the detector table) and
-# offline (the id residual). Measured on 6 calibration + 10 impact + 4 free cases per arm
-# (scripts/prefilter_study.py): the Panda's calibrated thresholds fell 3-10x on joints 1-4 at 8 ms, its strong
-# impacts detected 13/18 -> 18/18.
-PREFILTER_MS = 8.0
-ARM_S, GRACE_S, REFRACTORY_S = 0.2, 0.1, 1.0            # s: arming, window after a contact's end, re-arm
-REV_V = 0.05                                            # rad/s, reversal band width (detectors.reversal_band)
-MARGIN = 1.4                                            # calibrated k = MARGIN x largest persistent deviation
-ADAPTIVE_PLUS = {"antimasking": True, "k_suspect": 2.0, "freeze_hold_ms": 500.0}
-OBSERVER_GAIN = 50.0                                    # 1/s, momentum observer K_O
-A_LOG_S = 0.01                                          # s, a_hat log period (Fc^ for the offline band)
-FORCE_EDGES = (0, 5, 10, 20, 30, 50, 75, 110, 160, 240, 400, 1e9)  # N, detection-vs-force bins
+from armguard.runtime.bench.settings import (  # noqa: F401  (re-exported: the studies read them from here)
+    A_LOG_S,
+    ADAPTIVE_PLUS,
+    ALL_DETECTORS,
+    ARM_S,
+    DETECTORS,
+    FORCE_EDGES,
+    GRACE_S,
+    ID_BANDWIDTH,
+    KS,
+    MARGIN,
+    OBSERVER_GAIN,
+    OFFLINE,
+    PERSISTENCE_MS,
+    PREFILTER_MS,
+    PS,
+    REFRACTORY_S,
+    REV_V,
+)
 
 
 @functools.lru_cache(maxsize=None)
@@ -234,138 +228,6 @@ def eval_job(case, ctx) -> list[dict]:
         rec["timing"]["case_wall_s"] = wall
     return recs
 
-
-def _sources(det, run, r, cal, extra, n, arm, refr, P):
-    """(event source, grid, threshold N m or None, paper-rule source or None, over, arm, arming) of one detector
-    on one run; with the calibrated arming (the entry's rule) the rule runs from its min_s at k_unarmed and at k
-    from the instant the criterion arms it (offline_arming), else from `arm` at k."""
-    from armguard.runtime.scenarios.build import paper_k
-
-    if det in SEQ:
-        src = EV.SeqGrid(SQ.Source(cal[det], r, arm, refr))
-        return src, (SQ.HS, (1,)), None, None, src.src.stat() > 1.0, arm, None
-    c = cal[det]
-    band = c.get("rule") is None or c["rule"]["reversal_band"]
-    z = CS.excess(r, c["mu"], c["sigma"], extra if band else 0.0)
-    armed = None
-    ar = (c.get("rule") or {}).get("arming")
-    if ar:
-        z, arm, t_arm, by = CB.offline_arming(run.t[:len(z)], z, c["k"], P, ar)
-        armed = {"t_s": t_arm, "by": by, "after_s": t_arm - float(run.t[0])}
-    src = EV.RuleSource(z, c["k"], P, arm, refr)
-    paper = EV.RuleSource(M.deviation(r, c["mu"], c["sigma"]), paper_k(n), P, arm, refr)
-    thr = np.asarray(c["k"]) * np.asarray(c["sigma"])
-    return src, (KS, PS), thr, paper, (z / np.asarray(c["k"])).max(axis=1) > 1.0, arm, armed
-
-
-def evaluate(case, det, run, r, cal, extra, model, baseline=None) -> list[dict]:
-    """The records of one detector on one run: per contact window (each pulse of an impact run) detection,
-    delay, grid delays, strength against the shared reference, isolation, floor (evaluate.score_contacts);
-    per free run the false alarms (nominal and over the grid); masking, residual statistics, parameter
-    error, closed-loop outcome."""
-    from armguard.runtime.scenarios.build import paper_k
-
-    dt, r = run.dt, np.asarray(r, float)
-    N, n = r.shape
-    P = int(round(PERSISTENCE_MS * 1e-3 / dt))
-    arm = int(round(ARM_S / dt))
-    refr = int(round(REFRACTORY_S / dt))
-    src, grid, thr, paper, over, arm, armed = _sources(det, run, r, cal, extra, n, arm, refr, P)
-    force = np.asarray(run.log["contact_force"]).sum(axis=1)
-    t_c = run.t_contact
-    rec = {"case": case.id, "robot": case.robot, "scenario": case.family, "condition": case.condition,
-           "seed": case.seed, "detector": det, "closed_loop": case.closed_loop, "truth": case.truth,
-           "duration_s": N * dt, "contact": t_c is not None and case.family not in ("free", "payload_step"),
-           "in_loop_t_detect_s": run.t_detect, "fault": getattr(run, "fault", None), "armed": armed,
-           "in_loop_armed": getattr(run, "armed", None),
-           "timing": {"sim_wall_s": run.wall_s, "us_per_step": run.step_us.get("total")}}
-    ev = src.events()
-    rec["first_alarm_s"] = None if not ev else (ev[0] + 1) * dt     # = the in-loop rule's (open loop)
-    if case.truth.get("placement_failed"):
-        rec["excluded"] = "no body placement"
-    ref = cal.get("reference", cal["adaptive"])     # adaptive's unfiltered eps (older results: adaptive's)
-    ce = {"dt": dt, "arm": arm, "grace_s": GRACE_S, "thr": thr, "P": P, "spec": model.spec,
-          "thr_ref": paper_k(n) * np.asarray(ref["sigma"]), "paper": paper,
-          "r_mom": run.log.get("r_mom") if "r_mom" in run.log else (r if det == "momentum" else None),
-          "mom_mu": cal["momentum"]["mu"], "mom_sigma": cal["momentum"]["sigma"]}
-    bodies = []
-    if rec["contact"]:
-        bodies = EV.score_contacts(case, det, run, src, grid, ce)
-        wins = EV.contact_windows(case, run, GRACE_S)
-        if case.family in ("push", "rest") and bodies:
-            bodies[0]["over_s"], bodies[0]["over_fraction"] = M.time_over(over[:, None], 0.5, force > 0, dt)
-        mask = (np.arange(N) >= arm) & (np.arange(N) < (wins[0]["k_on"] if wins else N))
-        if not bodies:
-            rec["contact"] = False
-    if not rec["contact"]:
-        stop = N
-        if case.family == "payload_step":
-            k_att = int(round(case.truth["attach_s"] / dt))
-            e = np.asarray(ev, int)
-            rec["alarms_at_step"] = int(((e >= k_att) & (e < k_att + int(3.0 / dt))).sum())
-            rec["alarms_after_3s"] = int((e >= k_att + int(3.0 / dt)).sum())
-            rec["alarm_after_step"] = bool((e >= k_att).any())
-            stop = k_att
-        rec.update(EV.free_counts(src, grid, stop, arm, dt))
-        rec["paper_alarms"] = None if paper is None else len(paper.events(stop))
-        if case.closed_loop:                   # stopped by a false alarm before reaching the obstacle
-            rec["premature"] = run.t_detect is not None
-        mask = (np.arange(N) >= arm) & (np.arange(N) < stop)
-    rec["residual_mean"], rec["residual_sigma"] = M.residual_stats(r, mask)
-    if det.startswith("adaptive") and det not in SEQ and case.family != "payload_step" and len(run.a_log):
-        e = M.param_error(run.a_log, run.a_true)
-        rec["param"] = {"initial": float(e[0]), "final": float(e[-1]),
-                        "t_conv_s": M.convergence_time(run.a_log_t, e, 0.1)}
-    # a run whose adaptive estimate ran away (the residual 20x its calibrated sigma) is flagged
-    sig0 = cal[det if det not in SEQ else SEQ[det][0]]["sigma"]
-    rec["diverged"] = bool(not np.all(np.isfinite(r)) or np.nanmax(np.asarray(rec["residual_sigma"], float)
-                                                                      / np.asarray(sig0)) > 20.0)
-    if case.closed_loop:
-        rec["closed"] = _closed(case, run, force, baseline, model)
-    if not bodies:
-        return [rec]
-    out = []
-    for b in bodies:
-        x = {**rec, **b}
-        if "pulse" in b:
-            x["case"], x["run_case"] = f"{case.id}#{b['pulse']}", case.id
-        out.append(x)
-    # pulses this run never reached (it ended early: a fault stop) get an excluded record, so that every
-    # detector has the same records and the metrics leave them out for all
-    seen = {b.get("pulse") for b in bodies}
-    fault = getattr(run, "fault", None)
-    for j, p in enumerate(case.truth.get("pulses") or ()):
-        if j in seen:
-            continue
-        why = ("run ended before the pulse" if p["onset_s"] >= N * dt else "no contact force in the pulse window")
-        if fault is not None:
-            why += f" (fault {fault['kind']} on joint {fault['joint']} at {fault['t_s']:.3f} s)"
-        out.append({**rec, "case": f"{case.id}#{j}", "run_case": case.id, "pulse": j, "detected": False,
-                    "delay_ms": None, "strong": False, "excluded": why})
-    return out
-
-
-def _closed(case, run, force, baseline, model) -> dict:
-    from armguard.sim.kinematics import forward_kinematics
-
-    dt = run.dt
-    held = float(force[-int(0.2 / dt):].mean()) if len(force) else 0.0
-    out = {"peak_force_N": float(force.max()) if len(force) else 0.0, "held_force_N": held,
-           "baseline_peak_force_N": float(np.asarray(baseline.log["contact_force"]).sum(axis=1).max())}
-    if run.t_detect is not None:
-        k0 = int(round(run.t_detect / dt)) - 1
-        q = np.asarray(run.log["q"])[k0:k0 + 600:5]
-        ee = np.array([forward_kinematics(model.spec, qi)[-1][:3, 3] for qi in q])
-        out["stop_distance_m"] = M.stopping_distance(ee, 0)
-    if case.family == "body" and "region" in case.truth:
-        out["iso"] = M.iso_check(out["peak_force_N"], held, case.truth["region"])
-        out["baseline_iso"] = M.iso_check(out["baseline_peak_force_N"], float(np.asarray(
-            baseline.log["contact_force"]).sum(axis=1)[-200:].mean()), case.truth["region"])
-    if case.family == "cup":
-        cup = run.obstacles.get("cup1", {})
-        out.update({"cup_crushed": bool(cup.get("crushed")), "cup_peak_N": cup.get("peak_force"),
-                    "baseline_cup_crushed": bool(baseline.obstacles.get("cup1", {}).get("crushed"))})
-    return out
 
 
 def timing_job(robot: str, ctx) -> dict:

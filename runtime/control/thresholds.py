@@ -9,7 +9,7 @@ prefilter, friction bands and arming the monitor then applies as they are (`appl
 
 floored at FLOOR_K (a residual whose tail the fit under-reads still needs k sigma of margin). The contact
 level uses CONTACT_FACTOR x the rate (then clipped to [CONTACT_FLOOR_K, k]). The structural choices
-(persistence, prefilter, bands, arming) are the ones measured in the detection benchmark (runtime/bench/jobs.py,
+(persistence, prefilter, bands, arming) are the ones measured in the detection benchmark (runtime/bench/settings.py,
 scripts/prefilter_study.py, scripts/changed_plant.py); the file records them with where they came from.
 Units: s, N m, 1/h.
 """

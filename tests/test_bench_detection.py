@@ -116,7 +116,7 @@ def test_isolation_record_of_a_contact_without_a_planned_link():
     r3[200:260] = np.nan                                  # a residual that blew up: no link named, not scored
     bad = isolation_record({**c, "r_mom": r3}, q, 205, {"kind": "pulse", "link": 3}, force, 1e-3)
     assert bad["link"] is None and bad["correct"] is None and bad["by_rule"]["evidence"]["correct"] is None
-    from armguard.runtime.control.isolation import isolate
+    from armguard.runtime.control.contact_link import isolate
 
     with pytest.raises(ValueError, match="finite"):
         isolate(r3[205], q[205], m.spec, np.full(n, 0.1))

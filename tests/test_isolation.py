@@ -1,4 +1,4 @@
-"""Collision isolation (runtime.control.isolation) on single-link forces: synthetic tau = J^T F + noise."""
+"""Collision isolation (runtime.control.contact_link) on single-link forces: synthetic tau = J^T F + noise."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from armguard.derive.spec import load_spec
-from armguard.runtime.control import isolation as I
+from armguard.runtime.control import contact_link as I
 from armguard.sim.kinematics import forward_kinematics, joint_axes, joint_torque_of_force
 
 
@@ -144,7 +144,7 @@ def test_evidence_rule_beats_the_nested_rule_on_the_panda():
     """Exact J^T F + noise at the Panda's momentum sigma (bench/detection's calibration), contacts drawn as
     the detection benchmark draws them, the same draws for both rules: the evidence rule names more links
     right overall and on the on-axis links 3, 5 and 7 (the nested rule names the link below there)."""
-    from armguard.runtime.bench import isolation as B
+    from armguard.runtime.bench import isolation_accuracy as B
 
     sigma = np.array([0.98, 1.51, 0.89, 0.80, 0.46, 0.17, 0.33])
     contacts = B.draws("panda", 30, seed=5)
@@ -162,7 +162,7 @@ def test_isolation_bench_reads_the_calibrated_noise_and_scores_detectable_contac
     a contact as detectable only when its exact torque passes k sigma on some joint."""
     import json
 
-    from armguard.runtime.bench import isolation as B
+    from armguard.runtime.bench import isolation_accuracy as B
 
     assert B.sigma_for("arm3", tmp_path / "missing.json") == (None, None, "unit")
     f = tmp_path / "results.json"

@@ -11,7 +11,7 @@ Contacts: every pulse of an impact run (truth["pulses"]) is a contact window of 
 on its own (record id "<case>#<pulse>"); other contact families have one window. Per contact: detection,
 delay from the true onset, premature alarms, `strength_ref` = max_i |tau_ext,i| / (k_paper,i sigma_ref,i)
 with ONE noise reference for every detector (sigma_ref: calibration sigma of the paper's residual eps on that
-(robot, condition)); `strong` = peak >= STRONG_N and strength_ref >= 2; isolation (runtime.control.isolation on
+(robot, condition)); `strong` = peak >= STRONG_N and strength_ref >= 2; isolation (runtime.control.contact_link on
 the momentum residual at detection); the physical floor of the contact (min_j thr_j / |J_j^T n|).
 """
 
@@ -112,7 +112,7 @@ def _point_world(spec, truth, q):
 
 def floors(spec, truth, q, thr_by_det: dict) -> dict:
     """Physical floor (N) of one contact for each threshold vector (n,) N m: min_j thr_j / |J_j^T n|."""
-    from armguard.runtime.control.isolation import floor_force, segments
+    from armguard.runtime.control.contact_link import floor_force, segments
 
     if "point" not in truth or "direction" not in truth:
         return {}
@@ -125,8 +125,8 @@ def floors(spec, truth, q, thr_by_det: dict) -> dict:
 def isolate_at(r_mom, q, k_det: int, spec, mu, sigma, dt: float) -> dict:
     """Isolation from the momentum residual (N, n) read within ISO_WINDOW_S after the detection step
     (the sample of largest |r - base| / sigma), baseline base = its mean ISO_BASE_S before: the default
-    (nested) rule's link, |F| and point, and by_rule: each rule's link (isolation.RULES) on the same sample."""
-    from armguard.runtime.control.isolation import isolate
+    (nested) rule's link, |F| and point, and by_rule: each rule's link (contact_link.RULES) on the same sample."""
+    from armguard.runtime.control.contact_link import isolate
 
     r = np.asarray(r_mom, float)
     a, b = max(k_det - int(round(ISO_BASE_S[0] / dt)), 0), max(k_det - int(round(ISO_BASE_S[1] / dt)), 1)

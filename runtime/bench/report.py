@@ -356,7 +356,7 @@ def report(results) -> str:
           "|tau_ext,i| / (k_paper,i sigma_ref,i) >= 2, sigma_ref the calibration sigma of adaptive's eps on that "
           "(robot, condition) (the true J^T F against one noise reference; `strength` in the records is the same "
           "against the detector's own threshold).",
-          "- Isolation: runtime.control.isolation on the momentum residual recorded on the detector's run, read "
+          "- Isolation: runtime.control.contact_link on the momentum residual recorded on the detector's run, read "
           "within 20 ms after the detection (baseline 50-80 ms before subtracted); correct = the named link is the "
           "pulse's link. The default (nested) rule is scored; the evidence rule, on the same sample, in brackets. "
           "`armguard bench isolation` measures both on exact torques (the geometry's own limit).",

@@ -93,7 +93,7 @@ def run_bench(what: str, out: str, quick: bool = False, dask: str | None = None,
 
             rows = run(quick=quick)
         elif item == "isolation":
-            from armguard.runtime.bench.isolation import run
+            from armguard.runtime.bench.isolation_accuracy import run
 
             rows = run(quick=quick, detection_results=folder / "detection" / "results.json")
         else:

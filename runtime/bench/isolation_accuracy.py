@@ -6,9 +6,9 @@ allow. For each link L of a robot and each trial:
 - a configuration q from the benchmark's own task motion (`cases.task`, a random time of a seeded run);
 - a contact drawn as the benchmark draws its pulses (`cases.link_point`: s ~ U(0.3, 1) along the capsule,
   a random radial side, a uniform random direction), with |F| log-uniform in FORCE_N;
-- the exact joint torque tau = J_p(q)^T F (`isolation.torque_matrix`, tested against sim.kinematics),
+- the exact joint torque tau = J_p(q)^T F (`contact_link.torque_matrix`, tested against sim.kinematics),
   plus Gaussian noise of `noise_scale` x sigma per joint;
-- `isolation.isolate` under each rule, scored against L.
+- `contact_link.isolate` under each rule, scored against L.
 
 sigma (n,) N m is the momentum residual's calibrated noise from the detection benchmark's results (the
 residual it isolates on) when they exist; otherwise 1 N m per joint, and the row says which.
@@ -68,7 +68,7 @@ def score(robot: str, sigma, contacts, rule: str, noise_scale: float, seed: int 
     also the accuracy over the detectable contacts only (|tau_j| > k_j sigma_j on some joint, at the
     calibrated sigma): the detection benchmark isolates detected contacts only."""
     from armguard.derive.spec import load_spec
-    from armguard.runtime.control import isolation as I
+    from armguard.runtime.control import contact_link as I
 
     spec = load_spec(robot)
     n = spec.n
@@ -101,7 +101,7 @@ def score(robot: str, sigma, contacts, rule: str, noise_scale: float, seed: int 
 
 def run(quick: bool = False, detection_results: Path | None = None, robots=ROBOTS) -> list[dict]:
     """Every (robot, rule, noise scale) row; the same contacts and noise for both rules."""
-    from armguard.runtime.control.isolation import RULES
+    from armguard.runtime.control.contact_link import RULES
 
     rows = []
     for robot in robots:
@@ -114,7 +114,7 @@ def run(quick: bool = False, detection_results: Path | None = None, robots=ROBOT
                 row = score(robot, sigma, contacts, rule, scale, k=k)
                 row["sigma_N_m"] = np.round(sigma, 6).tolist()
                 row["sigma_source"] = src
-                row["method"] = ("exact J^T F + Gaussian noise (noise_scale x sigma), isolation.isolate; contacts "
+                row["method"] = ("exact J^T F + Gaussian noise (noise_scale x sigma), contact_link.isolate; contacts "
                                  "drawn as cases.link_point on the task motion")
                 rows.append(row)
     return rows

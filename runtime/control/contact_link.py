@@ -29,7 +29,7 @@ underdetermined: force components through the joint axes produce no torque).
 A limit no rule removes: a force on a link that sits on its own joint's axis (on the Panda's DH capsules
 links 1, 5 and 7 are spheres at a joint origin, links 3 and 6 short stubs) loads that joint only through
 the capsule radius, and the torque it leaves on the joints below is what a force on the link below could
-also produce. `runtime.bench.isolation` measures the accuracy this leaves with exact torques.
+also produce. `runtime.bench.isolation_accuracy` measures the accuracy this leaves with exact torques.
 """
 
 from __future__ import annotations

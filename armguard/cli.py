@@ -142,12 +142,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="local worker processes (default: the cores)")
     p.set_defaults(func=_cmd_bench)
     try:
-        from armguard.runtime.cli import add_run_commands
+        from armguard.runtime.run_commands import add_run_commands
     except ImportError:
         add_run_commands = None
     if add_run_commands is not None:
         add_run_commands(sub)
-    from armguard.runtime.ros2.cli import add_ros2_commands
+    from armguard.runtime.ros2.commands import add_ros2_commands
 
     add_ros2_commands(sub)
     return ap

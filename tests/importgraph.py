@@ -16,7 +16,7 @@ The layers, lowest first (a module may import its own layer and the layers below
   6 loop        armguard.runtime.simulation
   7 evaluation  armguard.runtime.bench, armguard.runtime.logs (replay of recorded runs)
   8 experiments armguard.runtime.experiments (the paper's experiments and the demo, on the benchmark's parts)
-  9 cli         armguard.cli, armguard.__main__, armguard.runtime.cli, armguard.runtime.logs.cli
+  9 cli         armguard.cli, armguard.__main__, armguard.runtime.run_commands, armguard.runtime.logs.commands
 
 Usage:
   python tests/importgraph.py            the counts: upward edges and package cycles (exit 1 on either)
@@ -51,11 +51,11 @@ PREFIX = {
     "armguard.runtime.simulation": "loop",
     "armguard.runtime.bench": "evaluation", "armguard.runtime.logs": "evaluation",
     "armguard.runtime.experiments": "experiments",
-    "armguard.cli": "cli", "armguard.__main__": "cli", "armguard.runtime.cli": "cli",
+    "armguard.cli": "cli", "armguard.__main__": "cli", "armguard.runtime.run_commands": "cli",
     "armguard.runtime.calibrate_command": "cli",
-    "armguard.runtime.logs.cli": "cli", "armguard.runtime.logs.study": "cli",
+    "armguard.runtime.logs.commands": "cli", "armguard.runtime.logs.study": "cli",
     "armguard.derive.urdf": "spec",
-    "armguard.runtime.ros2": "evaluation", "armguard.runtime.ros2.cli": "cli",
+    "armguard.runtime.ros2": "evaluation", "armguard.runtime.ros2.commands": "cli",
 }
 
 

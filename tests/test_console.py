@@ -39,7 +39,7 @@ def test_grid_table_columns():
 
 
 def test_run_table_units_and_rounding():
-    from armguard.runtime.cli import run_table
+    from armguard.runtime.run_commands import run_table
 
     s = {"scenario": "cup", "robot": "arm3", "controller": "adaptive", "detector": "residual", "duration_s": 3.5,
          "wall_s": 1.75, "us_per_step": 500.123, "t_contact_s": 1.2, "t_detect_s": 1.222, "detected": True,

@@ -100,7 +100,7 @@ def _summary_table(path) -> set:
 
 def test_readme_documents_every_summary_field():
     """summary.json's fields are docs/run.md's table, no more and no less."""
-    from armguard.runtime.cli import run_summary
+    from armguard.runtime.run_commands import run_summary
 
     s = run_summary(_fake_run(), SimpleNamespace(base_param_names=["a", "b", "c"]))
     documented = _summary_table(ROOT / "docs" / "run.md")
@@ -112,7 +112,7 @@ def test_readme_documents_every_summary_field():
 
 def test_summary_alarm_fields_schema():
     """The alarm fields' types: a false alarm with its joints and reaction, and a quiet run."""
-    from armguard.runtime.cli import run_summary
+    from armguard.runtime.run_commands import run_summary
 
     names = SimpleNamespace(base_param_names=["a", "b", "c"])
     fake = _fake_run()

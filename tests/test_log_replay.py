@@ -8,7 +8,7 @@ import pytest
 
 from armguard.cli import main
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.logs.cli import persistence_s
+from armguard.runtime.logs.commands import persistence_s
 from armguard.runtime.logs.degrade import degrade_real, simulated_log
 from armguard.runtime.logs.inject import Injection
 from armguard.runtime.logs.io import write_log

@@ -76,7 +76,7 @@ def test_a_true_detection_has_a_positive_delay(tmp_path, capsys):
 
 
 def test_no_alarm_reports_no_joints_and_no_reaction_row(tmp_path, capsys):
-    from armguard.runtime.cli import run_summary, run_table
+    from armguard.runtime.run_commands import run_summary, run_table
 
     r = _result(None, 5.0)
     s = run_summary(r, SimpleNamespace(base_param_names=["a"]))

@@ -166,7 +166,7 @@ def test_bad_out_fails_before_simulating(tmp_path, monkeypatch, capsys):
 
 
 def test_write_run_refuses_when_locked(tmp_path):
-    from armguard.runtime.cli import write_run
+    from armguard.runtime.run_commands import write_run
 
     out = tmp_path / "r"
     holder = _holder(out)

@@ -86,7 +86,7 @@ def ablations(path, model, params, until) -> dict:
     from dataclasses import replace
     from types import SimpleNamespace
 
-    from armguard.runtime.logs.cli import DEFAULT_DETECTOR, DEFAULTS, _options
+    from armguard.runtime.logs.commands import DEFAULT_DETECTOR, DEFAULTS, _options
     from armguard.runtime.logs.identify import load_params
     from armguard.runtime.logs.io import read_log
     from armguard.runtime.logs.replay import replay

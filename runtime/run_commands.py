@@ -316,6 +316,6 @@ def add_run_commands(sub) -> None:
     p.add_argument("--jobs", type=arg_count, help="worker processes for the other plants (default 2, at most the "
                                                   "cores)")
     p.set_defaults(func=_cmd_demo)
-    from armguard.runtime.logs.cli import add_log_commands
+    from armguard.runtime.logs.commands import add_log_commands
 
     add_log_commands(sub)

@@ -144,7 +144,7 @@ def _cmd_ros2(args) -> int:
 
 def add_ros2_commands(sub) -> None:
     from armguard.runtime.logs.bags import DEFAULT_TOPIC, add_bag_arguments
-    from armguard.runtime.logs.cli import DEFAULT_DETECTOR, DEFAULTS
+    from armguard.runtime.logs.commands import DEFAULT_DETECTOR, DEFAULTS
     from armguard.runtime.ros2.spin import RT_PRIORITY
 
     top = sub.add_parser("ros2", help="the monitor as a ROS 2 node, and logs played as JointState (the ros2 extra)")

@@ -20,16 +20,12 @@ from badinputs import (
     CAL_CASES,
     CAL_FILE_CASES,
     MANIFEST_CASES,
-    SCENARIO,
     SCENARIO_CASES,
     SCENARIO_FILE_CASES,
-    SPEC,
     SPEC_CASES,
     SPEC_FILE_CASES,
-    calibration_data,
-    deep,
-    toml_dumps,
 )
+from valid_inputs import SCENARIO, SPEC, calibration_data, deep, toml_dumps
 
 from armguard.errors import InputError
 from support import ROOT

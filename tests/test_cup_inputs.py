@@ -14,7 +14,7 @@ import json
 import tomllib
 
 import pytest
-from badinputs import toml_dumps
+from valid_inputs import toml_dumps
 
 from armguard.cli import main
 from support import ROOT
@@ -117,7 +117,7 @@ def test_calibrate_refuses_to_replace_a_file_it_did_not_write(tmp_path, capsys):
 
 
 def test_calibrate_replaces_a_previous_thresholds_file(tmp_path):
-    from badinputs import calibration_data
+    from valid_inputs import calibration_data
 
     from armguard.validate import check_out_file, is_thresholds_file
 

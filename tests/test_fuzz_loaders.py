@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from badinputs import SCENARIO, SPEC, calibration_data, deep, toml_dumps
+from valid_inputs import SCENARIO, SPEC, calibration_data, deep, toml_dumps
 
 from armguard.errors import InputError
 

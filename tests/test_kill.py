@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from badinputs import SCENARIO, deep, toml_dumps
+from valid_inputs import SCENARIO, deep, toml_dumps
 
 from support import ROOT
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from badinputs import SCENARIO, deep, toml_dumps
+from valid_inputs import SCENARIO, deep, toml_dumps
 
 from armguard.errors import InputError
 from armguard.fileio import DirLock, Locked, clean_staging, replace_dir, staged_dir

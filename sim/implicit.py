@@ -1,4 +1,4 @@
-"""Backward Euler on the viscously stiff joints of the plant (`sim.plant`, see its docstring): the viscous
+"""Backward Euler on the viscously stiff joints of the plant (`sim.friction_step`, see its docstring): the viscous
 friction a 1 ms explicit step cannot integrate (ur5 joint 6, puma560 joints 5-6). Units: rad/s, N m, s."""
 
 from __future__ import annotations

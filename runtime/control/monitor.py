@@ -80,7 +80,7 @@ from armguard.runtime.control.detectors import (
 from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
 from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
-from armguard.runtime.control.payload_watch import OVERSHOOT, PayloadWatch
+from armguard.runtime.control.payload_watch import EXPLAINED_MIN, OVERSHOOT, PayloadWatch
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 
@@ -192,6 +192,8 @@ class Monitor:
         self._payload = PayloadWatch.from_options(model, o) if self.detect else None
         self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
         self._following = False             # the watch follows a load change (the Python path then)
+        self._LOGE = []
+        self._restore = None                # the estimate to hand back when the watch drops an onset
         self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
@@ -409,7 +411,7 @@ class Monitor:
         st.suspicious = rule.suspicious
         if self.a_ref is not None and not (rule.suspicious or rule.detected):
             self.a_ref += (dt / o.reference_lag_s) * (self.a_hat - self.a_ref)
-        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or self._following
+        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or st.estimate is not None
         return st
 
     # ------------------------------------------------------------------ pieces
@@ -443,7 +445,7 @@ class Monitor:
         st, o, rule = self.status, self.opt, self.rule
         st.active = rule.active
         st.threshold[:] = rule.last_threshold
-        st.payload_kg = st.estimate = None
+        st.payload_kg, st.estimate, self._restore = None, self._restore, None
         w = self._payload
         if w is not None and self._following:
             st.payload_kg = float(w.theta[0])
@@ -480,6 +482,15 @@ class Monitor:
             live = self._pre_live.update(live)
         self._r_raw = r
         rc = w.correct(r, rule.mu, self.status.threshold, *self._des, dt, rule.active, t)
+        if w.undecided(t):
+            self._LOGE.append((t, w.explained(), float(w.theta[0])))
+            if w.explained() >= EXPLAINED_MIN:
+                w.confirmed = True                  # a load: its estimate to the controller from now on
+            else:                                   # not a load: the plain rule from the next sample, and the
+                self._restore = w.a0.copy()         # controller's estimate as it was at the start
+                w.stop(t, load=False)
+                self._following = False
+                return rc
         if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
             w.stop(t)
             self._following = False
@@ -648,5 +659,5 @@ class Monitor:
             self._crule.after(code)
             self._after_rule(t, was)
         st.suspicious = rule.suspicious
-        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or self._following
+        st.freeze = (o.antimasking and (rule.detected or t <= self._freeze_until + TOL)) or st.estimate is not None
         return st

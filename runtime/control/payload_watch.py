@@ -55,6 +55,8 @@ MEMORY_S = 5.0           # s, the following fit's memory
 QUIET_S = 2.0            # s the live residual stays within the collision level before the following ends
 SOLVE_EVERY = 10         # samples between the following fit's solves (its sums are updated every sample) ...
 ONSET_S = 1.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
+EXPLAINED_MIN = 0.7      # the share of the onset's residual the fit must explain to be taken for a load ...
+DECIDE_S = 0.3           # s: ... judged this long after the start
 OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
 
 
@@ -82,8 +84,9 @@ class PayloadWatch:
         self.mass_kg, self.com_m = None, None
         self._Q, self._c, self.theta = np.zeros((4, 4)), np.zeros(4), np.zeros(4)
         self._out = np.zeros(model.n)
-        self.following, self.a0, self._quiet_since = False, None, None
+        self.following, self.a0, self._quiet_since, self.confirmed = False, None, None, False
         self.changes = []                   # [t start, t end or None, the fit's mass kg] of each followed change
+        self.rejected = []                  # the same of the onsets the fit did not take for a load
 
     @classmethod
     def from_options(cls, model, o):
@@ -96,7 +99,7 @@ class PayloadWatch:
             x[:] = 0.0
         self.mass_kg, self.com_m = None, None
         self.following, self.a0, self._quiet_since = False, None, None
-        self.changes = []
+        self.changes, self.rejected = [], []
 
     # ------------------------------------------------------------------ following a change
     def start(self, t, a_hat, thr) -> None:
@@ -111,6 +114,8 @@ class PayloadWatch:
         self._Q[:] = A.T @ A
         self._c[:] = self._Q @ x
         self._n, self._t_start = 0, float(t)
+        self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
+        self.confirmed = False
         self.a0 = np.array(a_hat, float)
         self.following, self._quiet_since = True, None
         self.changes.append([float(t), None, float(self.mass_kg)])
@@ -134,7 +139,9 @@ class PayloadWatch:
             self._Q *= lam
             self._Q += A.T @ A
             self._c *= lam
-            self._c += A.T @ ((np.asarray(r, float) - mu) * w)
+            b = (np.asarray(r, float) - mu) * w
+            self._c += A.T @ b
+            self._S = self._S * lam + float(b @ b)
             self._n += 1
             if onset or self._n % SOLVE_EVERY == 0:
                 R, s = max(self.radius, 1e-9), self._sign
@@ -153,6 +160,17 @@ class PayloadWatch:
             self._quiet_since = t
         return t - self._quiet_since >= QUIET_S
 
+    def explained(self) -> float:
+        """The share of the weighted residual's energy the following fit explains, 1 - |W (r - mu - G theta)|^2 /
+        |W (r - mu)|^2 over the fitted samples (with the fit's memory)."""
+        x = self._xf
+        left = self._S - 2.0 * float(x @ self._c) + float(x @ self._Q @ x)
+        return 1.0 - left / self._S if self._S > 0 else 0.0
+
+    def undecided(self, t) -> bool:
+        """Not yet confirmed as a load, and at least DECIDE_S into the following: time to decide."""
+        return self.following and not self.confirmed and t - self._t_start >= DECIDE_S
+
     def in_onset(self, t) -> bool:
         """Within ONSET_S of the followed change's start: the rule's samples are judged by explains() (each on its
         own fit) as well, while the following fit gathers the change."""
@@ -165,11 +183,14 @@ class PayloadWatch:
             est += self.theta[1 + j] * self._cols[1 + j]
         return est
 
-    def stop(self, t) -> None:
-        """The following ends at stamp t."""
+    def stop(self, t, load=True) -> None:
+        """The following ends at stamp t (load False: the onset's fit did not take it for a load; it is dropped from
+        `changes`)."""
         self.following, self.a0 = False, None
         if self.changes and self.changes[-1][1] is None:
             self.changes[-1][1] = float(t)
+            if not load:
+                self.rejected.append(self.changes.pop())
 
     def regressor(self, q, qd, qdd) -> np.ndarray:
         """G (n, 4) at (q, qd, qdd): the torque of a unit mass at the last frame's origin and of unit first

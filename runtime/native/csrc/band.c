@@ -34,13 +34,12 @@ int armguard_band_rule(armguard_br* s, const double* r, const double* qd_des, co
       if (held_mask[i]) band = 0.0;
     }
     double sc = s->has_scale ? scale[i] : 1.0;
-    s->dev[i] = fabs(r[i] - s->mu[i]);
     s->thr[i] = s->thr0[i] * sc + band;
     if (s->has_suspect) sthr[i] = s->suspect0[i] * sc + band;
   }
-  s->hmax = armguard_rule_hold(n, s->dev, s->thr, dt, s->held, s->over);
+  s->hmax = armguard_rule_hold(n, r, s->mu, s->thr, dt, s->held, s->dev, s->over);
   if (s->has_suspect)
-    s->suspicious = armguard_rule_hold(n, s->dev, sthr, dt, s->held_s, NULL) >= s->suspect_s * (1 - s->tol);
+    s->suspicious = armguard_rule_hold(n, r, s->mu, sthr, dt, s->held_s, NULL, NULL) >= s->suspect_s * (1 - s->tol);
   int act = s->hmax >= s->pers * (1 - s->tol);
   if (act) s->detected = 1;
   return act;

@@ -30,7 +30,6 @@ long armguard_momentum_rule(long N, int n, const double* dt, const double* tau, 
                             double* integral, double* r, double* held, double* hmax, int* detected,
                             double* r_out, unsigned char* active, unsigned char* joints, long* k_detect,
                             int check) {
-  double dev[ARMGUARD_MAXN];            /* |r - mu| of a sample */
   for (long k = 0; k < N; ++k) {
     const double* pk = p + k * n;
     const double* bk = beta + k * n;
@@ -50,8 +49,7 @@ long armguard_momentum_rule(long N, int n, const double* dt, const double* tau, 
     if (!finite && check) return k;
     active[k] = 0;
     if (armed[k]) {
-      for (int i = 0; i < n; ++i) dev[i] = fabs(rk[i] - mu[i]);
-      double m = armguard_rule_hold(n, dev, thr, h, held, NULL);
+      double m = armguard_rule_hold(n, rk, mu, thr, h, held, NULL, NULL);
       *hmax = m;
       active[k] = m >= pers;
       if (!*detected && m >= pers) {

@@ -6,9 +6,9 @@
    over the threshold; ThresholdRule's `held += dt; held *= over`). Returns max_i held_i (the rule holds when it
    reaches the persistence). thr: this step's threshold, computed by the caller (a band, a scale or a per-joint
    term goes into thr there). dev and over (outputs) may be NULL.
-   The deviation is computed here, in the one loop, rather than by the caller into a scratch array: the replay
-   kernel calls this on every sample of n ~ 7 joints, where a second loop through memory cost 27 % of the
-   kernel's time at -O3 (`tests/test_replay_kernel_speed.py` times the two forms). */
+   The deviation is computed here, in the one loop, not by the caller into a scratch array: the replay kernel
+   calls this on every sample of n ~ 7 joints, where the caller's separate loop made the kernel 1.25x slower
+   at the shim's -O3 (38.1 against 30.5 ns per sample, the Panda; `studies/replay_kernel_timing.py`). */
 static double armguard_rule_hold(int n, const double* r, const double* mu, const double* thr, double dt,
                                  double* held, double* dev, unsigned char* over) {
   double hmax = 0.0;

@@ -8,10 +8,16 @@ from the first sample. Each library given with --lib (another build of the same 
 cached model library: its path is `load_model("panda").lib._name` there) is timed in alternation with this
 tree's, on the same arrays, and its outputs compared with this tree's.
 
-    .venv/bin/python studies/replay_kernel_timing.py [--lib PATH ...] [--reps 300]
+    .venv/bin/python studies/replay_kernel_timing.py [--lib PATH ...] [--reps 300] [--default-file]
 
 Prints per library: median and minimum ns per sample over the reps, and whether residual and active equal
 this tree's (max |difference| of the residual).
+
+--default-file: the replay (`run_monitor`, us per sample, median of 5) on the thresholds a plain calibration
+writes (`calibrate_log` on the bench log's motion, 30 s with regular stamps: the default rule structure,
+thresholds.STRUCTURE, with the file's arming), then with its features turned off one at a time (the reversal
+band, the prefilter, the uncertainty terms, the calibrated arming) until the C kernel takes it, and the bench's
+plain k = 5 options; each row says which path ran (`replay_kernel.supports`: the first reason it declines).
 """
 
 from __future__ import annotations
@@ -56,12 +62,46 @@ def call(f, dt, tau, P, B, K, thr):
     return time.perf_counter() - t0, R, act.astype(bool)
 
 
+def default_file_paths(model, reps=5) -> None:
+    """The replay's cost on the default thresholds file and with its features off one at a time (see --default-file)."""
+    from dataclasses import replace
+
+    from armguard.runtime.logs import replay_kernel
+    from armguard.runtime.logs.calibrate import calibrate_log
+    from armguard.runtime.logs.replay import run_monitor
+
+    log0 = synthetic_log(model, 30.0)
+    log = replace(log0, t=np.arange(len(log0.t)) * 1e-3 + np.random.default_rng(1).normal(0, 2e-5, len(log0.t)))
+    cal = calibrate_log(log, model, "momentum", ())
+    bench = synthetic_log(model, 20.0)
+    rule = dict(cal.rule)
+    steps = [("the default file", dict(rule)), ("- reversal band", {"reversal_band": False}),
+             ("- prefilter", {"prefilter_s": None}), ("- uncertainty terms", {"viscous_margin": 0.0}),
+             ("- calibrated arming", {"arming": None})]
+    print(f"replay of the bench log ({len(bench.t)} samples), momentum detector, us per sample (median of {reps}):")
+    for name, change in steps:
+        rule.update(change)
+        c = replace(cal, rule={k: v for k, v in rule.items() if v is not None or k != "arming"})
+        _report(name, model, bench, MonitorOptions(detector="momentum", dt0=1e-3), c, reps, run_monitor, replay_kernel)
+    _report("the bench's k = 5, no file", model, bench, MonitorOptions(detector="momentum", k=5.0, dt0=1e-3), None,
+            reps, run_monitor, replay_kernel)
+
+
+def _report(name, model, log, opts, cal, reps, run_monitor, replay_kernel):
+    ok, why = replay_kernel.supports(Monitor(model, cal, opts))
+    w = statistics.median(run_monitor(log, model, opts, cal)[4] for _ in range(reps)) / len(log.t) * 1e6
+    print(f"  {name:30s} {w:8.2f} us/sample  {'C kernel' if ok else 'per sample: ' + why}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lib", action="append", default=[], help="another library with armguard_momentum_rule")
     ap.add_argument("--reps", type=int, default=300)
+    ap.add_argument("--default-file", action="store_true", help="also the replay on the default thresholds file")
     a = ap.parse_args(argv)
     model = load_model("panda")
+    if a.default_file:
+        default_file_paths(model)
     dt, tau, P, B, K = inputs(model)
     libs = {"this tree": _kernel(model.lib)} | {path: _kernel(ctypes.CDLL(path)) for path in a.lib}
     _, R0, _ = call(libs["this tree"], dt, tau, P, B, K, np.full(model.n, np.inf))

@@ -35,8 +35,6 @@ from armguard.runtime.logs.replay_kernel import _kernel
 from armguard.runtime.logs.replay_kernel import _p as p
 from armguard.runtime.model import load_model
 
-_D, _U8, _I, _L = (ctypes.POINTER(c) for c in (ctypes.c_double, ctypes.c_ubyte, ctypes.c_int, ctypes.c_long))
-
 
 def inputs(model):
     """The kernel's inputs on the bench log: dt (N,), tau, P, B (N, n), K (n,)."""
@@ -56,8 +54,8 @@ def call(f, dt, tau, P, B, K, thr):
     have, hmax, det, kdet = ctypes.c_int(0), ctypes.c_double(0.0), ctypes.c_int(0), ctypes.c_long(-1)
     R, act, joints = np.zeros((N, n)), np.zeros(N, np.uint8), np.zeros(n, np.uint8)
     t0 = time.perf_counter()
-    f(N, n, p(dt), p(tau), p(P), p(B), p(K), p(mu), p(thr), p(armed, _U8), 0.05, p(p0), ctypes.byref(have),
-      p(integral), p(r), p(held), ctypes.byref(hmax), ctypes.byref(det), p(R), p(act, _U8), p(joints, _U8),
+    f(N, n, p(dt), p(tau), p(P), p(B), p(K), p(mu), p(thr), p(armed), 0.05, p(p0), ctypes.byref(have),
+      p(integral), p(r), p(held), ctypes.byref(hmax), ctypes.byref(det), p(R), p(act), p(joints),
       ctypes.byref(kdet), 1)
     return time.perf_counter() - t0, R, act.astype(bool)
 

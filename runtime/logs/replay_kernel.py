@@ -21,49 +21,68 @@ import numpy as np
 from armguard.runtime.control.faultcheck import TOL
 from armguard.runtime.native.band import MAXN
 
-_D = ctypes.POINTER(ctypes.c_double)
-_U8 = ctypes.POINTER(ctypes.c_ubyte)
+_Dp = ctypes.POINTER(ctypes.c_double)
 _I = ctypes.POINTER(ctypes.c_int)
 _L = ctypes.POINTER(ctypes.c_long)
 
 
 def supports(mon) -> tuple[bool, str]:
     """Whether the replay's C loop covers this monitor's samples: (ok, the first reason why not)."""
-    o, nat = mon.opt, mon.native()
-    why = [
-        (o.detector != "momentum", f"detector {o.detector!r} (the loop is the momentum observer's)"),
-        (nat.a_obs is mon.a_hat, "the observer on the live estimate (observer_model 'live')"),
-        (bool(o.reversal_band), "the reversal band"),
-        (nat.track_noise_gain or o.noise_adapt_s is not None, "noise-model scaling"),
-        (nat.periodic, "the uncertainty terms of the threshold (their periodic update)"),
-        (o.k_suspect is not None or bool(o.antimasking), "the suspicion band / anti-masking"),
-        (o.arm_settle_rate is not None, "arming on settling"),
-        (o.arming is not None, "the calibrated quiet arming"),
-        (nat.pre is not None, "a prefilter"),
-        (mon.status.fault is not None, "the monitor has faulted"),
-        (mon.n > MAXN, f"more than {MAXN} joints"),
-        (getattr(mon.model.lib, "armguard_momentum_rule", None) is None, "the library lacks armguard_momentum_rule"),
-    ]
-    for bad, reason in why:
-        if bad:
-            return False, reason
-    return True, ""
+    why = next(_reasons(mon), "")
+    return not why, why
 
 
 def eligible(mon) -> bool:
-    return supports(mon)[0]
+    return next(_reasons(mon), None) is None
+
+
+def _reasons(mon):
+    """The reasons the C loop does not cover this monitor, in order, each formatted only when it holds (the
+    replay asks once per segment)."""
+    o, nat = mon.opt, mon.native()
+    if o.detector != "momentum":
+        yield f"detector {o.detector!r} (the loop is the momentum observer's)"
+    if nat.a_obs is mon.a_hat:
+        yield "the observer on the live estimate (observer_model 'live')"
+    if o.reversal_band:
+        yield "the reversal band"
+    if nat.track_noise_gain or o.noise_adapt_s is not None:
+        yield "noise-model scaling"
+    if nat.periodic:
+        yield "the uncertainty terms of the threshold (their periodic update)"
+    if o.k_suspect is not None or o.antimasking:
+        yield "the suspicion band / anti-masking"
+    if o.arm_settle_rate is not None:
+        yield "arming on settling"
+    if o.arming is not None:
+        yield "the calibrated quiet arming"
+    if nat.pre is not None:
+        yield "a prefilter"
+    if mon.status.fault is not None:
+        yield "the monitor has faulted"
+    if mon.n > MAXN:
+        yield f"more than {MAXN} joints"
+    if getattr(mon.model.lib, "armguard_momentum_rule", None) is None:
+        yield "the library lacks armguard_momentum_rule"
 
 
 def _kernel(lib):
+    """armguard_momentum_rule with its argument types (set once per library). The arrays go as addresses
+    (c_void_p from `ndarray.ctypes.data`, cheaper than a `data_as` cast per argument: the replay calls it once
+    per segment, and a log with a gap every 0.25 s has 80 segments in 20 s); the scalars it writes back go by
+    reference."""
     f = lib.armguard_momentum_rule
-    f.restype = ctypes.c_long
-    f.argtypes = ([ctypes.c_long, ctypes.c_int] + [_D] * 7 + [_U8, ctypes.c_double, _D, _I] + [_D] * 4
-                  + [_I, _D, _U8, _U8, _L, ctypes.c_int])
+    if f.argtypes is None:
+        a = ctypes.c_void_p
+        f.restype = ctypes.c_long
+        f.argtypes = ([ctypes.c_long, ctypes.c_int] + [a] * 7 + [a, ctypes.c_double, a, _I] + [a] * 3
+                      + [_Dp, _I, a, a, a, _L, ctypes.c_int])
     return f
 
 
-def _p(a, t=_D):
-    return a.ctypes.data_as(t)
+def _p(a):
+    """The address of a C-contiguous array's data, as `_kernel`'s pointer arguments take it."""
+    return a.ctypes.data
 
 
 def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
@@ -96,9 +115,9 @@ def run_fast(mon, t, q, qd, tau, P, B, q_des=None, qd_des=None):
     done = 0
     if ok:
         done = _kernel(mon.model.lib)(
-            ok, n, _p(dt), _p(tau_c), _p(P), _p(B), _p(K), _p(mu), _p(thr), _p(armed, _U8),
+            ok, n, _p(dt), _p(tau_c), _p(P), _p(B), _p(K), _p(mu), _p(thr), _p(armed),
             rule.persistence_s * (1 - rule.tol), _p(p0), ctypes.byref(have), _p(obs.integral), _p(obs.r),
-            _p(rule.held), ctypes.byref(hmax), ctypes.byref(det), _p(R), _p(act, _U8), _p(joints, _U8),
+            _p(rule.held), ctypes.byref(hmax), ctypes.byref(det), _p(R), _p(act), _p(joints),
             ctypes.byref(kdet), int(o.check_faults))
     # the monitor's state after the samples the C loop took
     if done or ok:

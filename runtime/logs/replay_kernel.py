@@ -24,6 +24,9 @@ from armguard.runtime.native.band import MAXN
 _Dp = ctypes.POINTER(ctypes.c_double)
 _I = ctypes.POINTER(ctypes.c_int)
 _L = ctypes.POINTER(ctypes.c_long)
+_A = ctypes.c_void_p
+_ARGTYPES = ((ctypes.c_long, ctypes.c_int) + (_A,) * 7 + (_A, ctypes.c_double, _A, _I) + (_A,) * 3
+             + (_Dp, _I, _A, _A, _A, _L, ctypes.c_int))
 
 
 def supports(mon) -> tuple[bool, str]:
@@ -72,11 +75,8 @@ def _kernel(lib):
     per segment, and a log with a gap every 0.25 s has 80 segments in 20 s); the scalars it writes back go by
     reference."""
     f = lib.armguard_momentum_rule
-    if f.argtypes is None:
-        a = ctypes.c_void_p
-        f.restype = ctypes.c_long
-        f.argtypes = ([ctypes.c_long, ctypes.c_int] + [a] * 7 + [a, ctypes.c_double, a, _I] + [a] * 3
-                      + [_Dp, _I, a, a, a, _L, ctypes.c_int])
+    if f.argtypes != _ARGTYPES:
+        f.restype, f.argtypes = ctypes.c_long, _ARGTYPES
     return f
 
 

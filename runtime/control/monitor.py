@@ -41,9 +41,10 @@ from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, s
 
 Payload watch (payload_watch_kg > 0, payload_watch.py; a plain calibration turns it on): a sample the collision
 rule holds whose residual a load of at most payload_watch_kg within payload_watch_radius of the flange explains is
-a load change, not a collision: the watch follows it (st.payload_kg, st.estimate: the estimate with the load that
+a load change, not a collision: the watch follows it (st.payload_kg; st.estimate: the estimate with the load that
 an adaptive controller should take, with st.freeze set meanwhile; the simulator does both) and the rule judges the
 residual less the load's torque until the live estimate has absorbed it (Monitor.load_changes lists them).
+A loop that ignores st.estimate keeps the watch's protection from the alarm, not the controller's quick hold.
 
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
 status.r_mom see the causal moving average of the residual over round(prefilter_s / dt0) samples
@@ -192,7 +193,6 @@ class Monitor:
         self._payload = PayloadWatch.from_options(model, o) if self.detect else None
         self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
         self._following = False             # the watch follows a load change (the Python path then)
-        self._LOGE = []
         self._restore = None                # the estimate to hand back when the watch drops an onset
         self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
@@ -483,7 +483,6 @@ class Monitor:
         self._r_raw = r
         rc = w.correct(r, rule.mu, self.status.threshold, *self._des, dt, rule.active, t)
         if w.undecided(t):
-            self._LOGE.append((t, w.explained(), float(w.theta[0])))
             if w.explained() >= EXPLAINED_MIN:
                 w.confirmed = True                  # a load: its estimate to the controller from now on
             else:                                   # not a load: the plain rule from the next sample, and the

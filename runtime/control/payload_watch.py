@@ -30,6 +30,10 @@ fitted m) and the watch follows it:
 - the monitor hands the controller a0 + da(theta) as its estimate, with its adaptation frozen
   (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over a load, with a tracking
   error 10-20 times the usual one meanwhile, which no fit of the residual follows;
+- DECIDE_S after the start it decides whether the change is a load: the fit must explain at least EXPLAINED_MIN
+  of the weighted residual's energy since the start (`explained`); if not (a friction transient, say), the
+  controller gets a0 back and the plain rule judges from the next sample (Monitor.load_changes lists only the
+  loads; the dropped onsets are in PayloadWatch.rejected);
 - it stops following once the detector's residual on the live estimate has been within the collision level for
   QUIET_S (the adaptation then resumes from the estimate with the load).
 A load heavier than max_kg, or a contact, leaves a corrected residual over the collision level: it latches.

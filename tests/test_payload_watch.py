@@ -101,7 +101,7 @@ def test_a_load_picked_up_mid_run_is_followed_and_a_contact_during_it_detected(t
     """planar2, calibrated by `armguard calibrate`; 40 s of the identify motion with friction +30 % and Stribeck
     and a 1 kg load at 20 s: 0 alarm episodes with the watch, some without; a 60 N pulse 0.5 s and one 5 s after
     the load's attachment, on the middle link, are detected."""
-    from armguard.runtime.cli import main as cli
+    from armguard.cli import main as cli
     from armguard.runtime.control.calibration import load_calibration
     from armguard.runtime.scenarios.scenario import load_scenario
     from armguard.runtime.simulation.loop import simulate

@@ -451,12 +451,12 @@ class Monitor:
             st.payload_kg = float(w.theta[0])
             st.estimate = w.estimate()
             if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
-                                                                       overshoot=OVERSHOOT):
+                                                            overshoot=OVERSHOOT, mix=self._mix()):
                 st.active = False                   # the change's onset: each sample judged on its own fit
                 if not was:
                     rule.detected = False
         elif (rule.active and w is not None and self._des is not None
-                and w.explains(st.residual, rule.mu, st.threshold, *self._des)):
+                and w.explains(st.residual, rule.mu, st.threshold, *self._des, mix=self._mix())):
             st.active = False                       # a load change (payload_watch.py): followed from now on
             st.payload_kg = w.mass_kg
             st.payload_changes += 1
@@ -494,6 +494,14 @@ class Monitor:
             w.stop(t)
             self._following = False
         return rc
+
+    def _mix(self):
+        """(K_D + H^(q) Lambda) H^(q)^-1 (n, n) at this sample's state, the closed loop's first answer to a torque
+        step (payload_watch.py), or None without the controller's gains."""
+        if self._kd is None or self._lam is None or self._des is None:
+            return None
+        H = self.model.H(self._des[0], self.a_hat)
+        return (np.diag(self._kd) + H * self._lam[None, :]) @ np.linalg.inv(H)
 
     def desired_now(self, q, qd, q_des, qd_des, qdd_des) -> None:
         """The state of this sample for the payload watch: the desired one (the measured q, qd and no

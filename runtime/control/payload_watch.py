@@ -85,7 +85,7 @@ class PayloadWatch:
         self._f = model.functions["inverse_dynamics"]
         self._G = np.zeros((model.n, 4))
         self._x = {1.0: np.zeros(4), -1.0: np.zeros(4)}
-        self.mass_kg, self.com_m = None, None
+        self.mass_kg, self.com_m, self.early = None, None, False
         self._Q, self._c, self.theta = np.zeros((4, 4)), np.zeros(4), np.zeros(4)
         self._out = np.zeros(model.n)
         self.following, self.a0, self._quiet_since, self.confirmed = False, None, None, False
@@ -111,7 +111,7 @@ class PayloadWatch:
         the fit with that sample's (the fit keeps the sign of m found there)."""
         R = max(self.radius, 1e-9)
         self._sign = s = 1.0 if (self.mass_kg or 0.0) >= 0 else -1.0
-        x = self._x[s]
+        x = np.zeros(4) if self.early else self._x[s]     # the early response's fit is not the load's size
         self._xf = x.copy()
         self.theta[:] = [s * x[0] / R, *(s * x[1:])]
         A = self._scaled(self._G, thr)
@@ -204,16 +204,26 @@ class PayloadWatch:
             G[:, j] = self._f(q, qd, qdd, e)
         return G
 
-    def explains(self, r, mu, thr, q, qd, qdd, overshoot=0.0) -> bool:
+    def explains(self, r, mu, thr, q, qd, qdd, overshoot=0.0, mix=None) -> bool:
         """True when a load within the bounds explains r (n,) about mu (n,) below thr (n,) on every joint, at the
         state (q, qd, qdd) (desired where known): |r - mu - G theta| <= thr + overshoot |G theta|; the fit is kept
-        in mass_kg, com_m."""
+        in mass_kg, com_m. mix (n, n): also try the closed loop's first response to the load, mix G theta
+        (Monitor: (K_D + H^ Lambda) H^-1, the feedback's answer to the sag the load starts; `early` is then set)."""
+        G = self.regressor(q, qd, qdd)
+        self.early = False
+        if self._explains(G, r, mu, thr, overshoot):
+            return True
+        if mix is not None and self._explains(mix @ G, r, mu, thr, overshoot):
+            self.early = True
+            return True
+        return False
+
+    def _explains(self, G, r, mu, thr, overshoot) -> bool:
         thr = np.asarray(thr, float)
         if not np.all(thr > 0):
             return False
         w = 1.0 / thr
         dev = (np.asarray(r, float) - np.asarray(mu, float)) * w
-        G = self.regressor(q, qd, qdd)
         R = max(self.radius, 1e-9)
         A = G * w[:, None]
         A[:, 0] /= R                      # x = (R m, m c): the cone ||x[1:]|| <= x[0]

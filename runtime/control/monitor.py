@@ -194,6 +194,7 @@ class Monitor:
         self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
         self._following = False             # the watch follows a load change (the Python path then)
         self._restore = None                # the estimate to hand back when the watch drops an onset
+        self._latch = False                 # ... and the detection it held, to latch at this sample
         self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
@@ -292,7 +293,7 @@ class Monitor:
         st.payload_kg, st.payload_changes, st.estimate = None, 0, None
         if self._payload is not None:
             self._payload.reset()
-            self._following = False
+            self._following = self._latch = False
             if self._pre_live is not None:
                 self._pre_live.reset()
         st.joints[:] = False
@@ -462,10 +463,16 @@ class Monitor:
             st.payload_changes += 1
             if not was:
                 rule.detected = False
-            w.start(t, self.a_hat, st.threshold)
+            w.start(t, self.a_hat, st.threshold, rule.active_joints)
             self._following = True
             st.estimate = w.estimate()
-        if rule.detected and not was:
+        if self._latch:                              # the watch dropped an onset: its detection stands
+            self._latch = False
+            if not st.alarm:
+                st.alarm, st.detected_now, st.t_detect = True, True, t
+                st.joints[:] = self._payload.joints
+            rule.detected = True
+        elif rule.detected and not was:
             st.alarm, st.detected_now, st.t_detect = True, True, t
             st.joints[:] = rule.active_joints
         if o.antimasking and rule.suspicious:
@@ -482,14 +489,17 @@ class Monitor:
             live = self._pre_live.update(live)
         self._r_raw = r
         rc = w.correct(r, rule.mu, self.status.threshold, *self._des, dt, rule.active, t)
+        if not w.confirmed and (w.fell(r, rule.mu, self.status.threshold) or
+                                (w.undecided(t) and w.explained() < EXPLAINED_MIN)):
+            # not a load (a pulse that ended, or a residual the fit does not explain): the detection the watch
+            # held since its start stands now, and the controller gets its estimate of the start back
+            self._restore = w.a0.copy()
+            w.stop(t, load=False)
+            self._following = False
+            self._latch = True
+            return rc
         if w.undecided(t):
-            if w.explained() >= EXPLAINED_MIN:
-                w.confirmed = True                  # a load: its estimate to the controller from now on
-            else:                                   # not a load: the plain rule from the next sample, and the
-                self._restore = w.a0.copy()         # controller's estimate as it was at the start
-                w.stop(t, load=False)
-                self._following = False
-                return rc
+            w.confirmed = True                      # a load: its estimate to the controller from now on
         if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
             w.stop(t)
             self._following = False

@@ -61,6 +61,7 @@ SOLVE_EVERY = 10         # samples between the following fit's solves (its sums 
 ONSET_S = 1.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
 EXPLAINED_MIN = 0.7      # the share of the onset's residual the fit must explain to be taken for a load ...
 DECIDE_S = 0.3           # s: ... judged this long after the start
+FALL = 0.3               # a residual falling below this share of its peak (and the threshold) before then: a pulse
 OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
 
 
@@ -106,7 +107,7 @@ class PayloadWatch:
         self.changes, self.rejected = [], []
 
     # ------------------------------------------------------------------ following a change
-    def start(self, t, a_hat, thr) -> None:
+    def start(self, t, a_hat, thr, joints) -> None:
         """Follow the change just explained (explains() returned True at stamp t): freeze the estimate a0 and seed
         the fit with that sample's (the fit keeps the sign of m found there)."""
         R = max(self.radius, 1e-9)
@@ -120,6 +121,8 @@ class PayloadWatch:
         self._n, self._t_start = 0, float(t)
         self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
         self.confirmed = False
+        self.joints = np.array(joints, bool)        # the joints over threshold at the start (for a detection)
+        self._peak = 0.0
         self.a0 = np.array(a_hat, float)
         self.following, self._quiet_since = True, None
         self.changes.append([float(t), None, float(self.mass_kg)])
@@ -170,6 +173,13 @@ class PayloadWatch:
         x = self._xf
         left = self._S - 2.0 * float(x @ self._c) + float(x @ self._Q @ x)
         return 1.0 - left / self._S if self._S > 0 else 0.0
+
+    def fell(self, r, mu, thr) -> bool:
+        """The residual (n,) fell below FALL times the largest it reached since the start, in threshold units, and
+        below the threshold: a pulse that ended, not a load (a load's residual settles at its torque)."""
+        x = float(np.max(np.abs(np.asarray(r, float) - mu) / np.asarray(thr, float)))
+        self._peak = max(self._peak, x)
+        return x < min(1.0, FALL * self._peak)
 
     def undecided(self, t) -> bool:
         """Not yet confirmed as a load, and at least DECIDE_S into the following: time to decide."""

@@ -149,39 +149,75 @@ class ClosedLoop:
         self.adapt, self.bar, self.wall, self.steps_done = True, None, 0.0, 0
 
     def run(self, progress=False) -> None:
-        """Steps 0..N-1 (fewer on a fault or with stop_on_detect), then the braking after a fault."""
-        self.bar = _progress(self.N, progress)
-        snap_ks = sorted(self.snaps)
+        """Steps 0..N-1 (fewer on a fault or with stop_on_detect), then the braking after a fault.
+
+        Step k: sense (q, qd; the desired state, or the reaction's hold) -> control (`ctrl.step`) -> monitor
+        (`Monitor.update`) -> respond (`Reaction.respond`: it steps the plant; a fault ends the steps) -> record.
+        The objects and their methods are bound to locals once: a general step costs its calls and nothing
+        around them (bench loop, row closed_loop_general)."""
+        self.bar = bar = _progress(self.N, progress)
+        snap_ks, snaps = sorted(self.snaps), self.snaps
+        plant, react, ctrl, mon, rec, model, fast = self.plant, self.react, self.ctrl, self.mon, self.rec, \
+            self.model, self.fast
+        measure, desired, control, update, respond = plant.measure, react.desired, ctrl.step, mon.update, \
+            react.respond
+        monitor_torque, record, alarm, adapt_log = react.monitor_torque, rec.record, rec.alarm, rec.adapt
+        tq, tqd, tqdd, held, pass_ref, dt, a_every = self.traj.q, self.traj.qd, self.traj.qdd, self.held, \
+            self.pass_ref, self.dt, self.a_every
+        a_hat = ctrl.a_hat                          # the controller's live estimate (updated in place)
+        tau_cmd = getattr(ctrl, "tau_cmd", None)    # the adaptive step's clipped command (a fixed buffer)
+        reacts = react.kind != "none"
+        adaptive = ctrl.kind == "adaptive"
+        adapt = self.adapt
         k, t0 = 0, time.perf_counter()
         while k < self.N:
             st = None
-            if self.fast is not None and self.adapt:      # calm steps in one C call each (simulation.calm_steps)
+            if fast is not None and adapt:      # calm steps in one C call each (simulation.calm_steps)
                 k, st = self._fast(k, min([self.N] + [j for j in snap_ks if j >= k]))
                 if k >= self.N:
                     break
-            qm, qdm = self.plant.measure()                                      # sense
-            des = self.react.desired(k, self.traj.q, self.traj.qd, self.traj.qdd)
+            qm, qdm = measure()                                                 # sense
+            des = desired(k, tq, tqd, tqdd)
             if st is None:
-                tau_a, tau_d = self.control(k, qm, qdm, des)
-                tau_m, st = self.monitor(k, qm, qdm, des, tau_a, tau_d)
-            else:                                   # the fast loop ran step k's controller and monitor
-                tau_a, tau_d, tau_m = self.ctrl.tau_a, self.ctrl.tau_d, self.ctrl.tau_a
-            cmd = self.respond(k, st, qm, qdm, tau_a)                          # react, step the plant
-            if cmd is None:                                                    # a fault: brake
+                tau_a, tau_d, _ = control(qm, qdm, *des, adapt)                 # control
+                tau_m = monitor_torque(tau_a)                                   # monitor
+                hk = None if held is None else (held[k] if react.hold is None else True)
+                st = update(k * dt, qm, qdm, tau_m, *des, tau_ref=tau_d if pass_ref else None, held=hk)
+            else:                               # the fast loop ran step k's controller and monitor
+                tau_a, tau_d, tau_m = ctrl.tau_a, ctrl.tau_d, ctrl.tau_a
+            cmd = respond(k, st, qm, qdm, model, a_hat, plant,                  # respond: it steps the plant
+                          tau_cmd if tau_cmd is not None else np.clip(tau_a, -self.tau_max, self.tau_max))
+            if cmd is None:                     # a fault: brake for BRAKE_S
+                self.fault = st.fault
+                self.k_end = min(self.sc.steps, k + int(round(BRAKE_S / dt)))
                 break
-            self.record(k, qm, qdm, tau_m, des, cmd, tau_d, st)
+            alarm[k] = st.active
+            if st.detected_now:
+                self._detected(k, st)
+            adapt = not (st.freeze or (st.alarm and reacts))
+            if record:                                                          # record
+                rec.step(k, k * dt, qm, qdm, tau_m, *des, plant, cmd, tau_d, st.residual, ctrl.eps, st.r_mom,
+                         st.noise_gain if adaptive else self.zeros, thr=st.threshold)
+            adapt_log[k] = adapt
+            if k in snaps:
+                plant.render(snaps[k])
+            if k % a_every == 0:
+                rec.estimate(k * dt, a_hat)
+            if bar is not None and k % 500 == 0:
+                bar.update(500)
             if self.stop_on_detect and self.t_detect is not None and k + 1 >= self.N:
                 break
             k += 1
+        self.adapt = adapt
         self.steps_done = min(self.N, self.sc.steps)
         if self.fault is not None:
             for kb in range(k, self.k_end):
-                self.plant.brake()
-                self.rec.braking(kb, self.plant)
+                plant.brake()
+                rec.braking(kb, plant)
             self.steps_done = self.k_end
         self.wall = time.perf_counter() - t0
-        if self.bar is not None:
-            self.bar.close()
+        if bar is not None:
+            bar.close()
 
     def _fast(self, k, ke):
         k0 = k
@@ -190,50 +226,13 @@ class ClosedLoop:
             self.bar.update(500 * ((k - 1) // 500 - (k0 - 1) // 500))
         return k, st
 
-    def control(self, k, qm, qdm, des):
-        """The controller's step: (tau_a, tau_d) (n,) N m; adaptation as the last status allowed."""
-        tau_a, tau_d, _ = self.ctrl.step(qm, qdm, *des, self.adapt)
-        return tau_a, tau_d
-
-    def monitor(self, k, qm, qdm, des, tau_a, tau_d):
-        """(tau_m, status): the torque the monitor saw (tau_a, or what float/reflex applied) and its status."""
-        held = self.held
-        hk = None if held is None else (held[k] if self.react.hold is None else True)
-        tau_m = self.react.monitor_torque(tau_a)
-        st = self.mon.update(k * self.dt, qm, qdm, tau_m, *des, tau_ref=tau_d if self.pass_ref else None, held=hk)
-        return tau_m, st
-
-    def respond(self, k, st, qm, qdm, tau_a):
-        """The loop's bookkeeping of the status (alarm, detection stamp, adaptation, a fault's braking time) and
-        the reaction's one call (`Reaction.respond`: it steps the plant). Returns the command, None on a fault."""
-        ctrl = self.ctrl
-        fallback = ctrl.tau_cmd if hasattr(ctrl, "tau_cmd") else np.clip(tau_a, -self.tau_max, self.tau_max)
-        cmd = self.react.respond(k, st, qm, qdm, self.model, ctrl.a_hat, self.plant, fallback)
-        if cmd is None:
-            self.fault = st.fault
-            self.k_end = min(self.sc.steps, k + int(round(BRAKE_S / self.dt)))
-            return None
-        self.rec.alarm[k] = st.active
-        if st.detected_now:
-            self.t_detect = (k + 1) * self.dt
-            self.alarm_joints = (np.flatnonzero(st.joints) + 1).tolist()
-            if self.stop_on_detect:
-                self.N = k + 1
-        self.adapt = not (st.freeze or (st.alarm and self.react.kind != "none"))
-        return cmd
-
-    def record(self, k, qm, qdm, tau_m, des, cmd, tau_d, st) -> None:
-        """Step k into the recorder (and a snapshot, the estimate's sample, the progress bar)."""
-        ng = st.noise_gain if self.ctrl.kind == "adaptive" else self.zeros
-        self.rec.step(k, k * self.dt, qm, qdm, tau_m, *des, self.plant, cmd, tau_d, st.residual, self.ctrl.eps,
-                      st.r_mom, ng, thr=st.threshold)
-        self.rec.adapt[k] = self.adapt
-        if k in self.snaps:
-            self.plant.render(self.snaps[k])
-        if k % self.a_every == 0:
-            self.rec.estimate(k * self.dt, self.ctrl.a_hat)
-        if self.bar is not None and k % 500 == 0:
-            self.bar.update(500)
+    def _detected(self, k, st) -> None:
+        """The detection at step k: its stamp (the end of the step), the joints over their threshold, and the
+        end of the run with stop_on_detect."""
+        self.t_detect = (k + 1) * self.dt
+        self.alarm_joints = (np.flatnonzero(st.joints) + 1).tolist()
+        if self.stop_on_detect:
+            self.N = k + 1
 
     def result(self) -> RunResult:
         from armguard.sim.readback import true_base_params

@@ -55,6 +55,8 @@ consistency_window_s: a jump or a reading that disagrees with the velocity). A f
 The checks themselves live in `faultcheck.FaultCheck`.
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
+The class's parts: the Status (monitor_status.py), the optional signals (monitor_signals.py), the interface of
+its C twins and batch callers (monitor_twins.py).
 """
 
 from __future__ import annotations
@@ -71,8 +73,11 @@ from armguard.runtime.control.detectors import (
     ThresholdRule,
     reversal_band,
 )
-from armguard.runtime.control.faultcheck import TOL, FaultCheck, decode
-from armguard.runtime.control.native_monitor import ACT, FusedMomentum, FusedResidual, FusedResidualX, MonitorNative
+from armguard.runtime.control.faultcheck import TOL, FaultCheck
+from armguard.runtime.control.monitor_signals import MonitorSignals
+from armguard.runtime.control.monitor_status import Status
+from armguard.runtime.control.monitor_twins import MonitorTwins
+from armguard.runtime.control.native_monitor import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
@@ -80,38 +85,7 @@ from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
 
-class Status:
-    """What one update returns (the same object every call; arrays are the monitor's buffers)."""
-
-    __slots__ = ("t", "alarm", "active", "detected_now", "t_detect", "joints", "residual", "threshold",
-                 "fault", "freeze", "suspicious", "r_mom", "noise_gain", "armed", "contact", "contact_joints")
-
-    def __init__(self, n):
-        self.t = 0.0
-        self.alarm = False                 # latched: a collision was declared at or before this sample
-        self.active = False                # the persistence condition holds at this sample (not latched)
-        self.detected_now = False          # this sample declared the collision
-        self.t_detect = None               # stamp of the detecting sample, s
-        self.joints = np.zeros(n, bool)    # joints over threshold at detection (then latched)
-        self.residual = np.zeros(n)        # N m
-        self.threshold = np.zeros(n)       # N m about mu (k sigma scale + band)
-        self.fault = None                  # None or {"kind", "joint" (1-based or None), "t_s"}
-        self.freeze = False                # adaptation should be frozen for the next step
-        self.suspicious = False
-        self.r_mom = None                  # momentum residual alongside (also_momentum)
-        self.noise_gain = None             # K_D + Lambda diag H^(q), N m s/rad (when tracked)
-        self.armed = False
-        self.contact = False               # the contact level holds at this sample (not latched; None: no level)
-        self.contact_joints = np.zeros(n, bool)
-
-    def as_dict(self) -> dict:
-        return {"t": self.t, "alarm": self.alarm, "active": self.active, "t_detect": self.t_detect,
-                "contact": self.contact, "contact_joints": (np.flatnonzero(self.contact_joints) + 1).tolist(),
-                "joints": (np.flatnonzero(self.joints) + 1).tolist(), "residual": self.residual.tolist(),
-                "threshold": self.threshold.tolist(), "fault": self.fault, "freeze": self.freeze}
-
-
-class Monitor:
+class Monitor(MonitorSignals, MonitorTwins):
     """Streaming collision detector and fault monitor on a compiled Model; see the module docstring.
 
     model: armguard Model. calibration: a Calibration (mu, sigma, a_hat, noise_gain) or None (mu = 0,
@@ -421,53 +395,6 @@ class Monitor:
         when no contact level is set)."""
         return self.status.threshold.copy() if self._contact is None else self._contact.thr.copy()
 
-    def _noise_scale(self, r, dt):
-        """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /
-        sigma)^2 with time constant noise_adapt_s, fed only by samples within noise_gate of its own sigma on
-        every joint, and not while the rule is suspicious or has detected; times the inertia scaling."""
-        o, rule = self.opt, self.rule
-        z2 = ((r - rule.mu) / rule.sigma) ** 2
-        if self._nvar is None:
-            self._nvar = np.ones(self.n)
-        if not (rule.suspicious or rule.detected) and bool(np.all(z2 < o.noise_gate ** 2 * self._nvar)):
-            self._nvar += min(dt / o.noise_adapt_s, 1.0) * (z2 - self._nvar)
-        s = np.clip(np.sqrt(self._nvar), 1.0, o.noise_max_scale)
-        s = s if self._scale is None else s * self._scale
-        return rule_scale(s, None if self._terms is None else self._terms.extra, rule.thr)
-
-    def _held(self, t, qd_des):
-        """Causal: joint i held still when |qd_d,i| < 1e-3 rad/s for the last held_window_s."""
-        fast = np.abs(qd_des) >= 1e-3
-        self._fast_until[fast] = t
-        return t - self._fast_until >= self.opt.held_window_s - TOL
-
-    def _id_residual(self, q, qd, tau, dt):
-        """tau_f - Y(q, qd_f, qdd_f) a^ with a critically damped 2nd-order state-variable filter (bandwidth w):
-        x'' = w^2 (u - x) - 2 w x' on u = qd and on u = tau (same lag); semi-implicit Euler with the stamps' dt."""
-        w = self.opt.id_bandwidth
-        if self._svf is None:
-            self._svf = [np.array(qd, float), np.zeros(self.n), np.array(tau, float), np.zeros(self.n)]
-        v, a, tf, tfd = self._svf
-        a += dt * (w * w * (qd - v) - 2.0 * w * a)
-        v += dt * a
-        tfd += dt * (w * w * (tau - tf) - 2.0 * w * tfd)
-        tf += dt * tfd
-        return tf - self._id(q, v, a, self.a_hat)
-
-    def batch_ok(self, t, q, qd, tau, q_des=None, qd_des=None) -> int:
-        """How many leading samples (arrays (N,) and (N, n)) pass the checks that a batch can run ahead,
-        vectorised: the stateless ones and the consistency integral (`FaultCheck.batch_ok`). Feed exactly
-        those samples next, with update(..., prechecked=True); the sample at the returned index with
-        prechecked=False (it runs the full check and faults as it would streaming)."""
-        return self.faults.batch_ok(t, q, qd, tau, self.a_hat, q_des, qd_des, self._t_prev)
-
-    def momentum_terms_batch(self, q, qd):
-        """The momentum observer's (p, beta) (N, n) for N samples on its fixed estimate, or None when the
-        detector is not the momentum observer or its estimate follows a live one (observer_model 'live')."""
-        if self.observer is None or self._a_obs is self.a_hat:
-            return None
-        return self.observer.terms_batch(q, qd, self._a_obs)
-
     def _check(self, t, dt, q, qd, tau, q_des, qd_des, prechecked=False) -> bool:
         """Fault checks (`faultcheck.FaultCheck`); True (and status.fault set) on a fault."""
         f = self.faults.check(t, dt, q, qd, tau, self.a_hat, q_des, qd_des, self._q_prev, prechecked=prechecked)
@@ -481,85 +408,3 @@ class Monitor:
         st.fault = {"kind": kind, "joint": None if joint is None else joint + 1, "t_s": float(t)}
         st.freeze = True
         return st.fault
-
-
-
-    # ------------------------------------------------------------------ the C twins' interface
-    def why_not_fused(self, tau_ref, held, qd, q_des, qd_des, prechecked=False, momentum_terms=None) -> str:
-        """Why the next sample cannot take the fused C step (control.native_monitor), "" when it can: the step
-        covers a sample whose every skipped piece is idle there (its set-up: `native_monitor.*.supports`).
-        `update` tests the same conditions inline."""
-        fz, o = self._fused, self.opt
-        if fz is None:
-            return "no fused step for this set-up"
-        if tau_ref is None and not fz.momentum:
-            return "no reference torque"
-        if momentum_terms is not None or prechecked:
-            return "a batch caller's precomputed terms or checks"
-        if self.detect and not self.status.armed:
-            return "the rule is not armed yet"
-        if held is None and o.reversal_band:
-            return "the reversal band without `held`"
-        if qd is None or q_des is None or qd_des is None:
-            return "no measured velocity or desired state"
-        if not o.check_faults:
-            return "fault checks off"
-        if self._t_prev is None:
-            return "the first sample"
-        if self._periodic and self._samples % o.gain_every == 0:
-            return "a periodic update (noise gain, uncertainty terms) is due"
-        return ""
-
-    def native(self) -> MonitorNative:
-        """The state the monitor's C twins point into (control.native_monitor, the simulator's calm steps, the replay's
-        kernel): fixed arrays and objects, the same for the monitor's life."""
-        return MonitorNative(self._crule, self.faults.native(), self._r, self._q_prev_buf, self._a_obs, self._pre,
-                             self._pre_mom, self._fused, self._track_ng, self._periodic)
-
-    def clock(self) -> tuple:
-        """(t_prev, t0, q_prev, samples, the rule's scale, anti-masking hold end): the per-sample bookkeeping a C
-        twin reads before it runs samples (see native_ran)."""
-        return self._t_prev, self._t0, self._q_prev, self._samples, self._rscale, self._freeze_until
-
-    def native_ran(self, t_prev, samples: int, t0=None, q_prev=None) -> None:
-        """The bookkeeping after a C twin ran samples: the last sample's stamp, the sample count, and (the
-        replay's kernel) the first stamp and the previous q."""
-        self._t_prev, self._samples = t_prev, samples
-        if t0 is not None:
-            self._t0 = t0
-        if q_prev is not None:
-            self._q_prev = q_prev
-
-    def set_periodic(self, ng, scale, rscale) -> None:
-        """Take the values `periodic_update(..., commit=False)` returned (a C twin ran the sample)."""
-        self._ng, self._scale, self._rscale = ng, scale, rscale
-
-    @property
-    def noise_gain(self):
-        """The noise gain (n,) of the last update (None: not tracked)."""
-        return self._ng
-
-    def fault(self, kind, joint, t):
-        """Stop on a fault found outside `update` (a C twin's): status.fault (joint 0-based or None)."""
-        return self._fault(kind, joint, t)
-
-    def native_sample_done(self, t, code, was, rule_on) -> Status:
-        """A fused sample's bookkeeping after its kernel returned `code` (fault code, -(1 + j) for a non-finite
-        residual at joint j, ACT when the rule holds, else 0; was: rule.detected before it); returns status."""
-        st, o, rule = self.status, self.opt, self.rule
-        if 0 < code < ACT:                        # a fault: the checks come first, nothing else ran
-            kind, joint = decode(code)
-            self._fault(kind, joint, t)
-            return st
-        self._t_prev = t
-        st.noise_gain = self._ng
-        self._samples += 1
-        if code < 0:
-            self._fault("residual", -code - 1, t)
-            return st
-        if rule_on:                                # detector "none": eps for the record, the rule off
-            self._crule.after(code)
-            self._after_rule(t, was)
-        st.suspicious = rule.suspicious
-        st.freeze = o.antimasking and (rule.detected or t <= self._freeze_until + TOL)
-        return st

@@ -27,13 +27,16 @@ fitted m) and the watch follows it:
   first ONSET_S a sample the rule holds is also judged on its own bounded fit, as at the start, with the
   unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
   overshoots its torque, by up to about 2x, before the controller holds the load;
-- the monitor hands the controller a0 + da(theta) as its estimate, with its adaptation frozen
-  (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over a load, with a tracking
-  error 10-20 times the usual one meanwhile, which no fit of the residual follows;
-- DECIDE_S after the start it decides whether the change is a load: the fit must explain at least EXPLAINED_MIN
-  of the weighted residual's energy since the start (`explained`); if not (a friction transient, say), the
-  controller gets a0 back and the plain rule judges from the next sample (Monitor.load_changes lists only the
+- until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
+  watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S (a
+  pulse that ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than
+  EXPLAINED_MIN of the weighted residual's energy since the start (`explained`; a friction transient, say). A
+  contact that looks like a load is therefore detected late, by up to DECIDE_S (Monitor.load_changes lists the
   loads; the dropped onsets are in PayloadWatch.rejected);
+- once it has taken the change for a load, the monitor hands the controller a0 + da(theta) as its estimate,
+  with its adaptation frozen (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over
+  a load, with a tracking error 10-20 times the usual one meanwhile, which no fit of the residual follows. Not
+  before: an estimate handed over during the onset makes the residual look like the load it was given;
 - it stops following once the detector's residual on the live estimate has been within the collision level for
   QUIET_S (the adaptation then resumes from the estimate with the load).
 A load heavier than max_kg, or a contact, leaves a corrected residual over the collision level: it latches.

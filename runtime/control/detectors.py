@@ -367,6 +367,13 @@ class MovingAverage:
         self.sum[:] = 0.0
         self.out[:] = 0.0
 
+    def take(self, other: "MovingAverage") -> None:
+        """Continue from another average's window (the same m and n): its ring, sum, output and count, in place."""
+        self.ring[:] = other.ring
+        self.sum[:] = other.sum
+        self.out[:] = other.out
+        self.k = other.k
+
     def update(self, x) -> np.ndarray:
         m, k = self.m, self.k
         i = k % m

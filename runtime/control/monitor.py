@@ -163,6 +163,7 @@ class Monitor(MonitorSignals, MonitorTwins):
         self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
         self._following = False             # the watch follows a load change (the Python path then)
         self._latch = False                 # ... and the detection it held, to latch at this sample
+        self._restore = None                # the estimate to hand back when the watch drops a change it had taken
         self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
@@ -262,6 +263,7 @@ class Monitor(MonitorSignals, MonitorTwins):
         if self._payload is not None:
             self._payload.reset()
             self._following = self._latch = False
+            self._restore = None
             if self._pre_live is not None:
                 self._pre_live.reset()
         st.joints[:] = False
@@ -414,7 +416,7 @@ class Monitor(MonitorSignals, MonitorTwins):
         st, o, rule = self.status, self.opt, self.rule
         st.active = rule.active
         st.threshold[:] = rule.last_threshold
-        st.payload_kg, st.estimate = None, None
+        st.payload_kg, st.estimate, self._restore = None, self._restore, None
         w = self._payload
         if w is not None and self._following:
             st.payload_kg = float(w.theta[0])
@@ -432,9 +434,12 @@ class Monitor(MonitorSignals, MonitorTwins):
             if not was:
                 rule.detected = False
             w.start(t, self.a_hat, st.threshold, rule.active_joints)
+            if self._pre_live is not None:
+                self._pre_live.take(self._pre)      # the live residual's window so far: the rule's own
             self._following = True
         if self._latch:                              # the watch dropped an onset: its detection stands
             self._latch = False
+            st.active = True                         # the condition it held is declared at this sample
             if not st.alarm:
                 st.alarm, st.detected_now, st.t_detect = True, True, t
                 st.joints[:] = self._payload.joints
@@ -456,20 +461,34 @@ class Monitor(MonitorSignals, MonitorTwins):
             live = self._pre_live.update(live)
         self._r_raw = r
         rc = w.correct(r, rule.mu, self.status.threshold, *self._des, dt, rule.active, t)
-        if not w.confirmed and (w.fell(r, rule.mu, self.status.threshold) or
+        if not w.confirmed and (w.fell(r, rc, rule.mu, self.status.threshold) or
                                 (w.undecided(t) and w.explained() < EXPLAINED_MIN)):
             # not a load (a pulse that ended, or a residual the fit does not explain): the detection the watch
-            # held since its start stands now
-            w.stop(t, load=False)
-            self._following = False
+            # held since its start stands now, judged on the live residual (its prefilter's window with it)
+            self._stop_following(t, load=False, live=True)
             self._latch = True
             return rc
         if w.undecided(t):
             w.confirmed = True                      # a load: its estimate to the controller from now on
+        elif w.confirmed and not w.in_onset(t) and w.explained() < EXPLAINED_MIN:
+            # taken for a load, but past the onset the fit no longer explains the residual (a friction change
+            # the load's torque mimicked at first): the controller gets its estimate of the start back and adapts
+            # again, and the rule judges the plain residual from the next sample (the prefilter's window is already
+            # that of the residual on the start's estimate)
+            self._restore = w.a0.copy()
+            self._stop_following(t, load=False, live=False)
+            return rc
         if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
-            w.stop(t)
-            self._following = False
+            self._stop_following(t, load=True, live=True)
         return rc
+
+    def _stop_following(self, t, load, live) -> None:
+        """The following ends at stamp t (load: the change stays listed as a load); live: the rule judges the residual
+        on the live estimate from the next sample, so its prefilter continues from the live residual's window."""
+        self._payload.stop(t, load=load)
+        self._following = False
+        if live and self._pre is not None and self._pre_live is not None:
+            self._pre.take(self._pre_live)
 
     def _mix(self):
         """(K_D + H^(q) Lambda) H^(q)^-1 (n, n) at this sample's state, the closed loop's first answer to a torque

@@ -28,8 +28,8 @@ fitted m) and the watch follows it:
   unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
   overshoots its torque, by up to about 2x, before the controller holds the load;
 - until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
-  watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S (a
-  pulse that ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than
+  watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S to where
+  the fit no longer explains it (a pulse that ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than
   EXPLAINED_MIN of the weighted residual's energy since the start (`explained`; a friction transient, say). A
   contact that looks like a load is therefore detected late, by up to DECIDE_S (Monitor.load_changes lists the
   loads; the dropped onsets are in PayloadWatch.rejected);
@@ -61,7 +61,7 @@ ITERATIONS = 60          # projected-gradient steps per sign (warm started from 
 MEMORY_S = 5.0           # s, the following fit's memory
 QUIET_S = 2.0            # s the live residual stays within the collision level before the following ends
 SOLVE_EVERY = 10         # samples between the following fit's solves (its sums are updated every sample) ...
-ONSET_S = 1.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
+ONSET_S = 2.0            # s: ... every sample over the change's first ONSET_S, which are all fitted
 EXPLAINED_MIN = 0.7      # the share of the onset's residual the fit must explain to be taken for a load ...
 DECIDE_S = 0.3           # s: ... judged this long after the start
 FALL = 0.3               # a residual falling below this share of its peak (and the threshold) before then: a pulse
@@ -177,12 +177,19 @@ class PayloadWatch:
         left = self._S - 2.0 * float(x @ self._c) + float(x @ self._Q @ x)
         return 1.0 - left / self._S if self._S > 0 else 0.0
 
-    def fell(self, r, mu, thr) -> bool:
-        """The residual (n,) fell below FALL times the largest it reached since the start, in threshold units, and
-        below the threshold: a pulse that ended, not a load (a load's residual settles at its torque)."""
-        x = float(np.max(np.abs(np.asarray(r, float) - mu) / np.asarray(thr, float)))
+    def fell(self, r, rc, mu, thr) -> bool:
+        """The residual r (n,) fell below FALL times the largest it reached since the start, in threshold units, and
+        below the threshold, to where the fit no longer explains it (the corrected residual rc = r - G theta is the
+        larger): a pulse that ended. A load's residual settles at its torque, G theta, which may be below the
+        threshold after an overshoot that was not."""
+        thr = np.asarray(thr, float)
+        d = (np.asarray(r, float) - mu) / thr
+        x = float(np.max(np.abs(d)))
         self._peak = max(self._peak, x)
-        return x < min(1.0, FALL * self._peak)
+        if not x < min(1.0, FALL * self._peak):
+            return False
+        dc = (np.asarray(rc, float) - mu) / thr
+        return float(dc @ dc) >= float(d @ d)
 
     def undecided(self, t) -> bool:
         """Not yet confirmed as a load, and at least DECIDE_S into the following: time to decide."""

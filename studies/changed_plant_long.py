@@ -92,6 +92,10 @@ def arm(robot, seconds, work: Path, rule=None):
             "pulses": len(ps), "detected": int(sum(det)),
             "median_delay_ms": float(np.median(delays)) if delays else None,
             "false_alarms_in_pulse_run": int(sum(not inside(e) for e in eh)),
+            # each such episode's time after the latest pulse's start (s; None before the first pulse)
+            "pulse_run_false_alarms_after_pulse_s": [
+                round(float(e - max([p["start"] for p in ps if p["start"] <= e], default=math.nan)), 3)
+                for e in eh if not inside(e)][:60],
             "wall_s": time.time() - t0}
 
 

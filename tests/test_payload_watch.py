@@ -1,6 +1,7 @@
 """The payload watch (runtime/control/payload_watch.py): its fit against the closed form of a point mass (the
 position Jacobian of its point from the DH forward kinematics, by central differences; independent of the
-generated dynamics), what it refuses (a horizontal contact at the flange, a load beyond its bound), and in the
+generated dynamics), what it refuses (a horizontal contact at the flange, a load beyond its bound), a friction drift against its closed
+form (within the share it allows, and beyond it), and in the
 closed loop: a 1 kg load picked up mid-run on a calibrated arm raises no alarm with the watch and does without
 it, while a contact during the change is still detected."""
 
@@ -94,6 +95,55 @@ def test_the_fit_is_the_generated_dynamics_of_the_load():
     got = G @ np.r_[mass, mass * c]
     # the point mass's own inertia about the frame origin (m |c|^2) is left out of G: first order in c
     np.testing.assert_allclose(got, ref, atol=mass * (c @ c) * np.abs(qdd).max() * 3 + 1e-6)
+
+
+def _friction_torque(m, a, qd, dv, dc):
+    """The closed form of a friction drift: joint i's torque changes by dv_i Fv^_i qd_i + dc_i Fc^_i sgn(qd_i),
+    sgn(x) = tanh(x / 0.01 rad/s) (derive/regressor.py's smooth sign), Fv^, Fc^ read from the estimate a."""
+    names = m.base_param_names
+    fv = np.array([a[names.index(f"Fv{i + 1}")] for i in range(m.n)])
+    fc = np.array([a[names.index(f"Fc{i + 1}")] for i in range(m.n)])
+    return dv * fv * qd + dc * fc * np.tanh(qd / 0.01)
+
+
+def _follow(w, m, a, dv, dc, thr, seconds=1.0, dt=1e-3):
+    """Feed the following fit `seconds` of a friction drift (dv, dc) along a motion whose velocities change sign;
+    returns the largest corrected residual over the last 0.2 s in threshold units, and explained()."""
+    t = np.arange(0.0, seconds, dt)
+    ph = np.arange(m.n) * 0.7
+    q0 = _state(m, np.random.default_rng(9))
+    z = np.zeros(m.n)
+    w.regressor(q0, z, z)
+    w.mass_kg = 0.0
+    w.start(0.0, a, thr, np.zeros(m.n, bool))
+    worst = 0.0
+    for tk in t:
+        q = q0 + 0.3 * np.sin(2 * np.pi * 1.3 * tk + ph)
+        qd = 0.3 * 2 * np.pi * 1.3 * np.cos(2 * np.pi * 1.3 * tk + ph)
+        rc = w.correct(_friction_torque(m, a, qd, dv, dc), z, thr, q, qd, z, dt, False, tk)
+        if tk > seconds - 0.2:
+            worst = max(worst, float(np.max(np.abs(rc) / thr)))
+    return worst, w.explained()
+
+
+@pytest.mark.parametrize("robot", ("arm3", "puma560"))
+def test_a_friction_drift_within_its_share_is_followed_and_beyond_it_not(robot):
+    """The following fit, over a motion whose velocities reverse, takes a friction drift of up to its share (half
+    of each coefficient) out of the residual; without the friction columns, or for a drift of 120 % on one joint,
+    it cannot."""
+    m = load_model(robot)
+    a = m.nominal_base_params
+    rng = np.random.default_rng(8)
+    dv, dc = rng.uniform(-0.45, 0.45, m.n), rng.uniform(-0.45, 0.45, m.n)
+    thr = 0.05 * np.abs(_friction_torque(m, a, np.ones(m.n), np.full(m.n, 0.5), np.full(m.n, 0.5)))
+    worst, share = _follow(PayloadWatch(m, 3.0, 0.1, a, 0.5), m, a, dv, dc, thr)
+    assert worst < 1.0 and share > 0.95, (worst, share)
+    worst, share = _follow(PayloadWatch(m, 3.0, 0.1), m, a, dv, dc, thr)
+    assert worst > 1.0, (worst, share)
+    dc2 = dc.copy()
+    dc2[0] = 1.2
+    worst, share = _follow(PayloadWatch(m, 3.0, 0.1, a, 0.5), m, a, dv, dc2, thr)
+    assert worst > 1.0, (worst, share)
 
 
 @pytest.mark.slow

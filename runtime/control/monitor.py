@@ -159,7 +159,7 @@ class Monitor(MonitorSignals, MonitorTwins):
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
         self._terms = UncertaintyTerms.from_options(model, o) if self.detect else None
-        self._payload = PayloadWatch.from_options(model, o) if self.detect else None
+        self._payload = PayloadWatch.from_options(model, o, self.a_hat) if self.detect else None
         self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
         self._following = False             # the watch follows a load change (the Python path then)
         self._latch = False                 # ... and the detection it held, to latch at this sample
@@ -420,9 +420,10 @@ class Monitor(MonitorSignals, MonitorTwins):
         w = self._payload
         if w is not None and self._following:
             st.payload_kg = float(w.theta[0])
-            st.estimate = w.estimate() if w.confirmed else None
-            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
-                                                            overshoot=OVERSHOOT, mix=self._mix()):
+            st.estimate = w.handover(t, self.a_hat)
+            if rule.active and w.in_onset(t) and (w.within(self._r_raw, rule.mu, st.threshold, OVERSHOOT, self._mix())
+                                                  or w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
+                                                                overshoot=OVERSHOOT, mix=self._mix())):
                 st.active = False                   # the change's onset: each sample judged on its own fit
                 if not was:
                     rule.detected = False
@@ -469,14 +470,14 @@ class Monitor(MonitorSignals, MonitorTwins):
             self._latch = True
             return rc
         if w.undecided(t):
-            w.confirmed = True                      # a load: its estimate to the controller from now on
+            w.confirm()                             # a load: its estimate to the controller from now on
         elif w.confirmed and not w.in_onset(t) and w.explained() < EXPLAINED_MIN:
             # taken for a load, but past the onset the fit no longer explains the residual (a friction change
             # the load's torque mimicked at first): the controller gets its estimate of the start back and adapts
             # again, and the rule judges the plain residual from the next sample (the prefilter's window is already
             # that of the residual on the start's estimate)
-            self._restore = w.a0.copy()
-            self._stop_following(t, load=False, live=False)
+            self._restore = w.take_back(self.a_hat)
+            self._stop_following(t, load=False, live=not w.hold)
             return rc
         if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
             self._stop_following(t, load=True, live=True)

@@ -137,6 +137,7 @@ class MonitorOptions:
     # within payload_watch_radius of the flange explains is reported as a payload change, not latched
     payload_watch_kg: float = 0.0
     payload_watch_radius: float = 0.1                # m
+    payload_watch_friction: float = 0.0              # the friction drift it also allows: each Fv^, Fc^ by this share
     held_window_s: float = 0.5                       # causal "held still" window when the caller gives no `held`
     reference_lag_s: float | None = _D.reference_lag_s   # lagged reference a_ref (residual detector)
     inertia_scaling: bool = _D.inertia_scaling       # needs kd, lam and calibration.noise_gain

@@ -65,15 +65,17 @@ ONSET_S = 2.0            # s: ... every sample over the change's first ONSET_S, 
 EXPLAINED_MIN = 0.7      # the share of the onset's residual the fit must explain to be taken for a load ...
 DECIDE_S = 0.3           # s: ... judged this long after the start
 FALL = 0.3               # a residual falling below this share of its peak (and the threshold) before then: a pulse
+HOLD_MIN_KG = 0.25       # kg: a change fitted with a load of at least this is held (see handover), others are not
 OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
 
 
 class PayloadWatch:
     """The watch of one Monitor: explains(r, mu, thr, q, qd, qdd) -> bool, and the last fit (mass_kg, com_m)."""
 
-    def __init__(self, model, max_kg: float, radius: float):
-        if not (max_kg > 0 and radius >= 0):
-            raise ValueError(f"payload watch needs max_kg > 0 and radius >= 0, got {max_kg!r}, {radius!r}")
+    def __init__(self, model, max_kg: float, radius: float, a_hat=None, friction_share: float = 0.0):
+        if not (max_kg > 0 and radius >= 0 and friction_share >= 0):
+            raise ValueError(f"payload watch needs max_kg > 0, radius >= 0 and friction_share >= 0, got {max_kg!r}, "
+                             f"{radius!r}, {friction_share!r}")
         self.model, self.max_kg, self.radius = model, float(max_kg), float(radius)
         e_m = payload_params(model, 1.0)
         # first moments: payload_params(1, c) - e_m is linear in c apart from the inertia m |c|^2 terms; take the
@@ -85,22 +87,36 @@ class PayloadWatch:
             full[:] = 0.0
             full[b + 1 + j] = 1.0
             cols.append(model.base_params(full))
+        if friction_share > 0 and a_hat is not None:
+            # friction drift: a change of each joint's viscous and Coulomb coefficient by up to friction_share of
+            # the estimate's, one column each scaled so that its coefficient lies in [-1, 1]
+            names, a = model.base_param_names, np.asarray(a_hat, float)
+            for i in range(model.n):
+                for key in ("Fv", "Fc"):
+                    e = np.zeros(model.p_b)
+                    j = names.index(f"{key}{i + 1}")
+                    e[j] = friction_share * abs(a[j])
+                    cols.append(e)
         self._cols = cols
+        self.hold = False
+        self.d = d = len(cols)
         self._f = model.functions["inverse_dynamics"]
-        self._G = np.zeros((model.n, 4))
-        self._x = {1.0: np.zeros(4), -1.0: np.zeros(4)}
+        self._G = np.zeros((model.n, d))
+        self._x = {1.0: np.zeros(d), -1.0: np.zeros(d)}
         self.mass_kg, self.com_m, self.early = None, None, False
-        self._Q, self._c, self.theta = np.zeros((4, 4)), np.zeros(4), np.zeros(4)
+        self._Q, self._c, self.theta = np.zeros((d, d)), np.zeros(d), np.zeros(d)
         self._out = np.zeros(model.n)
         self.following, self.a0, self._quiet_since, self.confirmed = False, None, None, False
         self.changes = []                   # [t start, t end or None, the fit's mass kg] of each followed change
         self.rejected = []                  # the same of the onsets the fit did not take for a load
 
     @classmethod
-    def from_options(cls, model, o):
-        """The watch a MonitorOptions `o` asks for (payload_watch_kg > 0), or None."""
+    def from_options(cls, model, o, a_hat=None):
+        """The watch a MonitorOptions `o` asks for (payload_watch_kg > 0), or None; a_hat (p_b,): the estimate
+        whose friction coefficients scale the friction drift it allows (payload_watch_friction of each)."""
         kg = getattr(o, "payload_watch_kg", 0.0) or 0.0
-        return cls(model, kg, o.payload_watch_radius) if kg > 0 else None
+        return (cls(model, kg, o.payload_watch_radius, a_hat, getattr(o, "payload_watch_friction", 0.0))
+                if kg > 0 else None)
 
     def reset(self) -> None:
         for x in self._x.values():
@@ -115,7 +131,7 @@ class PayloadWatch:
         the fit with that sample's (the fit keeps the sign of m found there)."""
         R = max(self.radius, 1e-9)
         self._sign = s = 1.0 if (self.mass_kg or 0.0) >= 0 else -1.0
-        x = np.zeros(4) if self.early else self._x[s]     # the early response's fit is not the load's size
+        x = np.zeros(self.d) if self.early else self._x[s]     # the early response's fit is not the load's size
         self._xf = x.copy()
         self.theta[:] = [s * x[0] / R, *(s * x[1:])]
         A = self._scaled(self._G, thr)
@@ -124,6 +140,7 @@ class PayloadWatch:
         self._n, self._t_start = 0, float(t)
         self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
         self.confirmed = False
+        self._given, self._given_n = np.zeros(self.d), 0   # what handover() gave the controller, and how often
         self.joints = np.array(joints, bool)        # the joints over threshold at the start (for a detection)
         self._peak = 0.0
         self.a0 = np.array(a_hat, float)
@@ -160,6 +177,15 @@ class PayloadWatch:
                 self.changes[-1][2] = float(self.theta[0])
         np.subtract(r, G @ self.theta, out=self._out)
         return self._out
+
+    def within(self, r, mu, thr, overshoot, mix=None) -> bool:
+        """The last corrected residual r - G theta (correct()) within thr + overshoot max(|G theta|, |mix G theta|)
+        on every joint: the following fit (the load and the friction drift) explains the sample r (n,), allowing the
+        closed loop's overshoot (mix (n, n): its first response to the change, as in explains())."""
+        load = np.abs(np.asarray(r, float) - self._out)
+        if mix is not None:
+            load = np.maximum(load, np.abs(mix @ (np.asarray(r, float) - self._out)))
+        return bool(np.all(np.abs(self._out - mu) <= np.asarray(thr, float) + overshoot * load))
 
     def live_quiet(self, t, quiet: bool) -> bool:
         """The live residual within the collision level at stamp t (quiet); True once it has been for QUIET_S."""
@@ -200,11 +226,48 @@ class PayloadWatch:
         own fit) as well, while the following fit gathers the change."""
         return self.following and t - self._t_start <= ONSET_S
 
+    def confirm(self) -> None:
+        """The change followed is taken for a load (DECIDE_S after its start); held when its fitted mass is at least
+        HOLD_MIN_KG (a friction drift alone is left to the adaptation)."""
+        self.confirmed = True
+        self.hold = abs(float(self.theta[0])) >= HOLD_MIN_KG
+
+    def handover(self, t, a_hat):
+        """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(theta) at
+        every confirmed sample (the adaptation frozen meanwhile). Otherwise the live estimate a_hat plus the fit's change
+        since the last handover, at the confirmation and at the first sample past the onset (the adaptation runs on
+        from there)."""
+        if not self.confirmed:
+            return None
+        if self.hold:
+            return self.estimate()
+        step = 0 if not self._given_n else 1 if (self._given_n == 1 and not self.in_onset(t)) else None
+        if step is None:
+            return None
+        self._given_n += 1
+        d = self.theta - self._given
+        self._given[:] = self.theta
+        return a_hat + self._da(d)
+
+    def take_back(self, a_hat):
+        """(p_b,) the live estimate a_hat without what the watch handed over (a change it drops), or None."""
+        if self.hold:
+            return None if self.a0 is None else self.a0.copy()
+        if not self._given_n:
+            return None
+        return a_hat - self._da(self._given)
+
+    def _da(self, theta) -> np.ndarray:
+        out = np.zeros(self.model.p_b)
+        for th, e in zip(theta, self._cols):
+            out += th * e
+        return out
+
     def estimate(self) -> np.ndarray:
         """(p_b,) a0 + da(theta): the frozen estimate with the followed load's base parameters."""
-        est = self.a0 + self.theta[0] * self._cols[0]
-        for j in range(3):
-            est += self.theta[1 + j] * self._cols[1 + j]
+        est = self.a0.copy()
+        for th, e in zip(self.theta, self._cols):
+            est += th * e
         return est
 
     def stop(self, t, load=True) -> None:
@@ -245,25 +308,27 @@ class PayloadWatch:
         w = 1.0 / thr
         dev = (np.asarray(r, float) - np.asarray(mu, float)) * w
         R = max(self.radius, 1e-9)
-        A = G * w[:, None]
+        A = G[:, :4] * w[:, None]
         A[:, 0] /= R                      # x = (R m, m c): the cone ||x[1:]|| <= x[0]
+        # the load's columns alone: on one sample the friction columns (one per joint and coefficient) would absorb
+        # any residual up to their bound; the following fit, over time, tells a friction drift by its sgn(qd) pattern
         Q, c = A.T @ A, A.T @ dev
         best, best_x, best_s = np.inf, None, 1.0
         for s in (1.0, -1.0):
-            x = self._solve(Q, c * s, self._x[s], R * self.max_kg)
-            self._x[s][:] = x
+            x = self._solve(Q, c * s, self._x[s][:4], R * self.max_kg)
+            self._x[s][:4], self._x[s][4:] = x, 0.0
             tau = s * (A @ x)
             worst = float(np.max(np.abs(dev - tau) / (1.0 + overshoot * np.abs(tau))))
             if worst < best:
                 best, best_x, best_s = worst, x, s
         m = best_s * best_x[0] / R
         self.mass_kg = float(m)
-        self.com_m = (best_x[1:] * best_s / m).tolist() if abs(m) > 1e-12 else [0.0, 0.0, 0.0]
+        self.com_m = (best_x[1:4] * best_s / m).tolist() if abs(m) > 1e-12 else [0.0, 0.0, 0.0]
         return best <= 1.0
 
     @staticmethod
     def _solve(Q, c, x0, smax) -> np.ndarray:
-        """min 1/2 x'Qx - c'x over ||x[1:]|| <= x[0] <= smax (x (4,)), from x0."""
+        """min 1/2 x'Qx - c'x over ||x[1:4]|| <= x[0] <= smax and |x[4:]| <= 1 (x (d,)), from x0."""
         try:
             x = np.linalg.lstsq(Q, c, rcond=1e-10)[0]
         except np.linalg.LinAlgError:
@@ -272,7 +337,7 @@ class PayloadWatch:
             return x
         L = float(np.linalg.eigvalsh(Q)[-1])
         if not L > 0:
-            return np.zeros(4)
+            return np.zeros(len(c))
         x = _project(np.array(x0, float), smax)
         y, tk = x.copy(), 1.0
         for _ in range(ITERATIONS):
@@ -287,21 +352,25 @@ class PayloadWatch:
 
 
 def _feasible(x, smax) -> bool:
-    return 0.0 <= x[0] <= smax * (1 + 1e-12) and float(np.linalg.norm(x[1:])) <= x[0] * (1 + 1e-12)
+    return (0.0 <= x[0] <= smax * (1 + 1e-12) and float(np.linalg.norm(x[1:4])) <= x[0] * (1 + 1e-12)
+            and bool(np.all(np.abs(x[4:]) <= 1 + 1e-12)))
 
 
 def _project(x, smax) -> np.ndarray:
-    """Onto {||x[1:]|| <= x[0] <= smax}: the cone's projection, then the cap's when above it."""
-    s, v = x[0], x[1:]
+    """Onto {||x[1:4]|| <= x[0] <= smax} x [-1, 1]^(d - 4): the cone's projection, then the cap's when above it;
+    the friction box's clip (the set is their product)."""
+    out = np.empty(len(x))
+    out[4:] = np.clip(x[4:], -1.0, 1.0)
+    s, v = x[0], x[1:4]
     nv = float(np.linalg.norm(v))
     if nv > abs(s) or s < 0:
         if nv <= -s:
-            return np.zeros(4)
+            out[:4] = 0.0
+            return out
         a = 0.5 * (s + nv)
         s, v = a, (v * (a / nv) if nv > 0 else v)
     if s > smax:
         nv = float(np.linalg.norm(v))
         s, v = smax, (v * (smax / nv) if nv > smax else v)
-    out = np.empty(4)
-    out[0], out[1:] = s, v
+    out[0], out[1:4] = s, v
     return out

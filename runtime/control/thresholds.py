@@ -37,11 +37,12 @@ STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, 
              # studies/changed_plant_long.py, docs/calibration.md): friction and payload drift after calibration
              "viscous_margin": 0.5, "coulomb_margin": 0.0, "payload_kg": 0.0, "payload_radius": 0.1,
              "adapt_margin": 0.0, "adapt_window_s": 1.0,
-             # the payload watch (payload_watch.py): half the weight equivalent of the 60 N design contact
-             "payload_watch_kg": 3.0, "payload_watch_radius": 0.1}
+             # the payload watch (payload_watch.py): half the weight equivalent of the 60 N design contact, and a
+             # friction drift of up to half of each coefficient
+             "payload_watch_kg": 3.0, "payload_watch_radius": 0.1, "payload_watch_friction": 0.5}
 # rule fields a file may lack (written from the uncertainty terms on): absent, the Monitor's options decide (off)
 TERM_KEYS = ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin", "adapt_window_s",
-             "payload_watch_kg", "payload_watch_radius")
+             "payload_watch_kg", "payload_watch_radius", "payload_watch_friction")
 TERMS_OFF = {"viscous_margin": 0.0, "coulomb_margin": 0.0, "payload_kg": 0.0, "adapt_margin": 0.0,
              "payload_watch_kg": 0.0}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
@@ -189,7 +190,7 @@ def check_rule(path, where: str, rule, n: int) -> None:
         for key in ("stick_band", "friction_margin", "arm_after_s"):
             V.number(path, f"{where}.{key}", rule[key], 0.0)
         for key in ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin",
-                    "payload_watch_kg", "payload_watch_radius"):
+                    "payload_watch_kg", "payload_watch_radius", "payload_watch_friction"):
             if key in rule:
                 V.number(path, f"{where}.{key}", rule[key], 0.0, unit={"payload_kg": "kg", "payload_radius": "m",
                                                                       "payload_watch_kg": "kg",

@@ -20,23 +20,34 @@ fitted m) and the watch follows it:
 
 - the residual detector's reference is taken on the estimate frozen at the change, a0 (the live one is in an
   adaptation transient until it has absorbed the load); the momentum and id residuals are used as they are;
+- the following fit adds a friction drift to the load: theta (4 + 2n,) = (m, m c, y_v, y_c), each joint's
+  viscous and Coulomb coefficient changed by y_v,i friction_share |Fv^_i| and y_c,i friction_share |Fc^_i|,
+  |y| <= 1 (Fv^, Fc^ from the monitor's estimate at its construction; the columns Y e_Fv_i = qd_i, Y e_Fc_i =
+  sgn(qd_i) act on joint i alone). One sample cannot tell these apart from any residual below their bound, so the
+  start's test above uses the load's columns alone; over time a friction drift shows its sgn(qd) pattern;
 - theta is re-fitted at every sample by exponentially weighted least squares on r - mu = G theta (memory
   MEMORY_S), over the change's first ONSET_S and then the samples where the rule did not hold (a contact is not
   fitted);
 - the rule judges the corrected residual r - G theta (a contact during the change latches as usual); over the
-  first ONSET_S a sample the rule holds is also judged on its own bounded fit, as at the start, with the
-  unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
-  overshoots its torque, by up to about 2x, before the controller holds the load;
+  first ONSET_S a sample the rule holds is also passed when the following fit explains it, or its own bounded load
+  fit does as at the start, with the unexplained part allowed OVERSHOOT times the change's torque, or the closed
+  loop's first response to it, on top of thr: the closed loop's response to a load overshoots its torque, by up
+  to about 2x, before the controller holds the load;
 - until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
   watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S to where
-  the fit no longer explains it (a pulse that ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than
-  EXPLAINED_MIN of the weighted residual's energy since the start (`explained`; a friction transient, say). A
-  contact that looks like a load is therefore detected late, by up to DECIDE_S (Monitor.load_changes lists the
-  loads; the dropped onsets are in PayloadWatch.rejected);
-- once it has taken the change for a load, the monitor hands the controller a0 + da(theta) as its estimate,
-  with its adaptation frozen (Status.estimate, Status.freeze): the adaptive law alone takes tens of seconds over
-  a load, with a tracking error 10-20 times the usual one meanwhile, which no fit of the residual follows. Not
-  before: an estimate handed over during the onset makes the residual look like the load it was given;
+  the fit no longer explains it (a pulse that ended: a load's residual settles at its torque), or when at
+  DECIDE_S the fit explains less than EXPLAINED_MIN of the weighted residual's energy since the start
+  (`explained`). A contact that looks like a load is therefore detected late, by up to DECIDE_S
+  (Monitor.load_changes lists the changes followed; the dropped onsets are in PayloadWatch.rejected);
+- a change it has taken for a load whose fitted mass is at least HOLD_MIN_KG is held: the monitor hands the
+  controller a0 + da(theta) as its estimate, with its adaptation frozen (Status.estimate, Status.freeze): the
+  adaptive law alone takes tens of seconds over a load, with a tracking error 10-20 times the usual one
+  meanwhile, which no fit of the residual follows. Not before it has decided: an estimate handed over during the
+  onset makes the residual look like the load it was given. A lighter change (a friction drift) is handed to the
+  live estimate as an increment, at the decision and at the onset's end, and the adaptation runs on (it absorbs
+  a friction drift in seconds);
+- past the onset, a change whose fit explains less than EXPLAINED_MIN is dropped: the controller gets back the
+  estimate it had (take_back), and the rule judges the plain residual from the next sample;
 - it stops following once the detector's residual on the live estimate has been within the collision level for
   QUIET_S (the adaptation then resumes from the estimate with the load).
 A load heavier than max_kg, or a contact, leaves a corrected residual over the collision level: it latches.
@@ -46,9 +57,10 @@ max_kg within radius of the flange would make, i.e. a push along gravity of at m
 The default max_kg (thresholds.STRUCTURE) is half the weight equivalent of the 60 N design contact (3 kg),
 so that such a contact at the tool is never taken for a load; the contact level (not latched) still reports it.
 
-Solver: the two convex problems (m >= 0, m <= 0) in x = (R m, m c) (a truncated second-order cone), by
-accelerated projected gradient on the 4 x 4 normal equations; the unconstrained least-squares point when it is
-feasible. An approximate optimum only errs towards a detection (the fit explains less). Units: N m, kg, m.
+Solver: the two convex problems (m >= 0, m <= 0) in x = (R m, m c) (a truncated second-order cone; with the
+friction drift, times the box |y| <= 1), by accelerated projected gradient on the normal equations; the
+unconstrained least-squares point when it is feasible. An approximate optimum only errs towards a detection (the
+fit explains less). Units: N m, kg, m.
 """
 
 from __future__ import annotations
@@ -234,9 +246,9 @@ class PayloadWatch:
 
     def handover(self, t, a_hat):
         """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(theta) at
-        every confirmed sample (the adaptation frozen meanwhile). Otherwise the live estimate a_hat plus the fit's change
-        since the last handover, at the confirmation and at the first sample past the onset (the adaptation runs on
-        from there)."""
+        every confirmed sample (the adaptation frozen meanwhile). Otherwise the live estimate a_hat plus the fit's
+        change since the last handover, at the confirmation and at the first sample past the onset (the adaptation
+        runs on from there)."""
         if not self.confirmed:
             return None
         if self.hold:

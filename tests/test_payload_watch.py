@@ -1,9 +1,9 @@
 """The payload watch (runtime/control/payload_watch.py): its fit against the closed form of a point mass (the
 position Jacobian of its point from the DH forward kinematics, by central differences; independent of the
-generated dynamics), what it refuses (a horizontal contact at the flange, a load beyond its bound), a friction drift against its closed
-form (within the share it allows, and beyond it), and in the
-closed loop: a 1 kg load picked up mid-run on a calibrated arm raises no alarm with the watch and does without
-it, while a contact during the change is still detected."""
+generated dynamics), what it refuses (a horizontal contact at the flange, a load beyond its bound), its following
+fit against a friction drift's closed form (within the share it allows, and beyond it), and in the closed loop: a
+1 kg load picked up mid-run on a calibrated arm raises no alarm with the watch and does without it, while a
+contact during the change is still detected."""
 
 from __future__ import annotations
 

@@ -417,7 +417,7 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
                 if not was:
                     rule.detected = False
         elif (rule.active and w is not None and self._des is not None
-                and w.explains(st.residual, rule.mu, st.threshold, *self._des, mix=self._mix())):
+                and w.explains(st.residual, rule.mu, st.threshold, *self._des)):
             st.active = False                       # a load change (payload_watch.py): followed from now on
             st.payload_kg = w.mass_kg
             st.payload_changes += 1

@@ -51,6 +51,7 @@ def _cmd_calibrate(args) -> int:
     out = check_out_file(args.out, "--out", replaces=is_thresholds_file, what="an armguard thresholds file")
     rate = _rate_arg(args)
     payload = _payload_arg(args)
+    watch = check_payload_kg(getattr(args, "payload_watch", None), field="--payload-watch")
     robot = args.robot_opt or args.robot
     if robot is None:
         raise InputError("<command line>", "robot", "name the robot (positional or --robot)")
@@ -87,7 +88,7 @@ def _cmd_calibrate(args) -> int:
                          f"{e} (make the calibration runs longer)") from None
     cal = dataclasses.replace(cal, setup=setup, identification={k: v for k, v in ident.items() if k != "a_hat"},
                               controller="adaptive")
-    cal = with_payload(cal, payload)
+    cal = with_payload(cal, payload, watch)
     cal.save(out)
     LOG.info(calibrate_table(model, sc.name, args.identify, ident, cal, args.out))
     return 0
@@ -151,4 +152,8 @@ def add_calibrate_command(sub) -> None:
     p.add_argument("--payload", type=float, default=None, metavar="KG",
                    help="payload allowance: the thresholds tolerate the torque of a payload this heavy at the tool "
                         f"(default {STRUCTURE['payload_kg']:g} kg; 0: off; docs/calibration.md)")
+    p.add_argument("--payload-watch", type=float, default=None, metavar="KG",
+                   help="the payload watch's bound: a detection that a load this heavy at the tool explains is "
+                        f"followed as a load change (default {STRUCTURE['payload_watch_kg']:g} kg; 0: off; "
+                        "docs/calibration.md)")
     p.set_defaults(func=_cmd_calibrate)

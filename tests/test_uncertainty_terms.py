@@ -230,6 +230,13 @@ def test_calibrate_payload_option(tmp_path, capsys):
     assert {k: v for k, v in two.rule.items() if k != "payload_kg"} == {k: v for k, v in cal.rule.items()
                                                                         if k != "payload_kg"}
     assert with_payload(cal, None) is cal
+    off = with_payload(cal, None, 0.0)                  # --payload-watch 0: the watch off, nothing else changed
+    assert off.rule["payload_watch_kg"] == 0.0 and off.sections["momentum"]["rule"]["payload_watch_kg"] == 0.0
+    assert off.rule["payload_kg"] == cal.rule["payload_kg"]
+    for bad in ("-2", "inf"):
+        assert main(["calibrate", "arm3", "--payload-watch", bad, "--out", str(tmp_path / "thr.json")]) == 2
+        assert "--payload-watch" in capsys.readouterr().err
+    assert not (tmp_path / "thr.json").exists()
 
 
 def test_calibration_writes_the_terms_and_fits_k_without_them():

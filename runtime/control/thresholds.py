@@ -132,16 +132,17 @@ def check_payload_kg(kg, path="<command line>", field="--payload") -> float | No
     return None if kg is None else V.number(path, field, kg, 0.0, 1e3, unit="kg")
 
 
-def with_payload(cal, payload_kg: float | None):
-    """The Calibration `cal` with its rules' payload allowance (payload_kg, kg at the tool; uncertainty.py) set to
-    payload_kg (None: as calibrated). The terms are not part of the tail fit, so this is the file calibration would
-    have written with that allowance."""
+def with_payload(cal, payload_kg: float | None, watch_kg: float | None = None):
+    """The Calibration `cal` with its rules' payload allowance (payload_kg, kg at the tool; uncertainty.py) and the
+    payload watch's bound (payload_watch_kg, kg; 0: off; payload_watch.py) set (None: as calibrated). Neither is
+    part of the tail fit, so this is the file calibration would have written with them."""
     from dataclasses import replace
 
-    if payload_kg is None or cal.rule is None:
+    fields = {k: float(v) for k, v in (("payload_kg", payload_kg), ("payload_watch_kg", watch_kg)) if v is not None}
+    if not fields or cal.rule is None:
         return cal
-    secs = {d: {**v, "rule": {**v["rule"], "payload_kg": float(payload_kg)}} for d, v in (cal.sections or {}).items()}
-    return replace(cal, rule={**cal.rule, "payload_kg": float(payload_kg)}, sections=secs or cal.sections)
+    secs = {d: {**v, "rule": {**v["rule"], **fields}} for d, v in (cal.sections or {}).items()}
+    return replace(cal, rule={**cal.rule, **fields}, sections=secs or cal.sections)
 
 
 def apply_rule(options, rule: dict):

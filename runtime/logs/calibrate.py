@@ -86,7 +86,8 @@ def cmd_calibrate_log(args, model, out, rate) -> int:
         raise InputError(args.log, "--log", str(e)) from None
     from armguard.runtime.control.thresholds import check_payload_kg, with_payload
 
-    cal = with_payload(cal, check_payload_kg(getattr(args, "payload", None)))
+    cal = with_payload(cal, check_payload_kg(getattr(args, "payload", None)),
+                       check_payload_kg(getattr(args, "payload_watch", None), field="--payload-watch"))
     cal.save(out)
     LOG.info(f"calibrated {model.name} on {cal.data['seconds']:.1f} s of {args.log} "
              f"({cal.data['segments']} segments); written to {out}\n" + levels_table(cal))

@@ -7,7 +7,7 @@ contact), detected, delay, the contact level's episodes before the pulse, the pe
 (ground truth, read back for the table only).
 
     nice -n 5 .venv/bin/python studies/default_arms.py [--robots arm3] [--work /tmp/armguard_default_arms]
-        [--magnitude 60] [--duration-ms 60] [--out studies/out/default_arms.json]
+        [--magnitude 60] [--duration-ms 60] [--out studies/out/default_arms.json] [--payload-watch KG]
 """
 
 from __future__ import annotations
@@ -65,7 +65,8 @@ def armguard(*args):
     return r.returncode
 
 
-def arm(robot, work: Path, magnitude, pulse_ms, detector="residual", seed=0, start=5.0, duration=8.0, thr=None):
+def arm(robot, work: Path, magnitude, pulse_ms, detector="residual", seed=0, start=5.0, duration=8.0, thr=None,
+        calibrate_args=()):
     from armguard.runtime.model import load_model
 
     n = load_model(robot).n
@@ -73,7 +74,7 @@ def arm(robot, work: Path, magnitude, pulse_ms, detector="residual", seed=0, sta
     if thr is None:
         thr = work / "thr.json"
         if not thr.exists():
-            armguard("calibrate", robot, "--out", str(thr))
+            armguard("calibrate", robot, "--out", str(thr), *calibrate_args)
     rows = []
     for where, link in (("middle", math.ceil(n / 2)), ("distal", n)):
         for dname, d in DIRS.items():
@@ -108,11 +109,14 @@ def main(argv=None):
     ap.add_argument("--duration-ms", type=float, default=60.0)
     ap.add_argument("--detectors", default="residual")
     ap.add_argument("--out", default="studies/out/default_arms.json")
+    ap.add_argument("--payload-watch", default=None, metavar="KG",
+                    help="passed to `armguard calibrate` (0: the payload watch off; default: calibrate's own)")
     a = ap.parse_args(argv)
     res = {}
     for robot in a.robots.split(","):
         for det in a.detectors.split(","):
-            rows = arm(robot, Path(a.work) / robot, a.magnitude, a.duration_ms, det)
+            rows = arm(robot, Path(a.work) / robot, a.magnitude, a.duration_ms, det,
+                       calibrate_args=() if a.payload_watch is None else ("--payload-watch", a.payload_watch))
             res[f"{robot}/{det}"] = rows
             print(f"\n{robot}, {det} detector: `armguard calibrate {robot} --out thr.json`, then the identify "
                   f"motion with one {a.magnitude:g} N / {a.duration_ms:g} ms pulse at 5 s per run")

@@ -410,14 +410,13 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         if w is not None and self._following:
             st.payload_kg = float(w.theta[0])
             st.estimate = w.handover(t, self.a_hat)
-            if rule.active and w.in_onset(t) and (w.within(self._r_raw, rule.mu, st.threshold, OVERSHOOT, self._mix())
-                                                  or w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
-                                                                overshoot=OVERSHOOT, mix=self._mix())):
+            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
+                                                            overshoot=OVERSHOOT, mix=self._mix()):
                 st.active = False                   # the change's onset: each sample judged on its own fit
                 if not was:
                     rule.detected = False
         elif (rule.active and w is not None and self._des is not None
-                and w.explains(st.residual, rule.mu, st.threshold, *self._des)):
+                and w.explains(st.residual, rule.mu, st.threshold, *self._des, mix=self._mix())):
             st.active = False                       # a load change (payload_watch.py): followed from now on
             st.payload_kg = w.mass_kg
             st.payload_changes += 1

@@ -29,10 +29,9 @@ fitted m) and the watch follows it:
   MEMORY_S), over the change's first ONSET_S and then the samples where the rule did not hold (a contact is not
   fitted);
 - the rule judges the corrected residual r - G theta (a contact during the change latches as usual); over the
-  first ONSET_S a sample the rule holds is also passed when the following fit explains it, or its own bounded load
-  fit does as at the start, with the unexplained part allowed OVERSHOOT times the change's torque, or the closed
-  loop's first response to it, on top of thr: the closed loop's response to a load overshoots its torque, by up
-  to about 2x, before the controller holds the load;
+  first ONSET_S a sample the rule holds is also judged on its own bounded load fit, as at the start, with the
+  unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
+  overshoots its torque, by up to about 2x, before the controller holds the load;
 - until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
   watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S to where
   the fit no longer explains it (a pulse that ended: a load's residual settles at its torque), or when at
@@ -189,15 +188,6 @@ class PayloadWatch:
                 self.changes[-1][2] = float(self.theta[0])
         np.subtract(r, G @ self.theta, out=self._out)
         return self._out
-
-    def within(self, r, mu, thr, overshoot, mix=None) -> bool:
-        """The last corrected residual r - G theta (correct()) within thr + overshoot max(|G theta|, |mix G theta|)
-        on every joint: the following fit (the load and the friction drift) explains the sample r (n,), allowing the
-        closed loop's overshoot (mix (n, n): its first response to the change, as in explains())."""
-        load = np.abs(np.asarray(r, float) - self._out)
-        if mix is not None:
-            load = np.maximum(load, np.abs(mix @ (np.asarray(r, float) - self._out)))
-        return bool(np.all(np.abs(self._out - mu) <= np.asarray(thr, float) + overshoot * load))
 
     def live_quiet(self, t, quiet: bool) -> bool:
         """The live residual within the collision level at stamp t (quiet); True once it has been for QUIET_S."""

@@ -6,7 +6,7 @@ For N_CALIB calibration cases ("full" condition) and N_IMPACT impact + N_FREE fr
 benchmark (runtime.bench.cases), one adaptive run each (as the benchmark's warm-up and run). On its log, offline:
 adaptive's raw eps, De Luca's observer at each K_O of KOS and the monitor's "id" residual at each bandwidth of
 WS (both re-run on the logged measurements with the run's starting estimate, as jobs.id_residual does), each
-through the causal moving average of each length in MS (detectors.moving_average; 1 = none). Each variant gets its
+through the causal moving average of each length in MS (prefilter.moving_average; 1 = none). Each variant gets its
 own calibration as the benchmark's (mu, sigma; k = max(paper k, 1.4 x the largest 5 ms deviation beyond the
 reversal band)) and its k sigma + band rule with 5 ms persistence, armed at 0.2 s; scored per pulse against the
 benchmark's strong-impact reference (adaptive's raw eps). Uses bench/results/detection/results.json's identified a_id.
@@ -28,7 +28,7 @@ from armguard.runtime.bench import evaluate as EV
 from armguard.runtime.bench import jobs as J
 from armguard.runtime.bench import metrics as M
 from armguard.runtime.bench.residuals import logged_residual
-from armguard.runtime.control.detectors import moving_average
+from armguard.runtime.control.prefilter import moving_average
 from armguard.runtime.scenarios.build import paper_k
 from armguard.runtime.simulation.loop import simulate
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from armguard.fileio import write_json
 from armguard.runtime.bench import jobs as J
-from armguard.runtime.control.detectors import moving_average
+from armguard.runtime.control.prefilter import moving_average
 from armguard.runtime.scenarios.scenario import load_scenario
 from armguard.runtime.simulation.loop import simulate
 

@@ -165,7 +165,7 @@ def test_id_residual_is_the_monitors_own_and_skips_the_braking_tail():
     run = SimpleNamespace(dt=1e-3, log={"q_meas": q, "qd_meas": qd, "tau_mon": tau, "t_meas": t})
     a = m.nominal_base_params
     from armguard.runtime.bench.jobs import PREFILTER_MS
-    from armguard.runtime.control.detectors import moving_average
+    from armguard.runtime.control.prefilter import moving_average
 
     got = id_residual(run, m, a, bandwidth=120.0)
     mon = Monitor(m, None, MonitorOptions(detector="id", id_bandwidth=120.0, check_faults=False, dt0=1e-3,

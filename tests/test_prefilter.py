@@ -1,12 +1,12 @@
 """The monitor's prefilter, a causal moving average of the residual before the rule
-(detectors.MovingAverage, MonitorOptions.prefilter_s), against known answers on synthetic signals."""
+(prefilter.MovingAverage, MonitorOptions.prefilter_s), against known answers on synthetic signals."""
 
 import numpy as np
 import pytest
 
-from armguard.runtime.control.detectors import MovingAverage, moving_average
 from armguard.runtime.control.monitor import Monitor, MonitorOptions, prefilter_samples
 from armguard.runtime.control.options import DetectorOptions
+from armguard.runtime.control.prefilter import MovingAverage, moving_average
 from armguard.runtime.model import load_model
 from support import smooth_stream
 

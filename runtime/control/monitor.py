@@ -48,7 +48,7 @@ A loop that ignores st.estimate keeps the watch's protection from the alarm, not
 
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
 status.r_mom see the causal moving average of the residual over round(prefilter_s / dt0) samples
-(`detectors.MovingAverage`). The finite-difference velocity's noise is a differenced sequence whose average
+(`prefilter.MovingAverage`). The finite-difference velocity's noise is a differenced sequence whose average
 telescopes (variance ~ 1/m^2); a step passes after m samples. Calibrate k with it: the slow model error does
 not average out (README, Known limits).
 
@@ -76,7 +76,6 @@ from armguard.runtime.control.arming import Arming
 from armguard.runtime.control.detectors import (
     BandRuleC,
     MomentumObserver,
-    MovingAverage,
     ThresholdRule,
     reversal_band,
 )
@@ -88,6 +87,7 @@ from armguard.runtime.control.monitor_twins import MonitorTwins
 from armguard.runtime.control.native_monitor import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.payload_watch import OVERSHOOT, PayloadWatch
+from armguard.runtime.control.prefilter import MovingAverage
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
 

@@ -42,7 +42,7 @@ class MonitorNative(NamedTuple):
     r: np.ndarray               # (n,) the residual
     q_prev: np.ndarray          # (n,) the previous q (its fixed buffer)
     a_obs: np.ndarray           # (p_b,) the observer's estimate
-    pre: object                 # detectors.MovingAverage of the residual, or None
+    pre: object                 # prefilter.MovingAverage of the residual, or None
     pre_mom: object             # the same of the observer's residual alongside, or None
     fused: object               # the monitor's fused sample (a class below), or None
     track_noise_gain: bool      # the noise gain is updated every gain_every samples

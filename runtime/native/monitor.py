@@ -22,7 +22,7 @@ class MomentumMonitorStruct(ctypes.Structure):
 
 
 class MovingAverageStruct(ctypes.Structure):
-    """armguard_ma: a detectors.MovingAverage's arrays, and its count (the C copy of MovingAverage.k)."""
+    """armguard_ma: a prefilter.MovingAverage's arrays, and its count (the C copy of MovingAverage.k)."""
     C_NAME = "armguard_ma"
     _fields_ = [("m", ctypes.c_int), ("k", ctypes.c_long)] + [(k, _P) for k in ("ring", "sum", "out")]
 

@@ -11,26 +11,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+from point_jacobian import jacobian as _jacobian
 
-from armguard.derive.kinematics import fk_numeric
 from armguard.runtime.control.payload_watch import PayloadWatch
 from armguard.runtime.model import load_model
 
 ROBOTS = ("arm3", "ur5", "panda")
-
-
-def _point(spec, q, c):
-    T = fk_numeric(spec, q)[-1]
-    return T[:3, :3] @ c + T[:3, 3]
-
-
-def _jacobian(spec, q, c, h=1e-6):
-    J = np.zeros((3, len(q)))
-    for i in range(len(q)):
-        dq = np.zeros(len(q))
-        dq[i] = h
-        J[:, i] = (_point(spec, q + dq, c) - _point(spec, q - dq, c)) / (2 * h)
-    return J
 
 
 def _state(m, rng):

@@ -11,8 +11,8 @@ import json
 
 import numpy as np
 import pytest
+from point_jacobian import jacobian as _jacobian
 
-from armguard.derive.kinematics import fk_numeric
 from armguard.runtime.control.calibration import CalibrationError, calibrate, load_calibration
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.control.thresholds import STRUCTURE, TERM_KEYS, check_rule
@@ -20,22 +20,6 @@ from armguard.runtime.control.uncertainty import payload_bound, payload_params
 from armguard.runtime.model import load_model
 
 ROBOTS = ("arm3", "ur5", "panda")
-
-
-def _point(spec, q, c):
-    """(3,) the point c (last DH frame) in DH frame 0 at q."""
-    T = fk_numeric(spec, q)[-1]
-    return T[:3, :3] @ c + T[:3, 3]
-
-
-def _jacobian(spec, q, c, h=1e-6):
-    """(3, n) d point / d q by central differences."""
-    J = np.zeros((3, len(q)))
-    for i in range(len(q)):
-        dq = np.zeros(len(q))
-        dq[i] = h
-        J[:, i] = (_point(spec, q + dq, c) - _point(spec, q - dq, c)) / (2 * h)
-    return J
 
 
 @pytest.mark.parametrize("robot", ROBOTS)

@@ -39,12 +39,8 @@ uncertainty terms e_i (viscous_margin, coulomb_margin, payload_kg, adapt_margin;
 sigma_i s_i: evaluated every gain_every samples, they reach the rule as part of its scale. Time is taken
 from the stamps: dt = t_k - t_(k-1) (dt0 for the first sample), never assumed, so gaps and jitter are handled.
 
-Payload watch (payload_watch_kg > 0, payload_watch.py; a plain calibration turns it on): a sample the collision
-rule holds whose residual a load of at most payload_watch_kg within payload_watch_radius of the flange explains is
-a load change, not a collision: the watch follows it (st.payload_kg; st.estimate: the estimate with the load that
-an adaptive controller should take, with st.freeze set meanwhile; the simulator does both) and the rule judges the
-residual less the load's torque until the live estimate has absorbed it (Monitor.load_changes lists them).
-A loop that ignores st.estimate keeps the watch's protection from the alarm, not the controller's quick hold.
+Payload watch (payload_watch_kg > 0; a plain calibration turns it on): a residual a load change explains is
+followed, not alarmed on (st.payload_kg, st.estimate, Monitor.load_changes; monitor_payload.py).
 
 Prefilter (prefilter_s, off by default): the rule, the calibration (which records status.residual) and
 status.r_mom see the causal moving average of the residual over round(prefilter_s / dt0) samples
@@ -62,8 +58,8 @@ consistency_window_s: a jump or a reading that disagrees with the velocity). A f
 The checks themselves live in `faultcheck.FaultCheck`.
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
-The class's parts: the Status (monitor_status.py), the optional signals (monitor_signals.py), the interface of
-its C twins and batch callers (monitor_twins.py).
+The class's parts: the Status (monitor_status.py), the optional and periodic signals (monitor_signals.py), the
+payload watch's side (monitor_payload.py), the interface of its C twins and batch callers (monitor_twins.py).
 """
 
 from __future__ import annotations
@@ -86,10 +82,9 @@ from armguard.runtime.control.monitor_status import Status
 from armguard.runtime.control.monitor_twins import MonitorTwins
 from armguard.runtime.control.native_monitor import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
-from armguard.runtime.control.payload_watch import OVERSHOOT, PayloadWatch
 from armguard.runtime.control.prefilter import MovingAverage
 from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
-from armguard.runtime.control.uncertainty import UncertaintyTerms, rule_scale
+from armguard.runtime.control.uncertainty import UncertaintyTerms
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
@@ -160,12 +155,7 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
                                                                                or o.track_noise_gain)
         self.faults = FaultCheck(model, o)
         self._terms = UncertaintyTerms.from_options(model, o) if self.detect else None
-        self._payload = PayloadWatch.from_options(model, o, self.a_hat) if self.detect else None
-        self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
-        self._following = False             # the watch follows a load change (the Python path then)
-        self._latch = False                 # ... and the detection it held, to latch at this sample
-        self._restore = None                # the estimate to hand back when the watch drops a change it had taken
-        self._r_live = np.zeros(n)          # the residual detector's residual on the live estimate meanwhile
+        self._init_payload(model, o)
         self._periodic = self._track_ng or self._terms is not None     # the every-gain_every-samples step
         band = (dict(v_w=o.reversal_velocity, stick=o.stick_band, v_stick=o.stick_velocity, w_stick=o.stick_width,
                      margin=o.friction_margin) if o.reversal_band else None)
@@ -248,13 +238,7 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         else:
             st.contact = None
         st.t_detect, st.fault = None, None
-        st.payload_kg, st.payload_changes, st.estimate = None, 0, None
-        if self._payload is not None:
-            self._payload.reset()
-            self._following = self._latch = False
-            self._restore = None
-            if self._pre_live is not None:
-                self._pre_live.reset()
+        self._reset_payload()
         st.joints[:] = False
         st.residual[:] = 0.0
         st.threshold[:] = self.rule.thr
@@ -375,65 +359,14 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         return st
 
     # ------------------------------------------------------------------ pieces
-    def periodic_update(self, t, q, qd, q_des, qd_des, qdd_des, commit=True):
-        """Every gain_every samples: the noise gain K_D + Lambda diag H^(q) (and its threshold scale) and the
-        uncertainty terms (uncertainty.py) at the desired state (the measured one without it); returns
-        (noise gain, noise scale, rule scale). commit: keep them (the calm steps commit after their kernel:
-        set_periodic)."""
-        o = self.opt
-        ng, scale = self._ng, self._scale
-        if self._track_ng:
-            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
-            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
-            ng = self._kd + self._lam * np.diag(H)
-            if self._ng_cal is not None:
-                scale = ng / self._ng_cal
-        extra = None
-        if self._terms is not None:
-            z = self._zeros
-            qs = (q, qd, z) if q_des is None else (q_des, z if qd_des is None else qd_des,
-                                                   z if qdd_des is None else qdd_des)
-            extra = self._terms.update(*qs, qd, self.a_hat, t)
-        rscale = rule_scale(scale, extra, self.rule.thr)
-        if commit:
-            self._ng, self._scale, self._rscale = ng, scale, rscale
-        return ng, scale, rscale
-
     def _after_rule(self, t, was) -> None:
         """The Status after the threshold step (was: rule.detected before it): active, threshold, the
         detection (latched), the anti-masking hold."""
         st, o, rule = self.status, self.opt, self.rule
         st.active = rule.active
         st.threshold[:] = rule.last_threshold
-        st.payload_kg, st.estimate, self._restore = None, self._restore, None
-        w = self._payload
-        if w is not None and self._following:
-            st.payload_kg = float(w.theta[0])
-            st.estimate = w.handover(t, self.a_hat)
-            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
-                                                            overshoot=OVERSHOOT, mix=self._mix()):
-                st.active = False                   # the change's onset: each sample judged on its own fit
-                if not was:
-                    rule.detected = False
-        elif (rule.active and w is not None and self._des is not None
-                and w.explains(st.residual, rule.mu, st.threshold, *self._des, mix=self._mix())):
-            st.active = False                       # a load change (payload_watch.py): followed from now on
-            st.payload_kg = w.mass_kg
-            st.payload_changes += 1
-            if not was:
-                rule.detected = False
-            w.start(t, self.a_hat, st.threshold, rule.active_joints)
-            if self._pre_live is not None:
-                self._pre_live.take(self._pre)      # the live residual's window so far: the rule's own
-            self._following = True
-        if self._latch:                              # the watch dropped an onset: its detection stands
-            self._latch = False
-            st.active = True                         # the condition it held is declared at this sample
-            if not st.alarm:
-                st.alarm, st.detected_now, st.t_detect = True, True, t
-                st.joints[:] = self._payload.joints
-            rule.detected = True
-        elif rule.detected and not was:
+        held = self._payload is not None and self._judge_change(t, was)   # the watch's detection declared now
+        if rule.detected and not was and not held:
             st.alarm, st.detected_now, st.t_detect = True, True, t
             st.joints[:] = rule.active_joints
         if o.antimasking and rule.suspicious:

@@ -1,19 +1,81 @@
 """The Monitor's side of the payload watch (payload_watch.py): following a load change (or a friction drift) the
 watch explained, the residual the rule judges meanwhile, and its end.
 
+Payload watch (payload_watch_kg > 0, payload_watch.py; a plain calibration turns it on): a sample the collision
+rule holds whose residual a load of at most payload_watch_kg within payload_watch_radius of the flange explains is
+a load change, not a collision: the watch follows it (st.payload_kg; st.estimate: the estimate with the load that
+an adaptive controller should take, with st.freeze set meanwhile; the simulator does both) and the rule judges the
+residual less the load's torque until the live estimate has absorbed it (Monitor.load_changes lists them).
+A loop that ignores st.estimate keeps the watch's protection from the alarm, not the controller's quick hold.
+
 `MonitorPayload` is a part of `monitor.Monitor` (its base class): the methods read the monitor's options, rule,
-status and buffers; `Monitor._after_rule` starts a following and judges its onset. Units: s, rad, rad/s, N m.
+status and buffers; `Monitor._after_rule` calls `_judge_change`, which starts a following and judges its onset.
+Units: s, rad, rad/s, N m.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.control.payload_watch import EXPLAINED_MIN
+from armguard.runtime.control.payload_watch import EXPLAINED_MIN, OVERSHOOT, PayloadWatch
 
 
 class MonitorPayload:
     """Following a change the payload watch explained (see the module docstring)."""
+
+    def _init_payload(self, model, o) -> None:
+        """The watch (None without payload_watch_kg or a detector) and its state; `reset` clears the state."""
+        self._payload = PayloadWatch.from_options(model, o, self.a_hat) if self.detect else None
+        self._des = None                    # the desired state (q_d, qd_d, qdd_d) of this sample, for the watch
+        self._following = False             # the watch follows a load change (the Python path then)
+        self._latch = False                 # ... and the detection it held, to latch at this sample
+        self._restore = None                # the estimate to hand back when the watch drops a change it had taken
+        self._r_live = np.zeros(self.n)     # the residual detector's residual on the live estimate meanwhile
+
+    def _reset_payload(self) -> None:
+        st = self.status
+        st.payload_kg, st.payload_changes, st.estimate = None, 0, None
+        if self._payload is not None:
+            self._payload.reset()
+            self._following = self._latch = False
+            self._restore = None
+            if self._pre_live is not None:
+                self._pre_live.reset()
+
+    def _judge_change(self, t, was) -> bool:
+        """After the threshold step (was: rule.detected before it): a sample the rule holds that the watch explains
+        is not active (an onset sample, or the start of a following); a detection the watch held and then
+        dropped is declared at this sample. True when it declared one (st.alarm is then set)."""
+        st, rule, w = self.status, self.rule, self._payload
+        st.payload_kg, st.estimate, self._restore = None, self._restore, None
+        if self._following:
+            st.payload_kg = float(w.theta[0])
+            st.estimate = w.handover(t, self.a_hat)
+            if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
+                                                            overshoot=OVERSHOOT, mix=self._mix()):
+                st.active = False                   # the change's onset: each sample judged on its own fit
+                if not was:
+                    rule.detected = False
+        elif rule.active and self._des is not None and w.explains(st.residual, rule.mu, st.threshold, *self._des,
+                                                                  mix=self._mix()):
+            st.active = False                       # a load change (payload_watch.py): followed from now on
+            st.payload_kg = w.mass_kg
+            st.payload_changes += 1
+            if not was:
+                rule.detected = False
+            w.start(t, self.a_hat, st.threshold, rule.active_joints)
+            if self._pre_live is not None:
+                self._pre_live.take(self._pre)      # the live residual's window so far: the rule's own
+            self._following = True
+        if not self._latch:
+            return False
+        self._latch = False                         # the watch dropped an onset: its detection stands
+        st.active = True                            # the condition it held is declared at this sample
+        if not st.alarm:
+            st.alarm, st.detected_now, st.t_detect = True, True, t
+            st.joints[:] = w.joints
+        rule.detected = True
+        return True
 
     @property
     def following_load(self) -> bool:

@@ -1,5 +1,6 @@
-"""The Monitor's optional per-sample signals: the online noise scale (noise_adapt_s), the causal held-still mask
-(the reversal band without `held`) and the inverse-dynamics residual's state-variable filter (detector "id").
+"""The Monitor's optional signals: the noise gain and the uncertainty terms every gain_every samples
+(`periodic_update`), the online noise scale (noise_adapt_s), the causal held-still mask (the reversal band without
+`held`) and the inverse-dynamics residual's state-variable filter (detector "id").
 
 `MonitorSignals` is a part of `monitor.Monitor` (its base class): the methods read the monitor's options, rule
 and buffers. Units: s, rad/s, N m.
@@ -15,6 +16,30 @@ from armguard.runtime.control.uncertainty import rule_scale
 
 class MonitorSignals:
     """The signals `Monitor.update` computes only with the options that ask for them."""
+
+    def periodic_update(self, t, q, qd, q_des, qd_des, qdd_des, commit=True):
+        """Every gain_every samples: the noise gain K_D + Lambda diag H^(q) (and its threshold scale) and the
+        uncertainty terms (uncertainty.py) at the desired state (the measured one without it); returns
+        (noise gain, noise scale, rule scale). commit: keep them (the calm steps commit after their kernel:
+        set_periodic)."""
+        o = self.opt
+        ng, scale = self._ng, self._scale
+        if self._track_ng:
+            # q and a_hat passed this sample's fault checks: the unchecked call (the same kernel, no copies)
+            H = self._H.fast(q, self.a_hat) if o.check_faults else self.model.H(q, self.a_hat)
+            ng = self._kd + self._lam * np.diag(H)
+            if self._ng_cal is not None:
+                scale = ng / self._ng_cal
+        extra = None
+        if self._terms is not None:
+            z = self._zeros
+            qs = (q, qd, z) if q_des is None else (q_des, z if qd_des is None else qd_des,
+                                                   z if qdd_des is None else qdd_des)
+            extra = self._terms.update(*qs, qd, self.a_hat, t)
+        rscale = rule_scale(scale, extra, self.rule.thr)
+        if commit:
+            self._ng, self._scale, self._rscale = ng, scale, rscale
+        return ng, scale, rscale
 
     def _noise_scale(self, r, dt):
         """The threshold scale (n,) with the online noise estimate: an exponential average of ((r - mu) /

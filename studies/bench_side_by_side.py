@@ -1,14 +1,16 @@
-"""`armguard bench replay` side by side: this tree against another checkout (its own venv), runs alternated.
+"""`armguard bench loop|kernels|replay` side by side: this tree against another checkout (its own venv), alternated.
 
-Wall time (the rule's measure): `armguard -q bench replay --out DIR/<tree>_<r>.json` in each tree in turn, `--runs`
-times, and the load (`os.getloadavg`) after each run; the table gives the median us per sample of every row over
-the runs, per tree, and new/old. On a shared host the wall figures follow the other jobs' load; --cpu also
-times the same rows (the bench's own functions: `run_monitor`, `_user_loop`, the bench log) by the process's CPU
+Wall time (the rule's measure): `armguard -q bench BENCH --out DIR/<bench>_<tree>_<r>.json` in each tree in turn,
+`--runs` times, and the load (`os.getloadavg`) after each run. The table gives, per tree, the median over the runs
+of every figure the bench compares: for `loop` and `kernels` its ratios (each one measured within one run, e.g. a
+loop row's us per step over the bare PyBullet step of the same process), for `replay` the us per sample of every
+row; and new/old of the medians. On a shared host the wall figures follow the other jobs' load; for `replay`, --cpu
+also times the same rows (the bench's own functions: `run_monitor`, `_user_loop`, the bench log) by the process's CPU
 time (`time.process_time`), which a busy neighbour moves far less: each run there is --reps passes per row, in
 a fresh process of each tree in turn; the table gives the median and the minimum over all passes.
 
-    .venv/bin/python studies/replay_side_by_side.py --old /path/to/old/checkout [--runs 5] [--cpu] [--reps 5]
-        [--out /tmp/sbs_replay]
+    .venv/bin/python studies/bench_side_by_side.py --old /path/to/old/checkout [--bench loop] [--runs 5]
+        [--cpu] [--reps 5] [--out /tmp/sbs]
 
 The other checkout needs `.venv/bin/armguard` (`make setup` there); each tree runs from its own folder.
 """
@@ -50,24 +52,34 @@ with open(sys.argv[1], "w") as fh:
 """
 
 
+def _figures(bench: str, result: dict) -> dict:
+    """The figures a bench run compares, by name: `replay` its rows' us per sample, the others their ratios."""
+    if bench == "replay":
+        return {row["mode"]: row["us_per_sample"] for row in result["rows"] if "us_per_sample" in row}
+    return {" ".join(str(r[k]) for k in ("robot", "function", "ratio") if k in r): r["value"]
+            for r in result["ratios"] if r.get("value") is not None}
+
+
 def _table(per_tree: dict, stat) -> list[str]:
-    lines = [f"{'row':44s} {'old':>9s} {'new':>9s} {'new/old':>8s}  runs"]
+    width = max([len(m) for m in per_tree["old"]] + [44])
+    lines = [f"{'row':{width}s} {'old':>9s} {'new':>9s} {'new/old':>8s}  runs"]
     for mode in per_tree["old"]:
         o, n = per_tree["old"][mode], per_tree["new"].get(mode, [])
         if not n:
             continue
         a, b = stat(o), stat(n)
-        lines.append(f"{mode:44s} {a:9.3f} {b:9.3f} {b / a:8.3f}  {len(o)}/{len(n)}")
+        lines.append(f"{mode:{width}s} {a:9.3f} {b:9.3f} {b / a:8.3f}  {len(o)}/{len(n)}")
     return lines
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--old", required=True, help="the other checkout (with its .venv)")
+    ap.add_argument("--bench", choices=("loop", "kernels", "replay"), default="loop")
     ap.add_argument("--runs", type=int, default=5)
-    ap.add_argument("--cpu", action="store_true", help="also the rows by CPU time")
+    ap.add_argument("--cpu", action="store_true", help="replay: also the rows by CPU time")
     ap.add_argument("--reps", type=int, default=5, help="passes per row and run with --cpu")
-    ap.add_argument("--out", default="/tmp/sbs_replay")
+    ap.add_argument("--out", default="/tmp/sbs")
     a = ap.parse_args(argv)
     trees = {"old": Path(a.old).resolve(), "new": ROOT}
     out = Path(a.out)
@@ -77,23 +89,23 @@ def main(argv=None) -> int:
     loads = []
     for r in range(1, a.runs + 1):
         for tree, root in trees.items():
-            f = out / f"{tree}_{r}.json"
-            subprocess.run([str(root / ".venv/bin/armguard"), "-q", "bench", "replay", "--out", str(f)], cwd=root,
+            f = out / f"{a.bench}_{tree}_{r}.json"
+            subprocess.run([str(root / ".venv/bin/armguard"), "-q", "bench", a.bench, "--out", str(f)], cwd=root,
                            check=True)
             loads.append(f"{tree} {r}: load {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-            for row in json.loads(f.read_text())["rows"]:
-                if "us_per_sample" in row:
-                    wall[tree].setdefault(row["mode"], []).append(row["us_per_sample"])
-            if a.cpu:
+            for name, value in _figures(a.bench, json.loads(f.read_text())).items():
+                wall[tree].setdefault(name, []).append(value)
+            if a.cpu and a.bench == "replay":
                 g = out / f"cpu_{tree}_{r}.json"
                 subprocess.run([str(root / ".venv/bin/python"), "-c", CPU_ROWS, str(g), str(a.reps)], cwd=root,
                                check=True)
                 for mode, ws in json.loads(g.read_text()).items():
                     cpu[tree].setdefault(mode, []).extend(ws)
-    print(f"armguard bench replay, wall, median us per sample over {a.runs} alternated runs "
+    what = "us per sample" if a.bench == "replay" else "ratio"
+    print(f"armguard bench {a.bench}, wall, median {what} over {a.runs} alternated runs "
           f"(old: {trees['old']}, new: {trees['new']})")
     print("\n".join(_table(wall, statistics.median)))
-    if a.cpu:
+    if a.cpu and a.bench == "replay":
         print(f"\nthe same rows by CPU time, us per sample over {a.runs} x {a.reps} passes: median")
         print("\n".join(_table(cpu, statistics.median)))
         print("minimum")

@@ -166,3 +166,72 @@ def test_a_load_picked_up_mid_run_is_followed_and_a_contact_during_it_detected(t
     ep = run(cal, pulses)
     for p in pulses:
         assert any(p["start"] <= e < p["start"] + 0.26 for e in ep), (p["start"], ep)
+
+
+def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resumes():
+    """A change confirmed as a load of at least HOLD_MIN_KG: its estimate a0 + da(theta) at every sample of the
+    onset with the adaptation frozen, once more at the first sample past it, then nothing (the adaptation runs);
+    dropping it afterwards takes back only what was handed over, not what the adaptation learnt since."""
+    from armguard.runtime.control.payload_watch import DECIDE_S, ONSET_S
+
+    m = load_model("arm3")
+    a0 = m.nominal_base_params.copy()
+    w = PayloadWatch(m, 3.0, 0.1, a0, 0.5)
+    z = np.zeros(m.n)
+    w.regressor(_state(m, np.random.default_rng(3)), z, z)
+    w.mass_kg = 1.0
+    w.start(0.0, a0, np.ones(m.n), np.zeros(m.n, bool))
+    w.theta[:] = 0.0
+    w.theta[0] = 1.0
+    assert w.handover(0.1, a0) is None                      # not decided yet
+    w.confirm()
+    assert w.hold and w.frozen
+    expected = w.estimate()
+    assert not np.allclose(expected, a0)
+    for t in (DECIDE_S, 1.0, ONSET_S - 1e-3):
+        np.testing.assert_array_equal(w.handover(t, a0), expected)
+        assert w.frozen
+    np.testing.assert_array_equal(w.handover(ONSET_S + 1e-3, a0), expected)
+    assert not w.frozen
+    assert w.handover(ONSET_S + 2e-3, expected) is None
+    learnt = expected + 0.01
+    np.testing.assert_allclose(w.take_back(learnt), a0 + 0.01)
+
+
+def test_a_threshold_that_widens_is_not_a_pulse_that_ended():
+    """fell(): the residual's fall is measured against the start's threshold. A residual that stays while the
+    threshold widens (the friction band at a reversal) has not fallen; one that drops to noise has."""
+    m = load_model("arm3")
+    w = PayloadWatch(m, 3.0, 0.1)
+    z = np.zeros(m.n)
+    w.regressor(_state(m, np.random.default_rng(4)), z, z)
+    w.mass_kg = 1.0
+    thr = np.ones(m.n)
+    w.start(0.0, m.nominal_base_params, thr, np.zeros(m.n, bool))
+    r = np.zeros(m.n)
+    r[0] = 1.2
+    rc = np.zeros(m.n)
+    rc[0] = -1.5                                # the fit overshot: the corrected residual is the larger
+    assert not w.fell(r, rc, z, thr)            # the peak
+    assert not w.fell(r, rc, z, 6.0 * thr)      # the same residual, the threshold six times wider
+    small = 0.1 * r
+    assert w.fell(small, rc, z, thr)            # the residual itself fell
+
+
+def test_a_swing_that_falls_back_to_the_start_is_not_a_pulse_that_ended():
+    """fell(): a load's residual with a swing on top (a reversal's friction) that the fit took for more load falls
+    back to the level of the start: nearer the start's residual than zero, so not a pulse that ended, although
+    the overshot fit's corrected residual is the larger; a residual that falls to noise is."""
+    m = load_model("arm3")
+    w = PayloadWatch(m, 3.0, 0.1)
+    z = np.zeros(m.n)
+    w.regressor(_state(m, np.random.default_rng(4)), z, z)
+    w.mass_kg = 1.0
+    thr = np.ones(m.n)
+    e0 = np.zeros(m.n)
+    e0[0] = 1.1
+    w.start(0.0, m.nominal_base_params, thr, np.zeros(m.n, bool), e0)
+    assert not w.fell(4.0 * e0, z, z, 4.0 * thr)          # the swing, the threshold widened with it
+    rc = -0.6 * e0                                         # the fit took the swing for more load
+    assert not w.fell(e0, rc, z, 1.2 * thr)                # back at the start's level
+    assert w.fell(0.05 * e0, rc, z, thr)                   # the residual fell to noise

@@ -4,8 +4,9 @@ watch explained, the residual the rule judges meanwhile, and its end.
 Payload watch (payload_watch_kg > 0, payload_watch.py; a plain calibration turns it on): a sample the collision
 rule holds whose residual a load of at most payload_watch_kg within payload_watch_radius of the flange explains is
 a load change, not a collision: the watch follows it (st.payload_kg; st.estimate: the estimate with the load that
-an adaptive controller should take, with st.freeze set meanwhile; the simulator does both) and the rule judges the
-residual less the load's torque until the live estimate has absorbed it (Monitor.load_changes lists them).
+an adaptive controller should take over the change's onset, with st.freeze set meanwhile; the simulator does both)
+and the rule judges the residual less the load's torque, or the live one, until the live estimate has absorbed it
+(Monitor.load_changes lists them).
 A loop that ignores st.estimate keeps the watch's protection from the alarm, not the controller's quick hold.
 
 `MonitorPayload` is a part of `monitor.Monitor` (its base class): the methods read the monitor's options, rule,
@@ -31,6 +32,7 @@ class MonitorPayload:
         self._latch = False                 # ... and the detection it held, to latch at this sample
         self._restore = None                # the estimate to hand back when the watch drops a change it had taken
         self._r_live = np.zeros(self.n)     # the residual detector's residual on the live estimate meanwhile
+        self._r_raw = None                  # this sample's residual on the start's estimate, while following
 
     def _reset_payload(self) -> None:
         st = self.status
@@ -63,7 +65,7 @@ class MonitorPayload:
             st.payload_changes += 1
             if not was:
                 rule.detected = False
-            w.start(t, self.a_hat, st.threshold, rule.active_joints)
+            w.start(t, self.a_hat, st.threshold, rule.active_joints, st.residual - rule.mu)
             if self._pre_live is not None:
                 self._pre_live.take(self._pre)      # the live residual's window so far: the rule's own
             self._following = True
@@ -109,15 +111,23 @@ class MonitorPayload:
             w.confirm()                             # a load: its estimate to the controller from now on
         elif w.confirmed and not w.in_onset(t) and w.explained() < EXPLAINED_MIN:
             # taken for a load, but past the onset the fit no longer explains the residual (a friction change
-            # the load's torque mimicked at first): the controller gets its estimate of the start back and adapts
-            # again, and the rule judges the plain residual from the next sample (the prefilter's window is already
-            # that of the residual on the start's estimate)
+            # the load's torque mimicked at first): the controller gets back its estimate without what the watch
+            # gave it and adapts on, and the rule judges the plain residual from the next sample (a frozen held
+            # change's: the prefilter's window is already that of the residual on the start's estimate)
+            frozen = w.frozen
             self._restore = w.take_back(self.a_hat)
-            self._stop_following(t, load=False, live=not w.hold)
+            self._stop_following(t, load=False, live=not frozen)
             return rc
-        if live is not None and w.live_quiet(t, bool(np.all(np.abs(live - rule.mu) <= self.status.threshold))):
+        if live is None:
+            return rc
+        dl = np.abs(live - rule.mu)
+        if w.live_quiet(t, bool(np.all(dl <= self.status.threshold))):
             self._stop_following(t, load=True, live=True)
-        return rc
+            return rc
+        # the rule holds a joint only where neither explanation keeps it within: the fitted change (rc) nor the live
+        # estimate, which adapts to what the fit's columns leave out (a friction drift; a held load's estimate from
+        # the onset's end on)
+        return np.where(np.abs(rc - rule.mu) <= dl, rc, live)
 
     def _stop_following(self, t, load, live) -> None:
         """The following ends at stamp t (load: the change stays listed as a load); live: the rule judges the residual

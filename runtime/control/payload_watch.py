@@ -33,18 +33,22 @@ fitted m) and the watch follows it:
   unexplained part allowed OVERSHOOT times the load's torque on top of thr: the closed loop's response to a load
   overshoots its torque, by up to about 2x, before the controller holds the load;
 - until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
-  watch decides) when the residual falls below FALL of its peak and below the threshold before DECIDE_S to where
-  the fit no longer explains it (a pulse that ended: a load's residual settles at its torque), or when at
-  DECIDE_S the fit explains less than EXPLAINED_MIN of the weighted residual's energy since the start
-  (`explained`). A contact that looks like a load is therefore detected late, by up to DECIDE_S
+  watch decides) when the residual falls below FALL of its peak (both in units of the start's threshold) and
+  below the threshold before DECIDE_S to where neither the fit nor the start's residual explains it (a pulse that
+  ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than EXPLAINED_MIN of the weighted
+  residual's energy since the start (`explained`). A contact that looks like a load is therefore detected late, by up to DECIDE_S
   (Monitor.load_changes lists the changes followed; the dropped onsets are in PayloadWatch.rejected);
 - a change it has taken for a load whose fitted mass is at least HOLD_MIN_KG is held: the monitor hands the
-  controller a0 + da(theta) as its estimate, with its adaptation frozen (Status.estimate, Status.freeze): the
-  adaptive law alone takes tens of seconds over a load, with a tracking error 10-20 times the usual one
-  meanwhile, which no fit of the residual follows. Not before it has decided: an estimate handed over during the
-  onset makes the residual look like the load it was given. A lighter change (a friction drift) is handed to the
-  live estimate as an increment, at the decision and at the onset's end, and the adaptation runs on (it absorbs
-  a friction drift in seconds);
+  controller a0 + da(theta) as its estimate, with its adaptation frozen (Status.estimate, Status.freeze), until
+  the first sample past the onset; the adaptation resumes from there: the adaptive law alone takes tens of
+  seconds over a load, with a tracking error 10-20 times the usual one meanwhile, which no fit of the residual
+  follows, while from the handed estimate it has only what the fit's columns leave out to learn. Not before it
+  has decided: an estimate handed over early in the onset makes the residual look like the load it was given. A
+  lighter change (a friction drift) is left to the adaptation, which runs on (it absorbs a friction drift in
+  seconds; an increment handed over from the fit raised a false alarm on the Panda's start,
+  studies/changed_plant_long.py);
+- with the residual detector, the rule holds a joint during a following only where both the corrected residual
+  and the residual on the live estimate are beyond the collision level (Monitor: per joint, the one nearer mu);
 - past the onset, a change whose fit explains less than EXPLAINED_MIN is dropped: the controller gets back the
   estimate it had (take_back), and the rule judges the plain residual from the next sample;
 - it stops following once the detector's residual on the live estimate has been within the collision level for
@@ -109,7 +113,7 @@ class PayloadWatch:
                     e[j] = friction_share * abs(a[j])
                     cols.append(e)
         self._cols = cols
-        self.hold = False
+        self.hold = self._released = False
         self.d = d = len(cols)
         self._f = model.functions["inverse_dynamics"]
         self._G = np.zeros((model.n, d))
@@ -137,9 +141,10 @@ class PayloadWatch:
         self.changes, self.rejected = [], []
 
     # ------------------------------------------------------------------ following a change
-    def start(self, t, a_hat, thr, joints) -> None:
+    def start(self, t, a_hat, thr, joints, e=None) -> None:
         """Follow the change just explained (explains() returned True at stamp t): freeze the estimate a0 and seed
-        the fit with that sample's (the fit keeps the sign of m found there)."""
+        the fit with that sample's (the fit keeps the sign of m found there); e (n,): that sample's residual less mu
+        (for fell())."""
         R = max(self.radius, 1e-9)
         self._sign = s = 1.0 if (self.mass_kg or 0.0) >= 0 else -1.0
         x = np.zeros(self.d) if self.early else self._x[s]     # the early response's fit is not the load's size
@@ -151,9 +156,12 @@ class PayloadWatch:
         self._n, self._t_start = 0, float(t)
         self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
         self.confirmed = False
-        self._given, self._given_n = np.zeros(self.d), 0   # what handover() gave the controller, and how often
+        self._given = np.zeros(self.d)              # what handover() gave the controller last
+        self._released = False                      # ... and it has given its last: the adaptation runs
         self.joints = np.array(joints, bool)        # the joints over threshold at the start (for a detection)
         self._peak = 0.0
+        self._thr0 = np.maximum(np.array(thr, float), 1e-12)   # the threshold at the start (fell())
+        self._e0 = None if e is None else np.array(e, float)
         self.a0 = np.array(a_hat, float)
         self.following, self._quiet_since = True, None
         self.changes.append([float(t), None, float(self.mass_kg)])
@@ -206,18 +214,27 @@ class PayloadWatch:
         return 1.0 - left / self._S if self._S > 0 else 0.0
 
     def fell(self, r, rc, mu, thr) -> bool:
-        """The residual r (n,) fell below FALL times the largest it reached since the start, in threshold units, and
-        below the threshold, to where the fit no longer explains it (the corrected residual rc = r - G theta is the
-        larger): a pulse that ended. A load's residual settles at its torque, G theta, which may be below the
-        threshold after an overshoot that was not."""
+        """The residual r (n,) fell below FALL times the largest it reached since the start, and below the threshold
+        thr, to where neither the fit nor the start explains it (it is nearer mu than the fit's torque, r - rc, and
+        than the residual at the start): a pulse that ended. The fall is measured in units of the threshold at the
+        start (a threshold that widens, e.g. the friction band at a reversal, is not a residual that fell). A load's
+        residual settles at its torque, G theta, which may be below the threshold after an overshoot that was not;
+        a swing on top of it (a reversal's friction) that the fit took for more load falls back to where it was."""
         thr = np.asarray(thr, float)
-        d = (np.asarray(r, float) - mu) / thr
-        x = float(np.max(np.abs(d)))
+        e = np.asarray(r, float) - mu
+        x = float(np.max(np.abs(e) / self._thr0))
         self._peak = max(self._peak, x)
-        if not x < min(1.0, FALL * self._peak):
+        d = e / thr
+        if not (x < FALL * self._peak and float(np.max(np.abs(d))) < 1.0):
             return False
+        dd = float(d @ d)
         dc = (np.asarray(rc, float) - mu) / thr
-        return float(dc @ dc) >= float(d @ d)
+        if float(dc @ dc) < dd:
+            return False
+        if self._e0 is None:
+            return True
+        ds = (e - self._e0) / thr
+        return float(ds @ ds) >= dd
 
     def undecided(self, t) -> bool:
         """Not yet confirmed as a load, and at least DECIDE_S into the following: time to decide."""
@@ -236,26 +253,28 @@ class PayloadWatch:
 
     def handover(self, t, a_hat):
         """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(theta) at
-        every confirmed sample (the adaptation frozen meanwhile). Otherwise the live estimate a_hat plus the fit's
-        change since the last handover, at the confirmation and at the first sample past the onset (the adaptation
-        runs on from there)."""
-        if not self.confirmed:
+        every confirmed sample of the onset and at the first sample past it (the adaptation frozen meanwhile); the
+        adaptation resumes from there. A lighter change (a friction drift) is left to the adaptation, which runs on
+        (a_hat is unused)."""
+        if not (self.confirmed and self.hold) or self._released:
             return None
-        if self.hold:
-            return self.estimate()
-        step = 0 if not self._given_n else 1 if (self._given_n == 1 and not self.in_onset(t)) else None
-        if step is None:
-            return None
-        self._given_n += 1
-        d = self.theta - self._given
         self._given[:] = self.theta
-        return a_hat + self._da(d)
+        self._released = not self.in_onset(t)
+        return self.estimate()
+
+    @property
+    def frozen(self) -> bool:
+        """A held change whose estimate the controller takes with its adaptation frozen (the onset's, until the
+        first sample past it)."""
+        return self.hold and not self._released
 
     def take_back(self, a_hat):
-        """(p_b,) the live estimate a_hat without what the watch handed over (a change it drops), or None."""
-        if self.hold:
+        """(p_b,) the estimate the controller should go back to when the watch drops a change, or None: a held
+        change's a0 while the adaptation is frozen; past that, the live estimate a_hat without what was handed over
+        (not what the adaptation learnt since)."""
+        if self.frozen:
             return None if self.a0 is None else self.a0.copy()
-        if not self._given_n:
+        if not self._released:
             return None
         return a_hat - self._da(self._given)
 

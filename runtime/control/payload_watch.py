@@ -35,9 +35,10 @@ fitted m) and the watch follows it:
 - until it has decided, the detection the rule made at the start is only held: it latches (at the sample the
   watch decides) when the residual falls below FALL of its peak (both in units of the start's threshold) and
   below the threshold before DECIDE_S to where neither the fit nor the start's residual explains it (a pulse that
-  ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than EXPLAINED_MIN of the weighted
-  residual's energy since the start (`explained`). A contact that looks like a load is therefore detected late, by up to DECIDE_S
-  (Monitor.load_changes lists the changes followed; the dropped onsets are in PayloadWatch.rejected);
+  ended: a load's residual settles at its torque), or when at DECIDE_S the fit explains less than EXPLAINED_MIN
+  of the weighted residual's energy since the start (`explained`). A contact that looks like a load is therefore
+  detected late, by up to DECIDE_S (Monitor.load_changes lists the changes followed; the dropped onsets are in
+  PayloadWatch.rejected);
 - a change it has taken for a load whose fitted mass is at least HOLD_MIN_KG is held: the monitor hands the
   controller a0 + da(theta) as its estimate, with its adaptation frozen (Status.estimate, Status.freeze), until
   the first sample past the onset; the adaptation resumes from there: the adaptive law alone takes tens of

@@ -33,7 +33,7 @@ class Status:
         self.contact = False               # the contact level holds at this sample (not latched; None: no level)
         self.contact_joints = np.zeros(n, bool)
         self.payload_kg = None             # kg: the payload watch's fit when it judged this sample a load change
-        self.payload_changes = 0           # load changes the payload watch followed (payload_watch.py)
+        self.payload_changes = 0           # changes the payload watch started to follow (Monitor.load_changes: kept)
         self.estimate = None               # (p_b,) once it takes a change for a load: the estimate the controller holds
 
     def as_dict(self) -> dict:

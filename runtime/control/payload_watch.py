@@ -156,7 +156,7 @@ class PayloadWatch:
         self._c[:] = self._Q @ x
         self._n, self._t_start = 0, float(t)
         self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
-        self.confirmed = False
+        self.confirmed = self.hold = False
         self._given = np.zeros(self.d)              # what handover() gave the controller last
         self._released = False                      # ... and it has given its last: the adaptation runs
         self.joints = np.array(joints, bool)        # the joints over threshold at the start (for a detection)

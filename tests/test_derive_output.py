@@ -100,8 +100,14 @@ def test_openblas_runs_the_kernel_and_threads_asked_for():
     if get_core is None or get_threads is None:
         pytest.skip("numpy is not linked to the scipy-openblas64 of the wheel")
     get_core.restype, get_threads.restype = ctypes.c_char_p, ctypes.c_int
+    # the environment the process started with, which OpenBLAS read when it loaded (a dask cluster started by
+    # another test in this worker sets OPENBLAS_NUM_THREADS in os.environ later, for the processes it spawns)
+    try:
+        start = dict(kv.split("=", 1) for kv in Path("/proc/self/environ").read_text().split("\0") if "=" in kv)
+    except OSError:
+        start = dict(os.environ)
     core = get_core().decode().lower()
-    want = os.environ.get("OPENBLAS_CORETYPE", "").lower()
+    want = start.get("OPENBLAS_CORETYPE", "").lower()
     assert core and (not want or core in CORE_NAMES.get(want, {want})), (want, core)
-    if os.environ.get("OPENBLAS_NUM_THREADS"):
-        assert get_threads() == int(os.environ["OPENBLAS_NUM_THREADS"])
+    if start.get("OPENBLAS_NUM_THREADS"):
+        assert get_threads() == int(start["OPENBLAS_NUM_THREADS"])

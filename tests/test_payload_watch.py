@@ -198,16 +198,23 @@ def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resume
     np.testing.assert_allclose(w.take_back(learnt), a0 + 0.01)
 
 
-def test_a_threshold_that_widens_is_not_a_pulse_that_ended():
-    """fell(): the residual's fall is measured against the start's threshold. A residual that stays while the
-    threshold widens (the friction band at a reversal) has not fallen; one that drops to noise has."""
-    m = load_model("arm3")
+def _following(m, e0=None):
+    """A watch following a 1 kg change started at t = 0 with unit thresholds (e0: the start's residual); returns
+    (watch, zeros (n,), thresholds (n,))."""
     w = PayloadWatch(m, 3.0, 0.1)
     z = np.zeros(m.n)
     w.regressor(_state(m, np.random.default_rng(4)), z, z)
     w.mass_kg = 1.0
     thr = np.ones(m.n)
-    w.start(0.0, m.nominal_base_params, thr, np.zeros(m.n, bool))
+    w.start(0.0, m.nominal_base_params, thr, np.zeros(m.n, bool), e0)
+    return w, z, thr
+
+
+def test_a_threshold_that_widens_is_not_a_pulse_that_ended():
+    """fell(): the residual's fall is measured against the start's threshold. A residual that stays while the
+    threshold widens (the friction band at a reversal) has not fallen; one that drops to noise has."""
+    m = load_model("arm3")
+    w, z, thr = _following(m)
     r = np.zeros(m.n)
     r[0] = 1.2
     rc = np.zeros(m.n)
@@ -223,14 +230,9 @@ def test_a_swing_that_falls_back_to_the_start_is_not_a_pulse_that_ended():
     back to the level of the start: nearer the start's residual than zero, so not a pulse that ended, although
     the overshot fit's corrected residual is the larger; a residual that falls to noise is."""
     m = load_model("arm3")
-    w = PayloadWatch(m, 3.0, 0.1)
-    z = np.zeros(m.n)
-    w.regressor(_state(m, np.random.default_rng(4)), z, z)
-    w.mass_kg = 1.0
-    thr = np.ones(m.n)
     e0 = np.zeros(m.n)
     e0[0] = 1.1
-    w.start(0.0, m.nominal_base_params, thr, np.zeros(m.n, bool), e0)
+    w, z, thr = _following(m, e0)
     assert not w.fell(4.0 * e0, z, z, 4.0 * thr)          # the swing, the threshold widened with it
     rc = -0.6 * e0                                         # the fit took the swing for more load
     assert not w.fell(e0, rc, z, 1.2 * thr)                # back at the start's level

@@ -173,6 +173,7 @@ def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resume
     onset with the adaptation frozen, once more at the first sample past it, then nothing (the adaptation runs);
     dropping it afterwards takes back only what was handed over, not what the adaptation learnt since."""
     from armguard.runtime.control.payload_watch import DECIDE_S, ONSET_S
+    from armguard.runtime.control.uncertainty import payload_params
 
     m = load_model("arm3")
     a0 = m.nominal_base_params.copy()
@@ -183,17 +184,18 @@ def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resume
     w.start(0.0, a0, np.ones(m.n), np.zeros(m.n, bool))
     w.theta[:] = 0.0
     w.theta[0] = 1.0
-    assert w.handover(0.1, a0) is None                      # not decided yet
+    assert w.handover(0.1) is None                      # not decided yet
     w.confirm()
     assert w.hold and w.frozen
-    expected = w.estimate()
+    expected = a0 + payload_params(m, 1.0)              # 1 kg at the last frame's origin
+    np.testing.assert_allclose(w.estimate(), expected, atol=1e-12)
     assert not np.allclose(expected, a0)
     for t in (DECIDE_S, 1.0, ONSET_S - 1e-3):
-        np.testing.assert_array_equal(w.handover(t, a0), expected)
+        np.testing.assert_allclose(w.handover(t), expected, atol=1e-12)
         assert w.frozen
-    np.testing.assert_array_equal(w.handover(ONSET_S + 1e-3, a0), expected)
+    np.testing.assert_allclose(w.handover(ONSET_S + 1e-3), expected, atol=1e-12)
     assert not w.frozen
-    assert w.handover(ONSET_S + 2e-3, expected) is None
+    assert w.handover(ONSET_S + 2e-3) is None
     learnt = expected + 0.01
     np.testing.assert_allclose(w.take_back(learnt), a0 + 0.01)
 

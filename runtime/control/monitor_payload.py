@@ -52,7 +52,7 @@ class MonitorPayload:
         st.payload_kg, st.estimate, self._restore = None, self._restore, None
         if self._following:
             st.payload_kg = float(w.theta[0])
-            st.estimate = w.handover(t, self.a_hat)
+            st.estimate = w.handover(t)
             if rule.active and w.in_onset(t) and w.explains(self._r_raw, rule.mu, st.threshold, *self._des,
                                                             overshoot=OVERSHOOT, mix=self._mix()):
                 st.active = False                   # the change's onset: each sample judged on its own fit

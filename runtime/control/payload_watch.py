@@ -252,11 +252,10 @@ class PayloadWatch:
         self.confirmed = True
         self.hold = abs(float(self.theta[0])) >= HOLD_MIN_KG
 
-    def handover(self, t, a_hat):
+    def handover(self, t):
         """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(theta) at
         every confirmed sample of the onset and at the first sample past it (the adaptation frozen meanwhile); the
-        adaptation resumes from there. A lighter change (a friction drift) is left to the adaptation, which runs on
-        (a_hat is unused)."""
+        adaptation resumes from there. A lighter change (a friction drift) is left to the adaptation, which runs on."""
         if not (self.confirmed and self.hold) or self._released:
             return None
         self._given[:] = self.theta

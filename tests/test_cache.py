@@ -239,3 +239,21 @@ def test_native_flags_are_in_the_key_and_can_be_turned_off(monkeypatch):
     assert CO.hot_opts(cc) == CO.OPT_HOT
     assert (CO.cache_key(b"int x;", cc) != k_on) == (CO.NATIVE[0] in on)
     assert not CO.accepts(tuple(cc), ("-fthis-flag-does-not-exist",))
+
+
+def test_what_native_resolves_to_is_in_the_key(monkeypatch):
+    """Two hosts with one /proc/cpuinfo can resolve -march=native to another -march/-mtune (a VM that reports
+    another CPU family): the key follows the compiler's own expansion, so such hosts never share a library."""
+    from armguard.runtime.model import compile as CO
+
+    cc = CO.find_compiler()
+    monkeypatch.delenv("ARMGUARD_NATIVE", raising=False)
+    if CO.NATIVE[0] not in CO.hot_opts(cc):
+        pytest.skip("this compiler does not take -march=native")
+    here = CO.native_target(tuple(cc))
+    assert "cc1" in here                       # GCC's cc1 or clang's -cc1 line, as the driver prints it
+    k = CO.cache_key(b"int x;", cc)
+    monkeypatch.setattr(CO, "native_target", lambda cc: here + " -mtune=haswell")
+    assert CO.cache_key(b"int x;", cc) != k
+    monkeypatch.setattr(CO, "native_target", lambda cc: here)
+    assert CO.cache_key(b"int x;", cc) == k

@@ -22,7 +22,10 @@ OPT = ("-Og", "-fno-math-errno")
 OPT_HOT = ("-O2", "-fno-math-errno", "-fno-tree-pre", "-fno-gcse")
 HOT = frozenset({"regressor", "regressor_sl", "inverse_dynamics", "adaptive_step"})
 # The hot units also get -march=native when the compiler takes it: the library is built on the machine that
-# loads it (the cache key then carries this CPU's identity, so a cache shared between machines rebuilds).
+# loads it. The cache key carries this CPU's identity and what the compiler makes of -march=native
+# (`native_target`): two hosts with the same /proc/cpuinfo can still get another -march/-mtune (a VM that
+# reports another CPU family), and the code differs (arm3's regressor_sl: 3991 bytes tuned for haswell,
+# 4088 for znver3, on one AMD EPYC model name), so a cache shared between them rebuilds.
 # Measured on the Panda's regressor_sl alone (a C timing loop, same run): 0.65 against 0.82-0.86 us. It lets
 # GCC contract a * b + c into FMA, which moves results at round-off only; the shim stays without (SHIM_OPT).
 # ARMGUARD_NATIVE=0 turns it off.
@@ -64,6 +67,20 @@ def cpu_id() -> str:
     except OSError:
         pass
     return hashlib.sha256(txt.encode()).hexdigest()[:12]
+
+
+@functools.lru_cache(maxsize=None)
+def native_target(cc: tuple[str, ...]) -> str:
+    """What the compiler expands -march=native to on this host: the compiler proper's command line from the
+    driver's `-###` dry run (GCC's cc1 with its -march, -mtune, ISA switches and cache sizes; clang's -cc1
+    with its -target-cpu and features), input path dropped. "" when the compiler does not say."""
+    try:
+        r = subprocess.run(list(cc) + list(NATIVE) + ["-###", "-E", "-x", "c", os.devnull], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, timeout=30, text=True, errors="replace")
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    lines = [ln.replace(os.devnull, "").strip() for ln in r.stdout.splitlines() if "cc1" in ln]
+    return "\n".join(lines)
 
 
 def shim_opts(cc: list[str]) -> tuple[str, ...]:

@@ -45,6 +45,7 @@ from armguard.runtime.model.cflags import (  # noqa: F401  (re-exported: the bui
     accepts,
     cpu_id,
     hot_opts,
+    native_target,
     shim_opts,
 )
 from armguard.runtime.native import digest as native_digest
@@ -210,7 +211,7 @@ def cache_key(src: bytes, cc: list[str]) -> str:
     hot = hot_opts(cc)
     flags = " ".join(cc + list(OPT) + list(hot) + sorted(HOT) + list(CFLAGS) + list(LDFLAGS))
     if NATIVE[0] in hot:
-        flags += f" cpu{cpu_id()}"
+        flags += f" cpu{cpu_id()} native{hashlib.sha256(native_target(tuple(cc)).encode()).hexdigest()[:16]}"
     flags += f" split{SPLIT_FORMAT}"
     flags += " " + " ".join(shim_opts(cc))
     return hashlib.sha256(src + native_digest() + flags.encode()).hexdigest()[:24]

@@ -169,10 +169,11 @@ def test_a_load_picked_up_mid_run_is_followed_and_a_contact_during_it_detected(t
 
 
 def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resumes():
-    """A change confirmed as a load of at least HOLD_MIN_KG: its estimate a0 + da(theta) at every sample of the
-    onset with the adaptation frozen, once more at the first sample past it, then nothing (the adaptation runs);
-    dropping it afterwards takes back only what was handed over, not what the adaptation learnt since."""
-    from armguard.runtime.control.payload_watch import DECIDE_S, ONSET_S
+    """A change confirmed as a load of at least HOLD_MIN_KG: its estimate a0 + da(s theta) at every sample of the
+    onset with the adaptation frozen, s ramping from 0 to 1 over RAMP_S from the first handover (bumpless), once
+    more at the first sample past it, then nothing (the adaptation runs); dropping it afterwards takes back only
+    what was handed over, not what the adaptation learnt since."""
+    from armguard.runtime.control.payload_watch import DECIDE_S, ONSET_S, RAMP_S
     from armguard.runtime.control.uncertainty import payload_params
 
     m = load_model("arm3")
@@ -190,9 +191,12 @@ def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resume
     expected = a0 + payload_params(m, 1.0)              # 1 kg at the last frame's origin
     np.testing.assert_allclose(w.estimate(), expected, atol=1e-12)
     assert not np.allclose(expected, a0)
-    for t in (DECIDE_S, 1.0, ONSET_S - 1e-3):
-        np.testing.assert_allclose(w.handover(t), expected, atol=1e-12)
+    assert 0 < RAMP_S < ONSET_S - DECIDE_S
+    for t, share in ((DECIDE_S, 0.0), (DECIDE_S + 0.25 * RAMP_S, 0.25), (DECIDE_S + RAMP_S, 1.0), (ONSET_S - 1e-3, 1.0)):
+        np.testing.assert_allclose(w.handover(t), a0 + share * (expected - a0), atol=1e-12)
         assert w.frozen
+    w.take_back(a0)
+    np.testing.assert_allclose(w.take_back(a0 + 1.0), a0)    # frozen: back to a0 itself
     np.testing.assert_allclose(w.handover(ONSET_S + 1e-3), expected, atol=1e-12)
     assert not w.frozen
     assert w.handover(ONSET_S + 2e-3) is None

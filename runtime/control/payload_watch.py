@@ -40,8 +40,12 @@ fitted m) and the watch follows it:
   detected late, by up to DECIDE_S (Monitor.load_changes lists the changes followed; the dropped onsets are in
   PayloadWatch.rejected);
 - a change it has taken for a load whose fitted mass is at least HOLD_MIN_KG is held: the monitor hands the
-  controller a0 + da(theta) as its estimate, with its adaptation frozen (Status.estimate, Status.freeze), until
-  the first sample past the onset; the adaptation resumes from there: the adaptive law alone takes tens of
+  controller a0 + da(s theta) as its estimate, s ramping from 0 to 1 over RAMP_S, with its adaptation frozen
+  (Status.estimate, Status.freeze), until the first sample past the onset; the adaptation resumes from there.
+  The ramp is a bumpless transfer: handed over in one step, the feedforward adds the load's torque while the
+  feedback still pushes against the sag it caused, the residual on a0 nearly doubles for the loop's time
+  constant, and the fit, which sees it, overshoots the load (the Panda: 1.41 kg fitted for 1 kg, and a false
+  alarm at the onset, studies/changed_plant_long.py). The hold itself: the adaptive law alone takes tens of
   seconds over a load, with a tracking error 10-20 times the usual one meanwhile, which no fit of the residual
   follows, while from the handed estimate it has only what the fit's columns leave out to learn. Not before it
   has decided: an estimate handed over early in the onset makes the residual look like the load it was given. A
@@ -83,6 +87,7 @@ DECIDE_S = 0.3           # s: ... judged this long after the start
 FALL = 0.3               # a residual falling below this share of its peak (and the threshold) before then: a pulse
 HOLD_MIN_KG = 0.25       # kg: a change fitted with a load of at least this is held (see handover), others are not
 OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
+RAMP_S = 0.5             # s: a held load's estimate is handed over in a ramp this long (handover)
 
 
 class PayloadWatch:
@@ -158,6 +163,7 @@ class PayloadWatch:
         self._S = float(x @ self._Q @ x)    # the weighted sum of |W (r - mu)|^2 (the seed: its own fit)
         self.confirmed = self.hold = False
         self._given = np.zeros(self.d)              # what handover() gave the controller last
+        self._t_given = None                        # ... and the stamp of its first handover (RAMP_S)
         self._released = False                      # ... and it has given its last: the adaptation runs
         self.joints = np.array(joints, bool)        # the joints over threshold at the start (for a detection)
         self._peak = 0.0
@@ -253,14 +259,20 @@ class PayloadWatch:
         self.hold = abs(float(self.theta[0])) >= HOLD_MIN_KG
 
     def handover(self, t):
-        """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(theta) at
-        every confirmed sample of the onset and at the first sample past it (the adaptation frozen meanwhile); the
-        adaptation resumes from there. A lighter change (a friction drift) is left to the adaptation, which runs on."""
+        """(p_b,) the estimate the controller should take at stamp t, or None. A held change: a0 + da(s theta) at
+        every confirmed sample of the onset and at the first sample past it (the adaptation frozen meanwhile), with
+        s = min(1, (t - t_1) / RAMP_S) from the first of them, t_1 (a bumpless transfer); the adaptation resumes from
+        there. A lighter change (a friction drift) is left to the adaptation, which runs on."""
         if not (self.confirmed and self.hold) or self._released:
             return None
-        self._given[:] = self.theta
+        if self._t_given is None:
+            self._t_given = float(t)
+        share = min(1.0, (t - self._t_given) / RAMP_S) if RAMP_S > 0 else 1.0
         self._released = not self.in_onset(t)
-        return self.estimate()
+        if self._released:
+            share = 1.0
+        np.multiply(self.theta, share, out=self._given)
+        return self.a0 + self._da(self._given)
 
     @property
     def frozen(self) -> bool:

@@ -5,7 +5,9 @@ friction +30 % (viscous and Coulomb) and Stribeck (Fs = 1.5 Fc) from the start, 
 half time. Reaction none, so that every false alarm is counted: a false alarm is an episode (rising edge) of the
 collision rule's condition. A copy of the run with force pulses (60 N, 60 ms, every 20 s from 10 s on, the
 middle and the distal link in turn, world x and y in turn) gives the detection rate alongside: a pulse is
-detected when an episode starts within [start, start + 60 ms + 200 ms].
+detected when an episode starts within [start, start + 60 ms + 200 ms]. A fault brakes the arm and ends a run (a
+pulse that drives a wrist past its velocity limit): that pulse is reported as stopped by the fault, with the time
+from its start, and the pulse run is made again without it, so that the pulses after it are judged too.
 
     nice -n 5 .venv/bin/python studies/changed_plant_long.py [--robots arm3] [--seconds 600]
         [--work /tmp/armguard_default_arms] [--out studies/out/changed_plant_long.json] [--rule JSON]
@@ -78,9 +80,23 @@ def arm(robot, seconds, work: Path, rule=None):
     free = simulate(scenario(robot, seconds, ()), model=m, calibration=cal, record=True)
     ep = episodes(free.t, free.log["alarm"])
     half = seconds / 2
-    ps = pulses(m.n, seconds)
-    hit = simulate(scenario(robot, seconds, ps), model=m, calibration=cal, record=True)
+    ps, stops, fault_out = pulses(m.n, seconds), [], None
+    while True:
+        hit = simulate(scenario(robot, seconds, ps), model=m, calibration=cal, record=True)
+        f = hit.fault
+        if f is None:
+            break
+        # a fault brakes the arm and ends the run: the pulse under which it came is a stop (delay from its start);
+        # the run is made again without it, so that the pulses after it are still judged
+        under = [p for p in ps if p["start"] <= f["t_s"] < p["start"] + p["duration"] + GRACE_S]
+        if not under:
+            fault_out = f                     # a fault outside any pulse: reported, the run ends there
+            break
+        stops.append({**f, "pulse_start_s": under[0]["start"], "link": under[0]["link"],
+                      "delay_ms": round((f["t_s"] - under[0]["start"]) * 1e3, 1)})
+        ps = [p for p in ps if p is not under[0]]
     eh = episodes(hit.t, hit.log["alarm"])
+    ps = [p for p in ps if p["start"] < hit.t[-1]]      # the pulses the run reached
     det = [any(p["start"] <= e < p["start"] + p["duration"] + GRACE_S for e in eh) for p in ps]
     delays = [min(e - p["start"] for e in eh if p["start"] <= e < p["start"] + p["duration"] + GRACE_S) * 1e3
               for p, d in zip(ps, det) if d]
@@ -88,8 +104,8 @@ def arm(robot, seconds, work: Path, rule=None):
     return {"robot": robot, "seconds": seconds, "false_alarms": int(len(ep)),
             "false_alarms_before_payload": int((ep < half).sum()),
             "false_alarms_after_payload": int((ep >= half).sum()),
-            "false_alarm_times_s": ep[:60].round(3).tolist(), "fault": free.fault, "fault_pulses": hit.fault,
-            "pulses": len(ps), "detected": int(sum(det)),
+            "false_alarm_times_s": ep[:60].round(3).tolist(), "fault": free.fault, "fault_pulses": fault_out,
+            "pulses": len(ps) + len(stops), "detected": int(sum(det)), "fault_stops": stops,
             "median_delay_ms": float(np.median(delays)) if delays else None,
             "false_alarms_in_pulse_run": int(sum(not inside(e) for e in eh)),
             # each such episode's time after the latest pulse's start (s; None before the first pulse)
@@ -97,6 +113,11 @@ def arm(robot, seconds, work: Path, rule=None):
                 round(float(e - max([p["start"] for p in ps if p["start"] <= e], default=math.nan)), 3)
                 for e in eh if not inside(e)][:60],
             "wall_s": time.time() - t0}
+
+
+def _stops(stops) -> str:
+    return ", ".join(f"{x['kind']} j{x['joint']} {x['delay_ms']:.0f} ms into the pulse at {x['pulse_start_s']:.0f} s"
+                     for x in stops) or "-"
 
 
 def main(argv=None):
@@ -109,14 +130,15 @@ def main(argv=None):
     a = ap.parse_args(argv)
     rule = json.loads(a.rule) if a.rule else None
     rows = []
-    print("| arm | false alarms (free, before / after the payload) | pulses detected | median delay, ms | "
-          "false alarms in the pulse run | fault |")
-    print("|---|---|---|---|---|---|")
+    print("| arm | false alarms (free, before / after the payload) | pulses detected | stopped by a fault | "
+          "median delay, ms | false alarms in the pulse run | fault |")
+    print("|---|---|---|---|---|---|---|")
     for robot in a.robots.split(","):
         r = arm(robot, a.seconds, Path(a.work), rule)
         rows.append(r)
         print(f"| {robot} | {r['false_alarms']} ({r['false_alarms_before_payload']} / "
               f"{r['false_alarms_after_payload']}) | {r['detected']}/{r['pulses']} | "
+              f"{_stops(r['fault_stops'])} | "
               f"{r['median_delay_ms'] or float('nan'):.0f} | "
               f"{r['false_alarms_in_pulse_run']} | {r['fault'] or r['fault_pulses'] or '-'} |")
         sys.stdout.flush()

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.control.payload_watch import EXPLAINED_MIN, OVERSHOOT, PayloadWatch
+from armguard.runtime.control.payload_watch import EXPLAINED_MIN, LOAD_MARGIN, OVERSHOOT, PayloadWatch
 
 
 class MonitorPayload:
@@ -118,16 +118,20 @@ class MonitorPayload:
             self._restore = w.take_back(self.a_hat)
             self._stop_following(t, load=False, live=not frozen)
             return rc
+        thr = self.status.threshold
         if live is None:
-            return rc
-        dl = np.abs(live - rule.mu)
-        if w.live_quiet(t, bool(np.all(dl <= self.status.threshold))):
-            self._stop_following(t, load=True, live=True)
-            return rc
-        # the rule holds a joint only where neither explanation keeps it within: the fitted change (rc) nor the live
-        # estimate, which adapts to what the fit's columns leave out (a friction drift; a held load's estimate from
-        # the onset's end on)
-        return np.where(np.abs(rc - rule.mu) <= dl, rc, live)
+            e = rc - rule.mu
+        else:
+            dl = np.abs(live - rule.mu)
+            if w.live_quiet(t, bool(np.all(dl <= thr))):
+                self._stop_following(t, load=True, live=True)
+                return rc
+            # the rule holds a joint only where neither explanation keeps it within: the fitted change (rc) nor the
+            # live estimate, which adapts to what the fit's columns leave out (a friction drift; a held load's
+            # estimate from the onset's end on)
+            e = np.where(np.abs(rc - rule.mu) <= dl, rc, live) - rule.mu
+        # the load model's resolution: beyond thr by LOAD_MARGIN |G theta| on top (payload_watch.py)
+        return rule.mu + e / (1.0 + LOAD_MARGIN * np.abs(w.load_torque) / np.maximum(thr, 1e-12))
 
     def _stop_following(self, t, load, live) -> None:
         """The following ends at stamp t (load: the change stays listed as a load); live: the rule judges the residual

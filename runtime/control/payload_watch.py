@@ -88,6 +88,7 @@ FALL = 0.3               # a residual falling below this share of its peak (and 
 HOLD_MIN_KG = 0.25       # kg: a change fitted with a load of at least this is held (see handover), others are not
 OVERSHOOT = 1.0          # over ONSET_S, the unexplained residual may reach this times the load's torque as well
 RAMP_S = 0.5             # s: a held load's estimate is handed over in a ramp this long (handover)
+LOAD_MARGIN = 0.1        # while following, the collision level is raised by this share of the fitted load's torque
 
 
 class PayloadWatch:
@@ -127,6 +128,7 @@ class PayloadWatch:
         self.mass_kg, self.com_m, self.early = None, None, False
         self._Q, self._c, self.theta = np.zeros((d, d)), np.zeros(d), np.zeros(d)
         self._out = np.zeros(model.n)
+        self.load_torque = np.zeros(model.n)   # G theta (n,) N m at the last following sample (correct())
         self.following, self.a0, self._quiet_since, self.confirmed = False, None, None, False
         self.changes = []                   # [t start, t end or None, the fit's mass kg] of each followed change
         self.rejected = []                  # the same of the onsets the fit did not take for a load
@@ -201,7 +203,8 @@ class PayloadWatch:
                 self._xf = x = self._solve(self._Q, self._c, self._xf, R * self.max_kg)
                 self.theta[:] = [s * x[0] / R, *(s * x[1:])]
                 self.changes[-1][2] = float(self.theta[0])
-        np.subtract(r, G @ self.theta, out=self._out)
+        np.matmul(G, self.theta, out=self.load_torque)
+        np.subtract(r, self.load_torque, out=self._out)
         return self._out
 
     def live_quiet(self, t, quiet: bool) -> bool:

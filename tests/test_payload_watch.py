@@ -192,7 +192,8 @@ def test_a_held_load_is_handed_over_through_its_onset_then_the_adaptation_resume
     np.testing.assert_allclose(w.estimate(), expected, atol=1e-12)
     assert not np.allclose(expected, a0)
     assert 0 < RAMP_S < ONSET_S - DECIDE_S
-    for t, share in ((DECIDE_S, 0.0), (DECIDE_S + 0.25 * RAMP_S, 0.25), (DECIDE_S + RAMP_S, 1.0), (ONSET_S - 1e-3, 1.0)):
+    ramp = ((DECIDE_S, 0.0), (DECIDE_S + 0.25 * RAMP_S, 0.25), (DECIDE_S + RAMP_S, 1.0), (ONSET_S - 1e-3, 1.0))
+    for t, share in ramp:
         np.testing.assert_allclose(w.handover(t), a0 + share * (expected - a0), atol=1e-12)
         assert w.frozen
     w.take_back(a0)
@@ -243,3 +244,26 @@ def test_a_swing_that_falls_back_to_the_start_is_not_a_pulse_that_ended():
     rc = -0.6 * e0                                         # the fit took the swing for more load
     assert not w.fell(e0, rc, z, 1.2 * thr)                # back at the start's level
     assert w.fell(0.05 * e0, rc, z, thr)                   # the residual fell to noise
+
+
+def test_while_following_the_level_is_raised_by_the_load_margin():
+    """correct() keeps the fitted load's torque G theta (checked against the regressor times the unit mass's base
+    parameters); judged() puts joint i beyond its threshold exactly where |e_i| > thr_i + LOAD_MARGIN |G theta|_i."""
+    from armguard.runtime.control.payload_watch import LOAD_MARGIN
+    from armguard.runtime.control.uncertainty import payload_params
+
+    m = load_model("arm3")
+    w, z, thr = _following(m)
+    rng = np.random.default_rng(5)
+    q, qd, qdd = _state(m, rng), rng.normal(size=m.n), rng.normal(size=m.n)
+    w.theta[:] = 0.0
+    w.theta[0] = 1.0
+    w.correct(np.zeros(m.n), z, thr, q, qd, qdd, 1e-3, True, 5.0)    # past the onset, over: theta kept
+    tau = m.regressor(q, qd, qdd) @ payload_params(m, 1.0)
+    np.testing.assert_allclose(w.load_torque, tau, rtol=1e-9, atol=1e-12)
+    big = np.abs(tau) > 1e-3
+    assert big.any()
+    for share, beyond in ((0.9, False), (1.1, True)):
+        e = thr + share * LOAD_MARGIN * np.abs(tau)
+        assert np.all((np.abs(w.judged(e, thr)) > thr)[big] == beyond)
+        assert np.all((np.abs(w.judged(-e, thr)) > thr)[big] == beyond)

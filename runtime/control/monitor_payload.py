@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from armguard.runtime.control.payload_watch import EXPLAINED_MIN, LOAD_MARGIN, OVERSHOOT, PayloadWatch
+from armguard.runtime.control.payload_watch import EXPLAINED_MIN, OVERSHOOT, PayloadWatch
 
 
 class MonitorPayload:
@@ -130,8 +130,7 @@ class MonitorPayload:
             # live estimate, which adapts to what the fit's columns leave out (a friction drift; a held load's
             # estimate from the onset's end on)
             e = np.where(np.abs(rc - rule.mu) <= dl, rc, live) - rule.mu
-        # the load model's resolution: beyond thr by LOAD_MARGIN |G theta| on top (payload_watch.py)
-        return rule.mu + e / (1.0 + LOAD_MARGIN * np.abs(w.load_torque) / np.maximum(thr, 1e-12))
+        return rule.mu + w.judged(e, thr)             # the load model's resolution on top (LOAD_MARGIN)
 
     def _stop_following(self, t, load, live) -> None:
         """The following ends at stamp t (load: the change stays listed as a load); live: the rule judges the residual

@@ -54,6 +54,12 @@ fitted m) and the watch follows it:
   studies/changed_plant_long.py);
 - with the residual detector, the rule holds a joint during a following only where both the corrected residual
   and the residual on the live estimate are beyond the collision level (Monitor: per joint, the one nearer mu);
+- while it follows, joint i's collision level is thr_i + LOAD_MARGIN |G theta|_i (the rule judges the residual
+  scaled by thr / (thr + LOAD_MARGIN |G theta|)): the load model (a point mass and its first moment, the load's
+  own inertia left out, theta fitted over MEMORY_S) leaves a few % of the load's torque unexplained, which a
+  threshold calibrated without a load does not cover (planar2, 1 kg: joint 2's load torque is 37 thresholds and
+  the fit left up to 2, 5 %, studies/changed_plant_long.py). A contact must exceed that much more meanwhile
+  (1 kg at planar2's tool: 0.75 N m on joint 2);
 - past the onset, a change whose fit explains less than EXPLAINED_MIN is dropped: the controller gets back the
   estimate it had (take_back), and the rule judges the plain residual from the next sample;
 - it stops following once the detector's residual on the live estimate has been within the collision level for
@@ -66,18 +72,16 @@ The default max_kg (thresholds.STRUCTURE) is half the weight equivalent of the 6
 so that such a contact at the tool is never taken for a load; the contact level (not latched) still reports it.
 
 Solver: the two convex problems (m >= 0, m <= 0) in x = (R m, m c) (a truncated second-order cone; with the
-friction drift, times the box |y| <= 1), by accelerated projected gradient on the normal equations; the
-unconstrained least-squares point when it is feasible. An approximate optimum only errs towards a detection (the
-fit explains less). Units: N m, kg, m.
+friction drift, times the box |y| <= 1), load_cone.solve_cone. Units: N m, kg, m.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from armguard.runtime.control.load_cone import solve_cone
 from armguard.runtime.control.uncertainty import PARAMS_PER_LINK, payload_params
 
-ITERATIONS = 60          # projected-gradient steps per sign (warm started from the last fit)
 MEMORY_S = 5.0           # s, the following fit's memory
 QUIET_S = 2.0            # s the live residual stays within the collision level before the following ends
 SOLVE_EVERY = 10         # samples between the following fit's solves (its sums are updated every sample) ...
@@ -200,12 +204,17 @@ class PayloadWatch:
             self._n += 1
             if onset or self._n % SOLVE_EVERY == 0:
                 R, s = max(self.radius, 1e-9), self._sign
-                self._xf = x = self._solve(self._Q, self._c, self._xf, R * self.max_kg)
+                self._xf = x = solve_cone(self._Q, self._c, self._xf, R * self.max_kg)
                 self.theta[:] = [s * x[0] / R, *(s * x[1:])]
                 self.changes[-1][2] = float(self.theta[0])
         np.matmul(G, self.theta, out=self.load_torque)
         np.subtract(r, self.load_torque, out=self._out)
         return self._out
+
+    def judged(self, e, thr) -> np.ndarray:
+        """The residual e (n,) about mu that the rule judges while following: e / (1 + LOAD_MARGIN |G theta| / thr),
+        i.e. beyond thr (n,) exactly where |e| > thr + LOAD_MARGIN |G theta| (G theta from the last correct())."""
+        return e / (1.0 + LOAD_MARGIN * np.abs(self.load_torque) / np.maximum(thr, 1e-12))
 
     def live_quiet(self, t, quiet: bool) -> bool:
         """The live residual within the collision level at stamp t (quiet); True once it has been for QUIET_S."""
@@ -351,7 +360,7 @@ class PayloadWatch:
         Q, c = A.T @ A, A.T @ dev
         best, best_x, best_s = np.inf, None, 1.0
         for s in (1.0, -1.0):
-            x = self._solve(Q, c * s, self._x[s][:4], R * self.max_kg)
+            x = solve_cone(Q, c * s, self._x[s][:4], R * self.max_kg)
             self._x[s][:4], self._x[s][4:] = x, 0.0
             tau = s * (A @ x)
             worst = float(np.max(np.abs(dev - tau) / (1.0 + overshoot * np.abs(tau))))
@@ -361,52 +370,3 @@ class PayloadWatch:
         self.mass_kg = float(m)
         self.com_m = (best_x[1:4] * best_s / m).tolist() if abs(m) > 1e-12 else [0.0, 0.0, 0.0]
         return best <= 1.0
-
-    @staticmethod
-    def _solve(Q, c, x0, smax) -> np.ndarray:
-        """min 1/2 x'Qx - c'x over ||x[1:4]|| <= x[0] <= smax and |x[4:]| <= 1 (x (d,)), from x0."""
-        try:
-            x = np.linalg.lstsq(Q, c, rcond=1e-10)[0]
-        except np.linalg.LinAlgError:
-            x = None
-        if x is not None and _feasible(x, smax):
-            return x
-        L = float(np.linalg.eigvalsh(Q)[-1])
-        if not L > 0:
-            return np.zeros(len(c))
-        x = _project(np.array(x0, float), smax)
-        y, tk = x.copy(), 1.0
-        for _ in range(ITERATIONS):
-            xn = _project(y - (Q @ y - c) / L, smax)
-            tn = 0.5 * (1.0 + (1.0 + 4.0 * tk * tk) ** 0.5)
-            y = xn + ((tk - 1.0) / tn) * (xn - x)
-            if float(np.abs(xn - x).max()) < 1e-9 * (1.0 + smax):
-                x = xn
-                break
-            x, tk = xn, tn
-        return x
-
-
-def _feasible(x, smax) -> bool:
-    return (0.0 <= x[0] <= smax * (1 + 1e-12) and float(np.linalg.norm(x[1:4])) <= x[0] * (1 + 1e-12)
-            and bool(np.all(np.abs(x[4:]) <= 1 + 1e-12)))
-
-
-def _project(x, smax) -> np.ndarray:
-    """Onto {||x[1:4]|| <= x[0] <= smax} x [-1, 1]^(d - 4): the cone's projection, then the cap's when above it;
-    the friction box's clip (the set is their product)."""
-    out = np.empty(len(x))
-    out[4:] = np.clip(x[4:], -1.0, 1.0)
-    s, v = x[0], x[1:4]
-    nv = float(np.linalg.norm(v))
-    if nv > abs(s) or s < 0:
-        if nv <= -s:
-            out[:4] = 0.0
-            return out
-        a = 0.5 * (s + nv)
-        s, v = a, (v * (a / nv) if nv > 0 else v)
-    if s > smax:
-        nv = float(np.linalg.norm(v))
-        s, v = smax, (v * (smax / nv) if nv > smax else v)
-    out[0], out[1:4] = s, v
-    return out

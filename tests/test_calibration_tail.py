@@ -85,3 +85,36 @@ def test_choose_rule_meets_its_rate_on_gaussian_residuals():
     assert 0.4 * expected <= hits <= 2.0 * expected
     assert out["rule"]["expected_false_alarms_per_h"] == pytest.approx(360.0, rel=0.05)
     assert all(c <= kk for c, kk in zip(out["rule"]["k_contact"], k))
+
+
+def _structure():
+    return {"persistence_s": 5e-3, "prefilter_s": None, "reversal_band": False, "reversal_velocity": 0.05,
+            "stick_band": 0.0, "stick_velocity": 0.5, "stick_width": 0.3, "friction_margin": 0.0, "arm_after_s": 0.0,
+            "arm_settle_rate": None, "observer_gain": 50.0, "id_bandwidth": 120.0, "inertia_scaling": False}
+
+
+def test_segments_shorter_than_a_block_keep_their_data():
+    """A log cut at its gaps into 0.6 s pieces: their excursions are joined before the 1 s blocks, so 30 pieces give
+    17 blocks (not none, as when each piece's incomplete block was dropped)."""
+    rng = np.random.default_rng(12)
+    segs = [(rng.standard_normal((600, 2)), None) for _ in range(30)]
+    out = choose_rule(segs, 1e-3, structure=_structure(), boot=0, floor_k=0.0)
+    assert out["rule"]["tail"]["blocks"] == (30 * (600 - 4)) // 1000
+
+
+def test_k_is_never_below_the_largest_excursion_seen_at_a_rare_rate():
+    """One persistent excursion of 40 sigma among 100 s of Gaussian noise: a Gumbel fit of the block maxima reads it
+    as a wider scale but extrapolates below it; at 0.1 per hour (far rarer than once in 100 blocks) k is at least the
+    excursion seen. At a rate above once per block count the largest excursion is not a floor."""
+    rng = np.random.default_rng(13)
+    r = rng.standard_normal((100000, 1))
+    r[50000:50010, 0] = 40.0
+    out = choose_rule([(r, None)], 1e-3, rate_per_h=0.1, structure=_structure(), model="gumbel", boot=0, floor_k=0.0)
+    seen = out["rule"]["tail"]["per_joint"][0]["largest_excursion"]
+    assert seen > 30
+    assert TF.exceedance_level(TF.block_maxima(TF.persistent_excursion(np.abs(r - out["mu"]) / out["sigma"], 5),
+                                               1000)[:, 0], 0.1 * 1.0 / 3600, "gumbel") < seen
+    assert out["rule"]["k"][0] >= seen
+    often = choose_rule([(r, None)], 1e-3, rate_per_h=1800.0, structure=_structure(), model="gumbel", boot=0,
+                        floor_k=0.0)
+    assert often["rule"]["k"][0] < seen

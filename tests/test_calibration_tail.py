@@ -101,20 +101,3 @@ def test_segments_shorter_than_a_block_keep_their_data():
     out = choose_rule(segs, 1e-3, structure=_structure(), boot=0, floor_k=0.0)
     assert out["rule"]["tail"]["blocks"] == (30 * (600 - 4)) // 1000
 
-
-def test_k_is_never_below_the_largest_excursion_seen_at_a_rare_rate():
-    """One persistent excursion of 40 sigma among 100 s of Gaussian noise: a Gumbel fit of the block maxima reads it
-    as a wider scale but extrapolates below it; at 0.1 per hour (far rarer than once in 100 blocks) k is at least the
-    excursion seen. At a rate above once per block count the largest excursion is not a floor."""
-    rng = np.random.default_rng(13)
-    r = rng.standard_normal((100000, 1))
-    r[50000:50010, 0] = 40.0
-    out = choose_rule([(r, None)], 1e-3, rate_per_h=0.1, structure=_structure(), model="gumbel", boot=0, floor_k=0.0)
-    seen = out["rule"]["tail"]["per_joint"][0]["largest_excursion"]
-    assert seen > 30
-    assert TF.exceedance_level(TF.block_maxima(TF.persistent_excursion(np.abs(r - out["mu"]) / out["sigma"], 5),
-                                               1000)[:, 0], 0.1 * 1.0 / 3600, "gumbel") < seen
-    assert out["rule"]["k"][0] >= seen
-    often = choose_rule([(r, None)], 1e-3, rate_per_h=1800.0, structure=_structure(), model="gumbel", boot=0,
-                        floor_k=0.0)
-    assert often["rule"]["k"][0] < seen

@@ -7,13 +7,12 @@ prefilter, friction bands and arming the monitor then applies as they are (`appl
     k_i    = the tail model's level a block maximum of y_i exceeds with probability rate_i * block_s / 3600,
              rate_i = rate / n  (false alarms per hour, any joint; `tailfit.exceedance_level`)
 
-floored at FLOOR_K (a residual whose tail the fit under-reads still needs k sigma of margin) and at the largest
-persistent excursion seen (when the stated rate is rarer than once in the data's blocks). Blocks are BLOCK_S of
-one segment; segments shorter than a block (a log cut at its gaps) are joined into whole blocks, each excursion
-computed within its own segment. The contact level uses
-CONTACT_FACTOR x the rate (then clipped to [CONTACT_FLOOR_K, k]). The structural choices
-(persistence, prefilter, bands, arming) are the ones measured in the detection benchmark (runtime/bench/settings.py,
-studies/prefilter_study.py, studies/changed_plant.py); the file records them with where they came from.
+floored at FLOOR_K (a residual whose tail the fit under-reads still needs k sigma of margin). Blocks are BLOCK_S
+of one segment; segments shorter than a block (a log cut at its gaps) are joined into whole blocks, each
+excursion computed within its own segment. The contact level uses CONTACT_FACTOR x the rate (then clipped to
+[CONTACT_FLOOR_K, k]). The structural choices (persistence, prefilter, bands, arming) are the ones measured in the
+detection benchmark (runtime/bench/settings.py, studies/prefilter_study.py, studies/changed_plant.py); the file
+records them with where they came from.
 Units: s, N m, 1/h.
 """
 
@@ -117,11 +116,7 @@ def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dic
     pc = min(CONTACT_FACTOR * rate_per_h / n * BLOCK_S / 3600.0, 0.5)
     k, kc, tail, expect = np.zeros(n), np.zeros(n), [], 0.0
     for i in range(n):
-        # never below the largest excursion seen when the rate asks for fewer exceedances than the data has blocks
-        # (p B < 1): the data exceeded that level once in B blocks, more often than the rate allows, whatever the fit
-        # extrapolates
-        seen = float(ymax[i]) if p * len(M) < 1.0 else -np.inf
-        k[i] = max(floor[i], seen, TF.exceedance_level(M[:, i], p, model, boot, BOOT_LEVEL, seed=i))
+        k[i] = max(floor[i], TF.exceedance_level(M[:, i], p, model, boot, BOOT_LEVEL, seed=i))
         kc[i] = min(k[i], max(CONTACT_FLOOR_K, TF.exceedance_level(M[:, i], pc, model, boot, BOOT_LEVEL, seed=i)))
         fit = (TF.gev_fit(M[:, i]) if model == "gev" else TF.upper_fit(M[:, i]) + (TF.UPPER_Q,) if model == "upper"
                else TF.gumbel_fit(M[:, i]) + (0.0,))

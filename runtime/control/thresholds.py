@@ -105,7 +105,10 @@ def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dic
             ymax = np.maximum(ymax, y.max(axis=0))
         # a segment's incomplete last block is dropped (its maximum is over fewer samples); a segment shorter than a
         # block (a log cut at its gaps) is joined with the other short ones into whole blocks instead of being lost
-        (short if len(y) < block else maxima).append(y if len(y) < block else TF.block_maxima(y, block))
+        if len(y) < block:
+            short.append(y)
+        else:
+            maxima.append(TF.block_maxima(y, block))
     if short:
         maxima.append(TF.block_maxima(np.vstack(short), block))
     M = np.vstack(maxima) if maxima else np.zeros((0, n))

@@ -309,11 +309,9 @@ class PayloadWatch:
         return out
 
     def estimate(self) -> np.ndarray:
-        """(p_b,) a0 + da(theta): the frozen estimate with the followed load's base parameters."""
-        est = self.a0.copy()
-        for th, e in zip(self.theta, self._cols):
-            est += th * e
-        return est
+        """(p_b,) a0 + da(theta): the frozen estimate with the followed load's base parameters (all of it, as the
+        ramp of handover() ends)."""
+        return self.a0 + self._da(self.theta)
 
     def stop(self, t, load=True) -> None:
         """The following ends at stamp t (load False: the onset's fit did not take it for a load; it is dropped from

@@ -93,8 +93,8 @@ def _reaction_row(s: dict):
 
 def levels_summary(res, cal) -> dict:
     """The two levels of a run: the collision level (latched; detected, t_detect) and the contact level's
-    episodes (recomputed from the logged residual and threshold: thresholds.contact_holds)."""
-    from armguard.runtime.control.thresholds import contact_holds, contact_summary
+    episodes (recomputed from the logged residual and threshold: contact_level.contact_holds)."""
+    from armguard.runtime.control.contact_level import contact_holds, contact_summary
 
     o = res.monitor_options
     k = np.broadcast_to(np.asarray(o.k, float), (len(cal.mu),))

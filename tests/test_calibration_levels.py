@@ -8,7 +8,8 @@ import pytest
 
 from armguard.runtime.control.calibration import Calibration
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
-from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, contact_holds
+from armguard.runtime.control.contact_level import contact_holds
+from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF
 from armguard.runtime.model import load_model
 
 
@@ -75,7 +76,7 @@ def test_contact_level_off_without_k_contact(arm3):
 
 
 def test_offline_contact_holds_equal_the_monitor(arm3):
-    """thresholds.contact_holds on the record (the run and replay summaries) gives the monitor's st.contact."""
+    """contact_level.contact_holds on the record (the run and replay summaries) gives the monitor's st.contact."""
     mon = Monitor(arm3, _cal(arm3), MonitorOptions(detector="residual", check_faults=False))
     q = np.zeros(arm3.n)
     rng = np.random.default_rng(2)

@@ -12,6 +12,7 @@ mu and sigma come from a collision-free calibration run (calibration.py).
 from __future__ import annotations
 
 import ctypes
+import math
 
 import numpy as np
 
@@ -210,6 +211,50 @@ def reversal_band(fc_hat, qd_des, v_w: float = 0.05, held=None, qd_meas=None, st
     if held is not None:
         band = np.where(held, 0.0, band)
     return band
+
+
+class SlowClass:
+    """Sigma's slow class: the threshold's sigma_i is scaled by s_i(t) = 1 + excess_i w_i(t), with
+    excess_i = sigma_slow,i / sigma_moving,i - 1 (thresholds.slow_ratio) and the slow weight
+
+        w_i(t) = max(exp(-(qd_i(t) / v_slow)^2), w_i(t - dt) exp(-dt / hold_s))
+
+    of the measured velocity qd (rad/s): 1 where joint i is still, held with time constant hold_s after it moves
+    (the residual keeps the stiction torque for the momentum observer's 1/K_O and the prefilter's window after).
+
+    Where a joint is still, static friction holds its torque anywhere in +-Fs, which no friction law predicts; on
+    a log (no desired trajectory, so no friction band) the residual's RMS there is several times the moving one
+    (Puma 560: 2.1-5.4 x). One sigma per joint sets the threshold for the still samples everywhere; the slow class
+    widens it only where the joint is (just) still. A push below the breakaway torque on a still joint moves
+    nothing and no sensorless monitor sees it; a collision that pins a moving joint opens the threshold by at
+    most excess_i x the moving one. Shapes (n,); `weights` runs the same recursion over a record (N, n)."""
+
+    def __init__(self, excess, v_slow: float, hold_s: float):
+        self.excess = np.asarray(excess, float).copy()
+        self.v, self.hold = float(v_slow), float(hold_s)
+        n = len(self.excess)
+        self.w, self.scale, self._now = np.zeros(n), np.ones(n), np.zeros(n)
+
+    def reset(self) -> None:
+        self.w[:] = 0.0
+
+    def update(self, qd, dt: float) -> np.ndarray:
+        """The scale s (n,) of this sample (a buffer the next call overwrites)."""
+        x = np.asarray(qd, float) / self.v
+        np.exp(-(x * x), out=self._now)
+        self.w *= math.exp(-dt / self.hold)
+        np.maximum(self.w, self._now, out=self.w)
+        np.multiply(self.w, self.excess, out=self.scale)
+        self.scale += 1.0
+        return self.scale
+
+    @staticmethod
+    def weights(t, qd, v_slow: float, hold_s: float) -> np.ndarray:
+        """w (N, n) of one segment (stamps t (N,) s, qd (N, n)), from w = 0 before its first sample: in closed form
+        w_k = max_{j <= k} exp(-(qd_j / v)^2 - (t_k - t_j) / hold_s)."""
+        t = (np.asarray(t, float) - t[0])[:, None] / hold_s
+        x = np.asarray(qd, float) / v_slow
+        return np.exp(np.maximum.accumulate(-(x * x) + t, axis=0) - t)
 
 
 class BandRuleC:

@@ -72,6 +72,7 @@ from armguard.runtime.control.arming import Arming
 from armguard.runtime.control.detectors import (
     BandRuleC,
     MomentumObserver,
+    SlowClass,
     ThresholdRule,
     reversal_band,
 )
@@ -83,7 +84,8 @@ from armguard.runtime.control.monitor_twins import MonitorTwins
 from armguard.runtime.control.native_monitor import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.prefilter import MovingAverage
-from armguard.runtime.control.thresholds import ContactLevel, calibrated_options
+from armguard.runtime.control.contact_level import ContactLevel
+from armguard.runtime.control.thresholds import calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms
 
 _sum = np.add.reduce   # without the ndarray-method wrapper
@@ -163,6 +165,9 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         self._contact = None if o.k_contact is None else ContactLevel(self.rule, o.k_contact, o.persistence_s, o.dt0)
         self._kc = None if o.k_contact is None else np.broadcast_to(np.asarray(o.k_contact, float), (n,)).copy()
         self._zeros = np.zeros(n)
+        self._slow = (None if o.slow_scale is None else      # sigma's slow class (detectors.SlowClass)
+                      SlowClass(np.broadcast_to(np.asarray(o.slow_scale, float), (n,)) - 1.0, o.slow_velocity,
+                                o.slow_hold_s))
         self._arming = Arming(o.arm_after_s, o.arm_settle_rate, o.arm_settle_window_s, o.arm_settle_max_s, quiet)
         self._quiet = None if quiet is None else ContactLevel(self.rule, self._k_armed, o.persistence_s, o.dt0)
         self._quiet_joints = np.zeros(n, bool)
@@ -228,6 +233,8 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
             self._set_level(self._arming.quiet["k_unarmed"])
             self._quiet.reset()
         self._svf = None
+        if self._slow is not None:
+            self._slow.reset()
         self._q_prev = None
         self.faults.reset()
         self._fast_until = np.full(n, -math.inf)
@@ -328,6 +335,11 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         if self._following:
             r = self._follow(t, r, dt)
         scale = self._rscale if o.noise_adapt_s is None else self._noise_scale(r, dt)
+        lvl = self._scale
+        if self._slow is not None:
+            lvl = self._slow.update(qd, dt)
+            scale = lvl if scale is None else lvl * scale
+            lvl = lvl if self._scale is None else lvl * self._scale
         if self.detect and (st.armed or self._arming.ready(t, t - self._t0, self.a_hat)):
             st.armed = self._quiet is None or st.armed
             band = None
@@ -347,8 +359,8 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
                                          w_stick=o.stick_width, margin=o.friction_margin)
                 was = rule.detected
                 rule.update(r, band, scale, dt)
-            self._after_rule(t, was)
-            if not st.armed and self._arming.observe(t, t - self._t0, self._quiet.update(t, self._scale,
+            self._after_rule(t, was, lvl)
+            if not st.armed and self._arming.observe(t, t - self._t0, self._quiet.update(t, lvl,
                                                                                             self._quiet_joints)):
                 self._set_level(self._k_armed)
                 st.armed = True
@@ -359,9 +371,10 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         return st
 
     # ------------------------------------------------------------------ pieces
-    def _after_rule(self, t, was) -> None:
+    def _after_rule(self, t, was, lvl=None) -> None:
         """The Status after the threshold step (was: rule.detected before it): active, threshold, the
-        detection (latched), the anti-masking hold."""
+        detection (latched), the anti-masking hold. lvl: the contact level's sigma scale (n,) (None: the noise
+        model's)."""
         st, o, rule = self.status, self.opt, self.rule
         st.active = rule.active
         st.threshold[:] = rule.last_threshold
@@ -372,7 +385,7 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         if o.antimasking and rule.suspicious:
             self._freeze_until = t + o.freeze_hold_s
         if self._contact is not None:
-            st.contact = self._contact.update(t, self._scale, st.contact_joints)
+            st.contact = self._contact.update(t, self._scale if lvl is None else lvl, st.contact_joints)
 
     def _set_level(self, k) -> None:
         """The collision level k (n,) in place (the C rule reads the same buffers); the contact level keeps its

@@ -58,6 +58,8 @@ def supports_native(mon, kernel: str) -> tuple[bool, str]:
         return False, "the fault checks run in Python"
     if mon.opt.noise_adapt_s is not None:
         return False, "the online noise estimate (noise_adapt_s) has no C form"
+    if mon.opt.slow_scale is not None:
+        return False, "sigma's slow class (slow_scale) has no C form"
     if getattr(mon.model.lib, kernel, None) is None:
         return False, f"the library lacks {kernel}"
     return True, ""

@@ -126,6 +126,11 @@ class MonitorOptions:
     stick_velocity: float = _D.stick_velocity        # rad/s, |qd_d| width of that term
     stick_width: float = _D.stick_width              # rad/s, |qd| (measured) width of that term
     friction_margin: float = _D.friction_margin      # x Fc^ added to the band everywhere (friction drift)
+    # sigma's slow class (a log calibration's choice, thresholds.slow_ratio; None: off): sigma_i is scaled by
+    # 1 + (slow_scale_i - 1) w_i, w_i the held exp(-(qd_i / slow_velocity)^2) of the measured qd (detectors.SlowClass)
+    slow_scale: object = None                        # (n,) >= 1: sigma where joint i is still / sigma moving
+    slow_velocity: float = 0.05                      # rad/s
+    slow_hold_s: float = 0.05                        # s, the slow weight's hold after the joint moves
     # threshold terms of a plant that changes after calibration (uncertainty.py), all off in a bare Monitor:
     viscous_margin: float = 0.0                      # x |Fv^ qd| (viscous drift)
     coulomb_margin: float = 0.0                      # x |Fc^| (Coulomb drift beyond friction_margin)

@@ -18,6 +18,8 @@ Units: s, N m, 1/h.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from armguard.runtime.control import tailfit as TF
@@ -41,10 +43,14 @@ STRUCTURE = {"persistence_s": 5e-3, "prefilter_s": 8e-3, "reversal_band": True, 
              "adapt_margin": 0.0, "adapt_window_s": 1.0,
              # the payload watch (payload_watch.py): half the weight equivalent of the 60 N design contact, and a
              # friction drift of up to half of each coefficient
-             "payload_watch_kg": 3.0, "payload_watch_radius": 0.1, "payload_watch_friction": 0.5}
+             "payload_watch_kg": 3.0, "payload_watch_radius": 0.1, "payload_watch_friction": 0.5,
+             # sigma's slow class (slow_ratio): chosen where the calibration data carry the measured velocity (logs)
+             "slow_scale": None, "slow_velocity": 0.05, "slow_hold_s": 0.05}
 # rule fields a file may lack (written from the uncertainty terms on): absent, the Monitor's options decide (off)
 TERM_KEYS = ("viscous_margin", "coulomb_margin", "payload_kg", "payload_radius", "adapt_margin", "adapt_window_s",
              "payload_watch_kg", "payload_watch_radius", "payload_watch_friction")
+SLOW_KEYS = ("slow_scale", "slow_velocity", "slow_hold_s")     # rule fields a file may lack (absent: no slow class)
+SLOW_MIN_S = 0.25              # s of data each class of a joint needs before its sigma is its own
 TERMS_OFF = {"viscous_margin": 0.0, "coulomb_margin": 0.0, "payload_kg": 0.0, "adapt_margin": 0.0,
              "payload_watch_kg": 0.0}
 OPTION_KEYS = tuple(STRUCTURE) + ("k", "k_contact")
@@ -66,35 +72,89 @@ NO_BAND = {"reversal_band": False}
 def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, structure: dict | None = None,
                 model: str = TAIL_MODEL, boot: int = BOOT, floor_k=FLOOR_K, origin: str = "",
                 try_without_band: bool = True) -> dict:
-    """mu, sigma (n,) and the rule from collision-free segments [(r (N, n), b (N, n) or None), ...] sampled
-    every dt s (r: the detector's residual as the rule sees it, prefilter included; b: the friction band of
-    `structure`). With the band in the structure and try_without_band, the rule without it is fitted too and
-    the one with the lower mean threshold sum_i mean_t (k_i sigma_i + b_i(t)) / sigma_i is kept (the band buys
-    a lower k at reversals, but on a slow motion it is open most of the time). Returns {"mu", "sigma", "rule",
-    "samples", "seconds"}."""
+    """mu, sigma (n,) and the rule from collision-free segments [(r (N, n), b (N, n) or None[, w (N, n)]), ...]
+    sampled every dt s (r: the detector's residual as the rule sees it, prefilter included; b: the friction band
+    of `structure`; w: exp(-(qd / slow_velocity)^2) of the measured velocity, where the data carry it). The
+    candidates are the rule with the band and without it (with the band in the structure and try_without_band),
+    each also with sigma's slow class (`slow_ratio`, when every segment has w); the one with the lowest mean
+    threshold sum_i mean_t (k_i sigma_i s_i(t) + b_i(t)) / sigma0_i is kept (sigma0: the plain sigma; the band
+    buys a lower k at reversals, but on a slow motion it is open most of the time). Returns {"mu", "sigma",
+    "rule", "samples", "seconds"}."""
     st = dict(STRUCTURE if structure is None else structure)
-    out = _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin)
-    if not (st["reversal_band"] and try_without_band):
-        return out
-    alt = _fit_rule([(r, None) for r, _ in segments], dt, rate_per_h, {**st, **NO_BAND}, model, boot, floor_k,
-                    origin)
-    sig = out["sigma"]
-    band = np.mean(np.vstack([np.zeros_like(np.asarray(r)) if b is None else np.asarray(b) for r, b in segments]),
-                   axis=0) / sig
-    cost_on = float(np.sum(np.asarray(out["rule"]["k"]) + band))
-    cost_off = float(np.sum(alt["rule"]["k"]))
-    best = alt if cost_off < cost_on else out
-    best["rule"]["origin"] += (f"; friction bands {'off' if best is alt else 'on'}: mean threshold "
-                               f"{min(cost_on, cost_off):.3g} against {max(cost_on, cost_off):.3g} sigma summed "
-                               f"over joints {'with' if best is alt else 'without'} them")
+    segs = [(seg[0], seg[1], seg[2] if len(seg) > 2 else None) for seg in segments]
+    bands = [True, False] if st["reversal_band"] and try_without_band else [st["reversal_band"]]
+    rho = None
+    if segs and all(w is not None for _, _, w in segs):
+        mu = np.vstack([np.asarray(r, float) for r, _, _ in segs]).mean(axis=0)
+        rho = slow_ratio(segs, mu, dt)
+        rho = rho if np.any(rho > 1.0) else None
+    cands = []
+    for band in bands:
+        own = band == st["reversal_band"]          # the structure's own choice sees b as given; the other none
+        stb = st if own else {**st, **NO_BAND}
+        sg = [(r, b if own else None) for r, b, _ in segs]
+        cands.append((band, None, _fit_rule(sg, dt, rate_per_h, {**stb, "slow_scale": None}, model, boot, floor_k,
+                                            origin)))
+        if rho is not None:
+            tr = [slow_transform(r, b, w, mu, rho) for (r, b), (_, _, w) in zip(sg, segs)]
+            fit = _fit_rule(tr, dt, rate_per_h, {**stb, "slow_scale": rho.tolist()}, model, boot, floor_k, origin,
+                            mu=mu)
+            cands.append((band, [1.0 + (rho - 1.0) * np.asarray(w, float) for _, _, w in segs], fit))
+    sig0 = cands[0][2]["sigma"]
+    bmean = np.mean(np.vstack([np.zeros_like(np.asarray(r)) if b is None else np.asarray(b) for r, b, _ in segs]),
+                    axis=0) / sig0
+    costs = []
+    for band, scales, fit in cands:
+        k = np.asarray(fit["rule"]["k"])
+        if scales is not None:
+            k = k * (fit["sigma"] / sig0) * np.vstack(scales).mean(axis=0)
+        costs.append(float(np.sum(k + bmean)) if band else float(np.sum(k)))
+    i = int(np.argmin(costs))                   # the first of equal costs: the band, then without the slow class
+    best = cands[i][2]
+    if len(bands) > 1:
+        other = [c for j, c in enumerate(costs) if cands[j][0] != cands[i][0]]
+        best["rule"]["origin"] += (f"; friction bands {'on' if cands[i][0] else 'off'}: mean threshold "
+                                   f"{costs[i]:.3g} against {min(other):.3g} sigma summed over joints "
+                                   f"{'without' if cands[i][0] else 'with'} them")
+    if rho is not None:
+        other = [c for j, c in enumerate(costs) if (cands[j][1] is None) != (cands[i][1] is None)]
+        best["rule"]["origin"] += (f"; sigma's slow class (|qd| < {st['slow_velocity']:g} rad/s: "
+                                   f"{', '.join(f'{x:.3g}' for x in rho)} x) {'on' if cands[i][1] else 'off'}: mean "
+                                   f"threshold {costs[i]:.3g} against {min(other):.3g} "
+                                   f"{'without' if cands[i][1] else 'with'} it")
     return best
 
 
-def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin) -> dict:
+def slow_ratio(segments, mu, dt: float, v_weight: float = math.exp(-1.0)) -> np.ndarray:
+    """(n,) sigma_slow,i / sigma_moving,i, at least 1: the RMS of r - mu over the samples where joint i is slow
+    (w_i > exp(-1), i.e. |qd_i| < slow_velocity) against the others; 1 where either class has less than
+    SLOW_MIN_S of data. segments: [(r, b, w), ...] as choose_rule's."""
+    r = np.vstack([np.asarray(x, float) for x, _, _ in segments]) - mu
+    slow = np.vstack([np.asarray(w, float) for _, _, w in segments]) > v_weight
+    need = max(int(round(SLOW_MIN_S / dt)), 2)
+    out = np.ones(r.shape[1])
+    for i in range(r.shape[1]):
+        s, m = slow[:, i], ~slow[:, i]
+        if s.sum() >= need and m.sum() >= need:
+            out[i] = max(1.0, float(np.sqrt(np.mean(r[s, i] ** 2) / max(np.mean(r[m, i] ** 2), 1e-300))))
+    return out
+
+
+def slow_transform(r, b, w, mu, rho):
+    """(r', b') with (|r' - mu| - b') / sigma = (|r - mu| - b) / (sigma s), s = 1 + (rho - 1) w: the segment as the
+    plain rule would see it under the slow class (the tail fit and the arming choice then run unchanged)."""
+    s = 1.0 + (np.asarray(rho, float) - 1.0) * np.asarray(w, float)
+    return mu + (np.asarray(r, float) - mu) / s, None if b is None else np.asarray(b, float) / s
+
+
+def _fit_rule(segments, dt, rate_per_h, st, model, boot, floor_k, origin, mu=None) -> dict:
     rs = [np.asarray(r, float) for r, _ in segments]
     allr = np.vstack(rs)
     n = allr.shape[1]
-    mu, sigma = allr.mean(axis=0), np.maximum(allr.std(axis=0, ddof=1), 1e-9)
+    if mu is None:
+        mu, sigma = allr.mean(axis=0), np.maximum(allr.std(axis=0, ddof=1), 1e-9)
+    else:       # the slow class's segments (slow_transform) about the raw mean they were scaled about
+        sigma = np.maximum(np.sqrt(np.sum((allr - mu) ** 2, axis=0) / max(len(allr) - 1, 1)), 1e-9)
     P = max(int(round(st["persistence_s"] / dt)), 1)
     block = max(int(round(BLOCK_S / dt)), 1)
     maxima, short, ymax = [], [], np.full(n, -np.inf)
@@ -180,7 +240,7 @@ def check_rule(path, where: str, rule, n: int) -> None:
         if key not in RULE_KEYS and key != ARMING_KEY:
             raise CalibrationError(path, f"{where}.{key}", "unknown field")
     for key in OPTION_KEYS:
-        if key not in rule and key not in TERM_KEYS:
+        if key not in rule and key not in TERM_KEYS + SLOW_KEYS:
             raise CalibrationError(path, f"{where}.{key}", "missing")
     try:
         for key in ("k", "k_contact"):
@@ -207,6 +267,16 @@ def check_rule(path, where: str, rule, n: int) -> None:
                                                                       "payload_watch_radius": "m"}.get(key, ""))
         if "adapt_window_s" in rule:
             V.number(path, f"{where}.adapt_window_s", rule["adapt_window_s"], 0.0, lo_open=True, unit="s")
+        if rule.get("slow_scale") is not None:
+            v = rule["slow_scale"]
+            if not isinstance(v, list) or len(v) != n:
+                raise CalibrationError(path, f"{where}.slow_scale", f"must be null or a list of {n} numbers (one "
+                                                                   "per joint)")
+            for x in v:
+                V.number(path, f"{where}.slow_scale", x, 1.0, 1e3)
+        for key, unit in (("slow_velocity", "rad/s"), ("slow_hold_s", "s")):
+            if key in rule:
+                V.number(path, f"{where}.{key}", rule[key], 0.0, lo_open=True, unit=unit)
         for key in ("reversal_band", "inertia_scaling"):
             if not isinstance(rule[key], bool):
                 raise CalibrationError(path, f"{where}.{key}", "must be true or false")
@@ -218,31 +288,6 @@ def check_rule(path, where: str, rule, n: int) -> None:
         raise
     except InputError as e:
         raise CalibrationError(e.path, e.field, e.problem) from None
-
-
-def contact_holds(t, r, threshold, mu, sigma, k, k_contact, persistence_s, armed_from=None) -> np.ndarray:
-    """(N, n) bool: the contact level holds, from a record of the residual r (N, n), the collision threshold the
-    monitor applied (N, n, N m about mu) and the stamps t (N,): |r - mu| > threshold - (k - k_contact) sigma
-    for persistence_s (the monitor's own comparison, `Monitor._contact`, without the noise scale)."""
-    r, thr = np.asarray(r, float), np.asarray(threshold, float)
-    over = np.abs(r - np.asarray(mu, float)) > thr - (np.asarray(k, float) - np.asarray(k_contact, float)) * sigma
-    if armed_from is not None:
-        over &= (np.asarray(t, float) >= armed_from - 1e-9)[:, None]
-    dts = np.diff(np.asarray(t, float), prepend=np.nan)
-    held = np.zeros(over.shape[1])
-    out = np.zeros(over.shape, bool)
-    for i in range(len(over)):
-        held = (held + (dts[i] if np.isfinite(dts[i]) else 0.0)) * over[i]
-        out[i] = held >= persistence_s * (1 - 1e-6) - 1e-12
-    return out
-
-
-def contact_summary(t, holds) -> dict:
-    """Episodes (rising edges of any joint holding), their start stamps and the joints (1-based)."""
-    any_ = np.asarray(holds, bool).any(axis=1)
-    rise = np.flatnonzero(any_ & ~np.r_[False, any_[:-1]])
-    return {"latched": False, "episodes": int(len(rise)), "t_s": [round(float(t[i]), 4) for i in rise[:50]],
-            "joints": (np.flatnonzero(np.asarray(holds, bool).any(axis=0)) + 1).tolist()}
 
 
 def calibrated_options(model, cal, o, a_hat):
@@ -271,47 +316,20 @@ def calibrated_options(model, cal, o, a_hat):
     return apply_rule(o, cal.rule)
 
 
-class ContactLevel:
-    """The monitor's contact level after each step of its ThresholdRule `rule`: |r - mu| > the rule's last
-    threshold - (k - k_contact) sigma s (the same band and scale s as the collision level) for persistence_s;
-    `update` returns whether it holds now (never latched) and writes the joints that hold into `joints`."""
-
-    def __init__(self, rule, k_contact, persistence_s: float, dt0: float):
-        n = len(rule.mu)
-        kc = np.broadcast_to(np.asarray(k_contact, float), (n,))
-        self.rule, self.persistence_s, self.dt0 = rule, persistence_s, dt0
-        self.dk = np.maximum(rule.k - kc, 0.0) * rule.sigma        # N m
-        self.held, self.thr = np.zeros(n), np.zeros(n)
-        self.reset()
-
-    def reset(self) -> None:
-        self.held[:] = 0.0
-        self._t = None
-
-    def update(self, t, scale, joints) -> bool:
-        dt = self.dt0 if self._t is None else t - self._t
-        self._t = t
-        np.subtract(self.rule.last_threshold, self.dk if scale is None else self.dk * scale, out=self.thr)
-        h = self.held
-        h += dt
-        h *= self.rule.deviation > self.thr
-        on = h >= self.persistence_s * (1 - 1e-6)
-        joints[:] = on
-        return bool(on.any())
-
-
 def calibration_from_segments(segs: dict, detector, model, a_hat, dt, rate, noise_gain=None, starts=None,
                               **fields):
-    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b), ...]};
-    with starts {det: [(r, b), ...]} (the runs from their first sample) each rule gets its arming criterion
-    (arming_choice.choose_arming)."""
+    """The Calibration (format 2) of `detector` with sections for the other keys of segs {det: [(r, b[, w]), ...]}
+    (choose_rule); with starts {det: [(r, b[, w]), ...]} (the runs from their first sample) each rule gets its
+    arming criterion (arming_choice.choose_arming)."""
     from armguard.runtime.control.arming_choice import choose_arming
     from armguard.runtime.control.calibration import Calibration
 
     out = {d: choose_rule(s, dt, rate) for d, s in segs.items()}
     for d, v in out.items():
         if starts and starts.get(d):
-            v["rule"]["arming"] = choose_arming(starts[d], dt, v["mu"], v["sigma"], v["rule"])
+            rho = v["rule"].get("slow_scale")       # the starts as the rule sees them (slow_transform)
+            st = [(x[0], x[1]) if rho is None else slow_transform(x[0], x[1], x[2], v["mu"], rho) for x in starts[d]]
+            v["rule"]["arming"] = choose_arming(st, dt, v["mu"], v["sigma"], v["rule"])
     main = out[detector]
     secs = {d: {"mu": v["mu"].tolist(), "sigma": v["sigma"].tolist(), "rule": v["rule"]}
             for d, v in out.items() if d != detector} or None
@@ -338,11 +356,14 @@ def levels_table(cal) -> str:
             out.append(grid_table(["joint", "mu, N m", "sigma, N m"], rows))
             continue
         ru = c.rule
+        slow = ru.get("slow_scale")
         rows = [[str(i + 1), num(m, 3), num(sg, 3), num(kc, 3), num(k, 3), num(k * sg, 3)]
+                + ([] if slow is None else [num(slow[i], 3)])
                 for i, (m, sg, kc, k) in enumerate(zip(c.mu, c.sigma, ru["k_contact"], ru["k"]))]
         out.append(f"{det}: expected {num(ru['expected_false_alarms_per_h'], 3)} false alarms per hour "
                    f"(aim {num(ru['false_alarm_rate_per_h'], 3)}), {ru['tail']['blocks']} blocks of "
                    f"{ru['tail']['block_s']:g} s, {ru['tail']['model']} tail\n"
                    + grid_table(["joint", "mu, N m", "sigma, N m", "k contact", "k collision",
-                                 "collision, N m + band"], rows))
+                                 "collision, N m + band"] + ([] if slow is None else ["sigma x where still"]),
+                                rows))
     return "\n".join(out)

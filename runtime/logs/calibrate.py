@@ -17,12 +17,16 @@ K_TINY = 1e-12
 
 
 def log_segments(log, model, detector, a_hat=None, structure=None, held=None, starts=None):
-    """[(r, b), ...] of one detector over a log (logs.io.RobotLog), cut at gaps; and the step dt (s). starts: a
-    list filled with each segment's first START_S s from its first sample (the arming choice's transients)."""
+    """[(r, b, w), ...] of one detector over a log (logs.io.RobotLog), cut at gaps; and the step dt (s). w: the
+    slow class's weight of the logged velocity, per segment as the monitor computes it (detectors.SlowClass,
+    thresholds.choose_rule). starts: a list filled with each segment's first START_S s from its first sample (the
+    arming choice's transients)."""
     from armguard.runtime.control.arming_choice import START_S
+    from armguard.runtime.control.detectors import SlowClass
     from armguard.runtime.control.monitor import MonitorOptions
     from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, apply_rule
     from armguard.runtime.logs.replay import run_monitor
+    from armguard.runtime.logs.signals import segments
 
     st = dict(STRUCTURE if structure is None else structure)
     dt = float(np.median(np.diff(log.t)))
@@ -34,15 +38,20 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None, st
     R, T, _, _, _ = run_monitor(log, model, opts, None, a_hat, held=held)
     t = log.t[:len(R)]
     keep = t >= t[0] + st["arm_after_s"]
+    W = np.zeros_like(R)          # the slow weight over the monitor's own segments (it restarts at their gaps)
+    for a, b in segments(log.t):
+        b = min(b, len(t))
+        if a < b:
+            W[a:b] = SlowClass.weights(t[a:b], log.qd[a:b], st["slow_velocity"], st["slow_hold_s"])
     cut = np.flatnonzero(np.diff(t) > GAP_FACTOR * dt) + 1
     segs = []
     for part in np.split(np.arange(len(t)), cut):
         if starts is not None and len(part) > 1:
             head = part[t[part] < t[part[0]] + START_S]
-            starts.append((R[head], np.maximum(T[head] - K_TINY, 0.0)))
+            starts.append((R[head], np.maximum(T[head] - K_TINY, 0.0), W[head]))
         part = part[keep[part]]
         if len(part) > 1:
-            segs.append((R[part], np.maximum(T[part] - K_TINY, 0.0)))
+            segs.append((R[part], np.maximum(T[part] - K_TINY, 0.0), W[part]))
     return segs, dt
 
 
@@ -59,7 +68,7 @@ def calibrate_log(log, model, detector="momentum", detectors=None, a_hat=None, r
     segs, dt, starts = {}, None, {}
     for d in dets:
         segs[d], dt = log_segments(log, model, d, a, starts=starts.setdefault(d, []))
-    if sum(len(r) for r, _ in segs[detector]) * dt < 4.0:
+    if sum(len(s[0]) for s in segs[detector]) * dt < 4.0:
         raise ValueError("less than 4 s of collision-free log after the arming window")
     rate = DEFAULT_RATE_PER_H if rate_per_h is None else rate_per_h
     cal = calibration_from_segments(segs, detector, model, a, dt, rate, source=source, params_source=params_source,

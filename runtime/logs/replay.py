@@ -256,20 +256,30 @@ def score(res, log, injections, t_cal_end, options, windows=()) -> dict:
             "k": np.broadcast_to(np.asarray(options.k, float), (res.residual.shape[1],)).tolist(),
             "fault": res.fault, "qd_estimated": bool(log.qd_estimated),
             "derived_desired": list(log.derived), "wall_s": res.wall_s,
-            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6, "levels": _levels(res, options)}
+            "us_per_sample": res.wall_s / max(len(t), 1) * 1e6, "levels": _levels(res, options, log)}
 
 
-def _levels(res, o) -> dict:
+def _levels(res, o, log) -> dict:
     """The collision level (latched, the rule's episodes above) and the contact level's episodes."""
-    from armguard.runtime.control.thresholds import contact_holds, contact_summary
+    from armguard.runtime.control.contact_level import contact_holds, contact_summary
+    from armguard.runtime.control.detectors import SlowClass
 
     n = res.residual.shape[1]
     k = np.broadcast_to(np.asarray(o.k, float), (n,))
     lv = {"collision": {"k": k.tolist(), "latched": True, "t_s": res.t_detect}}
     if o.k_contact is not None and len(res.t):
         kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
+        scale = None
+        if o.slow_scale is not None:            # the slow class's scale, as the monitor had it (its segments)
+            scale = np.ones_like(res.residual)
+            ex = np.asarray(o.slow_scale, float) - 1.0
+            for a, b in segments(log.t):
+                b = min(b, len(res.t))
+                if a < b:
+                    scale[a:b] += ex * SlowClass.weights(res.t[a:b], log.qd[a:b], o.slow_velocity, o.slow_hold_s)
         holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
-                              o.persistence_s, armed_from=res.t[0] + (o.arming["min_s"] if o.arming else o.arm_after_s))
+                              o.persistence_s, armed_from=res.t[0] + (o.arming["min_s"] if o.arming else o.arm_after_s),
+                              scale=scale)
         lv["contact"] = {"k": kc.tolist(), **contact_summary(res.t, holds)}
     return lv
 

@@ -49,7 +49,7 @@ def _reasons(mon):
         yield "the observer on the live estimate (observer_model 'live')"
     if o.reversal_band:
         yield "the reversal band"
-    if nat.track_noise_gain or o.noise_adapt_s is not None:
+    if nat.track_noise_gain or o.noise_adapt_s is not None or o.slow_scale is not None:
         yield "noise-model scaling"
     if nat.periodic:
         yield "the uncertainty terms of the threshold (their periodic update)"

@@ -59,10 +59,18 @@ def arm(robot, seconds):
         # false alarms on the second half only (the "until" window is its first half; the same span for "log")
         fa = [x for x in s["false_alarm_times_s"] if x >= half]
         det = [i["detected"] for i in s["injections"]]
+        slow = (res.calibration.rule or {}).get("slow_scale")      # sigma's slow class (None: off)
+        peaks = []          # per injection: the largest |r - mu| / threshold over it (+50 ms) and its joint
+        for j in inj:
+            sel = (res.t >= j.start) & (res.t < j.start + j.duration + 0.05)
+            ratio = np.abs(res.residual[sel] - res.mu) / res.threshold[sel] if sel.any() else np.zeros((1, m.n))
+            peaks.append({"link": j.link, "peak": round(float(ratio.max()), 3),
+                          "joint": int(np.unravel_index(np.argmax(ratio), ratio.shape)[1]) + 1})
         d = [i["delay_ms"] for i in s["injections"] if i["detected"]]
         out[name] = {"false_alarms_second_half": len(fa), "injections": len(det), "detected": int(sum(det)),
                      "median_delay_ms": float(np.median(d)) if d else None, "rule": s.get("rule"),
-                     "k": [round(x, 2) for x in s["k"]], "fault": s["fault"]}
+                     "k": [round(x, 2) for x in s["k"]], "fault": s["fault"], "peaks": peaks,
+                     "slow_scale": slow and [round(x, 2) for x in slow]}
     return out
 
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from armguard.runtime.control.calibration import Calibration
-from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.control.contact_level import contact_holds
+from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF
 from armguard.runtime.model import load_model
 

@@ -69,6 +69,7 @@ import math
 import numpy as np
 
 from armguard.runtime.control.arming import Arming
+from armguard.runtime.control.contact_level import ContactLevel
 from armguard.runtime.control.detectors import (
     BandRuleC,
     MomentumObserver,
@@ -84,7 +85,6 @@ from armguard.runtime.control.monitor_twins import MonitorTwins
 from armguard.runtime.control.native_monitor import FusedMomentum, FusedResidual, FusedResidualX
 from armguard.runtime.control.options import MonitorOptions, prefilter_samples  # noqa: F401 (re-exported)
 from armguard.runtime.control.prefilter import MovingAverage
-from armguard.runtime.control.contact_level import ContactLevel
 from armguard.runtime.control.thresholds import calibrated_options
 from armguard.runtime.control.uncertainty import UncertaintyTerms
 

@@ -134,6 +134,8 @@ def test_calibrate_log_then_replay_and_refusals(arm3, tmp_path, capsys):
     cal = load_calibration(thr, arm3)
     assert cal.format == 2 and cal.detector == "momentum" and set(cal.detectors) == {"momentum", "id", "residual"}
     assert cal.data["seconds"] > 19 and cal.params_source == f"--params {par}"
+    # the log's velocity reaches the rule choice: every section weighed sigma's slow class (thresholds.choose_rule)
+    assert all("slow class" in cal.for_detector(d).rule["origin"] for d in cal.detectors)
     other = _free_log(arm3, tmp_path, seconds=6.0, seed=8)
     out = tmp_path / "rep"
     assert main(["replay", str(other), "--robot", "arm3", "--thresholds", str(thr), "--params", str(par),

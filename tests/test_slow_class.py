@@ -152,3 +152,14 @@ def test_the_record_gives_the_monitors_contact_level():
     assert np.array_equal(holds, C)
     assert not np.array_equal(contact_holds(t, np.array(R), np.array(T), np.zeros(n), np.ones(n), [10.0] * n,
                                             [4.0] * n, o.persistence_s, armed_from=mon.t_armed), C)
+
+
+def test_a_file_without_the_slow_class_loads_without_it():
+    """A rule written before the slow class (no slow_* fields) passes check_rule and gives a monitor without it."""
+    from armguard.runtime.control.thresholds import SLOW_KEYS, apply_rule
+
+    rule = {**STRUCTURE, "k": [3.0, 3.0], "k_contact": [2.0, 2.0]}
+    old = {k: v for k, v in rule.items() if k not in SLOW_KEYS}
+    check_rule("thr.json", "rule", old, 2)
+    assert apply_rule(MonitorOptions(), old).slow_scale is None
+    assert apply_rule(MonitorOptions(), {**rule, "slow_scale": [2.0, 1.0]}).slow_scale == [2.0, 1.0]

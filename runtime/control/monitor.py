@@ -59,7 +59,8 @@ The checks themselves live in `faultcheck.FaultCheck`.
 
 Units: s, rad, rad/s, rad/s^2, N m. The returned Status is reused between calls (copy arrays to keep them).
 The class's parts: the Status (monitor_status.py), the optional and periodic signals (monitor_signals.py), the
-payload watch's side (monitor_payload.py), the interface of its C twins and batch callers (monitor_twins.py).
+levels after each threshold step and the arming's report (monitor_levels.py), the payload watch's side
+(monitor_payload.py), the interface of its C twins and batch callers (monitor_twins.py).
 """
 
 from __future__ import annotations
@@ -78,6 +79,7 @@ from armguard.runtime.control.detectors import (
     reversal_band,
 )
 from armguard.runtime.control.faultcheck import TOL, FaultCheck
+from armguard.runtime.control.monitor_levels import MonitorLevels
 from armguard.runtime.control.monitor_payload import MonitorPayload
 from armguard.runtime.control.monitor_signals import MonitorSignals
 from armguard.runtime.control.monitor_status import Status
@@ -91,7 +93,7 @@ from armguard.runtime.control.uncertainty import UncertaintyTerms
 _sum = np.add.reduce   # without the ndarray-method wrapper
 
 
-class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
+class Monitor(MonitorSignals, MonitorLevels, MonitorPayload, MonitorTwins):
     """Streaming collision detector and fault monitor on a compiled Model; see the module docstring.
 
     model: armguard Model. calibration: a Calibration (mu, sigma, a_hat, noise_gain) or None (mu = 0,
@@ -189,17 +191,6 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
             kind = next((k for k in (FusedResidual, FusedMomentum, FusedResidualX) if k.eligible(self)), None)
             self._fused = None if kind is None else kind(self)
         self.reset()
-
-    @property
-    def t_armed(self) -> float | None:
-        """Stamp (s) at which the rule was armed (None: not yet)."""
-        return self._arming.t_armed
-
-    @property
-    def armed_by(self) -> str | None:
-        """Why it armed: "delay" (arm_after_s), "settled" (arm_settle_rate), "timeout" (arm_settle_max_s),
-        "quiet" (the calibrated quiet criterion, options.arming) or "quiet-timeout" (its max_s)."""
-        return self._arming.by
 
     @property
     def observer_estimate(self) -> np.ndarray:
@@ -371,36 +362,6 @@ class Monitor(MonitorSignals, MonitorPayload, MonitorTwins):
         return st
 
     # ------------------------------------------------------------------ pieces
-    def _after_rule(self, t, was, lvl=None) -> None:
-        """The Status after the threshold step (was: rule.detected before it): active, threshold, the
-        detection (latched), the anti-masking hold. lvl: the contact level's sigma scale (n,) (None: the noise
-        model's)."""
-        st, o, rule = self.status, self.opt, self.rule
-        st.active = rule.active
-        st.threshold[:] = rule.last_threshold
-        held = self._payload is not None and self._judge_change(t, was)   # the watch's detection declared now
-        if rule.detected and not was and not held:
-            st.alarm, st.detected_now, st.t_detect = True, True, t
-            st.joints[:] = rule.active_joints
-        if o.antimasking and rule.suspicious:
-            self._freeze_until = t + o.freeze_hold_s
-        if self._contact is not None:
-            st.contact = self._contact.update(t, self._scale if lvl is None else lvl, st.contact_joints)
-
-    def _set_level(self, k) -> None:
-        """The collision level k (n,) in place (the C rule reads the same buffers); the contact level keeps its
-        own k_contact below it."""
-        rule = self.rule
-        rule.k[:] = k
-        np.multiply(rule.k, rule.sigma, out=rule.thr)
-        if self._contact is not None:
-            self._contact.dk[:] = np.maximum(rule.k - self._kc, 0.0) * rule.sigma
-
-    def contact_threshold(self) -> np.ndarray:
-        """(n,) N m about mu: the contact level at the last update (a copy; the collision level's threshold
-        when no contact level is set)."""
-        return self.status.threshold.copy() if self._contact is None else self._contact.thr.copy()
-
     def _check(self, t, dt, q, qd, tau, q_des, qd_des, prechecked=False) -> bool:
         """Fault checks (`faultcheck.FaultCheck`); True (and status.fault set) on a fault."""
         f = self.faults.check(t, dt, q, qd, tau, self.a_hat, q_des, qd_des, self._q_prev, prechecked=prechecked)

@@ -74,7 +74,8 @@ def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, str
                 try_without_band: bool = True) -> dict:
     """mu, sigma (n,) and the rule from collision-free segments [(r (N, n), b (N, n) or None[, w (N, n)]), ...]
     sampled every dt s (r: the detector's residual as the rule sees it, prefilter included; b: the friction band
-    of `structure`; w: exp(-(qd / slow_velocity)^2) of the measured velocity, where the data carry it). The
+    of `structure`; w: the slow weight of the measured velocity, detectors.SlowClass.weights, where the data
+    carry it). The
     candidates are the rule with the band and without it (with the band in the structure and try_without_band),
     each also with sigma's slow class (`slow_ratio`, when every segment has w); the one with the lowest mean
     threshold sum_i mean_t (k_i sigma_i s_i(t) + b_i(t)) / sigma0_i is kept (sigma0: the plain sigma; the band
@@ -127,8 +128,8 @@ def choose_rule(segments, dt: float, rate_per_h: float = DEFAULT_RATE_PER_H, str
 
 def slow_ratio(segments, mu, dt: float, v_weight: float = math.exp(-1.0)) -> np.ndarray:
     """(n,) sigma_slow,i / sigma_moving,i, at least 1: the RMS of r - mu over the samples where joint i is slow
-    (w_i > exp(-1), i.e. |qd_i| < slow_velocity) against the others; 1 where either class has less than
-    SLOW_MIN_S of data. segments: [(r, b, w), ...] as choose_rule's."""
+    (w_i > exp(-1): |qd_i| < slow_velocity now, or shortly before) against the others; 1 where either class has
+    less than SLOW_MIN_S of data. segments: [(r, b, w), ...] as choose_rule's."""
     r = np.vstack([np.asarray(x, float) for x, _, _ in segments]) - mu
     slow = np.vstack([np.asarray(w, float) for _, _, w in segments]) > v_weight
     need = max(int(round(SLOW_MIN_S / dt)), 2)

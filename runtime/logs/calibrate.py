@@ -22,11 +22,10 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None, st
     thresholds.choose_rule). starts: a list filled with each segment's first START_S s from its first sample (the
     arming choice's transients)."""
     from armguard.runtime.control.arming_choice import START_S
-    from armguard.runtime.control.detectors import SlowClass
     from armguard.runtime.control.monitor import MonitorOptions
     from armguard.runtime.control.thresholds import STRUCTURE, TERMS_OFF, apply_rule
     from armguard.runtime.logs.replay import run_monitor
-    from armguard.runtime.logs.signals import segments
+    from armguard.runtime.logs.signals import slow_weights
 
     st = dict(STRUCTURE if structure is None else structure)
     dt = float(np.median(np.diff(log.t)))
@@ -38,11 +37,7 @@ def log_segments(log, model, detector, a_hat=None, structure=None, held=None, st
     R, T, _, _, _ = run_monitor(log, model, opts, None, a_hat, held=held)
     t = log.t[:len(R)]
     keep = t >= t[0] + st["arm_after_s"]
-    W = np.zeros_like(R)          # the slow weight over the monitor's own segments (it restarts at their gaps)
-    for a, b in segments(log.t):
-        b = min(b, len(t))
-        if a < b:
-            W[a:b] = SlowClass.weights(t[a:b], log.qd[a:b], st["slow_velocity"], st["slow_hold_s"])
+    W = slow_weights(log, len(t), st["slow_velocity"], st["slow_hold_s"])
     cut = np.flatnonzero(np.diff(t) > GAP_FACTOR * dt) + 1
     segs = []
     for part in np.split(np.arange(len(t)), cut):

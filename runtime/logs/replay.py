@@ -28,7 +28,7 @@ from armguard.runtime.control.calibration import calibrate
 from armguard.runtime.control.monitor import Monitor, MonitorOptions
 from armguard.runtime.logs import replay_kernel
 from armguard.runtime.logs.scoring import alarm_episodes, label_intervals, label_mask, rising, score_labels
-from armguard.runtime.logs.signals import GAP_FACTOR, gap_limit, segment_ids, segments
+from armguard.runtime.logs.signals import GAP_FACTOR, gap_limit, segment_ids, segments, slow_weights
 
 GRACE_S = 0.2
 
@@ -262,7 +262,6 @@ def score(res, log, injections, t_cal_end, options, windows=()) -> dict:
 def _levels(res, o, log) -> dict:
     """The collision level (latched, the rule's episodes above) and the contact level's episodes."""
     from armguard.runtime.control.contact_level import contact_holds, contact_summary
-    from armguard.runtime.control.detectors import SlowClass
 
     n = res.residual.shape[1]
     k = np.broadcast_to(np.asarray(o.k, float), (n,))
@@ -271,12 +270,8 @@ def _levels(res, o, log) -> dict:
         kc = np.broadcast_to(np.asarray(o.k_contact, float), (n,))
         scale = None
         if o.slow_scale is not None:            # the slow class's scale, as the monitor had it (its segments)
-            scale = np.ones_like(res.residual)
-            ex = np.asarray(o.slow_scale, float) - 1.0
-            for a, b in segments(log.t):
-                b = min(b, len(res.t))
-                if a < b:
-                    scale[a:b] += ex * SlowClass.weights(res.t[a:b], log.qd[a:b], o.slow_velocity, o.slow_hold_s)
+            scale = 1.0 + (np.asarray(o.slow_scale, float) - 1.0) * slow_weights(log, len(res.t), o.slow_velocity,
+                                                                                  o.slow_hold_s)
         holds = contact_holds(res.t, res.residual, res.threshold, res.mu, np.asarray(res.calibration.sigma), k, kc,
                               o.persistence_s, armed_from=res.t[0] + (o.arming["min_s"] if o.arming else o.arm_after_s),
                               scale=scale)

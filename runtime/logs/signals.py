@@ -38,6 +38,19 @@ def segments(t, factor: float = GAP_FACTOR) -> list[tuple[int, int]]:
     return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
 
 
+def slow_weights(log, N: int, v_slow: float, hold_s: float) -> np.ndarray:
+    """(N, n) the slow class's weight (detectors.SlowClass.weights) of the first N samples of `log`, restarted in
+    each segment as the monitor restarts there (`replay.run_monitor`)."""
+    from armguard.runtime.control.detectors import SlowClass
+
+    W = np.zeros((N, log.qd.shape[1]))
+    for a, b in segments(log.t):
+        b = min(b, N)
+        if a < b:
+            W[a:b] = SlowClass.weights(log.t[a:b], log.qd[a:b], v_slow, hold_s)
+    return W
+
+
 def segment_ids(t, factor: float = GAP_FACTOR) -> np.ndarray:
     """(N,) int: the segment number of every sample (0, 1, ...)."""
     ids = np.zeros(len(t), int)
